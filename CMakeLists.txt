@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.22)
+project(fopid_ctc VERSION 0.1.0 LANGUAGES CXX)
+
+# Closed-form robot dynamics (urdf2dyn) and fractional-order computed-torque control (fopid).
+# Layout and dependency direction: codegen -> generated -> runtime -> tuner. See README.md.
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+option(FOPID_BUILD_TESTS "Build the test suite" ON)
+option(FOPID_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(FOPID_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+# Warnings are errors for project code only (targets call fopid_project_warnings).
+function(fopid_project_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+endfunction()
+
+if(FOPID_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(CLI11 REQUIRED)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(RobotDynamics)
+
+add_subdirectory(codegen)
+add_subdirectory(generated)
+add_subdirectory(runtime)
+add_subdirectory(tuner)
+
+if(FOPID_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FOPID_BUILD_BENCHMARKS AND NOT FOPID_SANITIZE)
+  add_subdirectory(bench)
+endif()

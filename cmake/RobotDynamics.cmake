@@ -1,0 +1,1 @@
+# add_robot_dynamics(): defined with the code generator.

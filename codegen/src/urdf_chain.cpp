@@ -1,0 +1,1 @@
+#include "rdyn/urdf_chain.hpp"

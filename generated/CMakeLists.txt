@@ -1,0 +1,1 @@
+# Generated dynamics headers: added by the code generator issue.

@@ -1,0 +1,36 @@
+# Test suite: GoogleTest binaries registered with CTest. Run with `ctest --test-dir build`.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# References used by tests and benchmarks only (never by the product).
+find_package(orocos_kdl REQUIRED)
+# Debian's kdl_parser ships a pkg-config file whose ROS requirements are not packaged, so the
+# library and header are located directly.
+find_library(KDL_PARSER_LIBRARY kdl_parser REQUIRED)
+find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
+find_package(tinyxml2 REQUIRED)
+add_library(test_kdl INTERFACE)
+target_link_libraries(test_kdl INTERFACE ${KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES}
+                      urdfdom::urdfdom_model tinyxml2::tinyxml2)
+target_include_directories(test_kdl INTERFACE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+
+set(FOPID_MODELS_DIR ${PROJECT_SOURCE_DIR}/models)
+set(FOPID_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+# fopid_add_gtest(NAME SOURCES src... [LIBS lib...])
+function(fopid_add_gtest name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE
+    FOPID_MODELS_DIR="${FOPID_MODELS_DIR}" FOPID_TEST_DATA_DIR="${FOPID_TEST_DATA_DIR}"
+    FOPID_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FOPID_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  fopid_project_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+foreach(sub models codegen runtime tuner)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
