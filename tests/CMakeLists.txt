@@ -29,8 +29,11 @@ function(fopid_add_gtest name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(sub models codegen runtime tuner)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+# Each component's tests live in a subfolder with its own CMakeLists.txt.
+file(GLOB test_subdirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT test_subdirs)
+foreach(sub ${test_subdirs})
+  if(EXISTS ${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
 endforeach()
