@@ -16,7 +16,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 
 option(FOPID_BUILD_TESTS "Build the test suite" ON)
 option(FOPID_BUILD_BENCHMARKS "Build the benchmarks" ON)
-option(FOPID_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FOPID_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test.sh --sanitize)" OFF)
 
 # Warnings are errors for project code only (targets call fopid_project_warnings).
 function(fopid_project_warnings target)

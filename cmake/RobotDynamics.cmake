@@ -1,1 +1,57 @@
-# add_robot_dynamics(): defined with the code generator.
+# add_robot_dynamics(<target> URDF <file> [NAME <name>] [ROOT <link>] [TIP <link>]
+#                    [GRAVITY <x,y,z>] [URDF2DYN <executable>])
+#
+# Generates <name>.hpp (closed-form M, C, G, friction; see codegen/README.md) from <file> at
+# build time, regenerating it whenever the URDF or the generator changes, and creates an
+# INTERFACE library <target> whose include path makes `#include "<name>/<name>.hpp"` work:
+#
+#   add_robot_dynamics(my_arm_dynamics URDF ${CMAKE_SOURCE_DIR}/my_arm.urdf)
+#   target_link_libraries(my_controller PRIVATE my_arm_dynamics)
+#
+# NAME defaults to the URDF's file stem made into an identifier. URDF2DYN defaults to this
+# project's urdf2dyn target.
+function(add_robot_dynamics target)
+  cmake_parse_arguments(ARG "" "URDF;NAME;ROOT;TIP;GRAVITY;URDF2DYN" "" ${ARGN})
+  if(NOT ARG_URDF)
+    message(FATAL_ERROR "add_robot_dynamics(${target}): URDF is required")
+  endif()
+  get_filename_component(urdf "${ARG_URDF}" ABSOLUTE)
+  if(NOT ARG_NAME)
+    get_filename_component(ARG_NAME "${urdf}" NAME_WE)
+    string(MAKE_C_IDENTIFIER "${ARG_NAME}" ARG_NAME)
+  endif()
+  if(NOT ARG_URDF2DYN)
+    set(ARG_URDF2DYN urdf2dyn)
+  endif()
+  set(options --name ${ARG_NAME})
+  if(ARG_ROOT)
+    list(APPEND options --root ${ARG_ROOT})
+  endif()
+  if(ARG_TIP)
+    list(APPEND options --tip ${ARG_TIP})
+  endif()
+  if(ARG_GRAVITY)
+    list(APPEND options --gravity ${ARG_GRAVITY})
+  endif()
+
+  set(include_dir ${CMAKE_CURRENT_BINARY_DIR}/robot_dynamics/${target})
+  set(out_dir ${include_dir}/${ARG_NAME})
+  set(header ${out_dir}/${ARG_NAME}.hpp)
+  if(TARGET ${ARG_URDF2DYN})
+    set(generator $<TARGET_FILE:${ARG_URDF2DYN}>)
+    set(generator_dep ${ARG_URDF2DYN})
+  else()
+    set(generator ${ARG_URDF2DYN})
+    set(generator_dep "")
+  endif()
+  add_custom_command(
+    OUTPUT ${header}
+    COMMAND ${generator} ${urdf} --out ${out_dir} ${options}
+    DEPENDS ${urdf} ${generator_dep}
+    COMMENT "urdf2dyn: generating ${ARG_NAME}.hpp"
+    VERBATIM)
+  add_custom_target(${target}_header DEPENDS ${header})
+  add_library(${target} INTERFACE)
+  target_include_directories(${target} INTERFACE ${include_dir})
+  add_dependencies(${target} ${target}_header)
+endfunction()

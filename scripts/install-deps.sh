@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config clang-format
   # product dependencies
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libceres-dev libpagmo-dev
-  libcli11-dev libyaml-cpp-dev
+  libcli11-dev libyaml-cpp-dev libssl-dev
   # tests and benchmarks (references only, never linked into the product)
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev libkdl-parser-dev
   # plots and high-precision oracles (system Python)

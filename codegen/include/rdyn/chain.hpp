@@ -62,6 +62,7 @@ struct Chain {
   std::string tip_link;   // last link of the chain
   std::vector<Joint> joints;    // movable joints, root to tip
   std::vector<Inertia> bodies;  // bodies[i] is moved by joints[i]; fixed children lumped in
+  Pose tip_pose;  // pose of tip_link in the last body's frame (fixed joints after the last joint)
   std::vector<std::string> notes;  // non-fatal remarks made while loading (e.g. axis normalised)
 
   int dof() const { return static_cast<int>(joints.size()); }

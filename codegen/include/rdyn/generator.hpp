@@ -1,0 +1,67 @@
+// The code generator behind urdf2dyn: a Chain in, one self-contained C++ header out.
+//
+//   rdyn::GeneratorOptions options;
+//   options.name = "fanuc_m710ic70";
+//   const rdyn::GeneratedHeader header = rdyn::generate_header(chain, options);
+//   // header.text is the file; header.functions lists the operation count of each function.
+//
+// Each dynamics algorithm (CRBA, RNEA, the recursive Coriolis matrix) runs once on the symbolic
+// scalar rdyn::sym::Expr; the resulting expression graph, with exact zeros and ones propagated
+// and every common subexpression shared, is printed as straight-line code, one function per
+// quantity, templated on the scalar T (double, ceres::Jet, ...).
+//
+// Security boundary: nothing taken from the URDF becomes code. The namespace is `options.name`,
+// which must be a plain identifier; joint names appear only inside escaped string literals and
+// escaped comments; every number is printed so that it parses back to the same double.
+// Deterministic: the same chain and options give the same bytes.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "rdyn/chain.hpp"
+
+namespace rdyn {
+
+inline constexpr const char* kGeneratorVersion = "0.1.0";
+
+struct GeneratorOptions {
+  // Namespace of the generated code and stem of the header; must match [A-Za-z_][A-Za-z0-9_]*
+  // and not be a C++ keyword (see is_valid_identifier).
+  std::string name = "robot";
+  // Gravitational acceleration in the root frame, m/s².
+  Eigen::Vector3d gravity = Eigen::Vector3d(0.0, 0.0, -9.81);
+  // Shown in the header comment: the URDF's file name (no directories) and its SHA-256.
+  std::string source_file_name;
+  std::string source_sha256;
+  // Extra arguments of the regenerate command shown in the header (e.g. "--root a --tip b").
+  std::string extra_arguments;
+};
+
+struct FunctionStats {
+  std::string name;
+  long additions = 0;       // + and −
+  long multiplications = 0;
+  long divisions = 0;
+  long negations = 0;
+  long calls = 0;           // sin, cos, ...
+  long total() const { return additions + multiplications + divisions + negations + calls; }
+};
+
+struct GeneratedHeader {
+  std::string text;
+  std::vector<FunctionStats> functions;
+};
+
+// Throws std::invalid_argument for an invalid options.name.
+GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& options);
+
+// True for a C++ identifier that is not a keyword and not reserved (no leading underscore + capital, no "__").
+bool is_valid_identifier(const std::string& name);
+
+// A valid identifier derived from arbitrary text (e.g. a file stem): other characters become
+// '_', a leading digit gets a prefix, keywords get a trailing '_'.
+std::string sanitize_identifier(const std::string& text);
+
+}  // namespace rdyn

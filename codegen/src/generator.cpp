@@ -1,0 +1,352 @@
+#include "rdyn/generator.hpp"
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+
+#include "rdyn/algorithm/coriolis.hpp"
+#include "rdyn/algorithm/crba.hpp"
+#include "rdyn/algorithm/rnea.hpp"
+#include "rdyn/model.hpp"
+#include "rdyn/symbolic/emit.hpp"
+#include "rdyn/symbolic/expr.hpp"
+
+namespace rdyn {
+namespace {
+
+using sym::Expr;
+using SymVector = Eigen::Matrix<Expr, Eigen::Dynamic, 1>;
+using SymMatrix = Eigen::Matrix<Expr, Eigen::Dynamic, Eigen::Dynamic>;
+
+constexpr std::string_view kCppKeywords[] = {
+    "alignas", "alignof", "and", "and_eq", "asm", "atomic_cancel", "atomic_commit",
+    "atomic_noexcept", "auto", "bitand", "bitor", "bool", "break", "case", "catch", "char",
+    "char8_t", "char16_t", "char32_t", "class", "compl", "concept", "const", "consteval",
+    "constexpr", "constinit", "const_cast", "continue", "co_await", "co_return", "co_yield",
+    "decltype", "default", "delete", "do", "double", "dynamic_cast", "else", "enum", "explicit",
+    "export", "extern", "false", "float", "for", "friend", "goto", "if", "inline", "int", "long",
+    "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr", "operator", "or",
+    "or_eq", "private", "protected", "public", "reflexpr", "register", "reinterpret_cast",
+    "requires", "return", "short", "signed", "sizeof", "static", "static_assert", "static_cast",
+    "struct", "switch", "synchronized", "template", "this", "thread_local", "throw", "true", "try",
+    "typedef", "typeid", "typename", "union", "unsigned", "using", "virtual", "void", "volatile",
+    "wchar_t", "while", "xor", "xor_eq", "std"};
+
+bool is_ascii_alpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
+bool is_ascii_digit(char c) { return c >= '0' && c <= '9'; }
+bool is_plain(char c) { return is_ascii_alpha(c) || is_ascii_digit(c) || c == '_'; }
+
+// A floating literal that parses back to exactly `value`; ±infinity as ±HUGE_VAL (<cmath>).
+// The chain holds no NaN (the front end refuses them).
+std::string double_literal(double value) {
+  if (std::isinf(value)) return value > 0 ? "HUGE_VAL" : "-HUGE_VAL";
+  return sym::double_literal(value);
+}
+
+// Text from the URDF inside a C++ string literal: only [A-Za-z0-9_ .-] pass; every other byte
+// (quotes, backslashes, '?', newlines, non-ASCII) becomes an octal escape.
+std::string string_literal(std::string_view text) {
+  std::string out = "\"";
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (is_plain(ch) || ch == ' ' || ch == '.' || ch == '-') {
+      out += ch;
+    } else {
+      const char octal[] = {'\\', static_cast<char>('0' + ((c >> 6) & 7)),
+                            static_cast<char>('0' + ((c >> 3) & 7)),
+                            static_cast<char>('0' + (c & 7)), '\0'};
+      out += octal;
+    }
+  }
+  return out + "\"";
+}
+
+// Text from outside inside a // comment: [A-Za-z0-9_.-] pass, other bytes become <xx> (hex), so
+// no comment terminator, line splice, trigraph or newline can appear.
+std::string comment_text(std::string_view text) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (const char ch : text) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (is_plain(ch) || ch == '.' || ch == '-') {
+      out += ch;
+    } else {
+      out += '<';
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+      out += '>';
+    }
+  }
+  return out;
+}
+
+template <class Values>
+std::string double_array(const Values& values) {
+  std::string out = "{";
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    out += (i ? ", " : "") + double_literal(values[i]);
+  }
+  return out + "}";
+}
+
+// One generated function: its signature, the names of its inputs and the outputs it assigns.
+struct FunctionSpec {
+  std::string name;
+  std::string doc;                   // comment lines above it (without "// ")
+  std::vector<std::string> inputs;   // C++ parameter names of the input arrays, e.g. {"q", "qd"}
+  std::vector<std::string> outputs;  // parameter names of the output arrays
+  // Builds the output expressions from the symbolic input vectors (one per input array).
+  std::function<std::vector<std::vector<Expr>>(const Model<Expr>&, const std::vector<SymVector>&)>
+      build;
+};
+
+std::vector<Expr> row_major(const SymMatrix& m) {
+  std::vector<Expr> out;
+  out.reserve(m.size());
+  for (int i = 0; i < m.rows(); ++i)
+    for (int j = 0; j < m.cols(); ++j) out.push_back(m(i, j));
+  return out;
+}
+
+std::vector<Expr> as_vector(const SymVector& v) { return {v.data(), v.data() + v.size()}; }
+
+std::string emit_function(const FunctionSpec& spec, const Model<double>& model,
+                          FunctionStats* stats) {
+  const int n = model.dof();
+  sym::Graph graph;
+  std::vector<SymVector> inputs;
+  sym::InputNames input_names;
+  for (std::size_t a = 0; a < spec.inputs.size(); ++a) {
+    SymVector v(n);
+    for (int i = 0; i < n; ++i) {
+      const int index = static_cast<int>(a) * n + i;
+      v(i) = graph.variable(index);
+      input_names.push_back(spec.inputs[a] + "[" + std::to_string(i) + "]");
+    }
+    inputs.push_back(v);
+  }
+  const Model<Expr> symbolic = model.cast<Expr>();
+  const std::vector<std::vector<Expr>> outputs = spec.build(symbolic, inputs);
+
+  std::vector<Expr> flat;
+  std::vector<std::string> lvalues;
+  for (std::size_t o = 0; o < outputs.size(); ++o) {
+    for (std::size_t k = 0; k < outputs[o].size(); ++k) {
+      flat.push_back(outputs[o][k]);
+      lvalues.push_back(spec.outputs[o] + "[" + std::to_string(k) + "]");
+    }
+  }
+  sym::EmitStats emit_stats;
+  const std::string body = sym::emit_function_body(graph, flat, lvalues, input_names, &emit_stats);
+  stats->name = spec.name;
+  stats->additions = emit_stats.additions + emit_stats.subtractions;
+  stats->multiplications = emit_stats.multiplications;
+  stats->divisions = emit_stats.divisions;
+  stats->negations = emit_stats.negations;
+  stats->calls = emit_stats.calls;
+
+  std::ostringstream out;
+  std::istringstream doc(spec.doc);
+  for (std::string line; std::getline(doc, line);) out << "// " << line << "\n";
+  out << "template <class T>\nvoid " << spec.name << "(";
+  for (const std::string& in : spec.inputs) out << "[[maybe_unused]] const T* " << in << ", ";
+  for (std::size_t o = 0; o < spec.outputs.size(); ++o) {
+    out << "T* " << spec.outputs[o] << (o + 1 < spec.outputs.size() ? ", " : "");
+  }
+  out << ") {\n  using std::cos;\n  using std::sin;\n";
+  out << body << "}\n";
+  return out.str();
+}
+
+std::vector<FunctionSpec> function_specs() {
+  return {
+      {"mass_matrix",
+       "Joint-space inertia matrix M(q), row-major n×n (CRBA). kg·m².",
+       {"q"},
+       {"M"},
+       [](const Model<Expr>& m, const std::vector<SymVector>& in) {
+         return std::vector<std::vector<Expr>>{row_major(crba(m, in[0]))};
+       }},
+      {"coriolis_matrix",
+       "Coriolis matrix C(q, qd), row-major n×n, the Christoffel-symbol one:\n"
+       "Mdot − 2C is skew-symmetric. N·m·s/rad.",
+       {"q", "qd"},
+       {"C"},
+       [](const Model<Expr>& m, const std::vector<SymVector>& in) {
+         return std::vector<std::vector<Expr>>{row_major(coriolis_matrix(m, in[0], in[1]))};
+       }},
+      {"gravity",
+       "Gravity torque G(q), n. N·m.",
+       {"q"},
+       {"g"},
+       [](const Model<Expr>& m, const std::vector<SymVector>& in) {
+         return std::vector<std::vector<Expr>>{as_vector(gravity_torque(m, in[0]))};
+       }},
+      {"bias",
+       "Bias torque C(q, qd)·qd + G(q), n (RNEA with qdd = 0). N·m.",
+       {"q", "qd"},
+       {"b"},
+       [](const Model<Expr>& m, const std::vector<SymVector>& in) {
+         return std::vector<std::vector<Expr>>{as_vector(bias_torque(m, in[0], in[1]))};
+       }},
+      {"inverse_dynamics",
+       "Inverse dynamics tau = M(q)·qdd + C(q, qd)·qd + G(q), n (RNEA). Friction is not\n"
+       "included: add friction(qd, f). N·m.",
+       {"q", "qd", "qdd"},
+       {"tau"},
+       [](const Model<Expr>& m, const std::vector<SymVector>& in) {
+         return std::vector<std::vector<Expr>>{as_vector(rnea(m, in[0], in[1], in[2]))};
+       }},
+      {"mass_matrix_and_bias",
+       "M(q) (row-major n×n) and C(q, qd)·qd + G(q) (n) in one pass: what a simulator or a\n"
+       "computed-torque controller needs each step; shares the trigonometry and transforms.",
+       {"q", "qd"},
+       {"M", "b"},
+       [](const Model<Expr>& m, const std::vector<SymVector>& in) {
+         return std::vector<std::vector<Expr>>{row_major(crba(m, in[0])),
+                                               as_vector(bias_torque(m, in[0], in[1]))};
+       }},
+  };
+}
+
+std::string friction_function(const Chain& chain) {
+  std::vector<double> damping, coulomb;
+  for (const Joint& j : chain.joints) {
+    damping.push_back(j.damping);
+    coulomb.push_back(j.friction);
+  }
+  std::ostringstream out;
+  out << "// Joint friction F(qd) = kDamping·qd + kCoulomb·sign(qd), n. N·m.\n"
+         "// velocity_scale > 0 (rad/s) smooths sign(x) to tanh(x / velocity_scale).\n"
+         "template <class T>\n"
+         "void friction(const T* qd, T* f, double velocity_scale = 0.0) {\n"
+         "  using std::tanh;\n"
+         "  for (int i = 0; i < kDof; ++i) {\n"
+         "    const T sign = velocity_scale > 0.0 ? T(tanh(qd[i] / velocity_scale))\n"
+         "                   : T(qd[i] > 0.0 ? 1.0 : (qd[i] < 0.0 ? -1.0 : 0.0));\n"
+         "    f[i] = kDamping[i] * qd[i] + kCoulomb[i] * sign;\n"
+         "  }\n"
+         "}\n";
+  return out.str();
+}
+
+std::string constants_block(const Chain& chain, const Eigen::Vector3d& gravity) {
+  std::vector<double> lower, upper, velocity, effort, damping, coulomb;
+  std::string names = "{";
+  for (std::size_t i = 0; i < chain.joints.size(); ++i) {
+    const Joint& j = chain.joints[i];
+    const bool limited = j.limits.has_position_limits;
+    lower.push_back(limited ? j.limits.lower : -HUGE_VAL);
+    upper.push_back(limited ? j.limits.upper : HUGE_VAL);
+    velocity.push_back(j.limits.velocity);
+    effort.push_back(j.limits.effort);
+    damping.push_back(j.damping);
+    coulomb.push_back(j.friction);
+    names += (i ? ", " : "") + string_literal(j.name);
+  }
+  names += "}";
+  std::string types = "{";
+  for (std::size_t i = 0; i < chain.joints.size(); ++i) {
+    types += std::string(i ? ", " : "") +
+             (chain.joints[i].type == JointType::kPrismatic ? "true" : "false");
+  }
+  types += "}";
+  const std::vector<double> g = {gravity.x(), gravity.y(), gravity.z()};
+  std::ostringstream out;
+  out << "inline constexpr int kDof = " << chain.dof() << ";\n\n"
+      << "// Joint names as in the URDF, root to tip (escaped).\n"
+      << "inline constexpr const char* kJointNames[kDof] = " << names << ";\n"
+      << "// true for a prismatic joint (m, N), false for a revolute one (rad, N·m).\n"
+      << "inline constexpr bool kPrismatic[kDof] = " << types << ";\n"
+      << "// Position limits (rad or m); ±infinity for continuous joints.\n"
+      << "inline constexpr double kPositionLower[kDof] = " << double_array(lower) << ";\n"
+      << "inline constexpr double kPositionUpper[kDof] = " << double_array(upper) << ";\n"
+      << "// Velocity limits (rad/s or m/s) and effort limits (N·m or N); 0 = not given.\n"
+      << "inline constexpr double kVelocityLimit[kDof] = " << double_array(velocity) << ";\n"
+      << "inline constexpr double kEffortLimit[kDof] = " << double_array(effort) << ";\n"
+      << "// Viscous (N·m·s/rad) and Coulomb (N·m) friction from <dynamics>.\n"
+      << "inline constexpr double kDamping[kDof] = " << double_array(damping) << ";\n"
+      << "inline constexpr double kCoulomb[kDof] = " << double_array(coulomb) << ";\n"
+      << "// Gravitational acceleration in the root frame, m/s².\n"
+      << "inline constexpr double kGravity[3] = " << double_array(g) << ";\n";
+  return out.str();
+}
+
+}  // namespace
+
+bool is_valid_identifier(const std::string& name) {
+  if (name.empty() || name.size() > 128 || is_ascii_digit(name[0])) return false;
+  for (const char c : name)
+    if (!is_plain(c)) return false;
+  if (name.find("__") != std::string::npos) return false;
+  if (name[0] == '_' && name.size() > 1 && name[1] >= 'A' && name[1] <= 'Z') return false;
+  for (const std::string_view k : kCppKeywords)
+    if (name == k) return false;
+  return true;
+}
+
+std::string sanitize_identifier(const std::string& text) {
+  std::string out;
+  for (const char c : text) out += is_plain(c) ? c : '_';
+  while (out.find("__") != std::string::npos) out.replace(out.find("__"), 2, "_");
+  if (out.empty() || out == "_") out = "robot";
+  if (out.size() > 100) out.resize(100);
+  if (is_ascii_digit(out[0]) || out[0] == '_') out = "robot_" + out;
+  if (!is_valid_identifier(out)) out += "_";
+  return out;
+}
+
+GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& options) {
+  if (!is_valid_identifier(options.name)) {
+    throw std::invalid_argument("name '" + comment_text(options.name) +
+                                "' is not a valid C++ identifier (or is a keyword)");
+  }
+  const Model<double> model = make_model(chain, options.gravity);
+
+  GeneratedHeader header;
+  std::string functions;
+  for (const FunctionSpec& spec : function_specs()) {
+    FunctionStats stats;
+    functions += "\n" + emit_function(spec, model, &stats);
+    header.functions.push_back(stats);
+  }
+  functions += "\n" + friction_function(chain);
+
+  std::ostringstream out;
+  out << "// " << options.name << ".hpp: closed-form rigid-body dynamics of a " << chain.dof()
+      << "-DoF serial chain,\n"
+      << "//   M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇) = τ.\n"
+      << "//\n"
+      << "// Generated by urdf2dyn " << kGeneratorVersion << ". Do not edit: regenerate with\n"
+      << "//   urdf2dyn " << comment_text(options.source_file_name) << " --out DIR --name "
+      << options.name << (options.extra_arguments.empty() ? "" : " ")
+      << comment_text(options.extra_arguments) << "\n"
+      << "// Source: " << comment_text(options.source_file_name)
+      << " (SHA-256 " << comment_text(options.source_sha256) << ")\n"
+      << "// Chain: " << comment_text(chain.root_link) << " -> " << comment_text(chain.tip_link)
+      << "; gravity (" << double_literal(options.gravity.x()) << ", "
+      << double_literal(options.gravity.y()) << ", " << double_literal(options.gravity.z())
+      << ") m/s² in the root frame.\n"
+      << "//\n"
+      << "// Joint order is root to tip; matrices are row-major; SI units. Every function is\n"
+      << "// straight-line code templated on the scalar T (double, float, ceres::Jet, ...), with\n"
+      << "// math through unqualified calls so that argument-dependent lookup finds T's sin/cos.\n"
+      << "//\n"
+      << "// Operations per call (add/sub, mul, div, neg, calls = total):\n";
+  for (const FunctionStats& s : header.functions) {
+    std::string padded = s.name;
+    padded.resize(22, ' ');
+    out << "//   " << padded << s.additions << ", " << s.multiplications << ", " << s.divisions
+        << ", " << s.negations << ", " << s.calls << " = " << s.total() << "\n";
+  }
+  out << "#pragma once\n\n#include <cmath>\n\nnamespace " << options.name << " {\n\n"
+      << constants_block(chain, options.gravity) << functions << "\n}  // namespace "
+      << options.name << "\n";
+  header.text = out.str();
+  return header;
+}
+
+}  // namespace rdyn

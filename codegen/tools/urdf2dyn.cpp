@@ -1,0 +1,130 @@
+// urdf2dyn: URDF in, closed-form dynamics header out.
+//
+//   urdf2dyn MODEL.urdf --out DIR [--name NAME] [--root LINK --tip LINK] [--gravity X,Y,Z]
+//            [--check]
+//
+// Writes DIR/NAME.hpp atomically (see rdyn/generator.hpp for what it contains). With --check
+// nothing is written; the exit code says whether DIR/NAME.hpp is up to date.
+// Exit codes: 0 success (or up to date), 1 runtime failure or stale header (--check),
+// 2 bad usage or bad input (the message names the file, element and reason).
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <exception>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "rdyn/generator.hpp"
+#include "rdyn/io.hpp"
+#include "rdyn/urdf_chain.hpp"
+
+namespace {
+
+constexpr int kExitRuntimeFailure = 1;
+constexpr int kExitBadInput = 2;
+
+struct Arguments {
+  std::string urdf;
+  std::string out;
+  std::string name;
+  std::string root;
+  std::string tip;
+  std::vector<double> gravity = {0.0, 0.0, -9.81};
+  bool check = false;
+};
+
+int run(const Arguments& args) {
+  const std::filesystem::path urdf_path(args.urdf);
+  rdyn::ChainOptions chain_options;
+  chain_options.root = args.root;
+  chain_options.tip = args.tip;
+  const rdyn::Chain chain = rdyn::load_chain(urdf_path, chain_options);
+
+  rdyn::GeneratorOptions options;
+  options.name =
+      args.name.empty() ? rdyn::sanitize_identifier(urdf_path.stem().string()) : args.name;
+  if (!rdyn::is_valid_identifier(options.name)) {
+    std::cerr << "urdf2dyn: --name '" << options.name
+              << "' is not a valid C++ identifier or is a keyword\n";
+    return kExitBadInput;
+  }
+  for (const double g : args.gravity) {
+    if (!std::isfinite(g)) {
+      std::cerr << "urdf2dyn: --gravity must be three finite numbers\n";
+      return kExitBadInput;
+    }
+  }
+  options.gravity = {args.gravity[0], args.gravity[1], args.gravity[2]};
+  options.source_file_name = urdf_path.filename().string();
+  options.source_sha256 = rdyn::sha256_hex(rdyn::read_file(urdf_path));
+  std::ostringstream extra;
+  if (!args.root.empty()) extra << "--root " << args.root << " ";
+  if (!args.tip.empty()) extra << "--tip " << args.tip << " ";
+  if (args.gravity != std::vector<double>{0.0, 0.0, -9.81}) {
+    extra << "--gravity " << args.gravity[0] << "," << args.gravity[1] << "," << args.gravity[2];
+  }
+  options.extra_arguments = extra.str();
+  while (!options.extra_arguments.empty() && options.extra_arguments.back() == ' ') {
+    options.extra_arguments.pop_back();
+  }
+
+  const rdyn::GeneratedHeader header = rdyn::generate_header(chain, options);
+  for (const std::string& note : chain.notes) std::cerr << "urdf2dyn: note: " << note << "\n";
+
+  const std::filesystem::path target = std::filesystem::path(args.out) / (options.name + ".hpp");
+  if (args.check) {
+    std::error_code ec;
+    if (!std::filesystem::exists(target, ec) || rdyn::read_file(target) != header.text) {
+      std::cerr << "urdf2dyn: " << target.string() << " is stale or missing; regenerate with: "
+                << "urdf2dyn " << args.urdf << " --out " << args.out << " --name " << options.name
+                << "\n";
+      return kExitRuntimeFailure;
+    }
+    return 0;
+  }
+  std::filesystem::create_directories(args.out);
+  rdyn::write_file_atomically(target, header.text);
+  long total = 0;
+  for (const rdyn::FunctionStats& s : header.functions) total += s.total();
+  std::cout << "urdf2dyn: wrote " << target.string() << " (" << chain.dof() << " DoF, " << total
+            << " operations in " << header.functions.size() << " functions)\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Arguments args;
+  CLI::App app{"urdf2dyn: closed-form M(q), C(q, qd), G(q) and friction of a URDF serial chain "
+               "as flattened C++"};
+  app.add_option("urdf", args.urdf, "URDF file")->required();
+  app.add_option("--out", args.out, "output folder (created if missing)")->required();
+  app.add_option("--name", args.name, "namespace and header name (default: the file's stem)");
+  app.add_option("--root", args.root, "root link (default: the URDF's root)");
+  app.add_option("--tip", args.tip, "tip link (default: the single leaf)");
+  app.add_option("--gravity", args.gravity, "gravity in the root frame, m/s^2")
+      ->delimiter(',')
+      ->expected(3);
+  app.add_flag("--check", args.check, "write nothing; exit 1 if the header is stale");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  try {
+    return run(args);
+  } catch (const rdyn::ModelError& e) {
+    std::cerr << "urdf2dyn: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "urdf2dyn: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "urdf2dyn: " << e.what() << "\n";
+    return kExitRuntimeFailure;
+  }
+}

@@ -1,0 +1,249 @@
+// The generated headers of every model in models/, against KDL (independent), the templated
+// double algorithms (same math, not the same code path), each other (bias and
+// inverse_dynamics against M, C, G) and, for the 2R arm, the textbook closed form.
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+#include <kdl/chaindynparam.hpp>
+#include <kdl_parser/kdl_parser.hpp>
+#include <urdf_parser/urdf_parser.h>
+
+#include <random>
+#include <string>
+
+#include "arm_7dof/arm_7dof.hpp"
+#include "fanuc_m710ic70/fanuc_m710ic70.hpp"
+#include "fixed_chain/fixed_chain.hpp"
+#include "planar_2r/planar_2r.hpp"
+#include "prismatic_rpy/prismatic_rpy.hpp"
+#include "rdyn/algorithm/coriolis.hpp"
+#include "rdyn/algorithm/crba.hpp"
+#include "rdyn/algorithm/rnea.hpp"
+#include "rdyn/urdf_chain.hpp"
+
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+constexpr int kStates = 1000;
+constexpr double kRelTol = 1e-9;
+
+double rel_error(const MatrixXd& a, const MatrixXd& b) {
+  return (a - b).norm() / std::max(1.0, b.norm());
+}
+
+// Adapts one generated namespace to a common interface.
+#define GENERATED_MODEL(NS)                                                              \
+  struct NS##_model {                                                                    \
+    static constexpr const char* kName = #NS;                                            \
+    static constexpr int kDof = NS::kDof;                                                \
+    static MatrixXd mass(const VectorXd& q) {                                            \
+      RowMajor m(kDof, kDof);                                                            \
+      NS::mass_matrix(q.data(), m.data());                                               \
+      return m;                                                                          \
+    }                                                                                    \
+    static MatrixXd coriolis(const VectorXd& q, const VectorXd& qd) {                    \
+      RowMajor c(kDof, kDof);                                                            \
+      NS::coriolis_matrix(q.data(), qd.data(), c.data());                                \
+      return c;                                                                          \
+    }                                                                                    \
+    static VectorXd gravity(const VectorXd& q) {                                         \
+      VectorXd g(kDof);                                                                  \
+      NS::gravity(q.data(), g.data());                                                   \
+      return g;                                                                          \
+    }                                                                                    \
+    static VectorXd bias(const VectorXd& q, const VectorXd& qd) {                        \
+      VectorXd b(kDof);                                                                  \
+      NS::bias(q.data(), qd.data(), b.data());                                           \
+      return b;                                                                          \
+    }                                                                                    \
+    static VectorXd inverse_dynamics(const VectorXd& q, const VectorXd& qd,              \
+                                     const VectorXd& qdd) {                              \
+      VectorXd tau(kDof);                                                                \
+      NS::inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data());                 \
+      return tau;                                                                        \
+    }                                                                                    \
+    static void mass_and_bias(const VectorXd& q, const VectorXd& qd, MatrixXd* m,        \
+                              VectorXd* b) {                                             \
+      RowMajor mm(kDof, kDof);                                                           \
+      b->resize(kDof);                                                                   \
+      NS::mass_matrix_and_bias(q.data(), qd.data(), mm.data(), b->data());               \
+      *m = mm;                                                                           \
+    }                                                                                    \
+    static VectorXd friction(const VectorXd& qd) {                                       \
+      VectorXd f(kDof);                                                                  \
+      NS::friction(qd.data(), f.data());                                                 \
+      return f;                                                                          \
+    }                                                                                    \
+    template <class T>                                                                   \
+    static void jet_mass(const T* q, T* m) {                                             \
+      NS::mass_matrix(q, m);                                                             \
+    }                                                                                    \
+  };
+
+GENERATED_MODEL(fanuc_m710ic70)
+GENERATED_MODEL(planar_2r)
+GENERATED_MODEL(fixed_chain)
+GENERATED_MODEL(prismatic_rpy)
+GENERATED_MODEL(arm_7dof)
+
+template <class Generated>
+class GeneratedTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    chain_ = rdyn::load_chain(std::string(FOPID_MODELS_DIR) + "/" + Generated::kName + ".urdf");
+    model_ = rdyn::make_model(chain_);
+    ASSERT_EQ(chain_.dof(), Generated::kDof);
+  }
+  void random_state(std::mt19937_64& rng, VectorXd& q, VectorXd& qd, VectorXd& qdd) const {
+    const int n = chain_.dof();
+    q.resize(n);
+    qd.resize(n);
+    qdd.resize(n);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int i = 0; i < n; ++i) {
+      const rdyn::JointLimits& lim = chain_.joints[i].limits;
+      const double lo = lim.has_position_limits ? lim.lower : -M_PI;
+      const double hi = lim.has_position_limits ? lim.upper : M_PI;
+      q(i) = lo + (hi - lo) * unit(rng);
+      qd(i) = -2.0 + 4.0 * unit(rng);
+      qdd(i) = -5.0 + 10.0 * unit(rng);
+    }
+  }
+  rdyn::Chain chain_;
+  rdyn::Model<double> model_;
+};
+
+using Models = ::testing::Types<fanuc_m710ic70_model, planar_2r_model, fixed_chain_model,
+                                prismatic_rpy_model, arm_7dof_model>;
+TYPED_TEST_SUITE(GeneratedTest, Models);
+
+TYPED_TEST(GeneratedTest, MatchesKdl) {
+  const auto urdf = urdf::parseURDFFile(this->chain_.source);
+  KDL::Tree tree;
+  ASSERT_TRUE(kdl_parser::treeFromUrdfModel(*urdf, tree));
+  KDL::Chain kdl_chain;
+  ASSERT_TRUE(tree.getChain(this->chain_.root_link, this->chain_.tip_link, kdl_chain));
+  const int n = TypeParam::kDof;
+  ASSERT_EQ(static_cast<int>(kdl_chain.getNrOfJoints()), n);
+  KDL::ChainDynParam dyn(kdl_chain, KDL::Vector(0.0, 0.0, -9.81));
+  std::mt19937_64 rng(1);
+  for (int s = 0; s < kStates; ++s) {
+    VectorXd q, qd, qdd;
+    this->random_state(rng, q, qd, qdd);
+    KDL::JntArray kq(n), kqd(n), kc(n), kg(n);
+    kq.data = q;
+    kqd.data = qd;
+    KDL::JntSpaceInertiaMatrix km(n);
+    ASSERT_GE(dyn.JntToMass(kq, km), 0);
+    ASSERT_GE(dyn.JntToCoriolis(kq, kqd, kc), 0);
+    ASSERT_GE(dyn.JntToGravity(kq, kg), 0);
+    ASSERT_LT(rel_error(TypeParam::mass(q), km.data), kRelTol) << "state " << s;
+    ASSERT_LT(rel_error(TypeParam::coriolis(q, qd) * qd, kc.data), kRelTol) << "state " << s;
+    ASSERT_LT(rel_error(TypeParam::gravity(q), kg.data), kRelTol) << "state " << s;
+  }
+}
+
+TYPED_TEST(GeneratedTest, MatchesTemplatedAlgorithms) {
+  std::mt19937_64 rng(2);
+  for (int s = 0; s < kStates; ++s) {
+    VectorXd q, qd, qdd;
+    this->random_state(rng, q, qd, qdd);
+    const auto& model = this->model_;
+    ASSERT_LT(rel_error(TypeParam::mass(q), rdyn::crba(model, q)), 1e-12);
+    ASSERT_LT(rel_error(TypeParam::coriolis(q, qd), rdyn::coriolis_matrix(model, q, qd)), 1e-12);
+    ASSERT_LT(rel_error(TypeParam::gravity(q), rdyn::gravity_torque(model, q)), 1e-12);
+    ASSERT_LT(rel_error(TypeParam::bias(q, qd), rdyn::bias_torque(model, q, qd)), 1e-12);
+    ASSERT_LT(rel_error(TypeParam::inverse_dynamics(q, qd, qdd), rdyn::rnea(model, q, qd, qdd)),
+              1e-12);
+  }
+}
+
+TYPED_TEST(GeneratedTest, BiasAndInverseDynamicsAgreeWithMassCoriolisGravity) {
+  std::mt19937_64 rng(3);
+  for (int s = 0; s < kStates; ++s) {
+    VectorXd q, qd, qdd;
+    this->random_state(rng, q, qd, qdd);
+    const MatrixXd m = TypeParam::mass(q);
+    const MatrixXd c = TypeParam::coriolis(q, qd);
+    const VectorXd g = TypeParam::gravity(q);
+    ASSERT_LT(rel_error(TypeParam::bias(q, qd), c * qd + g), kRelTol);
+    ASSERT_LT(rel_error(TypeParam::inverse_dynamics(q, qd, qdd), m * qdd + c * qd + g), kRelTol);
+    MatrixXd m2;
+    VectorXd b2;
+    TypeParam::mass_and_bias(q, qd, &m2, &b2);
+    ASSERT_EQ((m2 - m).norm(), 0.0);
+    ASSERT_LT(rel_error(b2, c * qd + g), kRelTol);
+  }
+}
+
+TYPED_TEST(GeneratedTest, FrictionFromUrdf) {
+  const int n = TypeParam::kDof;
+  VectorXd qd = VectorXd::LinSpaced(n, -1.0, 1.5);
+  const VectorXd f = TypeParam::friction(qd);
+  for (int i = 0; i < n; ++i) {
+    const double sign = qd(i) > 0 ? 1.0 : (qd(i) < 0 ? -1.0 : 0.0);
+    EXPECT_DOUBLE_EQ(f(i), this->chain_.joints[i].damping * qd(i) +
+                               this->chain_.joints[i].friction * sign);
+  }
+}
+
+// The generated code compiles and runs with T = ceres::Jet: ∂M/∂q from the generated header
+// equals the one from the templated algorithm.
+TYPED_TEST(GeneratedTest, RunsOnJets) {
+  constexpr int kMaxDof = 8;
+  using Jet = ceres::Jet<double, kMaxDof>;
+  const int n = TypeParam::kDof;
+  std::mt19937_64 rng(4);
+  VectorXd q, qd, qdd;
+  this->random_state(rng, q, qd, qdd);
+  std::vector<Jet> qj(n), mj(n * n);
+  Eigen::Matrix<Jet, Eigen::Dynamic, 1> qv(n);
+  for (int i = 0; i < n; ++i) qv(i) = qj[i] = Jet(q(i), i);
+  TypeParam::jet_mass(qj.data(), mj.data());
+  const auto reference = rdyn::crba(this->model_.template cast<Jet>(), qv);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      EXPECT_NEAR(mj[i * n + j].a, reference(i, j).a, 1e-12);
+      EXPECT_LT((mj[i * n + j].v - reference(i, j).v).norm(), 1e-9);
+    }
+}
+
+// Spong, Hutchinson & Vidyasagar, "Robot Modeling and Control" (2006), §7.4.2: planar elbow
+// manipulator, angles from the horizontal x axis, gravity −y in the arm's plane. The model's
+// parameters are documented in models/README.md and read here from the loaded chain.
+TEST(PlanarTwoLink, MatchesTextbookClosedForm) {
+  const rdyn::Chain chain = rdyn::load_chain(std::string(FOPID_MODELS_DIR) + "/planar_2r.urdf");
+  ASSERT_EQ(chain.dof(), 2);
+  // l1 = distance between the two joint axes, lc_i = distance from axis i to COM i along the
+  // link, I_i = inertia about the COM, about the joint axis.
+  const double l1 = chain.joints[1].origin.translation.norm();
+  const double m1 = chain.bodies[0].mass, m2 = chain.bodies[1].mass;
+  const double lc1 = chain.bodies[0].com.norm(), lc2 = chain.bodies[1].com.norm();
+  const Eigen::Vector3d axis = chain.joints[0].axis;
+  const double i1 = axis.dot(chain.bodies[0].inertia_com * axis);
+  const double i2 = axis.dot(chain.bodies[1].inertia_com * axis);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI);
+  for (int s = 0; s < kStates; ++s) {
+    const double q1 = angle(rng), q2 = angle(rng), qd1 = angle(rng), qd2 = angle(rng);
+    const double c2 = std::cos(q2), h = -m2 * l1 * lc2 * std::sin(q2);
+    Eigen::Matrix2d m;
+    m(0, 0) = m1 * lc1 * lc1 + m2 * (l1 * l1 + lc2 * lc2 + 2 * l1 * lc2 * c2) + i1 + i2;
+    m(0, 1) = m(1, 0) = m2 * (lc2 * lc2 + l1 * lc2 * c2) + i2;
+    m(1, 1) = m2 * lc2 * lc2 + i2;
+    Eigen::Matrix2d c;
+    c << h * qd2, h * qd2 + h * qd1, -h * qd1, 0.0;
+    const double g0 = 9.81;
+    const Eigen::Vector2d g((m1 * lc1 + m2 * l1) * g0 * std::cos(q1) +
+                                m2 * lc2 * g0 * std::cos(q1 + q2),
+                            m2 * lc2 * g0 * std::cos(q1 + q2));
+    const VectorXd q = Eigen::Vector2d(q1, q2), qd = Eigen::Vector2d(qd1, qd2);
+    ASSERT_LT(rel_error(planar_2r_model::mass(q), m), kRelTol);
+    ASSERT_LT(rel_error(planar_2r_model::coriolis(q, qd), c), kRelTol);
+    ASSERT_LT(rel_error(planar_2r_model::gravity(q), g), kRelTol);
+  }
+}
+
+}  // namespace

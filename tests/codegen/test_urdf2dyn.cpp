@@ -1,0 +1,116 @@
+// urdf2dyn as a user runs it: reproducible bytes, --check, exit codes, and nothing written on
+// bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "rdyn/io.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kTool = std::string(FOPID_BIN_DIR) + "/urdf2dyn";
+const std::string kFanuc = std::string(FOPID_MODELS_DIR) + "/fanuc_m710ic70.urdf";
+const std::string kCheckedIn =
+    std::string(FOPID_SOURCE_DIR) + "/generated/fanuc_m710ic70/fanuc_m710ic70.hpp";
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout + stderr
+};
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+Result run(const std::string& arguments) {
+  const fs::path log = fs::temp_directory_path() / ("urdf2dyn_test_" + std::to_string(::getpid()));
+  const std::string command = kTool + " " + arguments + " > " + quote(log.string()) + " 2>&1";
+  const int status = std::system(command.c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.output = rdyn::read_file(log);
+  fs::remove(log);
+  return r;
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() /
+            ("urdf2dyn_out_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
+    fs::remove_all(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  const fs::path& path() const { return path_; }
+
+ private:
+  static inline int counter_ = 0;
+  fs::path path_;
+};
+
+TEST(Urdf2dyn, RegeneratesTheCheckedInHeaderByteForByte) {
+  TempDir dir;
+  const Result r = run(quote(kFanuc) + " --out " + quote(dir.path().string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(rdyn::read_file(dir.path() / "fanuc_m710ic70.hpp"), rdyn::read_file(kCheckedIn));
+}
+
+TEST(Urdf2dyn, IsDeterministic) {
+  TempDir a, b;
+  ASSERT_EQ(run(quote(kFanuc) + " --out " + quote(a.path().string()) + " --name x").exit_code, 0);
+  ASSERT_EQ(run(quote(kFanuc) + " --out " + quote(b.path().string()) + " --name x").exit_code, 0);
+  EXPECT_EQ(rdyn::read_file(a.path() / "x.hpp"), rdyn::read_file(b.path() / "x.hpp"));
+}
+
+TEST(Urdf2dyn, CheckDetectsStaleAndMissingHeaders) {
+  TempDir dir;
+  const std::string out = " --out " + quote(dir.path().string());
+  EXPECT_EQ(run(quote(kFanuc) + out + " --check").exit_code, 1);  // missing
+  EXPECT_FALSE(fs::exists(dir.path()));                          // --check writes nothing
+  ASSERT_EQ(run(quote(kFanuc) + out).exit_code, 0);
+  EXPECT_EQ(run(quote(kFanuc) + out + " --check").exit_code, 0);
+  {
+    std::ofstream f(dir.path() / "fanuc_m710ic70.hpp", std::ios::app);
+    f << "// edited\n";
+  }
+  const Result stale = run(quote(kFanuc) + out + " --check");
+  EXPECT_EQ(stale.exit_code, 1);
+  EXPECT_NE(stale.output.find("stale"), std::string::npos) << stale.output;
+}
+
+TEST(Urdf2dyn, BadUsageExitsTwoAndWritesNothing) {
+  TempDir dir;
+  const std::string out = " --out " + quote(dir.path().string());
+  EXPECT_EQ(run(quote(kFanuc) + out + " --name 'bad name'").exit_code, 2);
+  EXPECT_EQ(run(quote(kFanuc) + out + " --name class").exit_code, 2);
+  EXPECT_EQ(run(quote(kFanuc) + out + " --gravity 1,2").exit_code, 2);
+  EXPECT_EQ(run(quote(kFanuc) + out + " --gravity 0,0,nan").exit_code, 2);
+  EXPECT_EQ(run(quote(kFanuc)).exit_code, 2);                    // --out missing
+  EXPECT_EQ(run(quote(kFanuc) + out + " --tip no_such_link").exit_code, 2);
+  EXPECT_FALSE(fs::exists(dir.path()));
+}
+
+// Every file of the bad-input corpus: exit code 2, a message naming the file, nothing written.
+TEST(Urdf2dyn, RefusesEveryBadUrdfOfTheCorpus) {
+  const fs::path corpus = fs::path(FOPID_TEST_DATA_DIR) / "bad_urdf";
+  ASSERT_TRUE(fs::is_directory(corpus));
+  int count = 0;
+  for (const fs::directory_entry& entry : fs::directory_iterator(corpus)) {
+    if (entry.path().extension() != ".urdf") continue;
+    TempDir dir;
+    const Result r = run(quote(entry.path().string()) + " --out " + quote(dir.path().string()));
+    EXPECT_EQ(r.exit_code, 2) << entry.path().filename() << ": " << r.output;
+    EXPECT_NE(r.output.find(entry.path().filename().string()), std::string::npos)
+        << entry.path().filename() << ": " << r.output;
+    EXPECT_FALSE(fs::exists(dir.path())) << entry.path().filename();
+    ++count;
+  }
+  EXPECT_GE(count, 15);
+}
+
+}  // namespace

@@ -1,0 +1,202 @@
+// The templated double algorithms (RNEA, CRBA, Coriolis matrix) on every model in models/,
+// checked against KDL (an independent implementation) and against the defining properties of
+// M, C and G: M symmetric positive definite, C the Christoffel-symbol matrix of M (so Ṁ − 2C is
+// skew-symmetric), C linear in q̇, C q̇ + G = RNEA(q, q̇, 0), G = ∂V/∂q.
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+#include <kdl/chaindynparam.hpp>
+#include <kdl_parser/kdl_parser.hpp>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Cholesky>
+#include <random>
+#include <string>
+
+#include "rdyn/algorithm/coriolis.hpp"
+#include "rdyn/algorithm/crba.hpp"
+#include "rdyn/algorithm/kinematics.hpp"
+#include "rdyn/algorithm/rnea.hpp"
+#include "rdyn/urdf_chain.hpp"
+
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+constexpr int kStates = 1000;
+constexpr double kRelTol = 1e-9;
+
+std::string model_path(const std::string& name) {
+  return std::string(FOPID_MODELS_DIR) + "/" + name + ".urdf";
+}
+
+// Relative error ‖a − b‖ / max(1, ‖b‖), norm-wise.
+double rel_error(const MatrixXd& a, const MatrixXd& b) {
+  return (a - b).norm() / std::max(1.0, b.norm());
+}
+
+struct KdlReference {
+  KDL::Chain chain;
+  explicit KdlReference(const rdyn::Chain& c) {
+    const auto urdf = urdf::parseURDFFile(c.source);
+    KDL::Tree tree;
+    EXPECT_TRUE(kdl_parser::treeFromUrdfModel(*urdf, tree));
+    EXPECT_TRUE(tree.getChain(c.root_link, c.tip_link, chain));
+  }
+};
+
+class DynamicsTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    chain_ = rdyn::load_chain(model_path(GetParam()));
+    model_ = rdyn::make_model(chain_);
+  }
+  // Random state within the position limits (±π where there are none), |q̇| ≤ 2, |q̈| ≤ 5.
+  void random_state(std::mt19937_64& rng, VectorXd& q, VectorXd& qd, VectorXd& qdd) const {
+    const int n = chain_.dof();
+    q.resize(n);
+    qd.resize(n);
+    qdd.resize(n);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int i = 0; i < n; ++i) {
+      const rdyn::JointLimits& lim = chain_.joints[i].limits;
+      const double lo = lim.has_position_limits ? lim.lower : -M_PI;
+      const double hi = lim.has_position_limits ? lim.upper : M_PI;
+      q(i) = lo + (hi - lo) * unit(rng);
+      qd(i) = -2.0 + 4.0 * unit(rng);
+      qdd(i) = -5.0 + 10.0 * unit(rng);
+    }
+  }
+  rdyn::Chain chain_;
+  rdyn::Model<double> model_;
+};
+
+TEST_P(DynamicsTest, MatchesKdl) {
+  KdlReference kdl(chain_);
+  const int n = chain_.dof();
+  ASSERT_EQ(static_cast<int>(kdl.chain.getNrOfJoints()), n);
+  KDL::ChainDynParam dyn(kdl.chain, KDL::Vector(0.0, 0.0, -rdyn::kStandardGravity));
+  std::mt19937_64 rng(42);
+  double worst_m = 0.0, worst_c = 0.0, worst_g = 0.0;
+  for (int s = 0; s < kStates; ++s) {
+    VectorXd q, qd, qdd;
+    random_state(rng, q, qd, qdd);
+    KDL::JntArray kq(n), kqd(n), kc(n), kg(n);
+    kq.data = q;
+    kqd.data = qd;
+    KDL::JntSpaceInertiaMatrix km(n);
+    ASSERT_GE(dyn.JntToMass(kq, km), 0);
+    ASSERT_GE(dyn.JntToCoriolis(kq, kqd, kc), 0);
+    ASSERT_GE(dyn.JntToGravity(kq, kg), 0);
+    const VectorXd g = rdyn::gravity_torque(model_, q);
+    worst_m = std::max(worst_m, rel_error(rdyn::crba(model_, q), km.data));
+    worst_c = std::max(worst_c, rel_error(rdyn::bias_torque(model_, q, qd) - g, kc.data));
+    worst_g = std::max(worst_g, rel_error(g, kg.data));
+  }
+  EXPECT_LT(worst_m, kRelTol);
+  EXPECT_LT(worst_c, kRelTol);
+  EXPECT_LT(worst_g, kRelTol);
+}
+
+TEST_P(DynamicsTest, RneaIsMassMatrixPlusBias) {
+  std::mt19937_64 rng(7);
+  for (int s = 0; s < kStates; ++s) {
+    VectorXd q, qd, qdd;
+    random_state(rng, q, qd, qdd);
+    const MatrixXd m = rdyn::crba(model_, q);
+    const MatrixXd c = rdyn::coriolis_matrix(model_, q, qd);
+    const VectorXd g = rdyn::gravity_torque(model_, q);
+    const VectorXd tau = rdyn::rnea(model_, q, qd, qdd);
+    ASSERT_LT(rel_error(m * qdd + c * qd + g, tau), kRelTol) << "state " << s;
+    ASSERT_LT(rel_error(c * qd + g, rdyn::bias_torque(model_, q, qd)), kRelTol) << "state " << s;
+  }
+}
+
+TEST_P(DynamicsTest, MassMatrixSymmetricPositiveDefinite) {
+  std::mt19937_64 rng(8);
+  for (int s = 0; s < kStates; ++s) {
+    VectorXd q, qd, qdd;
+    random_state(rng, q, qd, qdd);
+    const MatrixXd m = rdyn::crba(model_, q);
+    ASSERT_EQ((m - m.transpose()).norm(), 0.0);
+    ASSERT_EQ(Eigen::LLT<MatrixXd>(m).info(), Eigen::Success) << "state " << s;
+  }
+}
+
+// ∂M/∂q_k by forward-mode differentiation of CRBA (ceres::Jet), independent of the recursive
+// Coriolis algorithm. Then C_jk = Σ_i Γ_ijk q̇_i must equal coriolis_matrix, and with it
+// Ṁ − 2C is skew-symmetric.
+TEST_P(DynamicsTest, CoriolisIsChristoffelAndSkew) {
+  constexpr int kMaxDof = 8;
+  using Jet = ceres::Jet<double, kMaxDof>;
+  const int n = chain_.dof();
+  ASSERT_LE(n, kMaxDof);
+  const rdyn::Model<Jet> jet_model = model_.cast<Jet>();
+  std::mt19937_64 rng(9);
+  for (int s = 0; s < 200; ++s) {
+    VectorXd q, qd, qdd;
+    random_state(rng, q, qd, qdd);
+    Eigen::Matrix<Jet, Eigen::Dynamic, 1> qj(n);
+    for (int i = 0; i < n; ++i) qj(i) = Jet(q(i), i);
+    const auto mj = rdyn::crba(jet_model, qj);
+    auto dm = [&](int j, int k, int i) { return mj(j, k).v[i]; };  // ∂M_jk/∂q_i
+    MatrixXd christoffel = MatrixXd::Zero(n, n);
+    MatrixXd m_dot = MatrixXd::Zero(n, n);
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        for (int i = 0; i < n; ++i) {
+          christoffel(j, k) += 0.5 * (dm(j, k, i) + dm(j, i, k) - dm(i, k, j)) * qd(i);
+          m_dot(j, k) += dm(j, k, i) * qd(i);
+        }
+    const MatrixXd c = rdyn::coriolis_matrix(model_, q, qd);
+    ASSERT_LT(rel_error(c, christoffel), kRelTol) << "state " << s;
+    const MatrixXd n_skew = m_dot - 2.0 * c;
+    ASSERT_LT((n_skew + n_skew.transpose()).norm() / std::max(1.0, m_dot.norm()), kRelTol);
+  }
+}
+
+TEST_P(DynamicsTest, CoriolisLinearInVelocity) {
+  std::mt19937_64 rng(10);
+  for (int s = 0; s < 200; ++s) {
+    VectorXd q, qd1, qd2, unused;
+    random_state(rng, q, qd1, unused);
+    random_state(rng, unused, qd2, unused);
+    const MatrixXd lhs = rdyn::coriolis_matrix(model_, q, VectorXd(2.0 * qd1 - 3.0 * qd2));
+    const MatrixXd rhs =
+        2.0 * rdyn::coriolis_matrix(model_, q, qd1) - 3.0 * rdyn::coriolis_matrix(model_, q, qd2);
+    ASSERT_LT(rel_error(lhs, rhs), kRelTol);
+  }
+}
+
+// Potential energy V(q) = −Σ m_i gᵀ c_i(q) from forward kinematics; G = ∂V/∂q by Jet.
+TEST_P(DynamicsTest, GravityIsGradientOfPotential) {
+  constexpr int kMaxDof = 8;
+  using Jet = ceres::Jet<double, kMaxDof>;
+  const int n = chain_.dof();
+  const rdyn::Model<Jet> jet_model = model_.cast<Jet>();
+  std::mt19937_64 rng(11);
+  for (int s = 0; s < 200; ++s) {
+    VectorXd q, qd, qdd;
+    random_state(rng, q, qd, qdd);
+    Eigen::Matrix<Jet, Eigen::Dynamic, 1> qj(n);
+    for (int i = 0; i < n; ++i) qj(i) = Jet(q(i), i);
+    const auto poses = rdyn::body_poses(jet_model, qj);
+    Jet potential(0.0);
+    for (int i = 0; i < n; ++i) {
+      const rdyn::Inertia& b = chain_.bodies[i];
+      const rdyn::Vec3<Jet> com_world =
+          poses[i].rotation * b.com.cast<Jet>() + poses[i].translation;
+      potential -= Jet(b.mass) * jet_model.gravity.dot(com_world);
+    }
+    const VectorXd g = rdyn::gravity_torque(model_, q);
+    VectorXd grad(n);
+    for (int i = 0; i < n; ++i) grad(i) = potential.v[i];
+    ASSERT_LT(rel_error(g, grad), kRelTol);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, DynamicsTest,
+                         ::testing::Values("fanuc_m710ic70", "planar_2r", "fixed_chain",
+                                           "prismatic_rpy", "arm_7dof"));
+
+}  // namespace
