@@ -3,9 +3,6 @@
 // inverse_dynamics against M, C, G) and, for the 2R arm, the textbook closed form.
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
-#include <kdl/chaindynparam.hpp>
-#include <kdl_parser/kdl_parser.hpp>
-#include <urdf_parser/urdf_parser.h>
 
 #include <random>
 #include <string>
@@ -19,6 +16,7 @@
 #include "rdyn/algorithm/crba.hpp"
 #include "rdyn/algorithm/rnea.hpp"
 #include "rdyn/urdf_chain.hpp"
+#include "../common/kdl_reference.hpp"
 
 namespace {
 
@@ -120,28 +118,16 @@ using Models = ::testing::Types<fanuc_m710ic70_model, planar_2r_model, fixed_cha
 TYPED_TEST_SUITE(GeneratedTest, Models);
 
 TYPED_TEST(GeneratedTest, MatchesKdl) {
-  const auto urdf = urdf::parseURDFFile(this->chain_.source);
-  KDL::Tree tree;
-  ASSERT_TRUE(kdl_parser::treeFromUrdfModel(*urdf, tree));
-  KDL::Chain kdl_chain;
-  ASSERT_TRUE(tree.getChain(this->chain_.root_link, this->chain_.tip_link, kdl_chain));
-  const int n = TypeParam::kDof;
-  ASSERT_EQ(static_cast<int>(kdl_chain.getNrOfJoints()), n);
-  KDL::ChainDynParam dyn(kdl_chain, KDL::Vector(0.0, 0.0, -9.81));
+  fopid_test::KdlReference kdl(this->chain_);
   std::mt19937_64 rng(1);
   for (int s = 0; s < kStates; ++s) {
     VectorXd q, qd, qdd;
     this->random_state(rng, q, qd, qdd);
-    KDL::JntArray kq(n), kqd(n), kc(n), kg(n);
-    kq.data = q;
-    kqd.data = qd;
-    KDL::JntSpaceInertiaMatrix km(n);
-    ASSERT_GE(dyn.JntToMass(kq, km), 0);
-    ASSERT_GE(dyn.JntToCoriolis(kq, kqd, kc), 0);
-    ASSERT_GE(dyn.JntToGravity(kq, kg), 0);
-    ASSERT_LT(rel_error(TypeParam::mass(q), km.data), kRelTol) << "state " << s;
-    ASSERT_LT(rel_error(TypeParam::coriolis(q, qd) * qd, kc.data), kRelTol) << "state " << s;
-    ASSERT_LT(rel_error(TypeParam::gravity(q), kg.data), kRelTol) << "state " << s;
+    ASSERT_LT(rel_error(TypeParam::mass(q), kdl.mass(q)), kRelTol) << "state " << s;
+    ASSERT_LT(rel_error(TypeParam::coriolis(q, qd) * qd, kdl.coriolis_times_velocity(q, qd)),
+              kRelTol)
+        << "state " << s;
+    ASSERT_LT(rel_error(TypeParam::gravity(q), kdl.gravity(q)), kRelTol) << "state " << s;
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 
@@ -96,14 +97,20 @@ TEST(Urdf2dyn, BadUsageExitsTwoAndWritesNothing) {
 }
 
 // Every file of the bad-input corpus: exit code 2, a message naming the file, nothing written.
+// Files that are valid URDF and only bad for a chosen root/tip get those options.
 TEST(Urdf2dyn, RefusesEveryBadUrdfOfTheCorpus) {
+  const std::map<std::string, std::string> options = {
+      {"wrong_root_tip.urdf", " --root l2 --tip l1"}};
   const fs::path corpus = fs::path(FOPID_TEST_DATA_DIR) / "bad_urdf";
   ASSERT_TRUE(fs::is_directory(corpus));
   int count = 0;
   for (const fs::directory_entry& entry : fs::directory_iterator(corpus)) {
     if (entry.path().extension() != ".urdf") continue;
     TempDir dir;
-    const Result r = run(quote(entry.path().string()) + " --out " + quote(dir.path().string()));
+    const std::string name = entry.path().filename().string();
+    const std::string extra = options.count(name) ? options.at(name) : "";
+    const Result r =
+        run(quote(entry.path().string()) + " --out " + quote(dir.path().string()) + extra);
     EXPECT_EQ(r.exit_code, 2) << entry.path().filename() << ": " << r.output;
     EXPECT_NE(r.output.find(entry.path().filename().string()), std::string::npos)
         << entry.path().filename() << ": " << r.output;

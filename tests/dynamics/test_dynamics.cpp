@@ -4,9 +4,6 @@
 // skew-symmetric), C linear in q̇, C q̇ + G = RNEA(q, q̇, 0), G = ∂V/∂q.
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
-#include <kdl/chaindynparam.hpp>
-#include <kdl_parser/kdl_parser.hpp>
-#include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Cholesky>
 #include <random>
@@ -17,6 +14,7 @@
 #include "rdyn/algorithm/kinematics.hpp"
 #include "rdyn/algorithm/rnea.hpp"
 #include "rdyn/urdf_chain.hpp"
+#include "../common/kdl_reference.hpp"
 
 namespace {
 
@@ -34,16 +32,6 @@ std::string model_path(const std::string& name) {
 double rel_error(const MatrixXd& a, const MatrixXd& b) {
   return (a - b).norm() / std::max(1.0, b.norm());
 }
-
-struct KdlReference {
-  KDL::Chain chain;
-  explicit KdlReference(const rdyn::Chain& c) {
-    const auto urdf = urdf::parseURDFFile(c.source);
-    KDL::Tree tree;
-    EXPECT_TRUE(kdl_parser::treeFromUrdfModel(*urdf, tree));
-    EXPECT_TRUE(tree.getChain(c.root_link, c.tip_link, chain));
-  }
-};
 
 class DynamicsTest : public ::testing::TestWithParam<std::string> {
  protected:
@@ -72,26 +60,17 @@ class DynamicsTest : public ::testing::TestWithParam<std::string> {
 };
 
 TEST_P(DynamicsTest, MatchesKdl) {
-  KdlReference kdl(chain_);
-  const int n = chain_.dof();
-  ASSERT_EQ(static_cast<int>(kdl.chain.getNrOfJoints()), n);
-  KDL::ChainDynParam dyn(kdl.chain, KDL::Vector(0.0, 0.0, -rdyn::kStandardGravity));
+  fopid_test::KdlReference kdl(chain_);
   std::mt19937_64 rng(42);
   double worst_m = 0.0, worst_c = 0.0, worst_g = 0.0;
   for (int s = 0; s < kStates; ++s) {
     VectorXd q, qd, qdd;
     random_state(rng, q, qd, qdd);
-    KDL::JntArray kq(n), kqd(n), kc(n), kg(n);
-    kq.data = q;
-    kqd.data = qd;
-    KDL::JntSpaceInertiaMatrix km(n);
-    ASSERT_GE(dyn.JntToMass(kq, km), 0);
-    ASSERT_GE(dyn.JntToCoriolis(kq, kqd, kc), 0);
-    ASSERT_GE(dyn.JntToGravity(kq, kg), 0);
     const VectorXd g = rdyn::gravity_torque(model_, q);
-    worst_m = std::max(worst_m, rel_error(rdyn::crba(model_, q), km.data));
-    worst_c = std::max(worst_c, rel_error(rdyn::bias_torque(model_, q, qd) - g, kc.data));
-    worst_g = std::max(worst_g, rel_error(g, kg.data));
+    worst_m = std::max(worst_m, rel_error(rdyn::crba(model_, q), kdl.mass(q)));
+    worst_c = std::max(worst_c, rel_error(rdyn::bias_torque(model_, q, qd) - g,
+                                          kdl.coriolis_times_velocity(q, qd)));
+    worst_g = std::max(worst_g, rel_error(g, kdl.gravity(q)));
   }
   EXPECT_LT(worst_m, kRelTol);
   EXPECT_LT(worst_c, kRelTol);

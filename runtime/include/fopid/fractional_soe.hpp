@@ -1,0 +1,84 @@
+// Sum-of-exponentials (SOE) kernel compression for the fractional kernel k_α(τ) = τ^(α-1)/Γ(α).
+//
+// What it is for
+//   The history part of the product quadrature (fractional_memory.hpp) needs k_α(τ) on
+//   τ ∈ [h, T]. SoeKernel builds modes (s_l, w_l), s_l >= 0, with
+//       | k_α(τ) - Σ_l w_l e^(-s_l τ) | <= ε k_α(τ)    for all τ ∈ [h, T]            (S1)
+//   (relative error, checked on a dense logarithmic grid at construction). Each mode's share of
+//   the history then obeys a two-term recursion, so SoeQuadrature costs O(modes) per step
+//   (Jiang, Zhang, Zhang & Zhang 2017, CiCP 21(3), §2.2; Baffet & Hesthaven 2017, SINUM 55(2)).
+//   By (S1) the SOE output differs from the full-memory output (DirectQuadrature) by at most
+//   ε · (I^α |x̃|)(t) — ε relative to the scale of the signal — for t <= T.
+//
+// Construction (from α, h, T, ε; β = 1 - α ∈ [0,1)):
+//   k_α(τ) = sin(πβ)/π ∫_0^∞ s^(β-1) e^(-sτ) ds                                     (S2)
+//   [0, s_0]       Gauss–Jacobi, weight s^(β-1), s_0 = 1/T (exact treatment of the singularity);
+//   [s_0, s_max]   Gauss–Legendre panels in x = ln s (the dyadic intervals of Jiang et al.,
+//                  merged into panels of width ~2 in ln s), s_max = z/h with Γ(β, z)/Γ(β) <= ε/8;
+//   the node count per panel is increased until (S1) holds with margin; then the modes are
+//   reduced: column-pivoted QR on the relative-error matrix selects a subset of nodes and the
+//   weights are refitted by least squares (kept only if (S1) still holds and Σ|w_l|e^(-s_l τ)
+//   <= 8 k_α(τ), i.e. no cancellation-induced round-off). α = 1 gives one exact mode (s = 0).
+//   Typical size (h = 1 ms, T = 10 s, ε = 1e-10): see docs/fractional.md.
+//
+// Beyond the horizon (t > T) the SOE kernel decays faster than k_α; the operator keeps running
+// but (S1) no longer bounds the error. Choose T >= the simulated time.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "fopid/fractional_memory.hpp"
+
+namespace fopid {
+
+class SoeKernel {
+ public:
+  // Throws std::invalid_argument naming alpha/h/horizon/epsilon when out of range:
+  // α ∈ (0,1], h > 0, T >= h, ε ∈ [1e-15, 1e-2].
+  static SoeKernel build(double alpha, double h, double horizon, double epsilon);
+
+  double operator()(double tau) const;  // Σ_l w_l e^(-s_l τ)
+  // max over a dense grid on [h, T] of |k_α(τ) - SOE(τ)| / k_α(τ).
+  double max_relative_error() const;
+  std::size_t size() const { return nodes_.size(); }
+  const std::vector<double>& nodes() const { return nodes_; }
+  const std::vector<double>& weights() const { return weights_; }
+  double alpha() const { return alpha_; }
+  double h() const { return h_; }
+  double horizon() const { return horizon_; }
+  double epsilon() const { return epsilon_; }
+  std::size_t unreduced_size() const { return unreduced_size_; }
+
+ private:
+  std::vector<double> nodes_;
+  std::vector<double> weights_;
+  double alpha_ = 1.0, h_ = 1.0, horizon_ = 1.0, epsilon_ = 1e-10;
+  std::size_t unreduced_size_ = 0;
+};
+
+// Product quadrature (T1)/(L1) of fractional_memory.hpp with the history carried by SOE modes:
+//   y_n = c_now x_n + c_prev x_{n-1} + Σ_l V_l,
+//   V_l <- e^(-s_l h) V_l + A_l x_{n-1} + B_l x_n     (after the output at t_n),
+// where A_l, B_l integrate w_l e^(-s_l (t_{n+1} - σ)) exactly against the interpolant on
+// [t_{n-1}, t_n] (closed forms with expm1 and series, no cancellation). Cost: 1 FMA-triple per
+// mode per step, contiguous arrays (vectorised).
+class SoeQuadrature {
+ public:
+  SoeQuadrature(ProductRule rule, const SoeKernel& kernel);
+  double step(double x);
+  double evaluate(double x) const;
+  void reset();
+  std::size_t modes() const { return modes_; }
+
+ private:
+  double history() const;
+
+  double c_now_, c_prev_;
+  std::size_t modes_ = 0;
+  std::vector<double> decay_, coef_prev_, coef_now_, state_;
+  double prev_ = 0.0;
+  bool started_ = false;
+};
+
+}  // namespace fopid

@@ -1,0 +1,1 @@
+This is not XML at all, just some text.

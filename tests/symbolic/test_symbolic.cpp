@@ -1,0 +1,762 @@
+// The symbolic core: hash-consing, the construction-time simplifications, constant folding,
+// differentiation (against hand results and finite differences), evaluation against plain double
+// arithmetic, use as an Eigen scalar, and the C++ emitter (golden text that is also compiled
+// below for T = double and T = ceres::Jet, exact constant round trip, determinism, name checks).
+// Deep chains (10^6 nodes) check that nothing recurses.
+#include <ceres/jet.h>
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "rdyn/symbolic/emit.hpp"
+#include "rdyn/symbolic/expr.hpp"
+
+namespace {
+
+using rdyn::sym::emit_function_body;
+using rdyn::sym::EmitStats;
+using rdyn::sym::Expr;
+using rdyn::sym::Graph;
+using rdyn::sym::Node;
+using rdyn::sym::Op;
+
+template <int R, int C>
+using SymMatrix = Eigen::Matrix<Expr, R, C>;
+
+bool is_constant(Expr e, double v) {
+  return e.is_constant() && e.value() == v;
+}
+
+const Node& node_of(Expr e) {
+  return e.graph()->node(e.id());
+}
+
+// ---------------------------------------------------------------------------------------------
+// Expr basics and hash-consing
+
+TEST(Expr, IsASmallTriviallyCopyableValue) {
+  static_assert(std::is_trivially_copyable_v<Expr>);
+  EXPECT_TRUE(is_constant(Expr(), 0.0));
+  EXPECT_TRUE(is_constant(Expr(2.5), 2.5));
+  const Expr from_int = 3;
+  EXPECT_TRUE(is_constant(from_int, 3.0));
+}
+
+TEST(HashConsing, CommutativeOperandsGiveOneNode) {
+  Graph g;
+  const Expr a = g.variable(0);
+  const Expr b = g.variable(1);
+  EXPECT_TRUE(identical(a * b, b * a));
+  EXPECT_TRUE(identical(a + b, b + a));
+  EXPECT_TRUE(identical(2.0 * a, a * 2.0));
+  EXPECT_TRUE(identical(a + 1.5, 1.5 + a));
+  EXPECT_FALSE(identical(a - b, b - a));
+  EXPECT_TRUE(identical(g.variable(0), a));
+  EXPECT_TRUE(identical(sin(a), sin(a)));
+  EXPECT_TRUE(identical(cos(a + b), cos(b + a)));
+}
+
+TEST(HashConsing, RebuildingAnExpressionAddsNoNodes) {
+  Graph g;
+  const Expr x = g.variable(0);
+  const Expr y = g.variable(1);
+  const auto build = [&] { return sin(x * y + 0.5) / (cos(x) - y) * sqrt(x * x + 1.0); };
+  const Expr first = build();
+  const std::size_t size = g.size();
+  const Expr second = build();
+  EXPECT_EQ(g.size(), size);
+  EXPECT_TRUE(identical(first, second));
+}
+
+TEST(HashConsing, ConstantsAreDistinguishedByBits) {
+  Graph g;
+  const Expr x = g.variable(0);
+  EXPECT_FALSE(identical(x / 3.0, x / 3.0000000000000004));
+  EXPECT_TRUE(identical(x / 3.0, x / 3.0));
+}
+
+TEST(Graph, OperandsFromDifferentGraphsThrow) {
+  Graph g;
+  Graph h;
+  EXPECT_THROW(g.variable(0) + h.variable(0), std::invalid_argument);
+  EXPECT_THROW(g.variable(-1), std::invalid_argument);
+}
+
+TEST(Expr, OnlyConstantsCompare) {
+  Graph g;
+  EXPECT_TRUE(Expr(1.0) == 1.0);
+  EXPECT_TRUE(Expr(1.0) != 2.0);
+  EXPECT_THROW((void)(g.variable(0) == 0.0), std::logic_error);
+  EXPECT_THROW((void)g.variable(0).value(), std::logic_error);
+  EXPECT_THROW((void)Expr(1.0).id(), std::logic_error);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Simplification at construction
+
+TEST(Simplify, ConstantFolding) {
+  Graph g;
+  EXPECT_TRUE(is_constant(Expr(2.0) + 3.0, 5.0));
+  EXPECT_TRUE(is_constant(Expr(2.0) * 3.0 - 1.0, 5.0));
+  EXPECT_TRUE(is_constant(Expr(1.0) / 4.0, 0.25));
+  EXPECT_TRUE(is_constant(-Expr(2.0), -2.0));
+  EXPECT_TRUE(is_constant(sin(Expr(0.0)), 0.0));
+  EXPECT_TRUE(is_constant(cos(Expr(0.0)), 1.0));
+  EXPECT_TRUE(is_constant(sqrt(Expr(2.0)), std::sqrt(2.0)));
+  EXPECT_TRUE(is_constant(exp(Expr(1.0)) + log(Expr(2.0)) + tanh(Expr(0.5)),
+                          std::exp(1.0) + std::log(2.0) + std::tanh(0.5)));
+  EXPECT_EQ(g.size(), 0u);  // constants never touch a graph
+}
+
+TEST(Simplify, ZerosAndOnes) {
+  Graph g;
+  const Expr x = g.variable(0);
+  EXPECT_TRUE(is_constant(x * 0.0, 0.0));
+  EXPECT_TRUE(is_constant(0.0 * x, 0.0));
+  EXPECT_TRUE(is_constant(x * -0.0, 0.0));
+  EXPECT_TRUE(identical(x * 1.0, x));
+  EXPECT_TRUE(identical(1.0 * x, x));
+  EXPECT_TRUE(identical(x * -1.0, -x));
+  EXPECT_EQ(node_of(x * -1.0).op, Op::kNeg);
+  EXPECT_TRUE(identical(x + 0.0, x));
+  EXPECT_TRUE(identical(0.0 + x, x));
+  EXPECT_TRUE(identical(x - 0.0, x));
+  EXPECT_TRUE(identical(0.0 - x, -x));
+  EXPECT_TRUE(is_constant(x - x, 0.0));
+  EXPECT_TRUE(identical(x / 1.0, x));
+  EXPECT_TRUE(identical(x / -1.0, -x));
+  EXPECT_TRUE(is_constant(0.0 / x, 0.0));
+}
+
+TEST(Simplify, Signs) {
+  Graph g;
+  const Expr x = g.variable(0);
+  const Expr y = g.variable(1);
+  EXPECT_TRUE(identical(-(-x), x));
+  EXPECT_TRUE(identical(x + (-y), x - y));
+  EXPECT_TRUE(identical((-y) + x, x - y));
+  EXPECT_TRUE(identical(x - (-y), x + y));
+  EXPECT_TRUE(identical((-x) - y, -(x + y)));
+  EXPECT_TRUE(identical((-x) - (-y), y - x));
+  EXPECT_TRUE(identical((-x) + (-y), -(x + y)));
+  EXPECT_TRUE(identical(-(x - y), y - x));
+  // x - y and y - x share one Sub node (smaller id first), the other is its negation.
+  EXPECT_EQ(node_of(x - y).op, Op::kSub);
+  EXPECT_EQ(node_of(y - x).op, Op::kNeg);
+  EXPECT_EQ(node_of(y - x).a, (x - y).id());
+  EXPECT_TRUE(identical(-(1.0 - x), x - 1.0));
+  EXPECT_TRUE(identical(-(x - 1.0), 1.0 - x));
+  EXPECT_TRUE(identical((-x) * (-y), x * y));
+  EXPECT_TRUE(identical((-x) * y, -(x * y)));
+  EXPECT_TRUE(identical(x * (-y), -(x * y)));
+  EXPECT_TRUE(identical((-x) / y, -(x / y)));
+  EXPECT_TRUE(identical(x / (-y), -(x / y)));
+  EXPECT_TRUE(identical((-x) / (-y), x / y));
+  EXPECT_TRUE(is_constant(x + (-x), 0.0));
+  EXPECT_TRUE(identical(x + x, 2.0 * x));
+  EXPECT_TRUE(identical(x - (-x), 2.0 * x));
+  // Negative constants become subtractions, so x - 2 and x + (-2) are one node.
+  EXPECT_TRUE(identical(x + -2.0, x - 2.0));
+  EXPECT_TRUE(identical(x - -2.0, x + 2.0));
+  EXPECT_TRUE(identical(-2.0 - x, -(x + 2.0)));
+}
+
+TEST(Simplify, ConstantFactorsCombineAndArePositive) {
+  Graph g;
+  const Expr x = g.variable(0);
+  const Expr y = g.variable(1);
+  const Expr six_x = 6.0 * x;
+  const Node& n = node_of(six_x);
+  ASSERT_EQ(n.op, Op::kMul);
+  EXPECT_EQ(g.node(n.a).op, Op::kConstant);
+  EXPECT_EQ(g.node(n.a).value, 6.0);
+  EXPECT_EQ(n.b, x.id());
+
+  EXPECT_TRUE(identical(2.0 * (3.0 * x), six_x));
+  EXPECT_TRUE(identical((x * 2.0) * 3.0, six_x));
+  // Between two nodes only signs move, constant factors stay (a shared 2x is not recomputed).
+  const Expr two_x = 2.0 * x;
+  const Expr three_y = 3.0 * y;
+  const Node& p = node_of(two_x * three_y);
+  EXPECT_EQ(p.op, Op::kMul);
+  EXPECT_EQ(p.a, two_x.id());
+  EXPECT_EQ(p.b, three_y.id());
+  EXPECT_TRUE(identical(-2.0 * x, -(2.0 * x)));
+  EXPECT_TRUE(identical(2.0 * (-x), -(2.0 * x)));
+  EXPECT_TRUE(identical(-2.0 * (-3.0 * x), six_x));
+  EXPECT_TRUE(identical((-2.0 * x) * y, -(two_x * y)));
+  EXPECT_TRUE(identical(0.5 * (2.0 * x), x));
+  EXPECT_TRUE(identical(-0.5 * (2.0 * x), -x));
+  EXPECT_TRUE(identical(x - 2.0 * y, x + (-2.0) * y));
+  EXPECT_TRUE(identical(x / 4.0, 0.25 * x));  // division by a power of two is exact
+  EXPECT_EQ(node_of(x / 3.0).op, Op::kDiv);   // other divisions are kept
+
+  // Constants whose product would underflow are not combined.
+  const Expr tiny = 1e-300 * x;
+  const Expr product = 1e-300 * tiny;
+  ASSERT_EQ(node_of(product).op, Op::kMul);
+  EXPECT_EQ(node_of(product).b, tiny.id());
+  const std::vector<double> at{1e300};
+  EXPECT_EQ(g.evaluate(product, at), 1e-300 * (1e-300 * 1e300));
+}
+
+TEST(Simplify, TrigOfOneArgumentIsOneNodeEach) {
+  Graph g;
+  const Expr q = g.variable(0);
+  const std::size_t before = g.size();
+  const Expr s = sin(q);
+  const Expr c = cos(q);
+  const Expr r = s * s + c * c + sin(q) * cos(q);
+  (void)r;
+  EXPECT_TRUE(identical(sin(q), s));
+  EXPECT_TRUE(identical(cos(q), c));
+  EXPECT_EQ(g.size(), before + 7);  // sin, cos, three products, two sums
+}
+
+// ---------------------------------------------------------------------------------------------
+// Evaluation
+
+// Random expression trees built twice, on double and on Expr, from the same choices.
+struct Pair {
+  double d;
+  Expr e;
+};
+
+class RandomExpressions {
+ public:
+  // dyadic: keep every constant a short binary fraction (no sin or division of constants), so
+  // that reassociating constant factors is exact.
+  RandomExpressions(Graph& g, std::span<const double> values, std::vector<double> constants,
+                    unsigned seed, bool dyadic)
+      : g_(g), values_(values), constants_(std::move(constants)), rng_(seed), dyadic_(dyadic) {}
+
+  Pair build(int depth) {
+    std::uniform_int_distribution<int> pick(0, depth <= 0 ? 1 : 9);
+    switch (pick(rng_)) {
+      case 0: {
+        const int i = std::uniform_int_distribution<int>(0, int(values_.size()) - 1)(rng_);
+        return {values_[i], g_.variable(i)};
+      }
+      case 1: {
+        const double c =
+            constants_[std::uniform_int_distribution<std::size_t>(0, constants_.size() - 1)(rng_)];
+        return {c, Expr(c)};
+      }
+      case 2:
+      case 3: {
+        const Pair x = build(depth - 1), y = build(depth - 1);
+        return {x.d + y.d, x.e + y.e};
+      }
+      case 4: {
+        const Pair x = build(depth - 1), y = build(depth - 1);
+        return {x.d - y.d, x.e - y.e};
+      }
+      case 5:
+      case 6: {
+        const Pair x = build(depth - 1), y = build(depth - 1);
+        return {x.d * y.d, x.e * y.e};
+      }
+      case 7: {
+        const Pair x = build(depth - 1);
+        return {-x.d, -x.e};
+      }
+      case 8: {
+        const Pair x = build(depth - 1);
+        if (dyadic_ && x.e.is_constant()) return x;
+        return {std::sin(x.d), sin(x.e)};
+      }
+      default: {
+        const Pair x = build(depth - 1), y = build(depth - 1);
+        if (dyadic_ && (x.e.is_constant() || y.e.is_constant())) return {x.d / 2.0, x.e / 2.0};
+        // Divisor bounded away from zero: 2 + cos(y) in [1, 3].
+        return {x.d / (2.0 + std::cos(y.d)), x.e / (2.0 + cos(y.e))};
+      }
+    }
+  }
+
+ private:
+  Graph& g_;
+  std::span<const double> values_;
+  std::vector<double> constants_;
+  std::mt19937 rng_;
+  bool dyadic_;
+};
+
+TEST(Evaluate, MatchesDoubleArithmeticExactlyWithPowerOfTwoConstants) {
+  // With constants ±2^k every simplification is exact, so the graph reproduces the double
+  // computation bit for bit (up to the sign of zero).
+  const std::vector<double> values{0.3, -1.7, 2.9};
+  for (unsigned seed = 0; seed < 300; ++seed) {
+    Graph g;
+    RandomExpressions random(g, values, {0.0, 1.0, -1.0, 2.0, 0.5, -4.0, 0.25}, seed,
+                             /*dyadic=*/true);
+    const Pair p = random.build(7);
+    EXPECT_EQ(p.e.is_constant() ? p.e.value() : g.evaluate(p.e, values), p.d) << "seed " << seed;
+  }
+}
+
+TEST(Evaluate, MatchesDoubleArithmeticWithArbitraryConstants) {
+  const std::vector<double> values{0.3, -1.7, 2.9};
+  for (unsigned seed = 0; seed < 300; ++seed) {
+    Graph g;
+    RandomExpressions random(g, values, {0.0, 1.0, -1.0, 0.1, -0.37, 3.3, 1e-3}, seed,
+                             /*dyadic=*/false);
+    const Pair p = random.build(7);
+    const double v = p.e.is_constant() ? p.e.value() : g.evaluate(p.e, values);
+    EXPECT_NEAR(v, p.d, 1e-12 * (1.0 + std::abs(p.d))) << "seed " << seed;
+  }
+}
+
+TEST(Evaluate, BatchAndMissingVariables) {
+  Graph g;
+  const Expr x = g.variable(0);
+  const Expr y = g.variable(1);
+  const std::vector<Expr> outputs{x * y, Expr(4.0), x - 1.0};
+  const std::vector<double> values{3.0, 5.0};
+  EXPECT_EQ(g.evaluate(outputs, values), (std::vector<double>{15.0, 4.0, 2.0}));
+  const std::vector<double> too_few{3.0};
+  EXPECT_THROW(g.evaluate(x * y, too_few), std::out_of_range);
+  EXPECT_EQ(g.evaluate(x - 1.0, too_few), 2.0);  // only needed variables are read
+}
+
+// ---------------------------------------------------------------------------------------------
+// Differentiation
+
+TEST(Derivative, Polynomial) {
+  Graph g;
+  const Expr x = g.variable(0);
+  const Expr y = g.variable(1);
+  const Expr f = x * x * x + 2.0 * x * y - 5.0 * y + 7.0;
+  const Expr dfdx = g.derivative(f, x);
+  const Expr dfdy = g.derivative(f, y);
+  for (const auto& [xv, yv] : {std::pair{0.5, -1.5}, std::pair{-2.0, 3.0}}) {
+    const std::vector<double> at{xv, yv};
+    EXPECT_DOUBLE_EQ(g.evaluate(dfdx, at), 3.0 * xv * xv + 2.0 * yv);
+    EXPECT_DOUBLE_EQ(g.evaluate(dfdy, at), 2.0 * xv - 5.0);
+  }
+  EXPECT_TRUE(is_constant(g.derivative(g.derivative(dfdy, y), x), 0.0));
+  EXPECT_TRUE(is_constant(g.derivative(dfdy, x), 2.0));
+  EXPECT_TRUE(is_constant(g.derivative(Expr(3.0), x), 0.0));
+  EXPECT_TRUE(is_constant(g.derivative(y, x), 0.0));
+  EXPECT_TRUE(is_constant(g.derivative(x, x), 1.0));
+  EXPECT_THROW(g.derivative(f, x * y), std::invalid_argument);
+}
+
+TEST(Derivative, TrigMatchesHandResult) {
+  Graph g;
+  const Expr q = g.variable(0);
+  // d/dq [sin q cos q] = cos²q − sin²q.
+  const Expr d = g.derivative(sin(q) * cos(q), q);
+  for (const double qv : {0.0, 0.3, -1.2, 2.5}) {
+    const std::vector<double> at{qv};
+    EXPECT_NEAR(g.evaluate(d, at), std::cos(2.0 * qv), 1e-15);
+  }
+  // Structure: d sin q / dq is the cos q node itself, d cos q / dq is −sin q.
+  EXPECT_TRUE(identical(g.derivative(sin(q), q), cos(q)));
+  EXPECT_TRUE(identical(g.derivative(cos(q), q), -sin(q)));
+}
+
+TEST(Derivative, MatchesFiniteDifferences) {
+  Graph g;
+  const Expr x = g.variable(0);
+  const Expr y = g.variable(1);
+  const Expr f =
+      sqrt(1.0 + x * x) * exp(0.3 * y) / (2.0 + sin(x * y)) + log(2.0 + cos(x)) - tanh(x - y) * 0.7;
+  const Expr gradient[2] = {g.derivative(f, x), g.derivative(f, y)};
+  const double h = 1e-6;
+  for (const auto& [xv, yv] : {std::pair{0.4, -0.9}, std::pair{1.3, 0.2}}) {
+    for (int i = 0; i < 2; ++i) {
+      std::vector<double> plus{xv, yv}, minus{xv, yv};
+      plus[i] += h;
+      minus[i] -= h;
+      const double fd = (g.evaluate(f, plus) - g.evaluate(f, minus)) / (2.0 * h);
+      const std::vector<double> at{xv, yv};
+      EXPECT_NEAR(g.evaluate(gradient[i], at), fd, 1e-8);
+    }
+  }
+}
+
+TEST(Derivative, IsMemoisedAcrossCalls) {
+  Graph g;
+  const Expr x = g.variable(0);
+  const Expr f = sin(x) * cos(x) + x * x;
+  const Expr d1 = g.derivative(f, x);
+  const std::size_t size = g.size();
+  const Expr d2 = g.derivative(f, x);
+  EXPECT_TRUE(identical(d1, d2));
+  EXPECT_EQ(g.size(), size);
+  // A larger expression reuses the derivative of its part f.
+  const Expr d3 = g.derivative(f * 3.0, x);
+  EXPECT_TRUE(identical(d3, 3.0 * d1));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Eigen
+
+std::vector<double> random_values(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  std::vector<double> v(n);
+  for (double& x : v) x = u(rng);
+  return v;
+}
+
+// A matrix of fresh variables (numbered from `first`) with their values in `numeric`.
+template <int R, int C>
+SymMatrix<R, C> variables(Graph& g, int first, const std::vector<double>& values,
+                          Eigen::Matrix<double, R, C>* numeric) {
+  SymMatrix<R, C> m;
+  for (int k = 0; k < R * C; ++k) {
+    m(k / C, k % C) = g.variable(first + k);
+    (*numeric)(k / C, k % C) = values[first + k];
+  }
+  return m;
+}
+
+template <int R, int C>
+Eigen::Matrix<double, R, C> evaluate(const Graph& g, const SymMatrix<R, C>& m,
+                                     const std::vector<double>& values) {
+  const std::vector<Expr> flat(m.data(), m.data() + m.size());
+  const std::vector<double> v = g.evaluate(flat, values);
+  return Eigen::Map<const Eigen::Matrix<double, R, C>>(v.data());
+}
+
+TEST(Eigen, ProductsCrossTransposeMatchDouble) {
+  Graph g;
+  const std::vector<double> values = random_values(200, 1);
+  Eigen::Matrix3d a_d, b_d;
+  Eigen::Vector3d u_d, v_d;
+  const SymMatrix<3, 3> a = variables<3, 3>(g, 0, values, &a_d);
+  const SymMatrix<3, 3> b = variables<3, 3>(g, 9, values, &b_d);
+  const SymMatrix<3, 1> u = variables<3, 1>(g, 18, values, &u_d);
+  const SymMatrix<3, 1> v = variables<3, 1>(g, 21, values, &v_d);
+
+  EXPECT_TRUE((evaluate<3, 3>(g, a * b, values)).isApprox(a_d * b_d, 1e-14));
+  EXPECT_TRUE(
+      (evaluate<3, 3>(g, a.transpose() * b, values)).isApprox(a_d.transpose() * b_d, 1e-14));
+  EXPECT_TRUE((evaluate<3, 1>(g, u.cross(v), values)).isApprox(u_d.cross(v_d), 1e-14));
+  EXPECT_TRUE(
+      (evaluate<3, 1>(g, a * u + v * Expr(2.0), values)).isApprox(a_d * u_d + v_d * 2.0, 1e-14));
+  EXPECT_NEAR(g.evaluate(u.dot(v), values), u_d.dot(v_d), 1e-14);
+
+  Eigen::Matrix<double, 6, 6> c_d, d_d;
+  const SymMatrix<6, 6> c = variables<6, 6>(g, 24, values, &c_d);
+  const SymMatrix<6, 6> d = variables<6, 6>(g, 60, values, &d_d);
+  EXPECT_TRUE((evaluate<6, 6>(g, c * d, values)).isApprox(c_d * d_d, 1e-13));
+}
+
+TEST(Eigen, MixedDoubleAndExprAndDynamicSizes) {
+  Graph g;
+  const std::vector<double> values = random_values(20, 2);
+  Eigen::Matrix3d a_d;
+  const SymMatrix<3, 3> a = variables<3, 3>(g, 0, values, &a_d);
+  const Eigen::Matrix3d k = Eigen::Matrix3d::Random();
+  const SymMatrix<3, 3> mixed = k * a + a * k.transpose();
+  const Eigen::Matrix3d mixed_d = k * a_d + a_d * k.transpose();
+  EXPECT_TRUE((evaluate<3, 3>(g, mixed, values).isApprox(mixed_d, 1e-14)));
+
+  using Dynamic = Eigen::Matrix<Expr, Eigen::Dynamic, Eigen::Dynamic>;
+  Dynamic big = Dynamic::Identity(12, 12);
+  big(3, 4) = a(0, 0);
+  const Dynamic square = big * big;  // general (not coefficient-based) product path
+  EXPECT_TRUE(is_constant(square(0, 0), 1.0));
+  EXPECT_TRUE(is_constant(square(0, 1), 0.0));
+  EXPECT_TRUE(identical(square(3, 4), 2.0 * a(0, 0)));
+}
+
+TEST(Eigen, RodriguesWithExactZeroAxisEntries) {
+  Graph g;
+  const Expr q = g.variable(0);
+  const Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  const Eigen::Matrix3d k0 = axis * axis.transpose();
+  const Eigen::Matrix3d k1 = Eigen::Matrix3d::Identity() - k0;
+  Eigen::Matrix3d k2;
+  k2 << 0, -axis.z(), axis.y(), axis.z(), 0, -axis.x(), -axis.y(), axis.x(), 0;
+  const SymMatrix<3, 3> r = k0 + k1 * cos(q) + k2 * sin(q);
+  EXPECT_TRUE(is_constant(r(2, 2), 1.0));
+  EXPECT_TRUE(is_constant(r(0, 2), 0.0));
+  EXPECT_TRUE(is_constant(r(2, 0), 0.0));
+  EXPECT_TRUE(identical(r(0, 0), cos(q)));
+  EXPECT_TRUE(identical(r(0, 1), -sin(q)));
+  EXPECT_TRUE(identical(r(1, 0), sin(q)));
+  // The same through casts (how the dynamics model stores its constants).
+  const SymMatrix<3, 3> r2 = k0.cast<Expr>() + k1.cast<Expr>() * cos(q) + k2.cast<Expr>() * sin(q);
+  for (int i = 0; i < 9; ++i) EXPECT_TRUE(identical(r2(i), r(i)));
+  const std::vector<double> at{0.7};
+  const Eigen::Matrix3d r_d = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_TRUE((evaluate<3, 3>(g, r, at).isApprox(r_d, 1e-15)));
+  // R Rᵀ: the z row/column stays exact.
+  const SymMatrix<3, 3> rrt = r * r.transpose();
+  EXPECT_TRUE(is_constant(rrt(2, 2), 1.0));
+  EXPECT_TRUE(is_constant(rrt(0, 2), 0.0));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Emitter
+
+std::string emit(const Graph& g, const std::vector<Expr>& outputs,
+                 const rdyn::sym::InputNames& inputs, EmitStats* stats = nullptr,
+                 const rdyn::sym::EmitOptions& options = {}) {
+  std::vector<std::string> lvalues;
+  for (std::size_t k = 0; k < outputs.size(); ++k)
+    lvalues.push_back("out[" + std::to_string(k) + "]");
+  return emit_function_body(g, outputs, lvalues, inputs, stats, options);
+}
+
+// The tiny function of the golden test, built symbolically ...
+std::vector<Expr> golden_outputs(Graph& g) {
+  const Expr q = g.variable(0);
+  const Expr qd = g.variable(1);
+  const Expr kinetic = 0.5 * 2.5 * qd * qd;
+  const Expr potential = 9.81 * (1.0 - cos(q));
+  const Expr unused = sin(q * q);  // not an output: must not be emitted
+  (void)unused;
+  return {kinetic + potential, g.derivative(potential, q), Expr(0.0), -qd / 3.0, Expr(-1.5), qd};
+}
+
+// ... the text the emitter must print for it ...
+constexpr const char* kGolden =
+    "  const T t0 = 1.25 * qd[0];\n"
+    "  const T t1 = qd[0] * t0;\n"
+    "  const T c_q0 = cos(q[0]);\n"
+    "  const T t2 = 1.0 - c_q0;\n"
+    "  const T t3 = 9.81 * t2;\n"
+    "  const T t4 = t1 + t3;\n"
+    "  const T s_q0 = sin(q[0]);\n"
+    "  const T t5 = 9.81 * s_q0;\n"
+    "  const T t6 = qd[0] / 3.0;\n"
+    "  const T t7 = -t6;\n"
+    "  out[0] = t4;\n"
+    "  out[1] = t5;\n"
+    "  out[2] = T(0.0);\n"
+    "  out[3] = t7;\n"
+    "  out[4] = T(-1.5);\n"
+    "  out[5] = qd[0];\n";
+
+// ... and that text compiled, to check it is valid C++ for double and for ceres::Jet.
+template <class T>
+void golden_function(const T* q, const T* qd, T* out) {
+  using std::cos;
+  using std::sin;
+  const T t0 = 1.25 * qd[0];
+  const T t1 = qd[0] * t0;
+  const T c_q0 = cos(q[0]);
+  const T t2 = 1.0 - c_q0;
+  const T t3 = 9.81 * t2;
+  const T t4 = t1 + t3;
+  const T s_q0 = sin(q[0]);
+  const T t5 = 9.81 * s_q0;
+  const T t6 = qd[0] / 3.0;
+  const T t7 = -t6;
+  out[0] = t4;
+  out[1] = t5;
+  out[2] = T(0.0);
+  out[3] = t7;
+  out[4] = T(-1.5);
+  out[5] = qd[0];
+}
+
+TEST(Emit, GoldenTinyFunction) {
+  Graph g;
+  const std::vector<Expr> outputs = golden_outputs(g);
+  EmitStats stats;
+  const std::string body = emit(g, outputs, {"q[0]", "qd[0]"}, &stats);
+  EXPECT_EQ(body, kGolden);
+  EXPECT_EQ(stats.additions, 1u);
+  EXPECT_EQ(stats.subtractions, 1u);
+  EXPECT_EQ(stats.multiplications, 4u);
+  EXPECT_EQ(stats.divisions, 1u);
+  EXPECT_EQ(stats.negations, 1u);
+  EXPECT_EQ(stats.calls, 2u);
+  EXPECT_EQ(stats.sin_calls, 1u);
+  EXPECT_EQ(stats.cos_calls, 1u);
+  EXPECT_EQ(stats.operations, 10u);
+  EXPECT_EQ(stats.temporaries, 10u);
+}
+
+TEST(Emit, CompiledGoldenMatchesTheGraphForDoubleAndJet) {
+  Graph g;
+  const std::vector<Expr> outputs = golden_outputs(g);
+  const std::vector<double> at{0.8, -1.3};
+  const std::vector<double> expected = g.evaluate(outputs, at);
+  double out[6];
+  golden_function(&at[0], &at[1], out);
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(out[k], expected[k]) << k;
+
+  using Jet = ceres::Jet<double, 2>;
+  const Jet q(at[0], 0);
+  const Jet qd(at[1], 1);
+  Jet jets[6];
+  golden_function(&q, &qd, jets);
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_EQ(jets[k].a, expected[k]) << k;
+    for (int i = 0; i < 2; ++i) {
+      const Expr d = g.derivative(outputs[k], g.variable(i));
+      EXPECT_NEAR(jets[k].v[i], g.evaluate(d, at), 1e-14) << k << " " << i;
+    }
+  }
+}
+
+TEST(Emit, NegativeConstantOperandsAreParenthesised) {
+  Graph g;
+  const Expr x = g.variable(0);
+  const Expr product = -1e-300 * (1e-300 * x);  // the constants are not combined (underflow)
+  EXPECT_EQ(emit(g, {product}, {"x[0]"}),
+            "  const T t0 = 1e-300 * x[0];\n"
+            "  const T t1 = (-1e-300) * t0;\n"
+            "  out[0] = t1;\n");
+}
+
+TEST(Emit, NegatedDifferencesAreSwapped) {
+  Graph g;
+  const Expr x = g.variable(0);
+  const Expr y = g.variable(1);
+  const rdyn::sym::InputNames names{"x[0]", "y[0]"};
+  EXPECT_EQ(emit(g, {y - x}, names),
+            "  const T t0 = y[0] - x[0];\n"
+            "  out[0] = t0;\n");
+  EmitStats stats;
+  EXPECT_EQ(emit(g, {y - x, x - y}, names, &stats),
+            "  const T t0 = x[0] - y[0];\n"
+            "  const T t1 = y[0] - x[0];\n"
+            "  out[0] = t1;\n"
+            "  out[1] = t0;\n");
+  EXPECT_EQ(stats.subtractions, 2u);
+  EXPECT_EQ(stats.negations, 0u);
+}
+
+TEST(Emit, OptionsChangeIndentAndScalar) {
+  Graph g;
+  const Expr x = g.variable(0);
+  rdyn::sym::EmitOptions options;
+  options.indent = "    ";
+  options.scalar = "Scalar";
+  EXPECT_EQ(emit(g, {x * x, Expr(2.0)}, {"x[0]"}, nullptr, options),
+            "    const Scalar t0 = x[0] * x[0];\n"
+            "    out[0] = t0;\n"
+            "    out[1] = Scalar(2.0);\n");
+  options.indent = "  ;";
+  EXPECT_THROW(emit(g, {x}, {"x[0]"}, nullptr, options), std::invalid_argument);
+}
+
+TEST(Emit, ConstantsRoundTripExactly) {
+  const double cases[] = {0.1,
+                          1e-300,
+                          1e300,
+                          5e-324,
+                          -0.0,
+                          0.0,
+                          1.0,
+                          -2.0,
+                          100.0,
+                          1e22,
+                          0.30000000000000004,
+                          1.0 / 3.0,
+                          std::numeric_limits<double>::max(),
+                          std::numeric_limits<double>::min(),
+                          -std::numeric_limits<double>::denorm_min()};
+  for (const double v : cases) {
+    const std::string text = rdyn::sym::double_literal(v);
+    EXPECT_NE(text.find_first_of(".e"), std::string::npos) << text;  // a floating literal
+    double back = 0.0;
+    const auto result = std::from_chars(text.data(), text.data() + text.size(), back);
+    EXPECT_EQ(result.ptr, text.data() + text.size()) << text;
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(back), std::bit_cast<std::uint64_t>(v)) << text;
+  }
+  EXPECT_EQ(rdyn::sym::double_literal(1.0), "1.0");
+  EXPECT_EQ(rdyn::sym::double_literal(-0.0), "-0.0");
+  EXPECT_EQ(rdyn::sym::double_literal(1e300), "1e+300");
+  EXPECT_THROW(rdyn::sym::double_literal(std::numeric_limits<double>::quiet_NaN()),
+               std::invalid_argument);
+  EXPECT_THROW(rdyn::sym::double_literal(std::numeric_limits<double>::infinity()),
+               std::invalid_argument);
+}
+
+TEST(Emit, IsDeterministic) {
+  const auto build_and_emit = [] {
+    Graph g;
+    const std::vector<double> values = random_values(40, 3);
+    Eigen::Matrix<double, 6, 6> numeric;
+    const SymMatrix<6, 6> a = variables<6, 6>(g, 0, values, &numeric);
+    const SymMatrix<6, 6> p = a * a.transpose();
+    std::vector<Expr> outputs(p.data(), p.data() + p.size());
+    outputs.push_back(sin(a(0, 0)) * cos(a(1, 1)));
+    rdyn::sym::InputNames names;
+    for (int i = 0; i < 36; ++i) names.push_back("p[" + std::to_string(i) + "]");
+    return emit(g, outputs, names);
+  };
+  const std::string first = build_and_emit();
+  EXPECT_EQ(build_and_emit(), first);
+  Graph g;
+  const Expr x = g.variable(0);
+  const std::vector<Expr> outputs{sin(x) * x + 1.0};
+  EXPECT_EQ(emit(g, outputs, {"x[0]"}), emit(g, outputs, {"x[0]"}));
+}
+
+TEST(Emit, RejectsBadNamesAndMismatchedOutputs) {
+  Graph g;
+  const Expr x = g.variable(0);
+  const std::vector<Expr> one{x + 1.0};
+  for (const char* bad : {"q", "q[]", "Q[0]", "q[0]]", "q[0];", "q0[1]", "_q[0]", "q__d[0]",
+                          "q[0] + 1", "q[-1]", "q [0]", "q_[0]"}) {
+    EXPECT_THROW(emit(g, one, {bad}), std::invalid_argument) << bad;
+  }
+  EXPECT_NO_THROW(emit(g, one, {"q_ref[12]"}));
+  EXPECT_THROW(emit(g, {x, x}, {"q[0]", "q[0]"}), std::invalid_argument);  // duplicate
+  EXPECT_THROW(emit(g, one, {}), std::invalid_argument);                   // unnamed variable
+
+  const std::vector<std::string> good{"x[0]"};
+  for (const char* bad : {"out", "t3[0]", "s_q[0]", "c_x[1]", "out[0] = 1; x", "out[a]", "M(1,",
+                          "M(1, 2, 3)", "1M[0]", "o__ut[0]"}) {
+    const std::vector<std::string> lvalue{bad};
+    EXPECT_THROW(emit_function_body(g, one, lvalue, good, nullptr), std::invalid_argument) << bad;
+  }
+  for (const char* ok : {"M[3]", "tau[0]", "M(1, 2)", "M(1,2)", "v(4)", "A[1][2]", "t[0]"}) {
+    const std::vector<std::string> lvalue{ok};
+    EXPECT_NO_THROW(emit_function_body(g, one, lvalue, good, nullptr)) << ok;
+  }
+  const std::vector<std::string> two{"out[0]", "out[1]"};
+  EXPECT_THROW(emit_function_body(g, one, two, good, nullptr), std::invalid_argument);
+  Graph other;
+  const std::vector<Expr> foreign{other.variable(0)};
+  EXPECT_THROW(emit_function_body(g, foreign, good, good, nullptr), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Deep graphs: nothing may recurse over the graph
+
+TEST(DeepGraph, MillionNodeChainDifferentiatesEvaluatesAndEmits) {
+  Graph g;
+  const Expr x0 = g.variable(0);
+  Expr x = x0;
+  constexpr int kSteps = 500'000;  // two nodes per step: sin, add
+  for (int i = 0; i < kSteps; ++i) x = sin(x) + x;
+  EXPECT_GE(g.size(), 1'000'000u);
+
+  // Forward-mode reference in double.
+  const double start = 1e-3;
+  double value = start, slope = 1.0;
+  for (int i = 0; i < kSteps; ++i) {
+    slope = std::cos(value) * slope + slope;
+    value = std::sin(value) + value;
+  }
+  const std::vector<double> at{start};
+  EXPECT_EQ(g.evaluate(x, at), value);
+
+  const Expr dx = g.derivative(x, x0);
+  EXPECT_NEAR(g.evaluate(dx, at), slope, 1e-9 * std::abs(slope));
+
+  EmitStats stats;
+  const std::string body = emit(g, {x, dx}, {"x[0]"}, &stats);
+  EXPECT_EQ(stats.sin_calls, static_cast<std::size_t>(kSteps));
+  EXPECT_GE(stats.operations, 4u * kSteps);
+  EXPECT_NE(body.find("  out[1] = t"), std::string::npos);
+}
+
+}  // namespace
