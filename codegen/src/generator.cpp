@@ -21,23 +21,114 @@ using sym::Expr;
 using SymVector = Eigen::Matrix<Expr, Eigen::Dynamic, 1>;
 using SymMatrix = Eigen::Matrix<Expr, Eigen::Dynamic, Eigen::Dynamic>;
 
-constexpr std::string_view kCppKeywords[] = {
-    "alignas", "alignof", "and", "and_eq", "asm", "atomic_cancel", "atomic_commit",
-    "atomic_noexcept", "auto", "bitand", "bitor", "bool", "break", "case", "catch", "char",
-    "char8_t", "char16_t", "char32_t", "class", "compl", "concept", "const", "consteval",
-    "constexpr", "constinit", "const_cast", "continue", "co_await", "co_return", "co_yield",
-    "decltype", "default", "delete", "do", "double", "dynamic_cast", "else", "enum", "explicit",
-    "export", "extern", "false", "float", "for", "friend", "goto", "if", "inline", "int", "long",
-    "mutable", "namespace", "new", "noexcept", "not", "not_eq", "nullptr", "operator", "or",
-    "or_eq", "private", "protected", "public", "reflexpr", "register", "reinterpret_cast",
-    "requires", "return", "short", "signed", "sizeof", "static", "static_assert", "static_cast",
-    "struct", "switch", "synchronized", "template", "this", "thread_local", "throw", "true", "try",
-    "typedef", "typeid", "typename", "union", "unsigned", "using", "virtual", "void", "volatile",
-    "wchar_t", "while", "xor", "xor_eq", "std"};
+constexpr std::string_view kCppKeywords[] = {"alignas",
+                                             "alignof",
+                                             "and",
+                                             "and_eq",
+                                             "asm",
+                                             "atomic_cancel",
+                                             "atomic_commit",
+                                             "atomic_noexcept",
+                                             "auto",
+                                             "bitand",
+                                             "bitor",
+                                             "bool",
+                                             "break",
+                                             "case",
+                                             "catch",
+                                             "char",
+                                             "char8_t",
+                                             "char16_t",
+                                             "char32_t",
+                                             "class",
+                                             "compl",
+                                             "concept",
+                                             "const",
+                                             "consteval",
+                                             "constexpr",
+                                             "constinit",
+                                             "const_cast",
+                                             "continue",
+                                             "co_await",
+                                             "co_return",
+                                             "co_yield",
+                                             "decltype",
+                                             "default",
+                                             "delete",
+                                             "do",
+                                             "double",
+                                             "dynamic_cast",
+                                             "else",
+                                             "enum",
+                                             "explicit",
+                                             "export",
+                                             "extern",
+                                             "false",
+                                             "float",
+                                             "for",
+                                             "friend",
+                                             "goto",
+                                             "if",
+                                             "inline",
+                                             "int",
+                                             "long",
+                                             "mutable",
+                                             "namespace",
+                                             "new",
+                                             "noexcept",
+                                             "not",
+                                             "not_eq",
+                                             "nullptr",
+                                             "operator",
+                                             "or",
+                                             "or_eq",
+                                             "private",
+                                             "protected",
+                                             "public",
+                                             "reflexpr",
+                                             "register",
+                                             "reinterpret_cast",
+                                             "requires",
+                                             "return",
+                                             "short",
+                                             "signed",
+                                             "sizeof",
+                                             "static",
+                                             "static_assert",
+                                             "static_cast",
+                                             "struct",
+                                             "switch",
+                                             "synchronized",
+                                             "template",
+                                             "this",
+                                             "thread_local",
+                                             "throw",
+                                             "true",
+                                             "try",
+                                             "typedef",
+                                             "typeid",
+                                             "typename",
+                                             "union",
+                                             "unsigned",
+                                             "using",
+                                             "virtual",
+                                             "void",
+                                             "volatile",
+                                             "wchar_t",
+                                             "while",
+                                             "xor",
+                                             "xor_eq",
+                                             "std"};
 
-bool is_ascii_alpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
-bool is_ascii_digit(char c) { return c >= '0' && c <= '9'; }
-bool is_plain(char c) { return is_ascii_alpha(c) || is_ascii_digit(c) || c == '_'; }
+bool is_ascii_alpha(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
+}
+bool is_ascii_digit(char c) {
+  return c >= '0' && c <= '9';
+}
+bool is_plain(char c) {
+  return is_ascii_alpha(c) || is_ascii_digit(c) || c == '_';
+}
 
 // A floating literal that parses back to exactly `value`; ±infinity as ±HUGE_VAL (<cmath>).
 // The chain holds no NaN (the front end refuses them).
@@ -111,7 +202,9 @@ std::vector<Expr> row_major(const SymMatrix& m) {
   return out;
 }
 
-std::vector<Expr> as_vector(const SymVector& v) { return {v.data(), v.data() + v.size()}; }
+std::vector<Expr> as_vector(const SymVector& v) {
+  return {v.data(), v.data() + v.size()};
+}
 
 std::string emit_function(const FunctionSpec& spec, const Model<double>& model,
                           FunctionStats* stats) {
@@ -324,8 +417,8 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
       << "//   urdf2dyn " << comment_text(options.source_file_name) << " --out DIR --name "
       << options.name << (options.extra_arguments.empty() ? "" : " ")
       << comment_text(options.extra_arguments) << "\n"
-      << "// Source: " << comment_text(options.source_file_name)
-      << " (SHA-256 " << comment_text(options.source_sha256) << ")\n"
+      << "// Source: " << comment_text(options.source_file_name) << " (SHA-256 "
+      << comment_text(options.source_sha256) << ")\n"
       << "// Chain: " << comment_text(chain.root_link) << " -> " << comment_text(chain.tip_link)
       << "; gravity (" << double_literal(options.gravity.x()) << ", "
       << double_literal(options.gravity.y()) << ", " << double_literal(options.gravity.z())

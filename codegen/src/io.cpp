@@ -26,8 +26,8 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
   name.push_back('\0');
   const int fd = ::mkstemp(name.data());
   if (fd < 0) {
-    throw std::runtime_error(path.string() + ": cannot create a temporary file: " +
-                             std::strerror(errno));
+    throw std::runtime_error(path.string() +
+                             ": cannot create a temporary file: " + std::strerror(errno));
   }
   const std::string temporary(name.data());
   auto fail = [&](const std::string& what) {

@@ -18,7 +18,7 @@ Eigen::VectorXd probe_configuration(const Chain& chain, int probe) {
   std::uint64_t state = 0x9E3779B97F4A7C15ull * static_cast<std::uint64_t>(probe);
   for (int i = 0; i < chain.dof(); ++i) {
     state = state * 6364136223846793005ull + 1442695040888963407ull;  // LCG (Knuth MMIX)
-    const double u = static_cast<double>(state >> 11) * 0x1.0p-53;  // [0, 1)
+    const double u = static_cast<double>(state >> 11) * 0x1.0p-53;    // [0, 1)
     const JointLimits& lim = chain.joints[i].limits;
     const bool bounded = lim.has_position_limits && lim.upper > lim.lower;
     const double lower = bounded ? lim.lower : -3.0;

@@ -98,8 +98,9 @@ int run(const Arguments& args) {
 
 int main(int argc, char** argv) {
   Arguments args;
-  CLI::App app{"urdf2dyn: closed-form M(q), C(q, qd), G(q) and friction of a URDF serial chain "
-               "as flattened C++"};
+  CLI::App app{
+      "urdf2dyn: closed-form M(q), C(q, qd), G(q) and friction of a URDF serial chain "
+      "as flattened C++"};
   app.add_option("urdf", args.urdf, "URDF file")->required();
   app.add_option("--out", args.out, "output folder (created if missing)")->required();
   app.add_option("--name", args.name, "namespace and header name (default: the file's stem)");

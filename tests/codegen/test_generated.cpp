@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "../common/kdl_reference.hpp"
 #include "arm_7dof/arm_7dof.hpp"
 #include "fanuc_m710ic70/fanuc_m710ic70.hpp"
 #include "fixed_chain/fixed_chain.hpp"
@@ -16,7 +17,6 @@
 #include "rdyn/algorithm/crba.hpp"
 #include "rdyn/algorithm/rnea.hpp"
 #include "rdyn/urdf_chain.hpp"
-#include "../common/kdl_reference.hpp"
 
 namespace {
 
@@ -32,52 +32,50 @@ double rel_error(const MatrixXd& a, const MatrixXd& b) {
 }
 
 // Adapts one generated namespace to a common interface.
-#define GENERATED_MODEL(NS)                                                              \
-  struct NS##_model {                                                                    \
-    static constexpr const char* kName = #NS;                                            \
-    static constexpr int kDof = NS::kDof;                                                \
-    static MatrixXd mass(const VectorXd& q) {                                            \
-      RowMajor m(kDof, kDof);                                                            \
-      NS::mass_matrix(q.data(), m.data());                                               \
-      return m;                                                                          \
-    }                                                                                    \
-    static MatrixXd coriolis(const VectorXd& q, const VectorXd& qd) {                    \
-      RowMajor c(kDof, kDof);                                                            \
-      NS::coriolis_matrix(q.data(), qd.data(), c.data());                                \
-      return c;                                                                          \
-    }                                                                                    \
-    static VectorXd gravity(const VectorXd& q) {                                         \
-      VectorXd g(kDof);                                                                  \
-      NS::gravity(q.data(), g.data());                                                   \
-      return g;                                                                          \
-    }                                                                                    \
-    static VectorXd bias(const VectorXd& q, const VectorXd& qd) {                        \
-      VectorXd b(kDof);                                                                  \
-      NS::bias(q.data(), qd.data(), b.data());                                           \
-      return b;                                                                          \
-    }                                                                                    \
-    static VectorXd inverse_dynamics(const VectorXd& q, const VectorXd& qd,              \
-                                     const VectorXd& qdd) {                              \
-      VectorXd tau(kDof);                                                                \
-      NS::inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data());                 \
-      return tau;                                                                        \
-    }                                                                                    \
-    static void mass_and_bias(const VectorXd& q, const VectorXd& qd, MatrixXd* m,        \
-                              VectorXd* b) {                                             \
-      RowMajor mm(kDof, kDof);                                                           \
-      b->resize(kDof);                                                                   \
-      NS::mass_matrix_and_bias(q.data(), qd.data(), mm.data(), b->data());               \
-      *m = mm;                                                                           \
-    }                                                                                    \
-    static VectorXd friction(const VectorXd& qd) {                                       \
-      VectorXd f(kDof);                                                                  \
-      NS::friction(qd.data(), f.data());                                                 \
-      return f;                                                                          \
-    }                                                                                    \
-    template <class T>                                                                   \
-    static void jet_mass(const T* q, T* m) {                                             \
-      NS::mass_matrix(q, m);                                                             \
-    }                                                                                    \
+#define GENERATED_MODEL(NS)                                                                        \
+  struct NS##_model {                                                                              \
+    static constexpr const char* kName = #NS;                                                      \
+    static constexpr int kDof = NS::kDof;                                                          \
+    static MatrixXd mass(const VectorXd& q) {                                                      \
+      RowMajor m(kDof, kDof);                                                                      \
+      NS::mass_matrix(q.data(), m.data());                                                         \
+      return m;                                                                                    \
+    }                                                                                              \
+    static MatrixXd coriolis(const VectorXd& q, const VectorXd& qd) {                              \
+      RowMajor c(kDof, kDof);                                                                      \
+      NS::coriolis_matrix(q.data(), qd.data(), c.data());                                          \
+      return c;                                                                                    \
+    }                                                                                              \
+    static VectorXd gravity(const VectorXd& q) {                                                   \
+      VectorXd g(kDof);                                                                            \
+      NS::gravity(q.data(), g.data());                                                             \
+      return g;                                                                                    \
+    }                                                                                              \
+    static VectorXd bias(const VectorXd& q, const VectorXd& qd) {                                  \
+      VectorXd b(kDof);                                                                            \
+      NS::bias(q.data(), qd.data(), b.data());                                                     \
+      return b;                                                                                    \
+    }                                                                                              \
+    static VectorXd inverse_dynamics(const VectorXd& q, const VectorXd& qd, const VectorXd& qdd) { \
+      VectorXd tau(kDof);                                                                          \
+      NS::inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data());                           \
+      return tau;                                                                                  \
+    }                                                                                              \
+    static void mass_and_bias(const VectorXd& q, const VectorXd& qd, MatrixXd* m, VectorXd* b) {   \
+      RowMajor mm(kDof, kDof);                                                                     \
+      b->resize(kDof);                                                                             \
+      NS::mass_matrix_and_bias(q.data(), qd.data(), mm.data(), b->data());                         \
+      *m = mm;                                                                                     \
+    }                                                                                              \
+    static VectorXd friction(const VectorXd& qd) {                                                 \
+      VectorXd f(kDof);                                                                            \
+      NS::friction(qd.data(), f.data());                                                           \
+      return f;                                                                                    \
+    }                                                                                              \
+    template <class T>                                                                             \
+    static void jet_mass(const T* q, T* m) {                                                       \
+      NS::mass_matrix(q, m);                                                                       \
+    }                                                                                              \
   };
 
 GENERATED_MODEL(fanuc_m710ic70)
@@ -170,8 +168,8 @@ TYPED_TEST(GeneratedTest, FrictionFromUrdf) {
   const VectorXd f = TypeParam::friction(qd);
   for (int i = 0; i < n; ++i) {
     const double sign = qd(i) > 0 ? 1.0 : (qd(i) < 0 ? -1.0 : 0.0);
-    EXPECT_DOUBLE_EQ(f(i), this->chain_.joints[i].damping * qd(i) +
-                               this->chain_.joints[i].friction * sign);
+    EXPECT_DOUBLE_EQ(
+        f(i), this->chain_.joints[i].damping * qd(i) + this->chain_.joints[i].friction * sign);
   }
 }
 
@@ -222,9 +220,9 @@ TEST(PlanarTwoLink, MatchesTextbookClosedForm) {
     Eigen::Matrix2d c;
     c << h * qd2, h * qd2 + h * qd1, -h * qd1, 0.0;
     const double g0 = 9.81;
-    const Eigen::Vector2d g((m1 * lc1 + m2 * l1) * g0 * std::cos(q1) +
-                                m2 * lc2 * g0 * std::cos(q1 + q2),
-                            m2 * lc2 * g0 * std::cos(q1 + q2));
+    const Eigen::Vector2d g(
+        (m1 * lc1 + m2 * l1) * g0 * std::cos(q1) + m2 * lc2 * g0 * std::cos(q1 + q2),
+        m2 * lc2 * g0 * std::cos(q1 + q2));
     const VectorXd q = Eigen::Vector2d(q1, q2), qd = Eigen::Vector2d(qd1, qd2);
     ASSERT_LT(rel_error(planar_2r_model::mass(q), m), kRelTol);
     ASSERT_LT(rel_error(planar_2r_model::coriolis(q, qd), c), kRelTol);

@@ -26,7 +26,9 @@ struct Result {
   std::string output;  // stdout + stderr
 };
 
-std::string quote(const std::string& s) { return "'" + s + "'"; }
+std::string quote(const std::string& s) {
+  return "'" + s + "'";
+}
 
 Result run(const std::string& arguments) {
   const fs::path log = fs::temp_directory_path() / ("urdf2dyn_test_" + std::to_string(::getpid()));
@@ -72,7 +74,7 @@ TEST(Urdf2dyn, CheckDetectsStaleAndMissingHeaders) {
   TempDir dir;
   const std::string out = " --out " + quote(dir.path().string());
   EXPECT_EQ(run(quote(kFanuc) + out + " --check").exit_code, 1);  // missing
-  EXPECT_FALSE(fs::exists(dir.path()));                          // --check writes nothing
+  EXPECT_FALSE(fs::exists(dir.path()));                           // --check writes nothing
   ASSERT_EQ(run(quote(kFanuc) + out).exit_code, 0);
   EXPECT_EQ(run(quote(kFanuc) + out + " --check").exit_code, 0);
   {
@@ -91,7 +93,7 @@ TEST(Urdf2dyn, BadUsageExitsTwoAndWritesNothing) {
   EXPECT_EQ(run(quote(kFanuc) + out + " --name class").exit_code, 2);
   EXPECT_EQ(run(quote(kFanuc) + out + " --gravity 1,2").exit_code, 2);
   EXPECT_EQ(run(quote(kFanuc) + out + " --gravity 0,0,nan").exit_code, 2);
-  EXPECT_EQ(run(quote(kFanuc)).exit_code, 2);                    // --out missing
+  EXPECT_EQ(run(quote(kFanuc)).exit_code, 2);  // --out missing
   EXPECT_EQ(run(quote(kFanuc) + out + " --tip no_such_link").exit_code, 2);
   EXPECT_FALSE(fs::exists(dir.path()));
 }

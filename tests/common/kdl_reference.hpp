@@ -8,10 +8,10 @@
 #pragma once
 
 #include <gtest/gtest.h>
+#include <urdf_parser/urdf_parser.h>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/treeidsolver_recursive_newton_euler.hpp>
 #include <kdl_parser/kdl_parser.hpp>
-#include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Core>
 #include <memory>

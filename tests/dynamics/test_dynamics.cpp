@@ -9,12 +9,12 @@
 #include <random>
 #include <string>
 
+#include "../common/kdl_reference.hpp"
 #include "rdyn/algorithm/coriolis.hpp"
 #include "rdyn/algorithm/crba.hpp"
 #include "rdyn/algorithm/kinematics.hpp"
 #include "rdyn/algorithm/rnea.hpp"
 #include "rdyn/urdf_chain.hpp"
-#include "../common/kdl_reference.hpp"
 
 namespace {
 

@@ -31,9 +31,9 @@ struct Pose {
 
 // Mass, centre of mass and rotational inertia about the centre of mass, in the body frame.
 struct Inertia {
-  double mass = 0.0;                                       // kg
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();           // m
-  Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();   // kg·m², about the COM
+  double mass = 0.0;                                      // kg
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();          // m
+  Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();  // kg·m², about the COM
 };
 
 struct JointLimits {
@@ -57,9 +57,9 @@ struct Joint {
 };
 
 struct Chain {
-  std::string source;     // the file (or name) it was loaded from, for messages
-  std::string root_link;  // fixed root link
-  std::string tip_link;   // last link of the chain
+  std::string source;           // the file (or name) it was loaded from, for messages
+  std::string root_link;        // fixed root link
+  std::string tip_link;         // last link of the chain
   std::vector<Joint> joints;    // movable joints, root to tip
   std::vector<Inertia> bodies;  // bodies[i] is moved by joints[i]; fixed children lumped in
   Pose tip_pose;  // pose of tip_link in the last body's frame (fixed joints after the last joint)

@@ -41,11 +41,11 @@ struct GeneratorOptions {
 
 struct FunctionStats {
   std::string name;
-  long additions = 0;       // + and −
+  long additions = 0;  // + and −
   long multiplications = 0;
   long divisions = 0;
   long negations = 0;
-  long calls = 0;           // sin, cos, ...
+  long calls = 0;  // sin, cos, ...
   long total() const { return additions + multiplications + divisions + negations + calls; }
 };
 
@@ -57,7 +57,8 @@ struct GeneratedHeader {
 // Throws std::invalid_argument for an invalid options.name.
 GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& options);
 
-// True for a C++ identifier that is not a keyword and not reserved (no leading underscore + capital, no "__").
+// True for a C++ identifier that is not a keyword and not reserved (no leading underscore +
+// capital, no "__").
 bool is_valid_identifier(const std::string& name);
 
 // A valid identifier derived from arbitrary text (e.g. a file stem): other characters become

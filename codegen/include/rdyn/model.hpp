@@ -32,7 +32,7 @@ struct JointModel {
 
 template <class S>
 struct Model {
-  std::vector<JointModel<S>> joints;  // root to tip
+  std::vector<JointModel<S>> joints;                                // root to tip
   Vec3<S> gravity = Vec3<S>(S(0.0), S(0.0), S(-kStandardGravity));  // in the root frame, m/s²
 
   int dof() const { return static_cast<int>(joints.size()); }

@@ -100,7 +100,7 @@ struct Transform {
 // Rigid-body (or composite) inertia about a frame's origin, in that frame's axes.
 template <class S>
 struct SpatialInertia {
-  S mass = S(0.0);                        // kg
+  S mass = S(0.0);                         // kg
   Vec3<S> first_moment = Vec3<S>::Zero();  // h = m·c, kg·m
   Mat3<S> rotational = Mat3<S>::Zero();    // I_o = I_c − m[c]×², kg·m²
 

@@ -27,7 +27,7 @@ Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> coriolis_matrix(
   std::vector<Motion<S>> axis_rate(n);  // Ṡ_k = v_k × S_k
   std::vector<Motion<S>> velocity(n);   // v_k
   std::vector<SpatialInertia<S>> inertia(n);
-  std::vector<Force<S>> momentum(n);    // I_k v_k
+  std::vector<Force<S>> momentum(n);  // I_k v_k
 
   // Forward pass in root coordinates.
   Transform<S> body_in_root;

@@ -14,7 +14,8 @@ MatrixX<S> crba(const Model<S>& model, const Eigen::Matrix<S, Eigen::Dynamic, 1>
     pose[i] = joint_pose(model.joints[i], q(i));
     composite[i] = model.joints[i].inertia;
   }
-  for (int i = n - 1; i > 0; --i) composite[i - 1] = composite[i - 1] + composite[i].to_parent(pose[i]);
+  for (int i = n - 1; i > 0; --i)
+    composite[i - 1] = composite[i - 1] + composite[i].to_parent(pose[i]);
 
   MatrixX<S> mass_matrix(n, n);
   for (int i = 0; i < n; ++i) {

@@ -20,9 +20,8 @@ Eigen::Matrix<S, Eigen::Dynamic, 1> friction_torque(const Model<S>& model,
   using std::tanh;
   Eigen::Matrix<S, Eigen::Dynamic, 1> f(model.dof());
   for (int i = 0; i < model.dof(); ++i) {
-    const S sign = velocity_scale > 0.0
-                       ? S(tanh(qd(i) / velocity_scale))
-                       : S(qd(i) > 0.0 ? 1.0 : (qd(i) < 0.0 ? -1.0 : 0.0));
+    const S sign = velocity_scale > 0.0 ? S(tanh(qd(i) / velocity_scale))
+                                        : S(qd(i) > 0.0 ? 1.0 : (qd(i) < 0.0 ? -1.0 : 0.0));
     f(i) = model.joints[i].damping * qd(i) + model.joints[i].coulomb * sign;
   }
   return f;

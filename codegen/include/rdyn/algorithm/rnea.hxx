@@ -22,8 +22,8 @@ VectorX<S> rnea(const Model<S>& model, const VectorX<S>& q, const VectorX<S>& qd
     pose[i] = joint_pose(joint, q(i));
     const Motion<S> joint_velocity = axis * qd(i);
     velocity = pose[i].motion_to_child(velocity) + joint_velocity;
-    acceleration = pose[i].motion_to_child(acceleration) + axis * qdd(i) +
-                   cross(velocity, joint_velocity);
+    acceleration =
+        pose[i].motion_to_child(acceleration) + axis * qdd(i) + cross(velocity, joint_velocity);
     const Force<S> momentum = joint.inertia * velocity;
     force[i] = joint.inertia * acceleration + cross(velocity, momentum);
   }
