@@ -335,10 +335,11 @@ void print_ratios(const RatioReporter& rep) {
       {"Templated_CoriolisMatrix", "Generated_CoriolisMatrix", 0.0, "C matrix vs templated"},
       {"Generated_MassPlusBias", "Generated_MassAndBiasFused", 0.0, "fused vs separate calls"},
   };
-  std::fprintf(out, "\nRatios from this run (time of the first / time of the second; > 1 means "
-                    "the second is faster):\n");
-  std::fprintf(out, "%-34s %-34s %-28s %8s %8s  %s\n", "slower", "faster", "what", "real",
-               "cpu", "target");
+  std::fprintf(out,
+               "\nRatios from this run (time of the first / time of the second; > 1 means "
+               "the second is faster):\n");
+  std::fprintf(out, "%-34s %-34s %-34s %8s %8s  %s\n", "slower", "faster", "what", "real", "cpu",
+               "target");
   for (const Ratio& r : ratios) {
     std::string b1, b2;
     const auto s = rep.get(r.slow, &b1);
@@ -352,8 +353,8 @@ void print_ratios(const RatioReporter& rep) {
                     real >= r.target ? "met" : "NOT met");
       verdict = buf;
     }
-    std::fprintf(out, "%-34s %-34s %-28s %7.2fx %7.2fx  %s\n", r.slow, r.fast, r.what, real,
-                 cpu, verdict.c_str());
+    std::fprintf(out, "%-34s %-34s %-34s %7.2fx %7.2fx  %s\n", r.slow, r.fast, r.what, real, cpu,
+                 verdict.c_str());
   }
 }
 

@@ -10,6 +10,7 @@
 #include "rdyn/algorithm/coriolis.hpp"
 #include "rdyn/algorithm/crba.hpp"
 #include "rdyn/algorithm/rnea.hpp"
+#include "rdyn/io.hpp"
 #include "rdyn/model.hpp"
 #include "rdyn/symbolic/emit.hpp"
 #include "rdyn/symbolic/expr.hpp"
@@ -117,8 +118,27 @@ constexpr std::string_view kCppKeywords[] = {"alignas",
                                              "wchar_t",
                                              "while",
                                              "xor",
-                                             "xor_eq",
-                                             "std"};
+                                             "xor_eq"};
+
+// Names a namespace must not take because the header or the C/C++ standard headers a user
+// includes beside it declare them at global scope: <cmath> functions and common globals.
+// Macros (NULL, EOF, HUGE_VAL, M_PI, ...) are excluded by is_macro_style.
+constexpr std::string_view kStandardNames[] = {
+    "std",      "abs",     "acos",    "asin",     "atan",      "atan2",   "cbrt",    "ceil",
+    "copysign", "cos",     "cosh",    "erf",      "erfc",      "exp",     "exp2",    "expm1",
+    "fabs",     "floor",   "fma",     "fmax",     "fmin",      "fmod",    "frexp",   "hypot",
+    "isfinite", "isinf",   "isnan",   "ldexp",    "lgamma",    "log",     "log10",   "log1p",
+    "log2",     "modf",    "nan",     "pow",      "remainder", "round",   "signbit", "sin",
+    "sinh",     "sqrt",    "tan",     "tanh",     "tgamma",    "trunc",   "assert",  "errno",
+    "main",     "exit",    "abort",   "malloc",   "free",      "size_t",  "int8_t",  "int16_t",
+    "int32_t",  "int64_t", "uint8_t", "uint16_t", "uint32_t",  "uint64_t"};
+
+// ALL_CAPS names are the convention for macros, which a namespace name must never meet.
+bool is_macro_style(const std::string& name) {
+  for (const char c : name)
+    if (c >= 'a' && c <= 'z') return false;
+  return true;
+}
 
 bool is_ascii_alpha(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
@@ -375,27 +395,45 @@ bool is_valid_identifier(const std::string& name) {
   for (const char c : name)
     if (!is_plain(c)) return false;
   if (name.find("__") != std::string::npos) return false;
-  if (name[0] == '_' && name.size() > 1 && name[1] >= 'A' && name[1] <= 'Z') return false;
+  if (name[0] == '_') return false;
+  if (is_macro_style(name)) return false;
   for (const std::string_view k : kCppKeywords)
+    if (name == k) return false;
+  for (const std::string_view k : kStandardNames)
     if (name == k) return false;
   return true;
 }
 
 std::string sanitize_identifier(const std::string& text) {
+  if (is_valid_identifier(text)) return text;
   std::string out;
-  for (const char c : text) out += is_plain(c) ? c : '_';
-  while (out.find("__") != std::string::npos) out.replace(out.find("__"), 2, "_");
-  if (out.empty() || out == "_") out = "robot";
-  if (out.size() > 100) out.resize(100);
-  if (is_ascii_digit(out[0]) || out[0] == '_') out = "robot_" + out;
-  if (!is_valid_identifier(out)) out += "_";
+  for (const char c : text) {
+    const bool keep = is_ascii_alpha(c) || is_ascii_digit(c);
+    if (keep) out += (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
+    if (!keep && !out.empty() && out.back() != '_') out += '_';
+  }
+  while (!out.empty() && out.back() == '_') out.pop_back();
+  if (out.size() > 64) out.resize(64);
+  // std::string::insert/append rather than operator+: GCC 12 warns falsely (-Wrestrict).
+  if (out.empty()) out = "robot";
+  if (is_ascii_digit(out[0])) out.insert(0, "robot_");
+  // Distinct inputs that read alike ("a-b", "a b", "A_B") get distinct namespaces.
+  out.append("_").append(sha256_hex(text).substr(0, 8));
   return out;
 }
 
 GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& options) {
   if (!is_valid_identifier(options.name)) {
     throw std::invalid_argument("name '" + comment_text(options.name) +
-                                "' is not a valid C++ identifier (or is a keyword)");
+                                "' is not usable as a namespace: it must match "
+                                "[A-Za-z][A-Za-z0-9_]* without '__', contain a lower-case "
+                                "letter, and not be a keyword or a standard-library name");
+  }
+  if (chain.dof() > kMaxGeneratedDof) {
+    throw std::invalid_argument(chain.source + ": the chain has " + std::to_string(chain.dof()) +
+                                " movable joints; urdf2dyn generates code for at most " +
+                                std::to_string(kMaxGeneratedDof) +
+                                " (use the templated algorithms beyond that)");
   }
   const Model<double> model = make_model(chain, options.gravity);
 
@@ -403,10 +441,10 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
   std::string functions;
   for (const FunctionSpec& spec : function_specs()) {
     FunctionStats stats;
-    functions += "\n" + emit_function(spec, model, &stats);
+    functions.append("\n").append(emit_function(spec, model, &stats));
     header.functions.push_back(stats);
   }
-  functions += "\n" + friction_function(chain);
+  functions.append("\n").append(friction_function(chain));
 
   std::ostringstream out;
   out << "// " << options.name << ".hpp: closed-form rigid-body dynamics of a " << chain.dof()

@@ -19,11 +19,12 @@ Eigen::VectorXd probe_configuration(const Chain& chain, int probe) {
   for (int i = 0; i < chain.dof(); ++i) {
     state = state * 6364136223846793005ull + 1442695040888963407ull;  // LCG (Knuth MMIX)
     const double u = static_cast<double>(state >> 11) * 0x1.0p-53;    // [0, 1)
+    // Within the limits, clamped to ±π (rad; or ±π m) so that huge limits cannot overflow.
     const JointLimits& lim = chain.joints[i].limits;
     const bool bounded = lim.has_position_limits && lim.upper > lim.lower;
-    const double lower = bounded ? lim.lower : -3.0;
-    const double upper = bounded ? lim.upper : 3.0;
-    q(i) = lower + u * (upper - lower);
+    const double lower = bounded ? std::max(lim.lower, -M_PI) : -M_PI;
+    const double upper = bounded ? std::min(lim.upper, M_PI) : M_PI;
+    q(i) = upper > lower ? (1.0 - u) * lower + u * upper : 0.5 * (lower + upper);
   }
   return q;
 }
@@ -35,6 +36,11 @@ void check_mass_matrix_regular(const Chain& chain) {
   constexpr int kProbes = 4;
   for (int probe = 0; probe < kProbes; ++probe) {
     Eigen::MatrixXd m = crba(model, probe_configuration(chain, probe));
+    if (!m.allFinite()) {
+      throw ModelError(chain.source +
+                       ": robot: the mass matrix overflows (inertial parameters or distances "
+                       "too large for double precision)");
+    }
     const double scale = std::max(1.0, m.diagonal().cwiseAbs().maxCoeff());
     // Cholesky root to tip, in place; the first vanishing pivot names the joint.
     for (int k = 0; k < m.rows(); ++k) {

@@ -1,9 +1,10 @@
 // URDF front end: urdfdom parses, this file validates and extracts one serial chain.
 //
 // Pipeline: bounded read -> cheap structural guards (size, NUL bytes, nesting depth) -> tinyxml
-// well-formedness and <robot> check -> urdfdom, with its console messages captured -> choose
-// root and tip -> walk the path, folding fixed joints into origins and lumping fixed-joint
-// subtrees into the moving bodies -> final finiteness check -> mass-matrix regularity.
+// well-formedness, <robot> and joint-tree checks -> urdfdom, with its console messages captured
+// -> choose root and tip -> walk the path, folding fixed joints into origins and lumping
+// fixed-joint subtrees into the moving bodies (checking that the results stay finite) ->
+// mass-matrix regularity.
 //
 // Every tree walk here is iterative: a 64 MiB URDF can describe a chain hundreds of thousands of
 // links deep, and recursion that deep would overflow the stack.
@@ -215,9 +216,124 @@ bool nesting_exceeds(std::string_view xml, int limit) {
   return false;
 }
 
+// A joint as the XML names it: urdfdom reads <joint> elements directly under <robot>, and the
+// "link" attributes of their <parent> and <child>.
+struct JointEdge {
+  std::string joint, parent, child;
+};
+
+std::string child_link_attribute(const TiXmlElement& joint, const char* child) {
+  const TiXmlElement* element = joint.FirstChildElement(child);
+  const char* link = element != nullptr ? element->Attribute("link") : nullptr;
+  return link != nullptr ? link : "";
+}
+
+std::vector<JointEdge> joint_edges(const TiXmlElement& robot) {
+  std::vector<JointEdge> edges;
+  for (const TiXmlElement* joint = robot.FirstChildElement("joint"); joint != nullptr;
+       joint = joint->NextSiblingElement("joint")) {
+    const char* name = joint->Attribute("name");
+    JointEdge edge{name != nullptr ? name : "", child_link_attribute(*joint, "parent"),
+                   child_link_attribute(*joint, "child")};
+    // Joints without parent or child are urdfdom's to refuse, with its own message. An empty
+    // joint name is kept: urdfdom accepts it, so its joint must be checked too.
+    if (!edge.parent.empty() && !edge.child.empty()) {
+      edges.push_back(std::move(edge));
+    }
+  }
+  return edges;
+}
+
+// Bounds what urdfdom is handed: it builds and frees the link tree recursively (one stack frame
+// per level when a refused model is destroyed), so a very deep tree would overflow the stack, and
+// a huge number of links costs time and memory for nothing a serial chain needs.
+void check_tree_size(const TiXmlElement& robot,
+                     const std::map<std::string, const JointEdge*>& parent_of,
+                     const std::string& source) {
+  std::size_t links = 0;
+  for (const TiXmlElement* link = robot.FirstChildElement("link"); link != nullptr;
+       link = link->NextSiblingElement("link")) {
+    ++links;
+  }
+  if (links > kMaxLinks) {
+    refuse(source, "robot",
+           "has " + std::to_string(links) + " links, more than the limit of " +
+               std::to_string(kMaxLinks));
+  }
+  // Depth of every link below its root, memoised; the joint graph is a tree by now.
+  std::map<std::string, std::size_t> depth;
+  for (const auto& [child, edge] : parent_of) {
+    std::vector<std::string> walk;
+    std::string link = child;
+    std::size_t base = 0;
+    while (true) {
+      const auto known = depth.find(link);
+      if (known != depth.end()) {
+        base = known->second;
+        break;
+      }
+      const auto parent = parent_of.find(link);
+      if (parent == parent_of.end()) break;  // a root: depth 0
+      walk.push_back(link);
+      link = parent->second->parent;
+    }
+    for (auto l = walk.rbegin(); l != walk.rend(); ++l) {
+      depth[*l] = ++base;
+      if (base > kMaxLinkTreeDepth) {
+        refuse(source, link_element(*l),
+               "lies more than the limit of " + std::to_string(kMaxLinkTreeDepth) +
+                   " joints below its root link");
+      }
+    }
+  }
+}
+
+// urdfdom 3.0 accepts a link that is the child of several joints, a joint that is its own
+// parent, and cycles away from the root; it then builds links that own each other (a leak) and
+// every walk below would assume a tree. So the joint graph is checked here, before urdfdom.
+void check_joint_tree(const TiXmlElement& robot, const std::string& source) {
+  std::map<std::string, const JointEdge*> parent_of;  // child link -> its joint
+  const std::vector<JointEdge> edges = joint_edges(robot);
+  for (const JointEdge& edge : edges) {
+    if (edge.parent == edge.child) {
+      refuse(source, joint_element(edge.joint), "parent and child are the same link");
+    }
+    const auto [it, inserted] = parent_of.emplace(edge.child, &edge);
+    if (!inserted) {
+      refuse(source, link_element(edge.child),
+             "is the child of several joints ('" + it->second->joint + "' and '" + edge.joint +
+                 "'); a URDF must be a tree");
+    }
+  }
+  // With one parent each, what is left is a cycle: walking up from a link must end at a link
+  // without a parent (or at one already known to).
+  std::set<std::string> ends_at_a_root;
+  for (const JointEdge& edge : edges) {
+    std::vector<std::string> walk;  // links, upwards
+    std::set<std::string> on_walk;  // the same, for lookup: chains can be very long
+    for (std::string link = edge.child; ends_at_a_root.count(link) == 0;) {
+      if (!on_walk.insert(link).second) {
+        std::vector<std::string> cycle;
+        for (auto l = std::find(walk.begin(), walk.end(), link); l != walk.end(); ++l) {
+          cycle.push_back(parent_of.at(*l)->joint);
+        }
+        refuse(source, link_element(link),
+               "lies on a cycle of joints (" + join(cycle, ", ") + "); a URDF must be a tree");
+      }
+      walk.push_back(link);
+      const auto parent = parent_of.find(link);
+      if (parent == parent_of.end()) break;
+      link = parent->second->parent;
+    }
+    ends_at_a_root.insert(walk.begin(), walk.end());
+  }
+  check_tree_size(robot, parent_of, source);
+}
+
 // Refuses what is not a well-formed XML document with a <robot> element, before urdfdom sees
-// it, so "not XML" and "not a URDF" get their own messages. tinyxml is the parser urdfdom uses,
-// so both agree on what is well-formed. Returns the robot's name (may be empty).
+// it, so "not XML" and "not a URDF" get their own messages, and refuses joint graphs that are
+// not trees. tinyxml is the parser urdfdom uses, so both agree on what is well-formed. Returns
+// the robot's name (may be empty).
 std::string check_xml(const std::string& xml, const std::string& source) {
   if (xml.size() > kMaxUrdfBytes) {
     refuse(source, "xml",
@@ -254,28 +370,10 @@ std::string check_xml(const std::string& xml, const std::string& source) {
                (top != nullptr ? " (top-level element is <" + std::string(top->Value()) + ">)"
                                : std::string()));
   }
+  check_joint_tree(*robot, source);
   const char* name = robot->Attribute("name");
   return name != nullptr ? name : "";
 }
-
-// Owns a parsed urdfdom model. urdfdom links own their children through shared_ptr, so on the
-// cyclic structures urdfdom 3.0 lets through (refused later by check_tree) ownership is circular
-// and the model would leak. The link map owns every link anyway, so dropping the child edges
-// on the way out is always safe.
-class UrdfModel {
- public:
-  explicit UrdfModel(urdf::ModelInterfaceSharedPtr model) : model_(std::move(model)) {}
-  ~UrdfModel() {
-    for (const auto& [name, link] : model_->links_) link->child_links.clear();
-  }
-  UrdfModel(const UrdfModel&) = delete;
-  UrdfModel& operator=(const UrdfModel&) = delete;
-
-  const urdf::ModelInterface& get() const { return *model_; }
-
- private:
-  const urdf::ModelInterfaceSharedPtr model_;  // never null
-};
 
 urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, const std::string& source,
                                                  const std::string& robot_name) {
@@ -451,41 +549,6 @@ struct Context {
   LinkConstSharedPtr link(const std::string& name) const { return model.getLink(name); }
 };
 
-// urdfdom 3.0 accepts a link that is the child of several joints and cycles away from the
-// root; every walk below assumes a tree, so those are refused first.
-void check_tree(const Context& ctx) {
-  std::map<std::string, JointConstSharedPtr> parent_joint;  // child link -> its joint
-  for (const auto& [name, joint] : ctx.model.joints_) {
-    if (joint->parent_link_name == joint->child_link_name) {
-      refuse(ctx.source, joint_element(name), "parent and child are the same link");
-    }
-    const auto [it, inserted] = parent_joint.emplace(joint->child_link_name, joint);
-    if (!inserted) {
-      refuse(ctx.source, link_element(joint->child_link_name),
-             "is the child of several joints ('" + it->second->name + "' and '" + name +
-                 "'); a URDF must be a tree");
-    }
-  }
-  // With one parent each, what is left to rule out is a cycle: every link must reach the root.
-  std::set<std::string> reaches_root{ctx.model.getRoot()->name};
-  for (const auto& [name, link] : ctx.model.links_) {
-    std::vector<std::string> walk;
-    std::set<std::string> on_walk;
-    for (std::string current = name; reaches_root.count(current) == 0;) {
-      if (!on_walk.insert(current).second) {
-        refuse(ctx.source, link_element(name), "lies on a cycle of joints; a URDF must be a tree");
-      }
-      walk.push_back(current);
-      const auto it = parent_joint.find(current);
-      if (it == parent_joint.end()) {
-        refuse(ctx.source, link_element(current), "is not connected to the root link");
-      }
-      current = it->second->parent_link_name;
-    }
-    reaches_root.insert(walk.begin(), walk.end());
-  }
-}
-
 LinkConstSharedPtr find_link(const Context& ctx, const std::string& name, const std::string& role) {
   LinkConstSharedPtr link = ctx.link(name);
   if (link == nullptr) refuse(ctx.source, link_element(name), role + " link not found");
@@ -650,9 +713,15 @@ Inertia lump(const Context& ctx, const RigidGroup& group) {
     parts.push_back(link_inertia_in_body(*a.link, a.in_body, ctx.source));
   }
   const Inertia body = combine(parts);
+  const std::string element = link_element(group.links.front().link->name);
   if (!std::isfinite(body.mass) || !finite(body.com) || !body.inertia_com.allFinite()) {
-    refuse(ctx.source, link_element(group.links.front().link->name),
-           "lumped inertia of the body is not finite (numbers too large)");
+    refuse(ctx.source, element, "lumped inertia of the body is not finite (numbers too large)");
+  }
+  // The dynamics use the inertia about the body frame's origin, I + m (|c|² E − c cᵀ).
+  if (!std::isfinite(body.mass * body.com.squaredNorm())) {
+    refuse(ctx.source, element,
+           "inertia about the body frame origin is not finite (COM " + vec(body.com) +
+               " too far away)");
   }
   return body;
 }
@@ -702,6 +771,11 @@ JointLimits limits_of(const urdf::Joint& joint, const std::string& source) {
     refuse(source, element,
            "lower limit " + num(in.lower) + " is above upper limit " + num(in.upper));
   }
+  // Consumers sample and scale within the range; an infinite width breaks them all.
+  if (!std::isfinite(in.upper - in.lower)) {
+    refuse(source, element,
+           "limit range " + num(in.lower) + " .. " + num(in.upper) + " is too wide (not finite)");
+  }
   out.has_position_limits = true;
   out.lower = in.lower;
   out.upper = in.upper;
@@ -737,7 +811,6 @@ Joint make_joint(const urdf::Joint& in, const Pose& origin, const std::string& s
 // Chain
 
 Chain extract_chain(const Context& ctx, const ChainOptions& options) {
-  check_tree(ctx);
   Chain chain;
   chain.source = ctx.source;
   chain.root_link = options.root.empty() ? ctx.model.getRoot()->name : options.root;
@@ -801,9 +874,9 @@ Chain load_chain(const std::filesystem::path& path, const ChainOptions& options)
 Chain parse_chain(const std::string& urdf_xml, const std::string& source_name,
                   const ChainOptions& options) {
   const std::string robot_name = check_xml(urdf_xml, source_name);
-  const UrdfModel model(parse_with_urdfdom(urdf_xml, source_name, robot_name));
-  const std::string robot_element = "robot '" + model.get().getName() + "'";
-  const Context ctx{model.get(), source_name, robot_element};
+  const urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(urdf_xml, source_name, robot_name);
+  const std::string robot_element = "robot '" + model->getName() + "'";
+  const Context ctx{*model, source_name, robot_element};
   Chain chain = extract_chain(ctx, options);
   check_mass_matrix_regular(chain);
   return chain;

@@ -162,7 +162,10 @@ const std::vector<BadCase> kBadCases = {
     {"movable_branch.urdf", "joint 'j_side'",
      "revolute joint branches off the chain at link 'l1'; only branches on fixed joints"},
     {"several_parents.urdf", "link 'l2'", "is the child of several joints"},
-    {"cycle.urdf", "link 'a'", "lies on a cycle of joints"},
+    {"cycle.urdf", "link 'b'", "lies on a cycle of joints (ja, jb); a URDF must be a tree"},
+    {"cycle_unnamed_joint.urdf", "link 'l1'", "is the child of several joints ('j1' and '')"},
+    {"limit_range_overflow.urdf", "joint 'j1'", "limit range -1e+308 .. 1e+308 is too wide"},
+    {"com_overflow.urdf", "link 'l1'", "inertia about the body frame origin is not finite"},
     {"self_parent.urdf", "joint 'j2'", "parent and child are the same link"},
     {"lower_above_upper.urdf", "joint 'j1'", "lower limit 1 is above upper limit -1"},
     {"negative_damping.urdf", "joint 'j1'", "damping is negative (-0.5)"},
@@ -479,19 +482,24 @@ TEST(GoodUrdf, LeavesDifferingOnlyByFixedJointsPickTheFirstByName) {
 }
 
 TEST(GoodUrdf, LongFixedChainIsWalkedWithoutRecursion) {
-  // 20000 fixed joints before the only movable one, all folded into its origin.
+  // 20000 fixed joints before the only movable one, all folded into its origin. Written tip
+  // first, so that the first tree walk goes all the way up.
   const TempDir dir;
   constexpr int kLinks = 20000;
-  std::string text = "<robot name=\"long_fixed\"><link name=\"f0\"/>\n";
+  std::vector<std::string> elements;
   for (int i = 1; i <= kLinks; ++i) {
-    text += "<link name=\"" + numbered("f", i) + "\"/><joint name=\"" + numbered("fj", i) +
-            "\" type=\"fixed\"><parent link=\"" + numbered("f", i - 1) + "\"/><child link=\"" +
-            numbered("f", i) + "\"/><origin xyz=\"0 0 0.5\"/></joint>\n";
+    elements.push_back("<link name=\"" + numbered("f", i) + "\"/><joint name=\"" +
+                       numbered("fj", i) + "\" type=\"fixed\"><parent link=\"" +
+                       numbered("f", i - 1) + "\"/><child link=\"" + numbered("f", i) +
+                       "\"/><origin xyz=\"0 0 0.5\"/></joint>\n");
   }
+  std::string text = "<robot name=\"long_fixed\">\n";
   text += link_xml("arm") + joint_xml("j", "revolute", numbered("f", kLinks), "arm");
-  text += "</robot>";
+  for (auto e = elements.rbegin(); e != elements.rend(); ++e) text += *e;
+  text += "<link name=\"f0\"/></robot>";
   const rdyn::Chain chain = rdyn::load_chain(dir.write("long_fixed.urdf", text));
   ASSERT_EQ(chain.dof(), 1);
+  EXPECT_EQ(chain.root_link, "f0");
   EXPECT_EQ(chain.joints[0].origin.translation.z(), 0.5 * kLinks);  // exact: multiples of 0.5
 }
 

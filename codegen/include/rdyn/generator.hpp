@@ -26,6 +26,11 @@ namespace rdyn {
 
 inline constexpr const char* kGeneratorVersion = "0.1.0";
 
+// Largest chain urdf2dyn generates code for. Generated size grows about as n² (the Coriolis
+// matrix dominates): 100 joints take seconds and a few hundred MB, 500 would take minutes and
+// several GB (docs/robustness.md). Longer chains run on the templated algorithms.
+inline constexpr int kMaxGeneratedDof = 100;
+
 struct GeneratorOptions {
   // Namespace of the generated code and stem of the header; must match [A-Za-z_][A-Za-z0-9_]*
   // and not be a C++ keyword (see is_valid_identifier).
@@ -54,7 +59,8 @@ struct GeneratedHeader {
   std::vector<FunctionStats> functions;
 };
 
-// Throws std::invalid_argument for an invalid options.name.
+// Throws std::invalid_argument for an invalid options.name or a chain longer than
+// kMaxGeneratedDof.
 GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& options);
 
 // True for a C++ identifier that is not a keyword and not reserved (no leading underscore +

@@ -15,9 +15,11 @@
 // Also refused: files larger than kMaxUrdfBytes (checked before reading), directories and other
 // non-regular files, NUL bytes, XML nested more than 256 levels deep (tinyxml would overflow the
 // stack), links with several parent joints or on a cycle (urdfdom 3.0 lets those through),
-// lower limit above upper, negative velocity/effort limits, damping or friction, a massless link
-// with a non-zero inertia tensor, more than kMaxChainDof movable joints, and numbers that become
-// non-finite while folding and lumping (urdfdom itself refuses "nan" and "inf" in the text).
+// a joint whose parent is its child, lower limit above upper or a limit range whose width
+// overflows, negative velocity/effort limits, damping or friction, a massless link with a
+// non-zero inertia tensor, more than kMaxChainDof movable joints, and numbers that become
+// non-finite while folding and lumping, including a body's inertia about its frame origin
+// (urdfdom itself refuses "nan" and "inf" in the text).
 //
 // Chain selection: the path from root to tip. Links hanging on a moving body through fixed
 // joints are lumped into it; a movable joint branching off a moving body is refused. Everything
@@ -65,6 +67,11 @@ inline constexpr std::uintmax_t kMaxUrdfBytes = 64u * 1024u * 1024u;
 
 // Most movable joints a chain may have (M(q) checks and code generation are O(n²) or worse).
 inline constexpr int kMaxChainDof = 512;
+
+// Most <link> elements, and most joints between a link and its root, accepted in a URDF:
+// checked on the XML before urdfdom builds (and recursively frees) its link tree.
+inline constexpr std::size_t kMaxLinks = 200000;
+inline constexpr std::size_t kMaxLinkTreeDepth = 50000;
 
 // Rotation and axis entries this close to 0 or ±1 are snapped to exactly 0 or ±1.
 inline constexpr double kRotationSnapTolerance = 1e-12;

@@ -1,0 +1,131 @@
+// The paper scenario (scenarios/paper.yaml: 10 s, 1 ms control, RK4 at 1 ms, Table 2 gains,
+// pulse and noise) end to end, with three dynamics back ends for plant and controller:
+//   Simulate_Generated  the compiled-in urdf2dyn code (the default path),
+//   Simulate_Templated  rdyn's templated double algorithms (CRBA + RNEA),
+//   Simulate_Kdl        KDL ChainDynParam: JntToMass + JntToCoriolis + JntToGravity,
+// all through the same fopid::simulate loop (KDL behind the RobotDynamics interface), and the
+// cost of building the fractional operators (soe kernels) once per (λ, μ).
+//   build/bin/bench_simulator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <kdl/chaindynparam.hpp>
+#include <kdl_parser/kdl_parser.hpp>
+#include <memory>
+#include <stdexcept>
+
+#include "fopid/simulator.hpp"
+#include "rdyn/urdf_chain.hpp"
+
+namespace {
+
+// KDL behind the simulator's interface (not thread-safe: KDL solvers keep scratch state).
+class KdlDynamics final : public fopid::RobotDynamics {
+ public:
+  KdlDynamics(const std::string& urdf, const fopid::DynamicsInfo& info) : info_(info) {
+    info_.implementation = "kdl";
+    const rdyn::Chain c = rdyn::load_chain(urdf);
+    KDL::Tree tree;
+    if (!kdl_parser::treeFromUrdfModel(*urdf::parseURDFFile(urdf), tree) ||
+        !tree.getChain(c.root_link, c.tip_link, chain_)) {
+      throw std::runtime_error("KDL cannot load " + urdf);
+    }
+    dyn_ = std::make_unique<KDL::ChainDynParam>(chain_, KDL::Vector(0, 0, -9.81));
+    const unsigned n = chain_.getNrOfJoints();
+    q_.resize(n);
+    qd_.resize(n);
+    c_.resize(n);
+    g_.resize(n);
+    m_.resize(n);
+  }
+
+  const fopid::DynamicsInfo& info() const override { return info_; }
+
+  void mass_and_bias(const fopid::JointVector& q, const fopid::JointVector& qd,
+                     fopid::JointMatrix& M, fopid::JointVector& b) const override {
+    q_.data = q;
+    qd_.data = qd;
+    dyn_->JntToMass(q_, m_);
+    dyn_->JntToCoriolis(q_, qd_, c_);
+    dyn_->JntToGravity(q_, g_);
+    M = m_.data;
+    b = c_.data + g_.data;
+  }
+
+  void inverse_dynamics(const fopid::JointVector& q, const fopid::JointVector& qd,
+                        const fopid::JointVector& qdd, fopid::JointVector& tau) const override {
+    fopid::JointMatrix M;
+    fopid::JointVector b;
+    mass_and_bias(q, qd, M, b);
+    tau = M * qdd + b;
+  }
+
+ private:
+  fopid::DynamicsInfo info_;
+  KDL::Chain chain_;
+  std::unique_ptr<KDL::ChainDynParam> dyn_;
+  mutable KDL::JntArray q_, qd_, c_, g_;
+  mutable KDL::JntSpaceInertiaMatrix m_;
+};
+
+const std::string kPaper = std::string(FOPID_SOURCE_DIR) + "/scenarios/paper.yaml";
+
+fopid::Scenario load(bool generated) {
+  fopid::LoadOptions o;
+  o.dynamics.allow_generated = generated;
+  return fopid::load_scenario(kPaper, o);
+}
+
+void run(benchmark::State& state, const fopid::Scenario& sc) {
+  const fopid::OperatorBank bank = fopid::OperatorBank::build(sc.gains, sc.operators);
+  double itae = 0.0;
+  for (auto _ : state) {
+    const fopid::SimulationResult r = fopid::simulate(sc, sc.gains, {.operators = &bank});
+    benchmark::DoNotOptimize(r.metrics.itae);  // const overload: input-only constraint
+    itae = r.metrics.itae;
+  }
+  const fopid::SimulationResult check = fopid::simulate(sc, sc.gains, {.operators = &bank});
+  state.counters["itae"] = benchmark::Counter(itae);
+  state.counters["diverged"] = benchmark::Counter(check.metrics.diverged ? 1.0 : 0.0);
+  state.SetLabel(sc.model->info().implementation);
+}
+
+void Simulate_Generated(benchmark::State& state) {
+  run(state, load(true));
+}
+
+void Simulate_Templated(benchmark::State& state) {
+  run(state, load(false));
+}
+
+void Simulate_Kdl(benchmark::State& state) {
+  fopid::Scenario sc = load(true);
+  const auto kdl = std::make_shared<KdlDynamics>(sc.model_path.string(), sc.model->info());
+  sc.model = kdl;
+  sc.plant = kdl;
+  run(state, sc);
+}
+
+void Simulate_Generated_IncludingOperatorBuild(benchmark::State& state) {
+  const fopid::Scenario sc = load(true);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(fopid::simulate(sc, sc.gains).metrics.itae);
+  }
+}
+
+void OperatorBank_Build(benchmark::State& state) {
+  const fopid::Scenario sc = load(true);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(fopid::OperatorBank::build(sc.gains, sc.operators));
+  }
+}
+
+}  // namespace
+
+BENCHMARK(Simulate_Generated)->Unit(benchmark::kMillisecond);
+BENCHMARK(Simulate_Templated)->Unit(benchmark::kMillisecond);
+BENCHMARK(Simulate_Kdl)->Unit(benchmark::kMillisecond);
+BENCHMARK(Simulate_Generated_IncludingOperatorBuild)->Unit(benchmark::kMillisecond);
+BENCHMARK(OperatorBank_Build)->Unit(benchmark::kMillisecond);
+
+BENCHMARK_MAIN();

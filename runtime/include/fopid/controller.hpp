@@ -1,0 +1,100 @@
+// The FOPID computed-torque controller of Rezali et al. (2023), eqs. (11)–(12):
+//   τ = M̂(q)(q̈_d + kp e + ki I^λ e + kd D^μ e) + N̂(q, q̇),  N̂ = Ĉ q̇ + Ĝ + F̂,  e = q_d − q,  (12)
+// where M̂, N̂ are the controller's model (which may differ from the plant's) evaluated at the
+// measured state, and I^λ, D^μ are the fractional operators of fopid/fractional.hpp.
+//
+// What it is for
+//   `FopidLaw` is the outer loop (eq. (11)): per joint an I^λ operator on e and a D^μ operator,
+//   by default computed from the measured velocity error ė (D^μ e = I^(1−μ) ė for μ < 1, ė for
+//   μ = 1, Caputo by construction; see docs/fractional.md), advanced once per control step.
+//   `computed_torque` closes eq. (12) with the model. λ = μ = 1 is exactly the integer PID
+//   (trapezoidal integral, D e = ė).
+//
+// Usage
+//   const fopid::OperatorBank bank = fopid::OperatorBank::build(gains, options);  // ~10 ms/order
+//   fopid::FopidLaw law(gains, bank);            // cheap: copies the prototypes
+//   law.step(ref_sample, q_meas, qd_meas, v);     // v = q̈_d + kp e + ki I^λ e + kd D^μ e
+//   fopid::computed_torque(*model, q_meas, qd_meas, v, friction_scale, tau);
+//
+// The bank is immutable and can be shared between threads and runs; a FopidLaw holds the
+// operators' state of one run. Gains are per joint (Gains::uniform for the paper's scalars).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fopid/dynamics.hpp"
+#include "fopid/fractional.hpp"
+#include "fopid/trajectory.hpp"
+
+namespace fopid {
+
+// FOPID gains (eq. (11)), one entry per joint.
+struct Gains {
+  JointVector kp;      // 1/s²
+  JointVector ki;      // 1/s^(2+λ)
+  JointVector kd;      // 1/s^(2−μ)
+  JointVector lambda;  // integral order λ ∈ (0, 1]
+  JointVector mu;      // derivative order μ ∈ (0, 2)
+
+  static Gains uniform(int dof, double kp, double ki, double kd, double lambda, double mu);
+  int dof() const { return static_cast<int>(kp.size()); }
+};
+
+// Throws std::invalid_argument naming the gain if sizes differ from dof, or a value is not
+// finite, or λ ∉ (0, 1], μ ∉ (0, 2).
+void validate(const Gains& gains, int dof);
+
+// How the fractional operators are realised.
+struct OperatorOptions {
+  Method method = Method::kSoe;                 // "soe", "direct", "gl", "oustaloup", ...
+  Definition definition = Definition::kCaputo;  // of D^μ when fed the signal e
+  DerivativeInput derivative_input = DerivativeInput::kVelocity;  // D^μ e from ė (default) or e
+  double control_period = 1e-3;                                   // s, the operators' step h
+  double horizon = 10.0;                                          // s, soe kernel accuracy horizon
+  double epsilon = 1e-10;                                         // soe relative kernel accuracy
+};
+
+// One I^λ and one D^μ prototype per joint (operators of equal order are built once).
+class OperatorBank {
+ public:
+  static OperatorBank build(const Gains& gains, const OperatorOptions& options);
+  // True if built for these orders and options (the bank can then be reused).
+  bool matches(const Gains& gains, const OperatorOptions& options) const;
+
+  const std::vector<FractionalOperator>& integrals() const { return integrals_; }
+  const std::vector<FractionalOperator>& derivatives() const { return derivatives_; }
+  const OperatorOptions& options() const { return options_; }
+
+ private:
+  OperatorOptions options_;
+  JointVector lambda_, mu_;
+  std::vector<FractionalOperator> integrals_, derivatives_;
+};
+
+// Eq. (11) with its state (the operators' memory).
+class FopidLaw {
+ public:
+  FopidLaw(const Gains& gains, const OperatorBank& bank);
+
+  // One control step at the next sample time: returns v = q̈_d + kp e + ki I^λ e + kd D^μ e
+  // with e = q_d − q_measured, ė = q̇_d − q̇_measured.
+  void step(const ReferenceSample& reference, const JointVector& q_measured,
+            const JointVector& qd_measured, JointVector& v);
+
+ private:
+  Gains gains_;
+  bool velocity_input_;
+  std::vector<FractionalOperator> integrals_, derivatives_;
+};
+
+// τ = M̂(q) v + Ĉ(q, q̇) q̇ + Ĝ(q) + F̂(q̇) (eq. (12)) with `model`; friction_scale < 0 leaves
+// F̂ out, 0 uses the exact sign, > 0 the tanh smoothing (rad/s).
+void computed_torque(const RobotDynamics& model, const JointVector& q, const JointVector& qd,
+                     const JointVector& v, double friction_scale, JointVector& tau);
+
+// τ = clamp(τ_cmd, −limit, limit) per joint (eq. (23)); a limit <= 0 or inf means none.
+// NaN commands become 0 (the run is then flagged diverged by the simulator).
+void saturate(const JointVector& tau_commanded, const JointVector& limit, JointVector& tau);
+
+}  // namespace fopid

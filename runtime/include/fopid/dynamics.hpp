@@ -1,0 +1,183 @@
+// Robot dynamics as the simulator and the controller see them: eq. (1) of Rezali et al. (2023),
+//   M(q) q̈ + C(q, q̇) q̇ + G(q) + F(q̇) = τ + τ_d.
+//
+// What it is for
+//   `RobotDynamics` is an immutable interface (dof, names, limits, M and C q̇ + G in one call,
+//   friction, inverse dynamics). Two implementations:
+//     * GeneratedDynamics<Robot>: wraps a urdf2dyn header (straight-line closed form; fastest).
+//       Every URDF in the repository's models/ is generated and compiled in at build time
+//       (runtime/simulator.cmake) and registered under its file stem and SHA-256.
+//     * the templated `double` algorithms (rdyn::crba, rdyn::bias_torque) on an rdyn::Model
+//       loaded at run time (any URDF; make_templated_dynamics).
+//   make_dynamics(path) returns the compiled-in one when the file's stem and SHA-256 match a
+//   registered model, else the templated one (with a note that the generated path is faster).
+//
+// Usage
+//   std::shared_ptr<const fopid::RobotDynamics> robot = fopid::make_dynamics("models/x.urdf");
+//   fopid::JointVector q = ..., qd = ...;  fopid::JointMatrix M;  fopid::JointVector b;
+//   robot->mass_and_bias(q, qd, M, b);     // M(q), C(q, q̇) q̇ + G(q)
+//
+// Vectors and matrices are Eigen fixed-max-size types (at most kMaxDof joints): no heap use in
+// the hot path of the generated implementation. M is symmetric, so its storage order does not
+// matter. Objects are immutable after construction: share them freely between threads.
+#pragma once
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <iosfwd>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "rdyn/chain.hpp"
+
+namespace fopid {
+
+// Most joints the simulator handles (fixed-max-size storage).
+inline constexpr int kMaxDof = 10;
+
+using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxDof, 1>;
+using JointMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxDof, kMaxDof>;
+
+// Descriptive data of a model, SI units; limits of 0 mean "not given" (as in URDF).
+struct DynamicsInfo {
+  std::string source;                          // file or name it was built from, for messages
+  std::string implementation;                  // "generated" or "templated"
+  std::vector<std::string> joint_names;        // root to tip
+  JointVector position_lower, position_upper;  // rad (m); ±inf for continuous joints
+  JointVector velocity_limit;                  // rad/s (m/s)
+  JointVector effort_limit;                    // N·m (N), eq. (23) for the default model
+  JointVector damping;                         // viscous friction, N·m·s/rad
+  JointVector coulomb;                         // Coulomb friction, N·m
+};
+
+class RobotDynamics {
+ public:
+  virtual ~RobotDynamics() = default;
+
+  int dof() const { return static_cast<int>(info().joint_names.size()); }
+  virtual const DynamicsInfo& info() const = 0;
+
+  // M(q) (n×n, kg·m²) and b = C(q, q̇) q̇ + G(q) (n, N·m). Friction is not included.
+  virtual void mass_and_bias(const JointVector& q, const JointVector& qd, JointMatrix& M,
+                             JointVector& b) const = 0;
+
+  // τ = M(q) q̈ + C(q, q̇) q̇ + G(q), N·m; friction not included.
+  virtual void inverse_dynamics(const JointVector& q, const JointVector& qd, const JointVector& qdd,
+                                JointVector& tau) const = 0;
+
+  // F(q̇) = damping q̇ + coulomb sign(q̇), N·m; velocity_scale > 0 (rad/s) smooths sign to
+  // tanh(q̇ / velocity_scale).
+  void friction(const JointVector& qd, double velocity_scale, JointVector& f) const;
+};
+
+using DynamicsPtr = std::shared_ptr<const RobotDynamics>;
+
+// Adaptor over a urdf2dyn header. `Robot` forwards to the generated namespace; define it with
+// FOPID_DEFINE_GENERATED_ROBOT(MyRobot, my_namespace) after including the generated header.
+template <class Robot>
+class GeneratedDynamics final : public RobotDynamics {
+ public:
+  static_assert(Robot::kDof <= kMaxDof, "model has more joints than fopid::kMaxDof");
+
+  explicit GeneratedDynamics(std::string source) {
+    info_.source = std::move(source);
+    info_.implementation = "generated";
+    const int n = Robot::kDof;
+    for (JointVector* v : {&info_.position_lower, &info_.position_upper, &info_.velocity_limit,
+                           &info_.effort_limit, &info_.damping, &info_.coulomb}) {
+      v->resize(n);
+    }
+    for (int i = 0; i < n; ++i) {
+      info_.joint_names.emplace_back(Robot::kJointNames[i]);
+      info_.position_lower(i) = Robot::kPositionLower[i];
+      info_.position_upper(i) = Robot::kPositionUpper[i];
+      info_.velocity_limit(i) = Robot::kVelocityLimit[i];
+      info_.effort_limit(i) = Robot::kEffortLimit[i];
+      info_.damping(i) = Robot::kDamping[i];
+      info_.coulomb(i) = Robot::kCoulomb[i];
+    }
+  }
+
+  const DynamicsInfo& info() const override { return info_; }
+
+  void mass_and_bias(const JointVector& q, const JointVector& qd, JointMatrix& M,
+                     JointVector& b) const override {
+    M.resize(Robot::kDof, Robot::kDof);
+    b.resize(Robot::kDof);
+    Robot::mass_matrix_and_bias(q.data(), qd.data(), M.data(), b.data());
+  }
+
+  void inverse_dynamics(const JointVector& q, const JointVector& qd, const JointVector& qdd,
+                        JointVector& tau) const override {
+    tau.resize(Robot::kDof);
+    Robot::inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data());
+  }
+
+ private:
+  DynamicsInfo info_;
+};
+
+// Defines struct `traits` forwarding to the urdf2dyn namespace `ns` (for GeneratedDynamics).
+#define FOPID_DEFINE_GENERATED_ROBOT(traits, ns)                                                \
+  struct traits {                                                                               \
+    static constexpr int kDof = ns::kDof;                                                       \
+    static constexpr const auto& kJointNames = ns::kJointNames;                                 \
+    static constexpr const auto& kPositionLower = ns::kPositionLower;                           \
+    static constexpr const auto& kPositionUpper = ns::kPositionUpper;                           \
+    static constexpr const auto& kVelocityLimit = ns::kVelocityLimit;                           \
+    static constexpr const auto& kEffortLimit = ns::kEffortLimit;                               \
+    static constexpr const auto& kDamping = ns::kDamping;                                       \
+    static constexpr const auto& kCoulomb = ns::kCoulomb;                                       \
+    static void mass_matrix_and_bias(const double* q, const double* qd, double* M, double* b) { \
+      ns::mass_matrix_and_bias(q, qd, M, b);                                                    \
+    }                                                                                           \
+    static void inverse_dynamics(const double* q, const double* qd, const double* qdd,          \
+                                 double* tau) {                                                 \
+      ns::inverse_dynamics(q, qd, qdd, tau);                                                    \
+    }                                                                                           \
+  }
+
+// The templated double algorithms on `chain` (gravity −9.81 m/s² along root z). Throws
+// rdyn::ModelError if the chain has more than kMaxDof joints.
+DynamicsPtr make_templated_dynamics(const rdyn::Chain& chain);
+
+// Plant/model mismatch (scenario key `mismatch`): the plant's chain is modified, the controller
+// keeps the nominal model.
+struct PlantMismatch {
+  double payload_mass = 0.0;  // kg, a point mass rigidly attached at the tool (tip) frame
+  Eigen::Vector3d payload_com = Eigen::Vector3d::Zero();  // m, in the tip (tool) frame
+  std::vector<double> link_mass_scale;  // per body, empty = all 1; scales mass and inertia
+                                        // tensor, COM unchanged (e.g. 1.2 = +20 %)
+
+  bool any() const;
+};
+
+// `chain` with the payload lumped into its last body and the link masses scaled. Throws
+// std::invalid_argument on a negative mass, a non-positive scale or a size mismatch.
+rdyn::Chain apply_mismatch(const rdyn::Chain& chain, const PlantMismatch& mismatch);
+
+// A model compiled in at build time (one per URDF in models/).
+struct CompiledModel {
+  const char* stem;    // file stem, e.g. "fanuc_m710ic70"
+  const char* sha256;  // lower-case hex SHA-256 of the URDF file it was generated from
+  DynamicsPtr (*make)(const std::string& source);
+};
+
+// Every compiled-in model (generated registry, sorted by stem).
+std::span<const CompiledModel> compiled_models();
+
+struct DynamicsOptions {
+  bool allow_generated = true;    // false forces the templated path
+  std::ostream* notes = nullptr;  // where the "generated path is faster" note goes; null =
+                                  // silent (the fopid command passes std::cerr)
+};
+
+// The compiled-in dynamics when the file's stem and SHA-256 match a registered model, else the
+// templated algorithms on the loaded chain. Throws rdyn::ModelError (bad URDF) or
+// std::runtime_error (unreadable file).
+DynamicsPtr make_dynamics(const std::filesystem::path& urdf, const DynamicsOptions& options = {});
+
+}  // namespace fopid

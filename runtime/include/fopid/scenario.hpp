@@ -1,0 +1,93 @@
+// A simulation scenario: robot model, reference, gains, operators, disturbances, noise, step
+// sizes, mismatch — everything a run needs, loaded from YAML (see scenarios/README.md for the
+// keys, their units and defaults; scenarios/paper.yaml for the paper's section 4).
+//
+// What it is for
+//   `Scenario` is an immutable value once loaded: the model files are resolved and loaded
+//   (compiled-in dynamics when available), the reference is built, every number validated.
+//   simulate() (simulator.hpp) only reads it, so one Scenario serves many concurrent runs.
+//
+// Usage
+//   const fopid::Scenario scenario = fopid::load_scenario("scenarios/paper.yaml");
+//   const fopid::SimulationResult r = fopid::simulate(scenario, scenario.gains);
+//
+// Errors: every refusal throws ScenarioError whose message is "file:line:column: key: reason"
+// (line and column 1-based, from yaml-cpp's Mark) — unknown keys, wrong types, NaN/inf, step
+// sizes that are not positive or where the RK4 step does not divide the control period, T_f <= 0,
+// λ ∉ (0, 1], μ ∉ (0, 2), limits <= 0, noise windows outside [0, horizon], unknown operator
+// methods or definitions, vectors of the wrong length, unreadable or invalid models.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fopid/controller.hpp"
+#include "fopid/disturbance.hpp"
+#include "fopid/dynamics.hpp"
+#include "fopid/trajectory.hpp"
+
+namespace fopid {
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct FrictionOptions {
+  bool plant = true;             // the plant has the model's friction F(q̇)
+  bool compensate = true;        // the controller's N̂ includes F̂ (same smoothing)
+  double velocity_scale = 1e-2;  // rad/s; sign(q̇) ≈ tanh(q̇ / scale), keeps RK4 accurate
+};
+
+struct DivergenceOptions {
+  double error_bound = 10.0;  // rad; |e_i| beyond it stops the run
+  double penalty = 1e6;       // cost of a diverged run (× (2 − t_stop / horizon))
+};
+
+struct Scenario {
+  std::string name;                  // file stem unless given
+  std::filesystem::path source;      // the YAML file ("" if parsed from text)
+  std::filesystem::path model_path;  // resolved URDF
+  DynamicsPtr model;                 // the controller's (nominal) model
+  DynamicsPtr plant;                 // the simulated robot (== model without mismatch)
+  Reference reference;
+  JointVector initial_offset;      // q(0) = q_d(0) + offset, rad
+  JointVector initial_velocity;    // q̇(0), rad/s
+  JointVector effort_limit;        // N·m, saturation of eq. (23) (model's or overridden)
+  JointVector armature;            // kg·m², reflected rotor inertia added to the diagonal
+                                   // of M in both plant and controller model (default 0)
+  Gains gains;                     // default gains (Table 2 for the paper)
+  OperatorOptions operators;       // method, definition, step, horizon, ε
+  double horizon = 10.0;           // s, simulated time
+  double control_period = 1e-3;    // s, controller rate and zero-order hold
+  double integration_step = 1e-3;  // s, RK4 step; divides control_period
+  FrictionOptions friction;
+  std::vector<TorqueDisturbance> disturbances;
+  std::vector<SensorNoise> noise;
+  std::uint64_t seed = 1;
+  PlantMismatch mismatch;
+  DivergenceOptions divergence;
+  int output_decimation = 10;      // trajectory.csv keeps every n-th control sample
+  std::vector<std::string> notes;  // remarks made while loading (e.g. model path chosen)
+
+  int dof() const { return model ? model->dof() : 0; }
+};
+
+struct LoadOptions {
+  DynamicsOptions dynamics;          // generated vs templated, where notes go
+  std::filesystem::path models_dir;  // fallback folder for `model:`; empty = the
+                                     // repository's models/ (next to scenarios/)
+};
+
+Scenario load_scenario(const std::filesystem::path& path, const LoadOptions& options = {});
+// From YAML text; relative model paths are resolved against `base_dir`.
+Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
+                        const std::filesystem::path& base_dir, const LoadOptions& options = {});
+
+// Validation shared by the loader and simulate(): throws ScenarioError (without a position).
+void validate(const Scenario& scenario);
+
+}  // namespace fopid

@@ -1,0 +1,151 @@
+// FOPID law (eq. (11)) and computed torque (eq. (12)).
+#include "fopid/controller.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace fopid {
+
+Gains Gains::uniform(int dof, double kp, double ki, double kd, double lambda, double mu) {
+  Gains g;
+  g.kp = JointVector::Constant(dof, kp);
+  g.ki = JointVector::Constant(dof, ki);
+  g.kd = JointVector::Constant(dof, kd);
+  g.lambda = JointVector::Constant(dof, lambda);
+  g.mu = JointVector::Constant(dof, mu);
+  return g;
+}
+
+void validate(const Gains& gains, int dof) {
+  const std::pair<const char*, const JointVector*> all[] = {{"kp", &gains.kp},
+                                                            {"ki", &gains.ki},
+                                                            {"kd", &gains.kd},
+                                                            {"lambda", &gains.lambda},
+                                                            {"mu", &gains.mu}};
+  for (const auto& [name, v] : all) {
+    if (v->size() != dof) {
+      throw std::invalid_argument(std::string(name) + ": needs " + std::to_string(dof) +
+                                  " values, got " + std::to_string(v->size()));
+    }
+    if (!v->allFinite()) throw std::invalid_argument(std::string(name) + ": not finite");
+  }
+  for (int i = 0; i < dof; ++i) {
+    if (!(gains.lambda(i) > 0.0 && gains.lambda(i) <= 1.0)) {
+      throw std::invalid_argument("lambda: must be in (0, 1], got " +
+                                  std::to_string(gains.lambda(i)));
+    }
+    if (!(gains.mu(i) > 0.0 && gains.mu(i) < 2.0)) {
+      throw std::invalid_argument("mu: must be in (0, 2), got " + std::to_string(gains.mu(i)));
+    }
+  }
+}
+
+namespace {
+
+OperatorSpec integral_spec(double lambda, const OperatorOptions& o) {
+  return {.kind = OperatorKind::kIntegral,
+          .order = lambda,
+          .method = o.method,
+          .step = o.control_period,
+          .horizon = o.horizon,
+          .epsilon = o.epsilon};
+}
+
+FractionalOperator make_derivative(double mu, const OperatorOptions& o) {
+  if (o.derivative_input == DerivativeInput::kVelocity) {
+    if (o.definition != Definition::kCaputo) {
+      throw std::invalid_argument(
+          "definition: the velocity-input derivative is Caputo by construction; use "
+          "derivative_input: signal for riemann-liouville");
+    }
+    return make_velocity_derivative(mu, o.method, o.control_period, o.horizon, o.epsilon);
+  }
+  return make_operator({.kind = OperatorKind::kDerivative,
+                        .order = mu,
+                        .method = o.method,
+                        .step = o.control_period,
+                        .horizon = o.horizon,
+                        .epsilon = o.epsilon,
+                        .definition = o.definition,
+                        .input = DerivativeInput::kSignal});
+}
+
+// Index of the first joint j < i with the same value, or -1.
+int same_as_earlier(const JointVector& v, int i) {
+  for (int j = 0; j < i; ++j) {
+    if (v(j) == v(i)) return j;
+  }
+  return -1;
+}
+
+}  // namespace
+
+OperatorBank OperatorBank::build(const Gains& gains, const OperatorOptions& options) {
+  validate(gains, gains.dof());
+  OperatorBank bank;
+  bank.options_ = options;
+  bank.lambda_ = gains.lambda;
+  bank.mu_ = gains.mu;
+  for (int i = 0; i < gains.dof(); ++i) {
+    const int li = same_as_earlier(gains.lambda, i);
+    bank.integrals_.push_back(li >= 0 ? bank.integrals_[li]
+                                      : make_operator(integral_spec(gains.lambda(i), options)));
+    const int mi = same_as_earlier(gains.mu, i);
+    bank.derivatives_.push_back(mi >= 0 ? bank.derivatives_[mi]
+                                        : make_derivative(gains.mu(i), options));
+  }
+  return bank;
+}
+
+bool OperatorBank::matches(const Gains& gains, const OperatorOptions& o) const {
+  return gains.lambda.size() == lambda_.size() && gains.lambda == lambda_ && gains.mu == mu_ &&
+         o.method == options_.method && o.definition == options_.definition &&
+         o.derivative_input == options_.derivative_input &&
+         o.control_period == options_.control_period && o.horizon == options_.horizon &&
+         o.epsilon == options_.epsilon;
+}
+
+FopidLaw::FopidLaw(const Gains& gains, const OperatorBank& bank)
+    : gains_(gains),
+      velocity_input_(bank.options().derivative_input == DerivativeInput::kVelocity),
+      integrals_(bank.integrals()),
+      derivatives_(bank.derivatives()) {}
+
+void FopidLaw::step(const ReferenceSample& reference, const JointVector& q_measured,
+                    const JointVector& qd_measured, JointVector& v) {
+  const int n = gains_.dof();
+  v.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double e = reference.position(i) - q_measured(i);
+    const double e_dot = reference.velocity(i) - qd_measured(i);
+    const double integral = integrals_[i].step(e);                                // I^λ e
+    const double derivative = derivatives_[i].step(velocity_input_ ? e_dot : e);  // D^μ e
+    v(i) = reference.acceleration(i) + gains_.kp(i) * e + gains_.ki(i) * integral +
+           gains_.kd(i) * derivative;  // eq. (11), u = −(v − q̈_d)
+  }
+}
+
+void computed_torque(const RobotDynamics& model, const JointVector& q, const JointVector& qd,
+                     const JointVector& v, double friction_scale, JointVector& tau) {
+  JointMatrix M;
+  JointVector b;
+  model.mass_and_bias(q, qd, M, b);
+  tau.noalias() = M * v;
+  tau += b;
+  if (friction_scale >= 0.0) {
+    JointVector f;
+    model.friction(qd, friction_scale, f);
+    tau += f;
+  }
+}
+
+void saturate(const JointVector& tau_commanded, const JointVector& limit, JointVector& tau) {
+  tau.resize(tau_commanded.size());
+  for (int i = 0; i < tau.size(); ++i) {
+    const double c = std::isnan(tau_commanded(i)) ? 0.0 : tau_commanded(i);
+    const double l = limit(i);
+    tau(i) = (l > 0.0 && std::isfinite(l)) ? std::clamp(c, -l, l) : c;
+  }
+}
+
+}  // namespace fopid

@@ -1,0 +1,148 @@
+// RobotDynamics: shared friction, the templated implementation, mismatch and make_dynamics.
+#include "fopid/dynamics.hpp"
+
+#include <cmath>
+#include <limits>
+#include <ostream>
+#include <stdexcept>
+#include <utility>
+
+#include "rdyn/algorithm/crba.hpp"
+#include "rdyn/algorithm/rnea.hpp"
+#include "rdyn/io.hpp"
+#include "rdyn/model.hpp"
+#include "rdyn/urdf_chain.hpp"
+
+namespace fopid {
+
+void RobotDynamics::friction(const JointVector& qd, double velocity_scale, JointVector& f) const {
+  const DynamicsInfo& m = info();
+  const int n = dof();
+  f.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double sign = velocity_scale > 0.0 ? std::tanh(qd(i) / velocity_scale)
+                                             : (qd(i) > 0.0 ? 1.0 : (qd(i) < 0.0 ? -1.0 : 0.0));
+    f(i) = m.damping(i) * qd(i) + m.coulomb(i) * sign;
+  }
+}
+
+namespace {
+
+// The templated double algorithms of codegen (dynamic-size Eigen inside; the slow path).
+class TemplatedDynamics final : public RobotDynamics {
+ public:
+  explicit TemplatedDynamics(const rdyn::Chain& chain) : model_(rdyn::make_model(chain)) {
+    const int n = chain.dof();
+    info_.source = chain.source;
+    info_.implementation = "templated";
+    for (JointVector* v : {&info_.position_lower, &info_.position_upper, &info_.velocity_limit,
+                           &info_.effort_limit, &info_.damping, &info_.coulomb}) {
+      v->resize(n);
+    }
+    const double inf = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i) {
+      const rdyn::Joint& j = chain.joints[i];
+      info_.joint_names.push_back(j.name);
+      info_.position_lower(i) = j.limits.has_position_limits ? j.limits.lower : -inf;
+      info_.position_upper(i) = j.limits.has_position_limits ? j.limits.upper : inf;
+      info_.velocity_limit(i) = j.limits.velocity;
+      info_.effort_limit(i) = j.limits.effort;
+      info_.damping(i) = j.damping;
+      info_.coulomb(i) = j.friction;
+    }
+  }
+
+  const DynamicsInfo& info() const override { return info_; }
+
+  void mass_and_bias(const JointVector& q, const JointVector& qd, JointMatrix& M,
+                     JointVector& b) const override {
+    const rdyn::VectorX<double> qx = q;
+    const rdyn::VectorX<double> qdx = qd;
+    M = rdyn::crba(model_, qx);
+    b = rdyn::bias_torque(model_, qx, qdx);
+  }
+
+  void inverse_dynamics(const JointVector& q, const JointVector& qd, const JointVector& qdd,
+                        JointVector& tau) const override {
+    tau = rdyn::rnea(model_, rdyn::VectorX<double>(q), rdyn::VectorX<double>(qd),
+                     rdyn::VectorX<double>(qdd));
+  }
+
+ private:
+  rdyn::Model<double> model_;
+  DynamicsInfo info_;
+};
+
+Eigen::Matrix3d point_inertia(const Eigen::Vector3d& r, double mass) {
+  return mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+}
+
+}  // namespace
+
+DynamicsPtr make_templated_dynamics(const rdyn::Chain& chain) {
+  if (chain.dof() > kMaxDof) {
+    throw rdyn::ModelError(chain.source + ": " + std::to_string(chain.dof()) +
+                           " joints; the simulator handles at most " + std::to_string(kMaxDof));
+  }
+  return std::make_shared<TemplatedDynamics>(chain);
+}
+
+bool PlantMismatch::any() const {
+  if (payload_mass != 0.0) return true;
+  for (double s : link_mass_scale) {
+    if (s != 1.0) return true;
+  }
+  return false;
+}
+
+rdyn::Chain apply_mismatch(const rdyn::Chain& chain, const PlantMismatch& mismatch) {
+  if (!(mismatch.payload_mass >= 0.0) || !std::isfinite(mismatch.payload_mass)) {
+    throw std::invalid_argument("payload mass must be finite and >= 0");
+  }
+  if (!mismatch.link_mass_scale.empty() &&
+      static_cast<int>(mismatch.link_mass_scale.size()) != chain.dof()) {
+    throw std::invalid_argument("link_mass_scale needs one factor per body (" +
+                                std::to_string(chain.dof()) + ")");
+  }
+  rdyn::Chain out = chain;
+  for (std::size_t i = 0; i < mismatch.link_mass_scale.size(); ++i) {
+    const double s = mismatch.link_mass_scale[i];
+    if (!(s > 0.0) || !std::isfinite(s)) {
+      throw std::invalid_argument("link_mass_scale factors must be finite and > 0");
+    }
+    out.bodies[i].mass *= s;
+    out.bodies[i].inertia_com *= s;
+  }
+  if (mismatch.payload_mass > 0.0 && !out.bodies.empty()) {
+    rdyn::Inertia& body = out.bodies.back();
+    const Eigen::Vector3d p =
+        chain.tip_pose.rotation * mismatch.payload_com + chain.tip_pose.translation;
+    const double m = body.mass + mismatch.payload_mass;
+    const Eigen::Vector3d com = (body.mass * body.com + mismatch.payload_mass * p) / m;
+    body.inertia_com = body.inertia_com + point_inertia(body.com - com, body.mass) +
+                       point_inertia(p - com, mismatch.payload_mass);
+    body.mass = m;
+    body.com = com;
+  }
+  return out;
+}
+
+DynamicsPtr make_dynamics(const std::filesystem::path& urdf, const DynamicsOptions& options) {
+  const std::string bytes = rdyn::read_file(urdf);
+  const std::string stem = urdf.stem().string();
+  if (options.allow_generated) {
+    const std::string sha = rdyn::sha256_hex(bytes);
+    for (const CompiledModel& model : compiled_models()) {
+      if (stem == model.stem && sha == model.sha256) return model.make(urdf.string());
+    }
+  }
+  const rdyn::Chain chain = rdyn::parse_chain(bytes, urdf.string());
+  if (options.notes != nullptr && options.allow_generated) {
+    *options.notes << "note: " << urdf.string()
+                   << " is not one of the models compiled in (stem and SHA-256); using the "
+                      "templated algorithms. Generating it (add_robot_dynamics) is faster.\n";
+  }
+  return make_templated_dynamics(chain);
+}
+
+}  // namespace fopid

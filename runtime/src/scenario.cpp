@@ -1,0 +1,513 @@
+// Scenario YAML loading and validation (keys documented in scenarios/README.md).
+#include "fopid/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+#include "rdyn/io.hpp"
+#include "rdyn/urdf_chain.hpp"
+
+#ifndef FOPID_MODELS_DIR_DEFAULT
+#define FOPID_MODELS_DIR_DEFAULT ""
+#endif
+
+namespace fopid {
+
+namespace {
+
+// Where we are in the file, for messages "file:line:column: key: reason".
+struct Reader {
+  std::string source;
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& key,
+                         const std::string& reason) const {
+    std::ostringstream s;
+    s << source;
+    const YAML::Mark mark = node.Mark();
+    if (!mark.is_null()) s << ":" << mark.line + 1 << ":" << mark.column + 1;
+    s << ": " << key << ": " << reason;
+    throw ScenarioError(s.str());
+  }
+
+  // Refuses keys not in `allowed` and duplicate keys; `node` must be a map.
+  void check_map(const YAML::Node& node, const std::string& key,
+                 const std::set<std::string>& allowed) const {
+    if (!node.IsMap()) fail(node, key, "expected a map");
+    std::set<std::string> seen;
+    for (const auto& item : node) {
+      const std::string name = item.first.as<std::string>();
+      const std::string full = key.empty() ? name : key + "." + name;
+      if (!allowed.count(name)) {
+        std::string list;
+        for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        fail(item.first, full, "unknown key (allowed: " + list + ")");
+      }
+      if (!seen.insert(name).second) fail(item.first, full, "duplicate key");
+    }
+  }
+
+  double number(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(node, key, "expected a number");
+    double value = 0.0;
+    try {
+      value = node.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(node, key, "not a number: '" + node.Scalar() + "'");
+    }
+    if (!std::isfinite(value)) fail(node, key, "must be finite, got " + node.Scalar());
+    return value;
+  }
+
+  double positive(const YAML::Node& node, const std::string& key) const {
+    const double v = number(node, key);
+    if (!(v > 0.0)) fail(node, key, "must be > 0, got " + node.Scalar());
+    return v;
+  }
+
+  double non_negative(const YAML::Node& node, const std::string& key) const {
+    const double v = number(node, key);
+    if (v < 0.0) fail(node, key, "must be >= 0, got " + node.Scalar());
+    return v;
+  }
+
+  bool boolean(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(node, key, "expected true or false");
+    try {
+      return node.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(node, key, "expected true or false, got '" + node.Scalar() + "'");
+    }
+  }
+
+  std::string text(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) fail(node, key, "expected a string");
+    return node.Scalar();
+  }
+
+  long integer(const YAML::Node& node, const std::string& key, long min) const {
+    const double v = number(node, key);
+    if (v != std::floor(v) || v < static_cast<double>(min) || v > 9.0e15) {
+      fail(node, key, "expected an integer >= " + std::to_string(min) + ", got " + node.Scalar());
+    }
+    return static_cast<long>(v);
+  }
+
+  // A scalar (same value for every joint) or a list of `n` numbers.
+  JointVector joints(const YAML::Node& node, const std::string& key, int n) const {
+    if (node.IsScalar()) return JointVector::Constant(n, number(node, key));
+    if (!node.IsSequence())
+      fail(node, key, "expected a number or a list of " + std::to_string(n) + " numbers");
+    if (static_cast<int>(node.size()) != n) {
+      fail(node, key,
+           "expected " + std::to_string(n) + " values (one per joint), got " +
+               std::to_string(node.size()));
+    }
+    JointVector v(n);
+    for (int i = 0; i < n; ++i) v(i) = number(node[i], key + "[" + std::to_string(i) + "]");
+    return v;
+  }
+
+  JointVector joints_list(const YAML::Node& node, const std::string& key, int n) const {
+    if (!node.IsSequence())
+      fail(node, key, "expected a list of " + std::to_string(n) + " numbers (one per joint)");
+    return joints(node, key, n);
+  }
+};
+
+std::filesystem::path resolve_model(const Reader& r, const YAML::Node& node,
+                                    const std::filesystem::path& base_dir,
+                                    const LoadOptions& options) {
+  const std::filesystem::path name = r.text(node, "model");
+  if (name.is_absolute()) {
+    if (!std::filesystem::is_regular_file(name)) r.fail(node, "model", "no such file");
+    return name;
+  }
+  std::vector<std::filesystem::path> candidates = {base_dir / name};
+  if (!options.models_dir.empty()) {
+    candidates.push_back(options.models_dir / name);
+  } else {
+    candidates.push_back(base_dir / ".." / "models" / name);
+    const std::filesystem::path built_in = FOPID_MODELS_DIR_DEFAULT;
+    if (!built_in.empty()) candidates.push_back(built_in / name);
+  }
+  for (const auto& c : candidates) {
+    if (std::filesystem::is_regular_file(c)) return c.lexically_normal();
+  }
+  r.fail(node, "model",
+         "'" + name.string() + "' not found next to the scenario nor in the models folder");
+}
+
+Reference read_trajectory(const Reader& r, const YAML::Node& node, int n) {
+  r.check_map(node, "trajectory", {"q_init", "q_fin", "duration", "start", "waypoints"});
+  if (node["waypoints"]) {
+    if (node["q_init"] || node["q_fin"] || node["duration"]) {
+      r.fail(node, "trajectory", "give either q_init/q_fin/duration or start/waypoints");
+    }
+    if (!node["start"]) r.fail(node, "trajectory.start", "missing");
+    const JointVector start = r.joints_list(node["start"], "trajectory.start", n);
+    const YAML::Node list = node["waypoints"];
+    if (!list.IsSequence() || list.size() == 0) {
+      r.fail(list, "trajectory.waypoints", "expected a non-empty list of {q, duration}");
+    }
+    std::vector<Waypoint> points;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string key = "trajectory.waypoints[" + std::to_string(i) + "]";
+      r.check_map(list[i], key, {"q", "duration"});
+      if (!list[i]["q"] || !list[i]["duration"]) r.fail(list[i], key, "needs q and duration");
+      points.push_back({r.joints_list(list[i]["q"], key + ".q", n),
+                        r.positive(list[i]["duration"], key + ".duration")});
+    }
+    return Reference::path(start, points);
+  }
+  for (const char* k : {"q_init", "q_fin", "duration"}) {
+    if (!node[k]) r.fail(node, std::string("trajectory.") + k, "missing");
+  }
+  return Reference::quintic(r.joints_list(node["q_init"], "trajectory.q_init", n),
+                            r.joints_list(node["q_fin"], "trajectory.q_fin", n),
+                            r.positive(node["duration"], "trajectory.duration"));
+}
+
+Gains read_gains(const Reader& r, const YAML::Node& node, int n) {
+  r.check_map(node, "gains", {"kp", "ki", "kd", "lambda", "mu"});
+  Gains g = Gains::uniform(n, 131.1, 155.0, 200.0, 0.106, 0.99);  // Table 2
+  const std::pair<const char*, JointVector*> all[] = {
+      {"kp", &g.kp}, {"ki", &g.ki}, {"kd", &g.kd}, {"lambda", &g.lambda}, {"mu", &g.mu}};
+  for (const auto& [name, value] : all) {
+    const YAML::Node v = node[name];
+    if (!v) continue;
+    const std::string key = std::string("gains.") + name;
+    *value = r.joints(v, key, n);
+    if ((value->array() < 0.0).any()) r.fail(v, key, "must be >= 0");
+  }
+  if (node["lambda"] && !((g.lambda.array() > 0.0).all() && (g.lambda.array() <= 1.0).all())) {
+    r.fail(node["lambda"], "gains.lambda", "must be in (0, 1]");
+  }
+  if (node["mu"] && !((g.mu.array() > 0.0).all() && (g.mu.array() < 2.0).all())) {
+    r.fail(node["mu"], "gains.mu", "must be in (0, 2)");
+  }
+  return g;
+}
+
+void read_operator(const Reader& r, const YAML::Node& node, OperatorOptions& o,
+                   bool& horizon_given) {
+  r.check_map(node, "operator", {"method", "definition", "derivative_input", "epsilon", "horizon"});
+  if (const YAML::Node m = node["method"]) {
+    try {
+      o.method = parse_method(r.text(m, "operator.method"));
+    } catch (const std::invalid_argument&) {
+      r.fail(m, "operator.method",
+             "unknown method '" + m.Scalar() + "' (soe, direct, gl, oustaloup, refined-oustaloup)");
+    }
+  }
+  if (const YAML::Node d = node["definition"]) {
+    const std::string v = r.text(d, "operator.definition");
+    if (v == "caputo") {
+      o.definition = Definition::kCaputo;
+    } else if (v == "riemann-liouville" || v == "rl") {
+      o.definition = Definition::kRiemannLiouville;
+    } else {
+      r.fail(d, "operator.definition",
+             "unknown definition '" + v + "' (caputo, riemann-liouville)");
+    }
+  }
+  if (const YAML::Node d = node["derivative_input"]) {
+    const std::string v = r.text(d, "operator.derivative_input");
+    if (v == "velocity") {
+      o.derivative_input = DerivativeInput::kVelocity;
+    } else if (v == "signal") {
+      o.derivative_input = DerivativeInput::kSignal;
+    } else {
+      r.fail(d, "operator.derivative_input", "expected velocity or signal, got '" + v + "'");
+    }
+  }
+  if (o.derivative_input == DerivativeInput::kVelocity &&
+      o.definition == Definition::kRiemannLiouville) {
+    r.fail(node, "operator.definition",
+           "riemann-liouville needs derivative_input: signal (the velocity path is Caputo)");
+  }
+  if (const YAML::Node e = node["epsilon"]) {
+    o.epsilon = r.positive(e, "operator.epsilon");
+    if (o.epsilon < 1e-15 || o.epsilon > 1e-2) {
+      r.fail(e, "operator.epsilon", "must be in [1e-15, 1e-2]");
+    }
+  }
+  if (const YAML::Node h = node["horizon"]) {
+    o.horizon = r.positive(h, "operator.horizon");
+    horizon_given = true;
+  }
+}
+
+std::vector<TorqueDisturbance> read_disturbances(const Reader& r, const YAML::Node& node, int n,
+                                                 double horizon) {
+  if (!node.IsSequence()) r.fail(node, "disturbances", "expected a list");
+  std::vector<TorqueDisturbance> out;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node d = node[i];
+    const std::string key = "disturbances[" + std::to_string(i) + "]";
+    r.check_map(d, key, {"type", "start", "width", "torque"});
+    if (!d["type"] || !d["start"] || !d["torque"]) {
+      r.fail(d, key, "needs type, start and torque");
+    }
+    TorqueDisturbance t;
+    const std::string type = r.text(d["type"], key + ".type");
+    if (type == "pulse") {
+      t.shape = DisturbanceShape::kPulse;
+      if (!d["width"]) r.fail(d, key + ".width", "missing (a pulse needs a width)");
+      t.width = r.positive(d["width"], key + ".width");
+    } else if (type == "step") {
+      t.shape = DisturbanceShape::kStep;
+      if (d["width"]) r.fail(d["width"], key + ".width", "a step has no width");
+    } else {
+      r.fail(d["type"], key + ".type", "expected pulse or step, got '" + type + "'");
+    }
+    t.start = r.non_negative(d["start"], key + ".start");
+    if (t.start >= horizon) r.fail(d["start"], key + ".start", "outside the horizon");
+    t.torque = r.joints_list(d["torque"], key + ".torque", n);
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::vector<SensorNoise> read_noise(const Reader& r, const YAML::Node& node, int n,
+                                    double horizon) {
+  if (!node.IsSequence()) r.fail(node, "noise", "expected a list");
+  std::vector<SensorNoise> out;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const YAML::Node d = node[i];
+    const std::string key = "noise[" + std::to_string(i) + "]";
+    r.check_map(d, key, {"joints", "std", "start", "end", "cutoff_hz"});
+    if (!d["joints"] || !d["std"]) r.fail(d, key, "needs joints and std");
+    SensorNoise s;
+    const YAML::Node j = d["joints"];
+    if (!j.IsSequence() || j.size() == 0) {
+      r.fail(j, key + ".joints", "expected a list of joint numbers (1-based)");
+    }
+    for (std::size_t k = 0; k < j.size(); ++k) {
+      const long joint = r.integer(j[k], key + ".joints", 1);
+      if (joint > n) r.fail(j[k], key + ".joints", "no joint " + std::to_string(joint));
+      s.joints.push_back(static_cast<int>(joint - 1));
+    }
+    s.std_dev = r.joints(d["std"], key + ".std", n);
+    if ((s.std_dev.array() < 0.0).any()) r.fail(d["std"], key + ".std", "must be >= 0");
+    s.start = d["start"] ? r.non_negative(d["start"], key + ".start") : 0.0;
+    s.end = d["end"] ? r.positive(d["end"], key + ".end") : horizon;
+    if (s.start >= horizon) r.fail(d["start"], key + ".start", "outside the horizon");
+    if (s.end > horizon * (1.0 + 1e-12)) r.fail(d["end"], key + ".end", "beyond the horizon");
+    if (!(s.end > s.start)) r.fail(d, key, "end must be after start");
+    s.cutoff_hz = d["cutoff_hz"] ? r.non_negative(d["cutoff_hz"], key + ".cutoff_hz") : 0.0;
+    out.push_back(s);
+  }
+  return out;
+}
+
+PlantMismatch read_mismatch(const Reader& r, const YAML::Node& node, int n) {
+  r.check_map(node, "mismatch", {"payload_mass", "payload_com", "link_mass_scale"});
+  PlantMismatch m;
+  if (node["payload_mass"])
+    m.payload_mass = r.non_negative(node["payload_mass"], "mismatch.payload_mass");
+  if (const YAML::Node c = node["payload_com"]) {
+    if (!c.IsSequence() || c.size() != 3) {
+      r.fail(c, "mismatch.payload_com", "expected [x, y, z] in m (tool frame)");
+    }
+    for (int i = 0; i < 3; ++i) m.payload_com(i) = r.number(c[i], "mismatch.payload_com");
+  }
+  if (const YAML::Node s = node["link_mass_scale"]) {
+    const JointVector v = r.joints(s, "mismatch.link_mass_scale", n);
+    if (!(v.array() > 0.0).all()) r.fail(s, "mismatch.link_mass_scale", "factors must be > 0");
+    m.link_mass_scale.assign(v.data(), v.data() + n);
+  }
+  return m;
+}
+
+void check_step_sizes(const Reader& r, const YAML::Node& root, const Scenario& sc) {
+  const double ratio = sc.control_period / sc.integration_step;
+  if (sc.integration_step > sc.control_period * (1.0 + 1e-12) ||
+      std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+    r.fail(root["integration_step"] ? root["integration_step"] : root, "integration_step",
+           "must divide control_period (" + std::to_string(sc.control_period) + " s)");
+  }
+  if (sc.horizon < sc.control_period)
+    r.fail(root["horizon"], "horizon", "shorter than one control period");
+  if (sc.horizon / sc.control_period > 1e8) {
+    r.fail(root["horizon"], "horizon", "more than 1e8 control steps");
+  }
+}
+
+}  // namespace
+
+void validate(const Scenario& sc) {
+  const auto fail = [&](const std::string& m) { throw ScenarioError(sc.name + ": " + m); };
+  if (!sc.model || !sc.plant) fail("no model");
+  const int n = sc.dof();
+  if (sc.plant->dof() != n || sc.reference.dof() != n) fail("model and plant sizes differ");
+  if (!(sc.control_period > 0.0) || !(sc.integration_step > 0.0) || !(sc.horizon > 0.0)) {
+    fail("step sizes and horizon must be > 0");
+  }
+  if (sc.initial_offset.size() != n || sc.initial_velocity.size() != n || sc.armature.size() != n ||
+      sc.effort_limit.size() != n) {
+    fail("vector sizes differ from the model's dof");
+  }
+  if (!(sc.effort_limit.array() > 0.0).all()) fail("limits.effort must be > 0");
+  if ((sc.armature.array() < 0.0).any()) fail("armature must be >= 0");
+  if (!(sc.divergence.error_bound > 0.0) || !std::isfinite(sc.divergence.penalty)) {
+    fail("divergence bound and penalty must be > 0 and finite");
+  }
+  if (sc.output_decimation < 1) fail("output.decimation must be >= 1");
+}
+
+Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
+                        const std::filesystem::path& base_dir, const LoadOptions& options) {
+  const Reader r{source_name};
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    std::ostringstream s;
+    s << source_name << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": " << e.msg;
+    throw ScenarioError(s.str());
+  }
+  r.check_map(root, "",
+              {"name", "model", "trajectory", "initial_offset", "initial_velocity", "armature",
+               "horizon", "control_period", "integration_step", "limits", "gains", "operator",
+               "friction", "disturbances", "noise", "seed", "mismatch", "divergence", "output"});
+  Scenario sc;
+  sc.name = root["name"] ? r.text(root["name"], "name")
+                         : std::filesystem::path(source_name).stem().string();
+  if (!root["model"]) r.fail(root, "model", "missing");
+  sc.model_path = resolve_model(r, root["model"], base_dir, options);
+  try {
+    sc.model = make_dynamics(sc.model_path, options.dynamics);
+  } catch (const std::exception& e) {
+    r.fail(root["model"], "model", e.what());
+  }
+  sc.notes.push_back("model " + sc.model_path.filename().string() + ": " +
+                     sc.model->info().implementation + " dynamics");
+  const int n = sc.dof();
+
+  if (!root["trajectory"]) r.fail(root, "trajectory", "missing");
+  try {
+    sc.reference = read_trajectory(r, root["trajectory"], n);
+  } catch (const std::invalid_argument& e) {
+    r.fail(root["trajectory"], "trajectory", e.what());
+  }
+  sc.initial_offset = root["initial_offset"] ? r.joints(root["initial_offset"], "initial_offset", n)
+                                             : JointVector::Zero(n);
+  sc.initial_velocity = root["initial_velocity"]
+                            ? r.joints(root["initial_velocity"], "initial_velocity", n)
+                            : JointVector::Zero(n);
+  sc.armature = root["armature"] ? r.joints(root["armature"], "armature", n) : JointVector::Zero(n);
+  if ((sc.armature.array() < 0.0).any()) r.fail(root["armature"], "armature", "must be >= 0");
+  if (root["horizon"]) sc.horizon = r.positive(root["horizon"], "horizon");
+  if (root["control_period"])
+    sc.control_period = r.positive(root["control_period"], "control_period");
+  sc.integration_step = sc.control_period;
+  if (root["integration_step"]) {
+    sc.integration_step = r.positive(root["integration_step"], "integration_step");
+  }
+  check_step_sizes(r, root, sc);
+
+  sc.effort_limit = sc.model->info().effort_limit;
+  if (const YAML::Node l = root["limits"]) {
+    r.check_map(l, "limits", {"effort"});
+    if (l["effort"]) sc.effort_limit = r.joints(l["effort"], "limits.effort", n);
+    if (!(sc.effort_limit.array() > 0.0).all()) {
+      r.fail(l["effort"] ? l["effort"] : l, "limits.effort", "every limit must be > 0");
+    }
+  } else if (!(sc.effort_limit.array() > 0.0).all()) {
+    r.fail(root["model"], "model",
+           "the URDF gives no effort limit for some joint; set limits.effort");
+  }
+
+  sc.gains = root["gains"] ? read_gains(r, root["gains"], n)
+                           : Gains::uniform(n, 131.1, 155.0, 200.0, 0.106, 0.99);
+  sc.operators.control_period = sc.control_period;
+  bool operator_horizon_given = false;
+  if (root["operator"]) read_operator(r, root["operator"], sc.operators, operator_horizon_given);
+  if (!operator_horizon_given) {
+    sc.operators.horizon = sc.horizon + sc.control_period;
+  } else if (sc.operators.horizon < sc.horizon) {
+    r.fail(root["operator"]["horizon"], "operator.horizon",
+           "shorter than the simulated horizon (the soe kernel would be inaccurate)");
+  }
+  try {  // method-specific limits (e.g. the Oustaloup band below Nyquist)
+    for (int i = 0; i < n; ++i) {
+      validate(OperatorSpec{.kind = OperatorKind::kIntegral,
+                            .order = sc.gains.lambda(i),
+                            .method = sc.operators.method,
+                            .step = sc.control_period,
+                            .horizon = sc.operators.horizon,
+                            .epsilon = sc.operators.epsilon});
+      validate(OperatorSpec{.kind = OperatorKind::kDerivative,
+                            .order = sc.gains.mu(i),
+                            .method = sc.operators.method,
+                            .step = sc.control_period,
+                            .horizon = sc.operators.horizon,
+                            .epsilon = sc.operators.epsilon,
+                            .definition = sc.operators.definition});
+    }
+  } catch (const std::invalid_argument& e) {
+    r.fail(root["operator"] ? root["operator"] : root, "operator", e.what());
+  }
+
+  if (const YAML::Node f = root["friction"]) {
+    r.check_map(f, "friction", {"plant", "compensate", "velocity_scale"});
+    if (f["plant"]) sc.friction.plant = r.boolean(f["plant"], "friction.plant");
+    if (f["compensate"]) sc.friction.compensate = r.boolean(f["compensate"], "friction.compensate");
+    if (f["velocity_scale"]) {
+      sc.friction.velocity_scale = r.non_negative(f["velocity_scale"], "friction.velocity_scale");
+    }
+  }
+  if (root["disturbances"]) {
+    sc.disturbances = read_disturbances(r, root["disturbances"], n, sc.horizon);
+  }
+  if (root["noise"]) sc.noise = read_noise(r, root["noise"], n, sc.horizon);
+  if (root["seed"]) sc.seed = static_cast<std::uint64_t>(r.integer(root["seed"], "seed", 0));
+  if (const YAML::Node d = root["divergence"]) {
+    r.check_map(d, "divergence", {"error_bound", "penalty"});
+    if (d["error_bound"])
+      sc.divergence.error_bound = r.positive(d["error_bound"], "divergence.error_bound");
+    if (d["penalty"]) sc.divergence.penalty = r.positive(d["penalty"], "divergence.penalty");
+  }
+  if (const YAML::Node o = root["output"]) {
+    r.check_map(o, "output", {"decimation"});
+    if (o["decimation"]) {
+      sc.output_decimation = static_cast<int>(r.integer(o["decimation"], "output.decimation", 1));
+    }
+  }
+
+  sc.plant = sc.model;
+  if (const YAML::Node m = root["mismatch"]) {
+    sc.mismatch = read_mismatch(r, m, n);
+    if (sc.mismatch.any()) {
+      try {
+        const rdyn::Chain chain = rdyn::load_chain(sc.model_path);
+        sc.plant = make_templated_dynamics(apply_mismatch(chain, sc.mismatch));
+      } catch (const std::exception& e) {
+        r.fail(m, "mismatch", e.what());
+      }
+      sc.notes.push_back("plant: templated dynamics on the modified chain (mismatch)");
+    }
+  }
+  validate(sc);
+  return sc;
+}
+
+Scenario load_scenario(const std::filesystem::path& path, const LoadOptions& options) {
+  std::string text;
+  try {
+    text = rdyn::read_file(path);
+  } catch (const std::exception& e) {
+    throw ScenarioError(e.what());
+  }
+  Scenario sc = parse_scenario(
+      text, path.string(),
+      path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path(), options);
+  sc.source = path;
+  return sc;
+}
+
+}  // namespace fopid

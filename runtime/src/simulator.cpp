@@ -1,0 +1,271 @@
+// The closed loop (see simulator.hpp for the step order).
+#include "fopid/simulator.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <optional>
+#include <sstream>
+
+namespace fopid {
+
+namespace {
+
+// Cholesky solve M x = rhs (Eigen LLT). Six joints (the study's arm) take a fixed-size LLT,
+// which Eigen unrolls; other sizes the fixed-max-size one. False if M is not positive definite.
+class SpdSolver {
+ public:
+  bool solve(const JointMatrix& M, const JointVector& rhs, JointVector& x) {
+    if (M.rows() == 6) {
+      llt6_.compute(Eigen::Map<const Eigen::Matrix<double, 6, 6>>(M.data()));
+      if (llt6_.info() != Eigen::Success) return false;
+      x.resize(6);
+      Eigen::Map<Eigen::Matrix<double, 6, 1>>(x.data()) =
+          llt6_.solve(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(rhs.data()));
+      return true;
+    }
+    llt_.compute(M);
+    if (llt_.info() != Eigen::Success) return false;
+    x = llt_.solve(rhs);
+    return true;
+  }
+
+ private:
+  Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt6_;
+  Eigen::LLT<JointMatrix> llt_;
+};
+
+// tau = M v (+= b), with the same fixed-size fast path.
+void multiply_add(const JointMatrix& M, const JointVector& v, const JointVector& b,
+                  JointVector& tau) {
+  if (M.rows() == 6) {
+    tau.resize(6);
+    Eigen::Map<Eigen::Matrix<double, 6, 1>>(tau.data()) =
+        Eigen::Map<const Eigen::Matrix<double, 6, 6>>(M.data()) *
+            Eigen::Map<const Eigen::Matrix<double, 6, 1>>(v.data()) +
+        Eigen::Map<const Eigen::Matrix<double, 6, 1>>(b.data());
+    return;
+  }
+  tau.noalias() = M * v;
+  tau += b;
+}
+
+// The plant of eq. (1) with RK4; state (q, q̇).
+class Plant {
+ public:
+  Plant(const RobotDynamics& dynamics, const FrictionOptions& friction, const JointVector& armature)
+      : dynamics_(dynamics), friction_(friction), armature_(armature) {}
+
+  // q̈ = M⁻¹ (τ − C q̇ − G − F) with M (armature included), b = C q̇ + G given. False if M is
+  // not positive definite.
+  bool acceleration_from(const JointMatrix& M, const JointVector& b, const JointVector& qd,
+                         const JointVector& tau, JointVector& qdd) {
+    rhs_ = tau - b;
+    if (friction_.plant) {
+      dynamics_.friction(qd, friction_.velocity_scale, f_);
+      rhs_ -= f_;
+    }
+    return solver_.solve(M, rhs_, qdd);
+  }
+
+  bool acceleration(const JointVector& q, const JointVector& qd, const JointVector& tau,
+                    JointVector& qdd) {
+    dynamics_.mass_and_bias(q, qd, M_, b_);
+    M_.diagonal() += armature_;
+    return acceleration_from(M_, b_, qd, tau, qdd);
+  }
+
+  // One RK4 step of length dt; `first` (optional) is q̈ at the current state, already known.
+  bool rk4(JointVector& q, JointVector& qd, const JointVector& tau, double dt,
+           const JointVector* first) {
+    if (first != nullptr) {
+      a1_ = *first;
+    } else if (!acceleration(q, qd, tau, a1_)) {
+      return false;
+    }
+    const JointVector v1 = qd;
+    q2_ = q + 0.5 * dt * v1;
+    v2_ = qd + 0.5 * dt * a1_;
+    if (!acceleration(q2_, v2_, tau, a2_)) return false;
+    q3_ = q + 0.5 * dt * v2_;
+    v3_ = qd + 0.5 * dt * a2_;
+    if (!acceleration(q3_, v3_, tau, a3_)) return false;
+    q4_ = q + dt * v3_;
+    v4_ = qd + dt * a3_;
+    if (!acceleration(q4_, v4_, tau, a4_)) return false;
+    q += (dt / 6.0) * (v1 + 2.0 * v2_ + 2.0 * v3_ + v4_);
+    qd += (dt / 6.0) * (a1_ + 2.0 * a2_ + 2.0 * a3_ + a4_);
+    return true;
+  }
+
+ private:
+  const RobotDynamics& dynamics_;
+  FrictionOptions friction_;
+  JointVector armature_;
+  JointMatrix M_;
+  JointVector b_, f_, rhs_, a1_, a2_, a3_, a4_, q2_, q3_, q4_, v2_, v3_, v4_;
+  SpdSolver solver_;
+};
+
+JointVector settling_band(const Reference& reference) {
+  return (0.02 * reference.travel().array()).max(1e-3).matrix();
+}
+
+}  // namespace
+
+SimulationResult simulate(const Scenario& sc, const Gains& gains,
+                          const SimulationOptions& options) {
+  const int n = sc.dof();
+  validate(gains, n);
+  std::optional<OperatorBank> own_bank;
+  const OperatorBank* bank = options.operators;
+  if (bank == nullptr || !bank->matches(gains, sc.operators)) {
+    own_bank.emplace(OperatorBank::build(gains, sc.operators));
+    bank = &*own_bank;
+  }
+  FopidLaw law(gains, *bank);
+  NoiseGenerator noise(sc.noise, n, sc.control_period, sc.seed);
+  Plant plant(*sc.plant, sc.friction, sc.armature);
+  const bool shared_model = sc.plant.get() == sc.model.get();
+  const double friction_scale = sc.friction.compensate ? sc.friction.velocity_scale : -1.0;
+
+  const double h = sc.control_period;
+  const long last_step = std::lround(sc.horizon / h);
+  const int substeps = static_cast<int>(std::lround(h / sc.integration_step));
+  const double dt = h / substeps;
+  const int decimation = options.decimation > 0 ? options.decimation : sc.output_decimation;
+
+  ReferenceSample ref;
+  sc.reference.evaluate(0.0, ref);
+  JointVector q = ref.position + sc.initial_offset;
+  JointVector qd = sc.initial_velocity;
+  JointVector e, qm, v, tau_cmd, tau, tau_d(n), tau_total, friction_hat, qdd0;
+  JointMatrix M_hat;
+  JointVector b_hat;
+
+  MetricsAccumulator metrics(settling_band(sc.reference), sc.effort_limit, h);
+  SimulationResult result;
+  bool diverged = false;
+  std::string reason;
+  double t = 0.0;
+  for (long k = 0;; ++k) {
+    t = static_cast<double>(k) * h;
+    sc.reference.evaluate(t, ref);
+    e = ref.position - q;
+    if (!q.allFinite() || !qd.allFinite()) {
+      diverged = true;
+      reason = "state not finite";
+    } else if (e.cwiseAbs().maxCoeff() > sc.divergence.error_bound) {
+      diverged = true;
+      reason = "|e| above the divergence bound";
+    }
+    if (diverged) break;
+    metrics.add_error(t, e);
+
+    // Controller (eq. (12)) on the measurement.
+    qm = q;
+    noise.add(k, qm);
+    law.step(ref, qm, qd, v);
+    sc.model->mass_and_bias(qm, qd, M_hat, b_hat);
+    M_hat.diagonal() += sc.armature;
+    multiply_add(M_hat, v, b_hat, tau_cmd);
+    if (friction_scale >= 0.0) {
+      sc.model->friction(qd, friction_scale, friction_hat);
+      tau_cmd += friction_hat;
+    }
+    saturate(tau_cmd, sc.effort_limit, tau);
+    disturbance_torque(sc.disturbances, k, h, tau_d);
+
+    if (options.record && k % decimation == 0) {
+      result.log.push_back({t, q, qd, ref.position, e, tau_cmd, tau});
+    }
+    if (k == last_step) break;
+    metrics.add_step(tau_cmd, tau, qd);
+    if (!tau_cmd.allFinite()) {
+      diverged = true;
+      reason = "commanded torque not finite";
+      break;
+    }
+
+    // Plant (eq. (1)), zero-order hold on τ + τ_d.
+    tau_total = tau + tau_d;
+    const bool reuse = shared_model && qm == q;  // M̂, b̂ are the plant's at the true state
+    bool ok = true;
+    for (int s = 0; s < substeps && ok; ++s) {
+      const JointVector* first = nullptr;
+      if (reuse && s == 0) {
+        ok = plant.acceleration_from(M_hat, b_hat, qd, tau_total, qdd0);
+        first = &qdd0;
+      }
+      ok = ok && plant.rk4(q, qd, tau_total, dt, first);
+    }
+    result.steps = k + 1;
+    if (!ok) {
+      diverged = true;
+      reason = "plant mass matrix not positive definite";
+      t += h;
+      break;
+    }
+  }
+  result.metrics = metrics.finish(t, sc.horizon, diverged, reason, sc.divergence.penalty);
+  return result;
+}
+
+FeasibilityReport check_feasibility(const Scenario& sc) {
+  const int n = sc.dof();
+  FeasibilityReport r;
+  r.peak_torque.setZero(n);
+  r.peak_time.setZero(n);
+  r.limit = sc.effort_limit;
+  const DynamicsInfo& info = sc.plant->info();
+  JointVector tau, f;
+  ReferenceSample ref;
+  std::vector<bool> position_warned(n, false), velocity_warned(n, false);
+  const long last_step = std::lround(sc.horizon / sc.control_period);
+  for (long k = 0; k <= last_step; ++k) {
+    const double t = static_cast<double>(k) * sc.control_period;
+    sc.reference.evaluate(t, ref);
+    sc.plant->inverse_dynamics(ref.position, ref.velocity, ref.acceleration, tau);
+    tau += sc.armature.cwiseProduct(ref.acceleration);
+    if (sc.friction.plant) {
+      sc.plant->friction(ref.velocity, sc.friction.velocity_scale, f);
+      tau += f;
+    }
+    for (int i = 0; i < n; ++i) {
+      if (std::abs(tau(i)) > r.peak_torque(i)) {
+        r.peak_torque(i) = std::abs(tau(i));
+        r.peak_time(i) = t;
+      }
+      const double p = ref.position(i);
+      if (!position_warned[i] && (p < info.position_lower(i) || p > info.position_upper(i))) {
+        position_warned[i] = true;
+        std::ostringstream s;
+        s << "joint " << i + 1 << " (" << info.joint_names[i] << "): reference position " << p
+          << " rad at t = " << t << " s is outside [" << info.position_lower(i) << ", "
+          << info.position_upper(i) << "]";
+        r.warnings.push_back(s.str());
+      }
+      const double vl = info.velocity_limit(i);
+      if (!velocity_warned[i] && vl > 0.0 && std::abs(ref.velocity(i)) > vl) {
+        velocity_warned[i] = true;
+        std::ostringstream s;
+        s << "joint " << i + 1 << " (" << info.joint_names[i] << "): reference velocity "
+          << ref.velocity(i) << " rad/s at t = " << t << " s exceeds " << vl;
+        r.warnings.push_back(s.str());
+      }
+    }
+  }
+  r.margin = r.limit - r.peak_torque;
+  for (int i = 0; i < n; ++i) {
+    if (r.limit(i) > 0.0 && std::isfinite(r.limit(i)) && r.margin(i) < 0.0) {
+      r.feasible = false;
+      std::ostringstream s;
+      s << "joint " << i + 1 << " (" << info.joint_names[i] << ") needs " << r.peak_torque(i)
+        << " N·m at t = " << r.peak_time(i) << " s, above its " << r.limit(i)
+        << " N·m limit: the reference cannot be followed exactly under the torque limits";
+      r.warnings.push_back(s.str());
+    }
+  }
+  return r;
+}
+
+}  // namespace fopid
