@@ -81,6 +81,5 @@ target_compile_definitions(fopid_simulator PRIVATE
                            FOPID_MODELS_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/models")
 fopid_project_warnings(fopid_simulator)
 
-add_executable(fopid ${CMAKE_CURRENT_LIST_DIR}/tools/fopid.cpp)
-target_link_libraries(fopid PRIVATE fopid_simulator)
-fopid_project_warnings(fopid)
+# The `fopid` executable (simulate, check, tune) is defined in tuner/CMakeLists.txt, the top of
+# the dependency chain.

@@ -1,1 +1,22 @@
-# Tuner: nothing yet.
+# The gain tuner (library fopid_tuner, subcommand `fopid tune`): the tuning problem as a pagmo
+# problem, the GWO of Rezali et al. (2023) Table 1 as a pagmo algorithm, pagmo baselines,
+# deterministic parallel batch evaluation, and a Ceres refinement. See docs/tuner.md.
+find_package(Pagmo REQUIRED)
+find_package(Ceres REQUIRED)
+
+add_library(fopid_tuner
+  src/parallel.cpp
+  src/problem.cpp
+  src/gwo.cpp
+  src/global.cpp
+  src/refine.cpp
+  src/tune.cpp)
+target_include_directories(fopid_tuner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fopid_tuner PUBLIC fopid_simulator Pagmo::pagmo
+                      PRIVATE Ceres::ceres CLI11::CLI11 rdyn)
+fopid_project_warnings(fopid_tuner)
+
+# fopid: simulate, check (runtime) and tune (tuner) in one command.
+add_executable(fopid ${CMAKE_CURRENT_SOURCE_DIR}/tools/fopid_main.cpp)
+target_link_libraries(fopid PRIVATE fopid_tuner)
+fopid_project_warnings(fopid)

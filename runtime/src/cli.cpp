@@ -361,6 +361,7 @@ int run_simulate(const SimulateCommand& command, std::ostream& out, std::ostream
 int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"fopid: fractional-order PID computed-torque control of a robot arm"};
   app.require_subcommand(1);
+  app.footer("Also: fopid tune SCENARIO.yaml ... (gain tuning; see fopid tune --help)");
   SimulateCommand simulate_command;
   std::string gains_text;
   bool every_step = false;

@@ -98,7 +98,9 @@ std::string case_name(const ConvergenceCase& c) {
 }
 
 // Lets GoogleTest print a case by name rather than as raw bytes.
-void PrintTo(const ConvergenceCase& c, std::ostream* out) { *out << case_name(c); }
+void PrintTo(const ConvergenceCase& c, std::ostream* out) {
+  *out << case_name(c);
+}
 
 // Observed order log2(e(h)/e(h/2)) over h = 2^-5 .. 2^-9 (least squares slope).
 double observed_order(const ConvergenceCase& c, std::vector<double>* errors) {

@@ -36,7 +36,8 @@ TEST(Scenarios, ShippedScenariosLoad) {
   for (const auto& e : fs::directory_iterator(fs::path(FOPID_SOURCE_DIR) / "scenarios")) {
     if (e.path().extension() != ".yaml") continue;
     const Scenario sc = load_scenario(e.path());
-    EXPECT_EQ(sc.dof(), 6) << e.path();
+    EXPECT_GT(sc.dof(), 0) << e.path();
+    EXPECT_EQ(sc.effort_limit.size(), sc.dof()) << e.path();
     EXPECT_EQ(sc.model->info().implementation, "generated") << e.path();
   }
   const Scenario paper = load_scenario(fs::path(FOPID_SOURCE_DIR) / "scenarios" / "paper.yaml");

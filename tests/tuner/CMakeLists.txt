@@ -1,0 +1,4 @@
+# Tuner tests: GWO (Table 1) and the pagmo baselines on test functions, the GWO's specified
+# behaviour on an instrumented problem, thread-count independence, a short tuning on
+# scenarios/tune_quick.yaml, the Ceres refinement and `fopid tune`'s files.
+fopid_add_gtest(test_tuner SOURCES test_tuner.cpp LIBS fopid_tuner rdyn)

@@ -1,0 +1,69 @@
+// The global stage: GWO (Table 1, the default) or a pagmo baseline on any pagmo problem, one
+// generation at a time, recording the best cost and the evaluation count per iteration.
+//
+// Baselines (pagmo 2.18), all with the same population size and number of generations, hence
+// the same number of fitness evaluations (pop · (generations + 1) including the initial
+// population; cmaes evaluates λ = pop per generation):
+//   kSga    pagmo::sga   (defaults: exponential crossover, polynomial mutation, tournament)
+//   kPso    pagmo::pso_gen (velocities remembered between generations, batch evaluation)
+//   kDe     pagmo::de    (rand/1/exp, F 0.8, CR 0.9)
+//   kCmaes  pagmo::cmaes (memory on, bounds forced)
+// The initial population is drawn by pagmo from `seed` and evaluated in one parallel batch.
+// GWO and pso_gen evaluate every generation in parallel (ParallelBfe); sga, de and cmaes have
+// no batch interface in pagmo 2.18 and evaluate serially inside evolve().
+//
+// Usage
+//   fopid::tuner::GlobalOptions o;  o.population = 30;  o.generations = 100;
+//   fopid::tuner::GlobalSummary s;
+//   fopid::tuner::SolveGlobal(o, pagmo::problem{udp}, &s);
+//   s.best_x, s.best_f, s.history
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <pagmo/problem.hpp>
+#include <pagmo/types.hpp>
+
+namespace fopid::tuner {
+
+enum class Algorithm { kGwo, kSga, kPso, kDe, kCmaes };
+
+std::string to_string(Algorithm algorithm);
+// "gwo", "sga", "pso", "de", "cmaes"; nullopt otherwise.
+std::optional<Algorithm> parse_algorithm(const std::string& name);
+
+struct HistoryPoint {
+  unsigned iteration = 0;         // 0 = initial population
+  unsigned long long fevals = 0;  // cumulative fitness evaluations
+  double best_cost = 0.0;         // best cost seen so far
+  double wall_seconds = 0.0;      // since the start of the stage
+};
+
+struct GlobalOptions {
+  Algorithm algorithm = Algorithm::kGwo;
+  unsigned population = 30;    // wolves / individuals (>= 5 for cmaes and de)
+  unsigned generations = 100;  // iterations after the initial population
+  unsigned seed = 1;           // initial population and the algorithm's stream
+  int threads = 0;             // 0 = all cores
+  // Called after every iteration (also the initial population).
+  std::function<void(const HistoryPoint&)> progress;
+  const std::atomic<bool>* stop = nullptr;  // checked between iterations
+};
+
+struct GlobalSummary {
+  pagmo::vector_double best_x;
+  double best_f = 0.0;
+  std::vector<HistoryPoint> history;
+  unsigned long long fevals = 0;
+  double wall_seconds = 0.0;
+  bool interrupted = false;
+};
+
+void SolveGlobal(const GlobalOptions& options, const pagmo::problem& problem,
+                 GlobalSummary* summary);
+
+}  // namespace fopid::tuner

@@ -1,0 +1,113 @@
+// The FOPID tuning problem of Rezali et al. (2023), section 3.3, as a pagmo user-defined
+// problem (UDP).
+//
+// Decision vector x = (kp, ki, kd, λ, μ), the same gains on every joint (Gains::uniform, as in
+// Table 2), or x = (kp, ki, kd) with λ = μ = 1 for the integer-order IOPID baseline
+// (ProblemOptions::iopid). Fitness (one objective, minimised):
+//
+//   J(x) = ITAE(x) + P(x),   ITAE = ∫ t Σ_i |e_i| dt   (eq. (22), from the simulator),
+//
+// with the torque penalty P chosen by ProblemOptions::penalty:
+//   kExcess (default)  P = w Σ_i ∫ max(0, |τ_cmd,i| − L_i) / L_i dt — the integral of the
+//                      commanded torque beyond the limit L_i of eq. (23), relative to the limit,
+//                      weighted by w = penalty_weight (1/s · s: J stays in ITAE units);
+//   kSaturatedTime     P = w Σ_i saturated_time_i (time spent with |τ_cmd,i| > L_i);
+//   kDeath             P = death_cost whenever any joint saturates (note: on an infeasible
+//                      reference such as scenarios/paper.yaml every candidate saturates, so the
+//                      death penalty only shifts J by a constant there);
+//   kNone              P = 0 (the applied torque is clamped by eq. (23) anyway).
+// A diverged run has the simulator's finite cost (penalty · (2 − t_stop / T), ~1e6) instead.
+//
+// Usage
+//   auto scenario = std::make_shared<const fopid::Scenario>(fopid::load_scenario(path));
+//   fopid::tuner::TuningProblem udp(scenario, {});
+//   pagmo::problem problem{udp};                      // thread_safety::constant
+//   const fopid::tuner::Evaluation e = udp.evaluate(x);   // J and its parts
+//
+// evaluate() is const and thread-safe (simulate() is; the bank cache locks). Gains outside the
+// scenario's valid range (λ ∉ (0, 1], μ ∉ (0, 2)) are clamped into it before simulating.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <pagmo/problem.hpp>
+#include <pagmo/types.hpp>
+
+#include "fopid/scenario.hpp"
+#include "fopid/simulator.hpp"
+
+namespace fopid::tuner {
+
+enum class Penalty { kExcess, kSaturatedTime, kDeath, kNone };
+
+struct ProblemOptions {
+  // Bounds of (kp, ki, kd, λ, μ); the defaults contain Table 2 (131.1, 155, 200, 0.106, 0.99).
+  std::array<double, 5> lower{0.0, 0.0, 0.0, 0.01, 0.01};
+  std::array<double, 5> upper{300.0, 300.0, 300.0, 1.0, 1.0};
+  bool iopid = false;  // λ = μ = 1 fixed: a 3-dimensional problem (kp, ki, kd)
+  Penalty penalty = Penalty::kExcess;
+  double penalty_weight = 10.0;  // w above
+  double death_cost = 1.0e4;     // kDeath
+  // Operator banks (~40 ms to build, 2× a simulation) kept for this many distinct (λ, μ);
+  // shared by copies of the problem, thread-safe; 0 = build every time. Repeats come from
+  // wolves clamped to a bound, the IOPID (λ = μ = 1 always) and the refinement's kp/ki/kd steps.
+  std::size_t bank_cache_size = 64;
+  // The excess integral is sampled every this many control steps (rectangle rule over
+  // decimation · h): recording every step costs ~65 ms per paper run, 3× the simulation, every
+  // 10th ~2 ms. 1 = exact.
+  int penalty_decimation = 10;
+};
+
+class BankCache;  // problem.cpp
+
+// J and its parts at one decision vector.
+struct Evaluation {
+  double cost = 0.0;     // J = itae + penalty (or the divergence cost)
+  double itae = 0.0;     // eq. (22)
+  double penalty = 0.0;  // P
+  double excess = 0.0;   // Σ_i ∫ max(0, |τ_cmd,i| − L_i) / L_i dt, s
+  bool diverged = false;
+  Metrics metrics;  // the simulator's metrics (saturated time, peaks, ...)
+};
+
+class TuningProblem {
+ public:
+  TuningProblem() = default;  // pagmo needs it; unusable until assigned
+  TuningProblem(std::shared_ptr<const Scenario> scenario, ProblemOptions options);
+
+  // pagmo UDP interface.
+  pagmo::vector_double fitness(const pagmo::vector_double& x) const;
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const;
+  pagmo::thread_safety get_thread_safety() const { return pagmo::thread_safety::constant; }
+  std::string get_name() const;
+
+  // J at x (size dimension()); `bank` is reused when it matches the orders, `result` (if not
+  // null) receives the simulation, recorded every control step.
+  Evaluation evaluate(const pagmo::vector_double& x, const OperatorBank* bank = nullptr,
+                      SimulationResult* result = nullptr) const;
+  // The gains x stands for (uniform over the joints, clamped into the valid range).
+  Gains gains(const pagmo::vector_double& x) const;
+  // Five-vector (kp, ki, kd, λ, μ) of x.
+  std::array<double, 5> full(const pagmo::vector_double& x) const;
+
+  std::size_t dimension() const { return options_.iopid ? 3 : 5; }
+  const Scenario& scenario() const { return *scenario_; }
+  const ProblemOptions& options() const { return options_; }
+
+ private:
+  std::shared_ptr<const Scenario> scenario_;
+  ProblemOptions options_;
+  std::shared_ptr<BankCache> cache_;
+};
+
+// Σ_i ∫ max(0, |τ_cmd,i| − L_i) / L_i dt per joint from a recorded run whose rows are
+// `row_period` apart: every `stride`-th row, the torque held over stride · row_period
+// (rectangle rule).
+std::vector<double> torque_excess(const SimulationResult& result, const JointVector& limit,
+                                  double row_period, int stride = 1);
+
+}  // namespace fopid::tuner

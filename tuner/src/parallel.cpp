@@ -1,0 +1,64 @@
+// See fopid/tuner/parallel.hpp.
+#include "fopid/tuner/parallel.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace fopid::tuner {
+
+int resolve_threads(int threads) {
+  if (threads > 0) return threads;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& body) {
+  const std::size_t workers = std::min<std::size_t>(resolve_threads(threads), n);
+  if (workers <= 1) {
+    for (std::size_t i = 0; i < n; ++i) body(i);
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    for (std::size_t i = next++; i < n; i = next++) {
+      try {
+        body(i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  pool.reserve(workers - 1);
+  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+pagmo::vector_double ParallelBfe::operator()(const pagmo::problem& problem,
+                                             const pagmo::vector_double& decision_vectors) const {
+  const std::size_t nx = problem.get_nx();
+  const std::size_t nf = problem.get_nf();
+  const std::size_t n = nx == 0 ? 0 : decision_vectors.size() / nx;
+  pagmo::vector_double out(n * nf);
+  const bool concurrent = problem.get_thread_safety() >= pagmo::thread_safety::constant;
+  // Evaluated on a copy: pagmo's callers of a bfe count the evaluations themselves.
+  const pagmo::problem copy = problem;
+  parallel_for(n, concurrent ? threads : 1, [&](std::size_t i) {
+    const pagmo::vector_double x(
+        decision_vectors.begin() + static_cast<std::ptrdiff_t>(i * nx),
+        decision_vectors.begin() + static_cast<std::ptrdiff_t>((i + 1) * nx));
+    const pagmo::vector_double f = copy.fitness(x);
+    std::copy(f.begin(), f.end(), out.begin() + static_cast<std::ptrdiff_t>(i * nf));
+  });
+  return out;
+}
+
+}  // namespace fopid::tuner
