@@ -19,13 +19,22 @@ option(FOPID_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(FOPID_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test.sh --sanitize)" OFF)
 
 # Warnings are errors for project code only (targets call fopid_project_warnings).
+# Under -fsanitize, GCC 12 reports -Wmaybe-uninitialized false positives inside libstdc++
+# (std::function in <regex>), so that one warning is left out of the sanitizer build only.
 function(fopid_project_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror)
+  if(FOPID_SANITIZE)
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endfunction()
 
 if(FOPID_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # Eigen switches to its own aligned allocator when it sees ASan, while the prebuilt libraries
+  # it shares Eigen objects with (pagmo, Ceres) use malloc directly: memory allocated on one
+  # side and freed on the other would be misread. glibc's and ASan's malloc both align to 16.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
