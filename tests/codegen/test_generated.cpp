@@ -8,6 +8,7 @@
 #include <string>
 
 #include "../common/kdl_reference.hpp"
+#include "../common/random_state.hpp"
 #include "arm_7dof/arm_7dof.hpp"
 #include "fanuc_m710ic70/fanuc_m710ic70.hpp"
 #include "fixed_chain/fixed_chain.hpp"
@@ -93,19 +94,7 @@ class GeneratedTest : public ::testing::Test {
     ASSERT_EQ(chain_.dof(), Generated::kDof);
   }
   void random_state(std::mt19937_64& rng, VectorXd& q, VectorXd& qd, VectorXd& qdd) const {
-    const int n = chain_.dof();
-    q.resize(n);
-    qd.resize(n);
-    qdd.resize(n);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    for (int i = 0; i < n; ++i) {
-      const rdyn::JointLimits& lim = chain_.joints[i].limits;
-      const double lo = lim.has_position_limits ? lim.lower : -M_PI;
-      const double hi = lim.has_position_limits ? lim.upper : M_PI;
-      q(i) = lo + (hi - lo) * unit(rng);
-      qd(i) = -2.0 + 4.0 * unit(rng);
-      qdd(i) = -5.0 + 10.0 * unit(rng);
-    }
+    fopid_test::random_state(chain_, rng, q, qd, qdd);
   }
   rdyn::Chain chain_;
   rdyn::Model<double> model_;

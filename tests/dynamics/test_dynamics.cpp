@@ -10,6 +10,7 @@
 #include <string>
 
 #include "../common/kdl_reference.hpp"
+#include "../common/random_state.hpp"
 #include "rdyn/algorithm/coriolis.hpp"
 #include "rdyn/algorithm/crba.hpp"
 #include "rdyn/algorithm/kinematics.hpp"
@@ -39,21 +40,8 @@ class DynamicsTest : public ::testing::TestWithParam<std::string> {
     chain_ = rdyn::load_chain(model_path(GetParam()));
     model_ = rdyn::make_model(chain_);
   }
-  // Random state within the position limits (±π where there are none), |q̇| ≤ 2, |q̈| ≤ 5.
   void random_state(std::mt19937_64& rng, VectorXd& q, VectorXd& qd, VectorXd& qdd) const {
-    const int n = chain_.dof();
-    q.resize(n);
-    qd.resize(n);
-    qdd.resize(n);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    for (int i = 0; i < n; ++i) {
-      const rdyn::JointLimits& lim = chain_.joints[i].limits;
-      const double lo = lim.has_position_limits ? lim.lower : -M_PI;
-      const double hi = lim.has_position_limits ? lim.upper : M_PI;
-      q(i) = lo + (hi - lo) * unit(rng);
-      qd(i) = -2.0 + 4.0 * unit(rng);
-      qdd(i) = -5.0 + 10.0 * unit(rng);
-    }
+    fopid_test::random_state(chain_, rng, q, qd, qdd);
   }
   rdyn::Chain chain_;
   rdyn::Model<double> model_;
