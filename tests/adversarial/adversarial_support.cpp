@@ -1,5 +1,6 @@
-// Shared by the adversarial suites: running urdf2dyn and the compiler as a user would, in
-// throw-away folders. Declarations are repeated in each suite (see the extern block there).
+// Implementation of adversarial_support.hpp.
+#include "adversarial_support.hpp"
+
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,14 +17,6 @@
 namespace adversarial {
 
 namespace fs = std::filesystem;
-
-struct Outcome {
-  bool exited = false;  // normal exit (else killed by a signal)
-  int code = -1;        // exit code, or the signal number when !exited
-  std::string output;   // stdout + stderr
-  double seconds = 0;
-  long peak_rss_kib = 0;  // peak resident set of the command (wait4)
-};
 
 std::string shell_quote(const std::string& s) {
   std::string out = "'";

@@ -12,21 +12,9 @@
 #include <iostream>
 #include <string>
 
+#include "adversarial_support.hpp"
 #include "rdyn/generator.hpp"
 #include "rdyn/urdf_chain.hpp"
-
-namespace adversarial {
-struct Outcome {
-  bool exited = false;
-  int code = -1;
-  std::string output;
-  double seconds = 0;
-  long peak_rss_kib = 0;
-};
-std::string shell_quote(const std::string& s);
-Outcome run_shell(const std::string& command, const std::filesystem::path& log);
-std::filesystem::path make_temp_dir(const std::string& tag);
-}  // namespace adversarial
 
 namespace {
 
@@ -34,24 +22,14 @@ namespace fs = std::filesystem;
 using adversarial::Outcome;
 using adversarial::shell_quote;
 
+// Every folder of this suite is tagged adv_limits.
+struct TempDir : adversarial::TempDir {
+  TempDir() : adversarial::TempDir("adv_limits") {}
+};
+
 const std::string kTool = std::string(FOPID_BIN_DIR) + "/urdf2dyn";
 constexpr int kTimeoutSeconds = 120;
 constexpr int kExitTimedOut = 124;  // timeout(1)
-
-class TempDir {
- public:
-  TempDir() : path_(adversarial::make_temp_dir("adv_limits")) {}
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 const char* const kInertial =
     "<inertial><origin xyz=\"0.05 0 0.25\"/><mass value=\"1\"/><inertia ixx=\"0.02\" ixy=\"0\" "

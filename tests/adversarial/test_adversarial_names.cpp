@@ -23,22 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "adversarial_support.hpp"
 #include "rdyn/urdf_chain.hpp"
-
-namespace adversarial {
-struct Outcome {
-  bool exited = false;
-  int code = -1;
-  std::string output;
-  double seconds = 0;
-  long peak_rss_kib = 0;
-};
-std::string shell_quote(const std::string& s);
-std::string slurp(const std::filesystem::path& path);
-void spit(const std::filesystem::path& path, const std::string& text);
-Outcome run_shell(const std::string& command, const std::filesystem::path& log);
-std::filesystem::path make_temp_dir(const std::string& tag);
-}  // namespace adversarial
 
 namespace {
 
@@ -47,25 +33,11 @@ using adversarial::Outcome;
 using adversarial::shell_quote;
 using adversarial::slurp;
 using adversarial::spit;
+using adversarial::TempDir;
 
 const std::string kTool = std::string(FOPID_BIN_DIR) + "/urdf2dyn";
 const fs::path kData = fs::path(FOPID_TEST_DATA_DIR) / "adversarial_urdf";
 const std::string kCompile = "g++ -std=c++20 -Wall -Wextra -Werror";
-
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag) : path_(adversarial::make_temp_dir(tag)) {}
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 Outcome run_tool(const fs::path& urdf, const fs::path& out, const std::string& extra,
                  const fs::path& log) {
