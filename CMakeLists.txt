@@ -17,6 +17,15 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 option(FOPID_BUILD_TESTS "Build the test suite" ON)
 option(FOPID_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(FOPID_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test.sh --sanitize)" OFF)
+option(FOPID_TSAN "Build everything with ThreadSanitizer (scripts/test.sh --tsan)" OFF)
+option(FOPID_FUZZ "Build the libFuzzer harnesses of fuzz/ under ASan + UBSan; clang only (scripts/fuzz.sh)" OFF)
+
+if((FOPID_SANITIZE AND FOPID_TSAN) OR (FOPID_SANITIZE AND FOPID_FUZZ) OR (FOPID_TSAN AND FOPID_FUZZ))
+  message(FATAL_ERROR "FOPID_SANITIZE, FOPID_TSAN and FOPID_FUZZ exclude each other")
+endif()
+if(FOPID_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "FOPID_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++")
+endif()
 
 # Warnings are errors for project code only (targets call fopid_project_warnings).
 # Under -fsanitize, GCC 12 reports -Wmaybe-uninitialized false positives inside libstdc++
@@ -37,6 +46,22 @@ if(FOPID_SANITIZE)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
+# ThreadSanitizer: the prebuilt libraries (pagmo, Ceres, TBB, yaml-cpp) are not instrumented;
+# reports from inside them that are not ours are suppressed in tests/tsan.supp (documented there).
+if(FOPID_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
+# Fuzzing: coverage instrumentation + ASan + UBSan everywhere (the fuzz_* executables add the
+# libFuzzer driver); Eigen's allocator as under FOPID_SANITIZE.
+if(FOPID_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -48,11 +73,15 @@ add_subdirectory(codegen)
 add_subdirectory(generated)
 add_subdirectory(runtime)
 add_subdirectory(tuner)
+add_subdirectory(paper)
 
 if(FOPID_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-if(FOPID_BUILD_BENCHMARKS AND NOT FOPID_SANITIZE)
+if(FOPID_BUILD_BENCHMARKS AND NOT FOPID_SANITIZE AND NOT FOPID_TSAN AND NOT FOPID_FUZZ)
   add_subdirectory(bench)
+endif()
+if(FOPID_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -71,6 +71,7 @@ add_library(fopid_simulator
   ${CMAKE_CURRENT_LIST_DIR}/src/metrics.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/simulator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/scenario.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/src/json.cpp
   ${CMAKE_CURRENT_LIST_DIR}/src/cli.cpp
   ${fopid_registry}
   ${fopid_model_objects})

@@ -15,8 +15,3 @@ target_include_directories(fopid_tuner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/includ
 target_link_libraries(fopid_tuner PUBLIC fopid_simulator Pagmo::pagmo
                       PRIVATE Ceres::ceres CLI11::CLI11 rdyn)
 fopid_project_warnings(fopid_tuner)
-
-# fopid: simulate, check (runtime) and tune (tuner) in one command.
-add_executable(fopid ${CMAKE_CURRENT_SOURCE_DIR}/tools/fopid_main.cpp)
-target_link_libraries(fopid PRIVATE fopid_tuner)
-fopid_project_warnings(fopid)

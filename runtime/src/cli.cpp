@@ -8,6 +8,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "fopid/json.hpp"
 #include "rdyn/io.hpp"
 #include "rdyn/urdf_chain.hpp"
 
@@ -15,87 +16,17 @@ namespace fopid {
 
 namespace {
 
+using json::array;
+using json::quoted;
+using JsonObject = json::Object;
+
 std::string format_number(double v, int digits = 12) {
-  if (!std::isfinite(v)) return "null";
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
-  return buffer;
-}
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      out += b;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-std::string array(const JointVector& v) {
-  std::string s = "[";
-  for (int i = 0; i < v.size(); ++i) {
-    if (i) s += ", ";
-    s += format_number(v(i));
-  }
-  return s + "]";
-}
-
-std::string array(const std::vector<bool>& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (i) s += ", ";
-    s += v[i] ? "true" : "false";
-  }
-  return s + "]";
-}
-
-std::string array(const std::vector<std::string>& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if (i) s += ", ";
-    s += quoted(v[i]);
-  }
-  return s + "]";
+  return json::number(v, digits);
 }
 
 std::string_view definition_name(Definition d) {
   return d == Definition::kCaputo ? "caputo" : "riemann-liouville";
 }
-
-// Minimal JSON object writer: keys in insertion order, two-space indentation.
-class JsonObject {
- public:
-  explicit JsonObject(int indent = 0) : indent_(indent) {}
-  JsonObject& raw(const std::string& key, const std::string& value) {
-    std::string item(indent_ + 2, ' ');
-    item += quoted(key);
-    item += ": ";
-    item += value;
-    items_.push_back(std::move(item));
-    return *this;
-  }
-  JsonObject& num(const std::string& key, double v) { return raw(key, format_number(v)); }
-  JsonObject& str(const std::string& key, const std::string& v) { return raw(key, quoted(v)); }
-  JsonObject& boolean(const std::string& key, bool v) { return raw(key, v ? "true" : "false"); }
-  std::string text() const {
-    std::string s = "{\n";
-    for (std::size_t i = 0; i < items_.size(); ++i)
-      s += items_[i] + (i + 1 < items_.size() ? ",\n" : "\n");
-    return s + std::string(indent_, ' ') + "}";
-  }
-
- private:
-  int indent_;
-  std::vector<std::string> items_;
-};
 
 std::string gains_json(const Gains& g, int indent) {
   return JsonObject(indent)

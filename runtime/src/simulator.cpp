@@ -176,7 +176,7 @@ SimulationResult simulate(const Scenario& sc, const Gains& gains,
     disturbance_torque(sc.disturbances, k, h, tau_d);
 
     if (options.record && k % decimation == 0) {
-      result.log.push_back({t, q, qd, ref.position, e, tau_cmd, tau});
+      result.log.push_back({t, q, qd, ref.position, e, tau_cmd, tau, qm});
     }
     if (k == last_step) break;
     metrics.add_step(tau_cmd, tau, qd);

@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "fopid/cli.hpp"
+#include "fopid/json.hpp"
 #include "fopid/tuner/parallel.hpp"
 #include "rdyn/io.hpp"
 
@@ -50,36 +51,14 @@ void Tune(const TuneOptions& options, std::shared_ptr<const Scenario> scenario,
 
 namespace {
 
-std::string number(double v) {
-  if (!std::isfinite(v)) return "null";
-  std::ostringstream s;
-  s << std::setprecision(12) << v;
-  return s.str();
-}
+using json::number;
+using json::quoted;
 
 std::string array(const pagmo::vector_double& v) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + number(v[i]);
-  return s + "]";
+  return json::array(v);
 }
-
 std::string array(const JointVector& v) {
-  return array(pagmo::vector_double(v.data(), v.data() + v.size()));
-}
-
-std::string quoted(const std::string& text) {
-  std::string s = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      s += '\\';
-      s += c;
-    } else if (c == '\n') {
-      s += "\\n";
-    } else {
-      s += c;
-    }
-  }
-  return s + "\"";
+  return json::array(v);
 }
 
 std::string gains_object(const std::array<double, 5>& g) {

@@ -42,6 +42,7 @@ struct SimulationOptions {
 struct LogRow {
   double t = 0.0;
   JointVector q, qd, q_desired, error, tau_commanded, tau_applied;
+  JointVector q_measured;  // q + sensor noise: the position the controller used
 };
 
 struct SimulationResult {

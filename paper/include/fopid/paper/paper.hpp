@@ -1,0 +1,108 @@
+// `fopid paper`: the whole of section 4 of Rezali et al. (2023) on the default model, as one
+// run that writes data, a report with a claims table, and (through matplotlib) the figures.
+//
+// What it runs (on a base scenario, scenarios/paper.yaml by default; variants are derived from
+// it by editing its YAML, and written next to the results so every run can be repeated):
+//   1. feasibility of the reference under the torque limits (fopid check);
+//   2. tuning under the limits on the nominal variant (no disturbance, no noise): FOPID (five
+//      gains) and IOPID (λ = μ = 1) with the same tuner and budget, GWO then Ceres; the
+//      scenario's own gains (Table 2 for the paper) are evaluated too;
+//   3. tracking from the offset initial state (Figs. 5–7), FOPID vs IOPID vs Table 2;
+//   4. the impulse at t = 5 s (Figs. 8–9) and the sensor noise on joint 1, 5–7 s (Figs. 10–11),
+//      each alone, so its effect is the difference from the nominal run;
+//   5. GWO against GA and the other pagmo baselines (Fig. 12): the same problem and the same
+//      number of evaluations, several seeds, median and spread;
+//   6. robustness beyond the paper: the three gain sets on plants with a payload and ±20 %
+//      masses, and with the other fractional-operator methods.
+//
+// What it writes in DIR (every file atomically; DIR/report.md last but for the figures):
+//   report.md            tables and the claims table (paper vs measured, with a verdict)
+//   results.json         every number of the report, budgets, seeds, versions, command
+//   data/*.csv           the data behind each figure
+//   scenarios/*.yaml     the scenario variants exactly as run
+//   tuning/{fopid,iopid}/result.json, history.csv   as `fopid tune` writes them
+//   figures/*.png, *.svg by paper/plot_paper.py (system python3 with matplotlib)
+//
+// Usage (library)
+//   fopid::paper::PaperOptions o;  o.out_dir = "out/paper";  o.budget = quick_budget();
+//   fopid::paper::PaperSummary s;
+//   fopid::paper::RunPaper(o, &s);   // throws on bad input; s.claims, s.wall_seconds
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "fopid/tuner/global.hpp"
+
+namespace fopid::paper {
+
+// Evaluation budgets. The defaults are the full study; quick_budget() a small one for tests.
+struct Budget {
+  unsigned population = 30;    // tuning: wolves (Table 1)
+  unsigned generations = 100;  // tuning: iterations
+  int refine_iterations = 15;  // Ceres iterations after the global stage
+  // Fig. 12: every algorithm gets population × (generations + 1) evaluations per seed.
+  unsigned compare_population = 20;
+  unsigned compare_generations = 30;
+  unsigned compare_seeds = 5;  // seeds 1 .. compare_seeds
+};
+
+Budget quick_budget();  // 6 × 3 tuning, 2 Ceres iterations, 6 × 2 × 2 seeds comparison
+
+struct PaperOptions {
+  std::filesystem::path scenario = "scenarios/paper.yaml";
+  std::filesystem::path out_dir = "out/paper";
+  Budget budget;
+  bool quick = false;  // recorded in the report (the budget is what counts)
+  unsigned seed = 1;   // the tuning seed (FOPID and IOPID)
+  int threads = 0;     // 0 = all cores
+  std::vector<tuner::Algorithm> comparison{tuner::Algorithm::kGwo, tuner::Algorithm::kSga,
+                                           tuner::Algorithm::kPso, tuner::Algorithm::kDe,
+                                           tuner::Algorithm::kCmaes};
+  bool plots = true;                                  // run the plotting script at the end
+  std::filesystem::path python = "/usr/bin/python3";  // Debian's, where python3-matplotlib is
+  std::filesystem::path plot_script;                  // empty: next to the executable (see below)
+  std::string command_line;                           // recorded in the report
+  std::function<void(const std::string&)> progress;   // one line per stage; may be empty
+  // Called with in-stage progress (e.g. "iteration 12/100 best 3.2"); may be empty.
+  std::function<void(const std::string&)> status;
+  const std::atomic<bool>* stop = nullptr;  // SIGINT: stages end early, results still written
+};
+
+// One claim of sections 4.1–4.3 and what this run measured.
+struct Claim {
+  std::string section;   // "4.1", ...
+  std::string claim;     // what the paper says
+  std::string paper;     // the paper's figure, e.g. "≈ 2 s"
+  std::string measured;  // our number(s)
+  std::string verdict;   // "holds", "partly", "does not hold"
+  std::string rule;      // how the verdict follows from the numbers
+};
+
+struct PaperSummary {
+  std::vector<Claim> claims;
+  std::array<double, 5> fopid_gains{}, iopid_gains{}, table2_gains{};
+  bool interrupted = false;
+  bool plotted = false;
+  double wall_seconds = 0.0;
+  std::filesystem::path report;
+};
+
+// Runs everything and writes DIR. Throws fopid::ScenarioError / std::invalid_argument on bad
+// input (before anything is written), std::runtime_error when a file cannot be written or the
+// plotting script fails (the data files and report are complete by then).
+void RunPaper(const PaperOptions& options, PaperSummary* summary);
+
+// Where the plotting script is looked for when PaperOptions::plot_script is empty:
+// <dir of the executable>/../share/fopid/plot_paper.py (the build copies it there).
+std::filesystem::path default_plot_script();
+
+// `fopid paper ...` (argv[0] is "paper"): what main() calls. Exit codes as fopid/cli.hpp.
+int run_paper(int argc, char** argv, std::ostream& out, std::ostream& err);
+
+}  // namespace fopid::paper

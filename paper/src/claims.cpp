@@ -1,0 +1,251 @@
+// The claims table of `fopid paper`: each claim of sections 4.1–4.3 (and Table 2) of
+// Rezali et al. (2023), the number this run measured for it, and a verdict by a stated rule.
+// The rules are deliberately simple and written next to each verdict in the report, so a
+// reader can disagree with a threshold and still read the number.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "comparison.hpp"
+#include "study.hpp"
+
+namespace fopid::paper {
+
+namespace {
+
+constexpr const char* kHolds = "holds";
+constexpr const char* kPartly = "partly";
+constexpr const char* kNot = "does not hold";
+
+std::string num(double v, int digits = 3) {
+  if (!std::isfinite(v)) return "∞";
+  std::ostringstream s;
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+double max_settling(const Metrics& m) {
+  return m.settling_time.maxCoeff();
+}
+
+bool all_settled(const Metrics& m) {
+  return std::all_of(m.settled.begin(), m.settled.end(), [](bool b) { return b; });
+}
+
+// Σ_i v_i / limit_i: a per-joint quantity made comparable across joints.
+double relative_sum(const JointVector& v, const JointVector& limit) {
+  return (v.array() / limit.array()).sum();
+}
+
+double relative_max(const JointVector& v, const JointVector& limit) {
+  return (v.array() / limit.array()).maxCoeff();
+}
+
+}  // namespace
+
+std::vector<Claim> evaluate_claims(const Study& s) {
+  std::vector<Claim> c;
+  const auto& nominal = s.cases[0];
+  const Metrics& f = nominal[kFopid].result.metrics;
+  const Metrics& i = nominal[kIopid].result.metrics;
+  const Metrics& t2 = nominal[kTable2].result.metrics;
+  const JointVector& limit = s.base.scenario.effort_limit;
+
+  {  // C1: FOPID converges in about 2 s.
+    const double m = max_settling(f);
+    const std::string v = all_settled(f) && m <= 3.0   ? kHolds
+                          : all_settled(f) && m <= 5.0 ? kPartly
+                                                       : kNot;
+    c.push_back({"4.1", "FOPID follows the reference after about 2 s (Fig. 5)", "≈ 2 s",
+                 "tuned FOPID settles in " + num(m) + " s (slowest joint), Table 2 in " +
+                     num(max_settling(t2)) + " s",
+                 v,
+                 "slowest joint's settling time (band: 2 % of its travel, at least 1e-3 rad): "
+                 "holds ≤ 3 s, partly ≤ 5 s"});
+  }
+  {  // C2: IOPID needs about 6 s, three times the FOPID's time.
+    const double ratio = max_settling(i) / std::max(max_settling(f), 1e-9);
+    const std::string v = ratio >= 2.0 ? kHolds : ratio > 1.2 ? kPartly : kNot;
+    c.push_back({"4.1", "IOPID responds in about 6 s, three times slower than FOPID (Fig. 5)",
+                 "≈ 6 s, 3×",
+                 "tuned IOPID settles in " + num(max_settling(i)) + " s, " + num(ratio) +
+                     "× the tuned FOPID",
+                 v, "ratio of the slowest joints' settling times: holds ≥ 2, partly > 1.2"});
+  }
+  {  // C3: smaller errors.
+    const double fe = nominal[kFopid].max_error_after_2s, ie = nominal[kIopid].max_error_after_2s;
+    const int wins = (f.iae < i.iae) + (fe < ie);
+    c.push_back({"4.1", "FOPID has smaller joint errors than IOPID (Fig. 6)", "smaller",
+                 "IAE " + num(f.iae) + " vs " + num(i.iae) + " rad·s; max |e| after 2 s " +
+                     num(fe) + " vs " + num(ie) + " rad",
+                 wins == 2   ? kHolds
+                 : wins == 1 ? kPartly
+                             : kNot,
+                 "IAE and max |e| for t ≥ 2 s both smaller: holds; one of them: partly"});
+  }
+  {  // C4: the error vanishes in 2 s with FOPID, persists to ~9 s with IOPID.
+    const double fe = nominal[kFopid].error_free_time, ie = nominal[kIopid].error_free_time;
+    const std::string v = fe <= 3.0 && ie >= 7.0 ? kHolds : fe < ie ? kPartly : kNot;
+    c.push_back(
+        {"4.1",
+         "the FOPID error disappears within 2 s; the IOPID's steady-state error lasts up "
+         "to 9 s (Fig. 6)",
+         "2 s vs 9 s",
+         "every |e_i| ≤ 1e-3 rad from " + num(fe) + " s (FOPID) and from " + num(ie) + " s (IOPID)",
+         v, "holds if FOPID ≤ 3 s and IOPID ≥ 7 s; partly if FOPID is earlier"});
+  }
+  {  // C5: smoother torque.
+    const double ft = relative_sum(nominal[kFopid].torque_variation, limit);
+    const double it = relative_sum(nominal[kIopid].torque_variation, limit);
+    c.push_back({"4.1", "FOPID's control torque is smoother than IOPID's (Fig. 7)", "smoother",
+                 "total variation Σ_i Σ_k |Δτ_i| / L_i: " + num(ft) + " vs " + num(it),
+                 ft < 0.9 * it ? kHolds
+                 : ft < it     ? kPartly
+                               : kNot,
+                 "holds below 0.9× the IOPID's, partly below 1×"});
+  }
+  {  // C6: less torque.
+    const double fp = relative_max(f.peak_torque_applied, limit);
+    const double ip = relative_max(i.peak_torque_applied, limit);
+    const double fe = relative_sum(nominal[kFopid].torque_effort, limit);
+    const double ie = relative_sum(nominal[kIopid].torque_effort, limit);
+    const int wins = (fp < ip) + (fe < ie);
+    c.push_back({"4.1", "IOPID needs more torque than FOPID (Fig. 7)", "more for IOPID",
+                 "peak |τ|/L " + num(fp) + " vs " + num(ip) + "; ∫|τ|dt / L summed " + num(fe) +
+                     " vs " + num(ie) + " s",
+                 wins == 2   ? kHolds
+                 : wins == 1 ? kPartly
+                             : kNot,
+                 "FOPID lower on both: holds; on one: partly"});
+  }
+  {  // C7: less energy.
+    const double r = f.energy / std::max(i.energy, 1e-12);
+    c.push_back({"4.1", "FOPID consumes less energy", "less",
+                 "∫ Σ|τ_i q̇_i| dt: " + num(f.energy, 4) + " J vs " + num(i.energy, 4) + " J (" +
+                     num(r) + "×)",
+                 r < 0.95    ? kHolds
+                 : r <= 1.05 ? kPartly
+                             : kNot,
+                 "holds below 0.95× the IOPID's energy, partly within ±5 %"});
+  }
+  {  // C8: the torque constraints are respected.
+    const double sat = f.saturated_time.sum();
+    const double applied = relative_max(f.peak_torque_applied, limit);
+    const std::string v = sat == 0.0                              ? kHolds
+                          : sat <= 0.05 * s.base.scenario.horizon ? kPartly
+                                                                  : kNot;
+    std::string feas = s.feasibility.feasible ? "the reference is feasible"
+                                              : "the reference itself needs more than the limit on";
+    if (!s.feasibility.feasible) {
+      for (int j = 0; j < s.base.scenario.dof(); ++j)
+        if (s.feasibility.margin(j) < 0)
+          feas += " joint " + std::to_string(j + 1) + " (" + num(s.feasibility.peak_torque(j), 4) +
+                  " > " + num(s.feasibility.limit(j), 4) + " N·m)";
+    }
+    c.push_back({"4.1 / eq. (23)", "the tuned FOPID respects the torque limits", "respected",
+                 "applied peak " + num(applied) + " of the limit; commanded beyond it for " +
+                     num(sat) + " s in total (joints summed); " + feas,
+                 v,
+                 "applied torque is clamped by construction; holds if the command never exceeds "
+                 "a limit, partly if for at most 5 % of the run"});
+  }
+  {  // C9: impulse rejection.
+    const ImpulseResponse& r = s.impulse_response[kFopid];
+    bool all = !r.joints.empty();
+    double worst = 0.0;
+    for (const int j : r.joints) {
+      all = all && r.recovered[j];
+      worst = std::max(worst, r.recovery_time(j));
+    }
+    std::string peaks;
+    for (const int j : r.joints)
+      peaks += (peaks.empty() ? "" : ", ") + std::string("J") + std::to_string(j + 1) + " " +
+               num(r.peak_deviation(j)) + " rad";
+    c.push_back(
+        {"4.2.1", "FOPID returns the joints to the reference after the impulse at 5 s (Fig. 9)",
+         "returns",
+         r.joints.empty()
+             ? "no disturbance in the scenario"
+             : "peak deviation " + peaks + "; back within 10 % of it after " + num(worst) + " s",
+         r.joints.empty()      ? kNot
+         : all && worst <= 2.0 ? kHolds
+         : all                 ? kPartly
+                               : kNot,
+         "deviation Δe from the undisturbed run; holds if every disturbed joint is back "
+         "within 10 % of its peak deviation within 2 s, partly if before the end"});
+  }
+  {  // C10: noise suppression.
+    const NoiseResponse& r = s.noise_response[kFopid];
+    double ratio = 0.0;
+    std::string text;
+    for (const int j : r.joints) {
+      const double a = r.rms_deviation(j) / std::max(r.noise_std(j), 1e-300);
+      ratio = std::max(ratio, a);
+      text += (text.empty() ? "" : "; ") + std::string("J") + std::to_string(j + 1) +
+              ": RMS deviation of the true position " + num(r.rms_deviation(j)) +
+              " rad for measurement noise σ = " + num(r.noise_std(j)) + " rad (" + num(a) +
+              "×), torque RMS change " + num(r.rms_torque_change(j)) + " N·m";
+    }
+    c.push_back({"4.2.2", "FOPID suppresses the sensor noise on joint 1, 5–7 s (Fig. 11)",
+                 "suppressed", r.joints.empty() ? "no noise in the scenario" : text,
+                 r.joints.empty() ? kNot
+                 : ratio < 0.5    ? kHolds
+                 : ratio < 1.0    ? kPartly
+                                  : kNot,
+                 "ratio of the RMS true-position deviation (vs the noise-free run) to the noise σ: "
+                 "holds < 0.5, partly < 1"});
+  }
+  const ComparisonStats gwo = comparison_stats(s, tuner::Algorithm::kGwo);
+  const ComparisonStats ga = comparison_stats(s, tuner::Algorithm::kSga);
+  if (gwo.runs > 0 && ga.runs > 0) {
+    const int wins = paired_wins(s, tuner::Algorithm::kGwo, tuner::Algorithm::kSga);
+    const bool median_lower = gwo.median_final < ga.median_final;
+    const bool majority = 2 * wins > static_cast<int>(std::min(gwo.runs, ga.runs));
+    c.push_back({"4.3", "GWO reaches a lower ITAE than GA (Fig. 12)", "lower",
+                 "median final J over " + std::to_string(gwo.runs) + " seeds: GWO " +
+                     num(gwo.median_final, 4) + " [" + num(gwo.min_final, 4) + ", " +
+                     num(gwo.max_final, 4) + "], GA " + num(ga.median_final, 4) + " [" +
+                     num(ga.min_final, 4) + ", " + num(ga.max_final, 4) + "]; GWO better on " +
+                     std::to_string(wins) + " of " + std::to_string(std::min(gwo.runs, ga.runs)) +
+                     " seeds",
+                 median_lower && majority   ? kHolds
+                 : median_lower || majority ? kPartly
+                                            : kNot,
+                 "same problem and evaluation budget; holds if the median is lower and GWO wins "
+                 "on most seeds, partly if one of the two"});
+    const double target = ga.median_final;
+    const double gwo_t = median_time_to(s, tuner::Algorithm::kGwo, target);
+    const double ratio = gwo.median_wall / std::max(ga.median_wall, 1e-12);
+    c.push_back({"4.3", "GWO has a shorter execution time than GA (Fig. 12)", "shorter",
+                 "median wall time for the same evaluations: GWO " + num(gwo.median_wall) +
+                     " s, GA " + num(ga.median_wall) + " s (" + num(ratio) +
+                     "×); GWO reaches GA's median final J after " + num(gwo_t) + " s (median)",
+                 ratio <= 0.9 || gwo_t <= 0.5 * ga.median_wall ? kHolds
+                 : ratio <= 1.1                                ? kPartly
+                                                               : kNot,
+                 "holds if GWO's run is ≥ 10 % shorter or reaches GA's final J in half GA's time; "
+                 "partly if within ±10 % (the simulations dominate both)"});
+  } else {
+    c.push_back({"4.3", "GWO reaches a lower ITAE than GA (Fig. 12)", "lower",
+                 "not measured (the comparison did not run)", kNot, "needs the comparison runs"});
+    c.push_back({"4.3", "GWO has a shorter execution time than GA (Fig. 12)", "shorter",
+                 "not measured (the comparison did not run)", kNot, "needs the comparison runs"});
+  }
+  {  // Table 2 is optimal.
+    const double jt = s.table2_evaluation.cost, jf = s.fopid_tune.best_evaluation.cost;
+    const double r = jt / std::max(jf, 1e-300);
+    c.push_back({"Table 2", "the Table 2 gains are optimal for this task", "optimal",
+                 "J = ITAE + torque penalty: Table 2 " + num(jt, 4) + ", tuned FOPID " +
+                     num(jf, 4) + " (" + num(r) + "×)",
+                 r <= 1.05  ? kHolds
+                 : r <= 1.5 ? kPartly
+                            : kNot,
+                 "on our model and cost; holds if Table 2 is within 5 % of the tuned J, partly "
+                 "within 50 %"});
+  }
+  return c;
+}
+
+}  // namespace fopid::paper

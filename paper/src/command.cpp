@@ -1,0 +1,173 @@
+// RunPaper and the `fopid paper` command (fopid/paper/paper.hpp): options, progress, Ctrl-C,
+// and the plotting script run as a child process once the data are written.
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <iostream>
+#include <stdexcept>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+
+#include "fopid/cli.hpp"
+#include "study.hpp"
+
+extern char** environ;
+
+namespace fopid::paper {
+
+namespace {
+
+// Runs `python script dir` and waits; returns its exit status (or throws if it cannot start).
+int run_plotter(const std::filesystem::path& python, const std::filesystem::path& script,
+                const std::filesystem::path& dir) {
+  const std::string py = python.string(), sc = script.string(), d = dir.string();
+  std::vector<char*> argv{const_cast<char*>(py.c_str()), const_cast<char*>(sc.c_str()),
+                          const_cast<char*>(d.c_str()), nullptr};
+  pid_t pid = 0;
+  const int rc = ::posix_spawnp(&pid, py.c_str(), nullptr, nullptr, argv.data(), environ);
+  if (rc != 0) {
+    throw std::runtime_error("cannot start " + py + ": " + std::strerror(rc));
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) throw std::runtime_error("waiting for the plotting script failed");
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace
+
+std::filesystem::path default_plot_script() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "plot_paper.py";
+  return (exe.parent_path() / ".." / "share" / "fopid" / "plot_paper.py").lexically_normal();
+}
+
+void RunPaper(const PaperOptions& options, PaperSummary* summary) {
+  if (summary == nullptr) throw std::invalid_argument("RunPaper: null summary");
+  *summary = {};
+  Study study;
+  study.options = options;
+  if (study.options.command_line.empty()) study.options.command_line = "fopid paper";
+  const std::filesystem::path script =
+      options.plot_script.empty() ? default_plot_script() : options.plot_script;
+  if (options.plots && !std::filesystem::exists(script)) {
+    throw std::invalid_argument("plotting script not found: " + script.string() +
+                                " (give --plot-script, or --no-plots)");
+  }
+  run_stages(study);
+  if (options.progress) options.progress("[6/6] writing " + options.out_dir.string());
+  write_outputs(study);
+  summary->claims = study.claims;
+  summary->fopid_gains = study.gain_values[kFopid];
+  summary->iopid_gains = study.gain_values[kIopid];
+  summary->table2_gains = study.gain_values[kTable2];
+  summary->interrupted = study.interrupted;
+  summary->wall_seconds = study.wall_seconds;
+  summary->report = options.out_dir / "report.md";
+  if (options.plots) {
+    if (options.progress) options.progress("[6/6] figures: " + script.filename().string());
+    const int code = run_plotter(options.python, script, options.out_dir);
+    if (code != 0) {
+      throw std::runtime_error("the plotting script " + script.string() + " exited with " +
+                               std::to_string(code) + " (data and report are written)");
+    }
+    summary->plotted = true;
+  }
+}
+
+namespace {
+
+// The one global: set by SIGINT, polled by the stages between iterations.
+std::atomic<bool> g_interrupted{false};
+
+extern "C" void on_paper_sigint(int) {
+  g_interrupted.store(true);
+}
+
+}  // namespace
+
+int run_paper(int argc, char** argv, std::ostream& out, std::ostream& err) {
+  CLI::App app{"fopid paper: reproduce section 4 of Rezali et al. (2023), report and figures"};
+  app.name("fopid paper");
+  PaperOptions options;
+  bool no_plots = false;
+  app.add_option("--scenario", options.scenario, "base scenario (default scenarios/paper.yaml)");
+  app.add_option("--out", options.out_dir, "output folder (default out/paper)");
+  app.add_flag("--quick", options.quick, "a small budget (for tests; numbers are not the study's)");
+  app.add_option("--seed", options.seed, "tuning seed (default 1)");
+  app.add_option("--threads", options.threads, "threads, 0 = all cores (default)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--seeds", options.budget.compare_seeds,
+                 "seeds per algorithm in the optimiser comparison (default 5)")
+      ->check(CLI::Range(1u, 1000u));
+  app.add_flag("--no-plots", no_plots, "write data and report only");
+  app.add_option("--python", options.python, "Python with matplotlib (default /usr/bin/python3)");
+  app.add_option("--plot-script", options.plot_script,
+                 "plotting script (default: share/fopid/plot_paper.py next to bin/)");
+  std::string command = "fopid paper";
+  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e, out, err);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+  if (options.quick) {
+    const unsigned seeds = app.count("--seeds") ? options.budget.compare_seeds : 2u;
+    options.budget = quick_budget();
+    options.budget.compare_seeds = seeds;
+  }
+  options.plots = !no_plots;
+  options.command_line = command;
+  const bool tty = ::isatty(STDOUT_FILENO) == 1 && &out == &std::cout;
+  options.progress = [&out](const std::string& line) { out << line << "\n" << std::flush; };
+  if (tty) {
+    options.status = [&out](const std::string& line) {
+      out << "\r  " << line << "\033[K" << std::flush;
+    };
+    const auto stage = options.progress;
+    options.progress = [&out, stage](const std::string& line) {
+      out << "\r\033[K";
+      stage(line);
+    };
+  }
+  g_interrupted.store(false);
+  options.stop = &g_interrupted;
+  const auto previous = std::signal(SIGINT, on_paper_sigint);
+  int code = kExitOk;
+  PaperSummary summary;
+  try {
+    RunPaper(options, &summary);
+  } catch (const ScenarioError& e) {
+    err << "error: " << e.what() << "\n";
+    code = kExitUsage;
+  } catch (const std::invalid_argument& e) {
+    err << "error: " << e.what() << "\n";
+    code = kExitUsage;
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << "\n";
+    code = kExitFailure;
+  }
+  std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
+  if (code != kExitOk) return code;
+  int holds = 0, partly = 0, fails = 0;
+  for (const Claim& c : summary.claims) {
+    holds += c.verdict == "holds";
+    partly += c.verdict == "partly";
+    fails += c.verdict == "does not hold";
+  }
+  out << (summary.interrupted ? "interrupted: stages stopped early, best so far written\n" : "")
+      << "claims: " << holds << " hold, " << partly << " partly, " << fails << " do not hold\n"
+      << "wrote " << summary.report.string() << (summary.plotted ? " and figures/" : "") << " in "
+      << summary.wall_seconds << " s\n";
+  return kExitOk;
+}
+
+}  // namespace fopid::paper

@@ -1,0 +1,712 @@
+// The files of `fopid paper` (fopid/paper/paper.hpp): data CSVs, results.json, report.md.
+// Every file is written to a temporary name in its folder and renamed (rdyn::write_file_
+// atomically), report.md last, so a folder never holds a truncated file.
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <ceres/version.h>
+#include <pagmo/config.hpp>
+
+#include "comparison.hpp"
+#include "fopid/cli.hpp"
+#include "fopid/json.hpp"
+#include "fopid/tuner/parallel.hpp"
+#include "rdyn/generator.hpp"
+#include "rdyn/io.hpp"
+#include "study.hpp"
+
+#ifndef FOPID_VERSION
+#define FOPID_VERSION "unknown"
+#endif
+
+namespace fopid::paper {
+
+namespace {
+
+// Every this many control steps a row of the per-figure CSVs (5 ms at h = 1 ms).
+constexpr std::size_t kCsvStride = 5;
+
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return v > 0 ? "∞" : "NaN";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+
+std::string sig(double v, int digits = 4) {
+  if (!std::isfinite(v)) return v > 0 ? "∞" : "NaN";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+std::string csv_number(double v) {
+  return json::number(v, 10);
+}
+
+std::string versions_text() {
+  std::ostringstream s;
+  s << "fopid " << FOPID_VERSION << ", urdf2dyn generator " << rdyn::kGeneratorVersion << ", Eigen "
+    << EIGEN_WORLD_VERSION << "." << EIGEN_MAJOR_VERSION << "." << EIGEN_MINOR_VERSION << ", Ceres "
+    << CERES_VERSION_STRING << ", pagmo " << PAGMO_VERSION << ", compiler " << __VERSION__;
+  return s.str();
+}
+
+// A Markdown table.
+std::string table(const std::vector<std::string>& header,
+                  const std::vector<std::vector<std::string>>& rows) {
+  std::string t = "|";
+  for (const std::string& h : header) t += " " + h + " |";
+  t += "\n|";
+  for (std::size_t i = 0; i < header.size(); ++i) t += i == 0 ? "---|" : "---:|";
+  t += "\n";
+  for (const auto& r : rows) {
+    t += "|";
+    for (const std::string& cell : r) t += " " + cell + " |";
+    t += "\n";
+  }
+  return t;
+}
+
+// Concatenation by appending (g++ 12 warns falsely (-Wrestrict) on "literal" + std::string).
+template <class... Parts>
+std::string cat(const Parts&... parts) {
+  std::string s;
+  ((s += parts), ...);
+  return s;
+}
+
+std::string joint_label(int j) {
+  return cat("J", std::to_string(j + 1));
+}
+
+const Scenario& case_scenario(const Study& s, std::size_t v) {
+  return v == 0 ? s.nominal.scenario : v == 1 ? s.impulse.scenario : s.noise.scenario;
+}
+
+// ---- data/*.csv --------------------------------------------------------------------------
+
+std::string closed_loop_csv(const Study& s, std::size_t v) {
+  const Scenario& sc = case_scenario(s, v);
+  const int n = sc.dof();
+  std::ostringstream c;
+  c << "t";
+  for (int j = 0; j < n; ++j) c << ",qd_" << j + 1;
+  if (v == 1)
+    for (int j = 0; j < n; ++j) c << ",tau_ext_" << j + 1;
+  for (int g = 0; g < kGainSets; ++g) {
+    for (const char* q : {"q", "e", "tau", "taucmd"})
+      for (int j = 0; j < n; ++j) c << "," << kGainSetKey[g] << "_" << q << "_" << j + 1;
+    if (v == 2)
+      for (int j = 0; j < n; ++j) c << "," << kGainSetKey[g] << "_qm_" << j + 1;
+  }
+  c << "\n";
+  std::size_t rows = s.cases[v][0].result.log.size();
+  for (int g = 1; g < kGainSets; ++g) rows = std::min(rows, s.cases[v][g].result.log.size());
+  JointVector tau_ext(n);
+  for (std::size_t k = 0; k < rows; k += kCsvStride) {
+    const LogRow& first = s.cases[v][0].result.log[k];
+    c << csv_number(first.t);
+    for (int j = 0; j < n; ++j) c << "," << csv_number(first.q_desired(j));
+    if (v == 1) {
+      disturbance_torque(sc.disturbances, std::lround(first.t / sc.control_period),
+                         sc.control_period, tau_ext);
+      for (int j = 0; j < n; ++j) c << "," << csv_number(tau_ext(j));
+    }
+    for (int g = 0; g < kGainSets; ++g) {
+      const LogRow& r = s.cases[v][g].result.log[k];
+      for (const JointVector* x : {&r.q, &r.error, &r.tau_applied, &r.tau_commanded})
+        for (int j = 0; j < n; ++j) c << "," << csv_number((*x)(j));
+      if (v == 2)
+        for (int j = 0; j < n; ++j) c << "," << csv_number(r.q_measured(j));
+    }
+    c << "\n";
+  }
+  return c.str();
+}
+
+std::string feasibility_csv(const Study& s) {
+  std::ostringstream c;
+  c << "joint,name,peak_required_Nm,at_s,limit_Nm,margin_Nm\n";
+  const FeasibilityReport& f = s.feasibility;
+  for (int j = 0; j < s.base.scenario.dof(); ++j) {
+    c << j + 1 << "," << s.base.scenario.model->info().joint_names[j] << ","
+      << csv_number(f.peak_torque(j)) << "," << csv_number(f.peak_time(j)) << ","
+      << csv_number(f.limit(j)) << "," << csv_number(f.margin(j)) << "\n";
+  }
+  return c.str();
+}
+
+std::string metrics_csv(const Study& s) {
+  std::ostringstream c;
+  c << "variant,gains,joint,settling_time_s,settled,max_abs_error_rad,peak_torque_commanded_Nm,"
+       "peak_torque_applied_Nm,torque_limit_Nm,saturated_time_s,torque_variation_Nm,"
+       "torque_effort_Nms\n";
+  for (std::size_t v = 0; v < 3; ++v) {
+    for (int g = 0; g < kGainSets; ++g) {
+      const CaseRun& r = s.cases[v][g];
+      const Metrics& m = r.result.metrics;
+      for (int j = 0; j < s.base.scenario.dof(); ++j) {
+        c << kCaseVariantKey[v] << "," << kGainSetKey[g] << "," << j + 1 << ","
+          << csv_number(m.settling_time(j)) << "," << (m.settled[j] ? 1 : 0) << ","
+          << csv_number(m.max_abs_error(j)) << "," << csv_number(m.peak_torque_commanded(j)) << ","
+          << csv_number(m.peak_torque_applied(j)) << ","
+          << csv_number(s.base.scenario.effort_limit(j)) << "," << csv_number(m.saturated_time(j))
+          << "," << csv_number(r.torque_variation(j)) << "," << csv_number(r.torque_effort(j))
+          << "\n";
+      }
+    }
+  }
+  return c.str();
+}
+
+std::string tuning_history_csv(const Study& s) {
+  std::ostringstream c;
+  c << "gains,iteration,fevals,best_cost,wall_seconds\n";
+  for (const auto* t : {&s.fopid_tune, &s.iopid_tune}) {
+    const char* key = t == &s.fopid_tune ? "fopid" : "iopid";
+    for (const tuner::HistoryPoint& h : t->global.history)
+      c << key << "," << h.iteration << "," << h.fevals << "," << csv_number(h.best_cost) << ","
+        << csv_number(h.wall_seconds) << "\n";
+  }
+  return c.str();
+}
+
+std::string comparison_runs_csv(const Study& s) {
+  std::ostringstream c;
+  c << "algorithm,seed,iteration,fevals,best_cost,wall_seconds\n";
+  for (const ComparisonRun& r : s.comparison)
+    for (const tuner::HistoryPoint& h : r.summary.history)
+      c << tuner::to_string(r.algorithm) << "," << r.seed << "," << h.iteration << "," << h.fevals
+        << "," << csv_number(h.best_cost) << "," << csv_number(h.wall_seconds) << "\n";
+  return c.str();
+}
+
+// Per algorithm and iteration: median, min and max over the seeds of the best J so far, and
+// the median evaluations and wall time.
+std::string comparison_summary_csv(const Study& s) {
+  std::ostringstream c;
+  c << "algorithm,iteration,runs,fevals,median_best_cost,min_best_cost,max_best_cost,"
+       "median_wall_seconds\n";
+  for (const tuner::Algorithm a : s.options.comparison) {
+    for (unsigned it = 0;; ++it) {
+      std::vector<double> cost, wall, fevals;
+      for (const ComparisonRun& r : s.comparison) {
+        if (r.algorithm != a || it >= r.summary.history.size()) continue;
+        const tuner::HistoryPoint& h = r.summary.history[it];
+        cost.push_back(h.best_cost);
+        wall.push_back(h.wall_seconds);
+        fevals.push_back(static_cast<double>(h.fevals));
+      }
+      if (cost.empty()) break;
+      c << tuner::to_string(a) << "," << it << "," << cost.size() << ","
+        << csv_number(median(fevals)) << "," << csv_number(median(cost)) << ","
+        << csv_number(*std::min_element(cost.begin(), cost.end())) << ","
+        << csv_number(*std::max_element(cost.begin(), cost.end())) << ","
+        << csv_number(median(wall)) << "\n";
+    }
+  }
+  return c.str();
+}
+
+std::string robustness_csv(const Study& s) {
+  std::ostringstream c;
+  c << "variant,gains,itae,iae,max_settling_time_s,all_settled,saturated_time_s,energy_J,"
+       "diverged\n";
+  for (const RobustnessRow& r : s.robustness) {
+    for (int g = 0; g < kGainSets; ++g) {
+      const Metrics& m = r.metrics[g];
+      const bool settled =
+          std::all_of(m.settled.begin(), m.settled.end(), [](bool b) { return b; });
+      c << r.variant << "," << kGainSetKey[g] << "," << csv_number(m.itae) << ","
+        << csv_number(m.iae) << "," << csv_number(m.settling_time.maxCoeff()) << ","
+        << (settled ? 1 : 0) << "," << csv_number(m.saturated_time.sum()) << ","
+        << csv_number(m.energy) << "," << (m.diverged ? 1 : 0) << "\n";
+    }
+  }
+  return c.str();
+}
+
+// ---- results.json ------------------------------------------------------------------------
+
+std::string gains_json(const std::array<double, 5>& g, int indent) {
+  return json::Object(indent)
+      .num("kp", g[0])
+      .num("ki", g[1])
+      .num("kd", g[2])
+      .num("lambda", g[3])
+      .num("mu", g[4])
+      .text();
+}
+
+std::string metrics_json(const CaseRun& r, const JointVector& limit, int indent) {
+  const Metrics& m = r.result.metrics;
+  return json::Object(indent)
+      .num("itae", m.itae)
+      .num("iae", m.iae)
+      .num("ise", m.ise)
+      .num("itse", m.itse)
+      .raw("settling_time", json::array(m.settling_time))
+      .raw("settled", json::array(m.settled))
+      .raw("max_abs_error", json::array(m.max_abs_error))
+      .raw("peak_torque_commanded", json::array(m.peak_torque_commanded))
+      .raw("peak_torque_applied", json::array(m.peak_torque_applied))
+      .raw("torque_limit", json::array(limit))
+      .raw("saturated_time", json::array(m.saturated_time))
+      .raw("torque_variation", json::array(r.torque_variation))
+      .raw("torque_effort", json::array(r.torque_effort))
+      .num("energy", m.energy)
+      .num("error_free_time", r.error_free_time)
+      .num("max_error_after_2s", r.max_error_after_2s)
+      .boolean("diverged", m.diverged)
+      .text();
+}
+
+std::string tuning_json(const tuner::TuneSummary& t, int indent) {
+  return json::Object(indent)
+      .raw("gains", gains_json(t.best_gains, indent + 2))
+      .num("cost", t.best_evaluation.cost)
+      .num("itae", t.best_evaluation.itae)
+      .num("penalty", t.best_evaluation.penalty)
+      .num("global_cost", t.global.best_f)
+      .raw("global_fevals", std::to_string(t.global.fevals))
+      .num("refine_cost_before", t.refinement.cost_start)
+      .num("refine_cost_after", t.refinement.cost)
+      .boolean("refine_improved", t.refinement.improved)
+      .raw("refine_simulations", std::to_string(t.refinement.simulations))
+      .str("ceres", t.refinement.brief_report)
+      .num("wall_seconds", t.wall_seconds)
+      .boolean("interrupted", t.global.interrupted)
+      .text();
+}
+
+}  // namespace
+
+std::string results_json(const Study& s) {
+  const Budget& b = s.options.budget;
+  const JointVector& limit = s.base.scenario.effort_limit;
+  json::Object root(0);
+  root.str("command", s.options.command_line)
+      .str("versions", versions_text())
+      .str("scenario", s.base.scenario.source.filename().string())
+      .boolean("quick", s.options.quick)
+      .boolean("interrupted", s.interrupted)
+      .num("wall_seconds", s.wall_seconds)
+      .raw("seed", std::to_string(s.options.seed))
+      .raw("threads", std::to_string(tuner::resolve_threads(s.options.threads)))
+      .raw("budget", json::Object(2)
+                         .raw("population", std::to_string(b.population))
+                         .raw("generations", std::to_string(b.generations))
+                         .raw("refine_iterations", std::to_string(b.refine_iterations))
+                         .raw("compare_population", std::to_string(b.compare_population))
+                         .raw("compare_generations", std::to_string(b.compare_generations))
+                         .raw("compare_seeds", std::to_string(b.compare_seeds))
+                         .text());
+  json::Object feas(2);
+  feas.boolean("feasible", s.feasibility.feasible)
+      .raw("peak_torque_required", json::array(s.feasibility.peak_torque))
+      .raw("peak_time", json::array(s.feasibility.peak_time))
+      .raw("torque_limit", json::array(s.feasibility.limit))
+      .raw("margin", json::array(s.feasibility.margin));
+  root.raw("feasibility", feas.text());
+  root.raw("tuning", json::Object(2)
+                         .raw("fopid", tuning_json(s.fopid_tune, 4))
+                         .raw("iopid", tuning_json(s.iopid_tune, 4))
+                         .raw("table2", json::Object(4)
+                                            .raw("gains", gains_json(s.gain_values[kTable2], 6))
+                                            .num("cost", s.table2_evaluation.cost)
+                                            .num("itae", s.table2_evaluation.itae)
+                                            .num("penalty", s.table2_evaluation.penalty)
+                                            .text())
+                         .text());
+  json::Object cases(2);
+  for (std::size_t v = 0; v < 3; ++v) {
+    json::Object per(4);
+    for (int g = 0; g < kGainSets; ++g)
+      per.raw(kGainSetKey[g], metrics_json(s.cases[v][g], limit, 6));
+    cases.raw(kCaseVariantKey[v], per.text());
+  }
+  root.raw("cases", cases.text());
+  json::Object impulse(2), noise(2);
+  for (int g = 0; g < kGainSets; ++g) {
+    const ImpulseResponse& i = s.impulse_response[g];
+    std::vector<double> joints(i.joints.begin(), i.joints.end());
+    for (double& j : joints) j += 1;
+    impulse.raw(kGainSetKey[g], json::Object(4)
+                                    .raw("joints", json::array(joints))
+                                    .num("start", i.start)
+                                    .num("end", i.end)
+                                    .raw("peak_deviation", json::array(i.peak_deviation))
+                                    .raw("recovery_time", json::array(i.recovery_time))
+                                    .raw("recovered", json::array(i.recovered))
+                                    .text());
+    const NoiseResponse& n = s.noise_response[g];
+    std::vector<double> njoints(n.joints.begin(), n.joints.end());
+    for (double& j : njoints) j += 1;
+    noise.raw(kGainSetKey[g], json::Object(4)
+                                  .raw("joints", json::array(njoints))
+                                  .num("start", n.start)
+                                  .num("end", n.end)
+                                  .raw("noise_std", json::array(n.noise_std))
+                                  .raw("rms_deviation", json::array(n.rms_deviation))
+                                  .raw("rms_torque_change", json::array(n.rms_torque_change))
+                                  .text());
+  }
+  root.raw("impulse_response", impulse.text()).raw("noise_response", noise.text());
+  json::Object comparison(2);
+  for (const tuner::Algorithm a : s.options.comparison) {
+    const ComparisonStats st = comparison_stats(s, a);
+    std::vector<double> finals;
+    for (const ComparisonRun& r : s.comparison)
+      if (r.algorithm == a) finals.push_back(r.summary.best_f);
+    comparison.raw(tuner::to_string(a), json::Object(4)
+                                            .raw("runs", std::to_string(st.runs))
+                                            .raw("fevals_per_run", std::to_string(st.fevals))
+                                            .raw("final_cost", json::array(finals))
+                                            .num("median_final_cost", st.median_final)
+                                            .num("min_final_cost", st.min_final)
+                                            .num("max_final_cost", st.max_final)
+                                            .num("median_wall_seconds", st.median_wall)
+                                            .text());
+  }
+  root.raw("comparison", comparison.text());
+  json::Object robust(2);
+  for (const RobustnessRow& r : s.robustness) {
+    json::Object per(4);
+    for (int g = 0; g < kGainSets; ++g) {
+      const Metrics& m = r.metrics[g];
+      per.raw(kGainSetKey[g], json::Object(6)
+                                  .num("itae", m.itae)
+                                  .num("max_settling_time", m.settling_time.maxCoeff())
+                                  .num("saturated_time", m.saturated_time.sum())
+                                  .boolean("diverged", m.diverged)
+                                  .text());
+    }
+    robust.raw(r.variant, per.text());
+  }
+  root.raw("robustness", robust.text());
+  std::string claims = "[";
+  for (std::size_t i = 0; i < s.claims.size(); ++i) {
+    const Claim& c = s.claims[i];
+    claims += (i ? ", " : "") + json::Object(4)
+                                    .str("section", c.section)
+                                    .str("claim", c.claim)
+                                    .str("paper", c.paper)
+                                    .str("measured", c.measured)
+                                    .str("verdict", c.verdict)
+                                    .str("rule", c.rule)
+                                    .text();
+  }
+  root.raw("claims", claims + "]");
+  return root.text() + "\n";
+}
+
+// ---- report.md ---------------------------------------------------------------------------
+
+namespace {
+
+std::vector<std::string> gain_cells(const std::array<double, 5>& g) {
+  return {sig(g[0], 5), sig(g[1], 5), sig(g[2], 5), sig(g[3], 4), sig(g[4], 4)};
+}
+
+std::string figure(const std::string& file, const std::string& caption) {
+  return "![" + caption + "](figures/" + file + ".png)\n\n*" + caption + "* (`figures/" + file +
+         ".svg`, data in `data/`)\n\n";
+}
+
+std::string per_joint_table(const Study& s, std::size_t v) {
+  const int n = s.base.scenario.dof();
+  std::vector<std::string> header{"quantity", "gains"};
+  for (int j = 0; j < n; ++j) header.push_back(joint_label(j));
+  std::vector<std::vector<std::string>> rows;
+  auto add = [&](const std::string& what, auto value) {
+    for (int g = 0; g < kGainSets; ++g) {
+      std::vector<std::string> r{what, kGainSetLabel[g]};
+      for (int j = 0; j < n; ++j) r.push_back(value(s.cases[v][g], j));
+      rows.push_back(r);
+    }
+  };
+  add("settling time [s]", [](const CaseRun& c, int j) {
+    return fixed(c.result.metrics.settling_time(j), 2) + (c.result.metrics.settled[j] ? "" : "*");
+  });
+  add("max \\|e\\| [rad]",
+      [](const CaseRun& c, int j) { return sig(c.result.metrics.max_abs_error(j), 3); });
+  add("peak τ applied [N·m]",
+      [](const CaseRun& c, int j) { return fixed(c.result.metrics.peak_torque_applied(j), 1); });
+  add("peak τ commanded [N·m]",
+      [](const CaseRun& c, int j) { return fixed(c.result.metrics.peak_torque_commanded(j), 1); });
+  add("saturated [s]",
+      [](const CaseRun& c, int j) { return fixed(c.result.metrics.saturated_time(j), 3); });
+  add("Σ\\|Δτ\\| [N·m]", [](const CaseRun& c, int j) { return sig(c.torque_variation(j), 4); });
+  std::string limits = "Torque limits (eq. 23):";
+  for (int j = 0; j < n; ++j)
+    limits += cat(" ", joint_label(j), " ", fixed(s.base.scenario.effort_limit(j), 0));
+  return table(header, rows) + "\n" + limits +
+         " N·m. `*`: not settled by the end of the run (the time shown is the end).\n";
+}
+
+std::string totals_table(const Study& s, std::size_t v) {
+  std::vector<std::vector<std::string>> rows;
+  for (int g = 0; g < kGainSets; ++g) {
+    const CaseRun& c = s.cases[v][g];
+    const Metrics& m = c.result.metrics;
+    rows.push_back({kGainSetLabel[g], sig(m.itae, 5), sig(m.iae, 4), sig(m.ise, 4),
+                    fixed(m.settling_time.maxCoeff(), 2), fixed(c.error_free_time, 2),
+                    fixed(m.saturated_time.sum(), 3), sig(m.energy, 5), m.diverged ? "yes" : "no"});
+  }
+  return table({"gains", "ITAE [rad·s²]", "IAE [rad·s]", "ISE [rad²·s]", "settling, slowest [s]",
+                "\\|e\\| ≤ 1e-3 rad from [s]", "saturated, Σ joints [s]", "energy [J]", "diverged"},
+               rows);
+}
+
+}  // namespace
+
+std::string report_markdown(const Study& s) {
+  const Scenario& base = s.base.scenario;
+  const Budget& b = s.options.budget;
+  const int n = base.dof();
+  std::ostringstream r;
+  r << "# Rezali et al. (2023), section 4, reproduced\n\n"
+    << "FOPID computed-torque control of the " << base.model->info().source
+    << " model, tuned by GWO under the torque limits of eq. (23), against an IOPID tuned the "
+       "same way and the paper's Table 2 gains.\n\n"
+    << "- Command: `" << s.options.command_line << "`\n"
+    << "- Scenario: `" << base.source.filename().string() << "` (variants as run in `scenarios/`)\n"
+    << "- Budget"
+    << (s.options.quick ? " (**--quick**: a reduced budget, for tests; the numbers "
+                          "are not the study's)"
+                        : "")
+    << ": tuning GWO " << b.population << " wolves × " << b.generations
+    << " iterations then Ceres (" << b.refine_iterations << " iterations), seed " << s.options.seed
+    << "; optimiser comparison " << b.compare_population << " × (" << b.compare_generations
+    << " + 1) evaluations per run, seeds 1–" << b.compare_seeds << "\n"
+    << "- Threads: " << tuner::resolve_threads(s.options.threads) << "; wall time "
+    << fixed(s.wall_seconds, 1) << " s"
+    << (s.interrupted ? " (**interrupted**: the stages "
+                        "stopped early; best so far)"
+                      : "")
+    << "\n- Versions: " << versions_text() << "\n\n";
+
+  r << "## Choices where the paper is silent\n\n"
+    << "- Initial state: q(0) = q_init + " << sig(base.initial_offset(0), 3)
+    << " rad on every joint (the paper shows an offset but gives no value); q̇(0) = 0.\n"
+    << "- Tuning is done on the tracking task alone (no disturbance, no noise); the impulse "
+       "and the noise are then applied to the tuned controllers one at a time, and their effect "
+       "is measured as the difference from the undisturbed run with the same gains.\n"
+    << "- Cost: J = ITAE (eq. 22) + 10 · Σ_i ∫ max(0, |τ_cmd,i| − L_i)/L_i dt (torque beyond "
+       "the limit, docs/tuner.md); the plant always receives the clamped torque.\n"
+    << "- Fractional operators: Caputo, D^μ e = I^(1−μ) ė from the measured velocity, "
+       "sum-of-exponentials memory (ε = 1e-10), h = "
+    << sig(base.control_period * 1e3, 3) << " ms, RK4.\n"
+    << "- The impulse: " << (base.disturbances.empty() ? std::string("none") : [&] {
+         const TorqueDisturbance& d = base.disturbances.front();
+         std::string t = "a pulse of " + sig(d.width * 1e3, 3) + " ms at " + sig(d.start, 3) + " s of";
+         for (int j = 0; j < n; ++j)
+           if (d.torque(j) != 0) t += cat(" ", joint_label(j), " ", sig(d.torque(j), 4), " N·m");
+         return t;
+       }())
+    << ". The noise: " << (base.noise.empty() ? std::string("none") : [&] {
+         const SensorNoise& ns = base.noise.front();
+         std::string t = "Gaussian, on";
+         for (const int j : ns.joints) t += cat(" ", joint_label(j), " σ = ", sig(ns.std_dev(j), 3), " rad");
+         t += ", " + sig(ns.start, 3) + "–" + sig(ns.end, 3) + " s";
+         if (ns.cutoff_hz > 0) t += ", band-limited to " + sig(ns.cutoff_hz, 3) + " Hz";
+         return t + ", on the measured positions (velocities are measured clean)";
+       }())
+    << ".\n"
+    << "- Settling time: the earliest time after which |e_i| stays within max(2 % of the joint's "
+       "travel, 1e-3 rad) until the end.\n"
+    << "- Model: the ARTE inertial set of the M-710iC/50 on the M-710iC/70 geometry (the only "
+       "public set; models/README.md), friction off as in the paper's model.\n\n";
+
+  r << "## 1. Feasibility of the reference\n\n"
+    << "Torque the reference needs, M q̈_d + C q̇_d + G (plant model), against the limits:\n\n";
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (int j = 0; j < n; ++j)
+      rows.push_back({joint_label(j), fixed(s.feasibility.peak_torque(j), 1),
+                      fixed(s.feasibility.peak_time(j), 2), fixed(s.feasibility.limit(j), 0),
+                      fixed(s.feasibility.margin(j), 1) +
+                          (s.feasibility.margin(j) < 0 ? " (infeasible)" : "")});
+    r << table({"joint", "peak required [N·m]", "at [s]", "limit [N·m]", "margin [N·m]"}, rows)
+      << "\n"
+      << (s.feasibility.feasible
+              ? "The reference is feasible under the limits.\n\n"
+              : "**The reference is not feasible under the limits**: no controller can follow it "
+                "exactly; every controller saturates near the end of the motion, and the tuner "
+                "trades tracking error against torque beyond the limits.\n\n")
+      << figure("feasibility", "Peak torque required by the reference vs the limits");
+  }
+
+  r << "## 2. Tuned gains\n\n";
+  {
+    std::vector<std::vector<std::string>> rows;
+    const std::array<const tuner::TuneSummary*, 2> tunes{&s.fopid_tune, &s.iopid_tune};
+    for (int g = 0; g < kGainSets; ++g) {
+      std::vector<std::string> row{kGainSetLabel[g]};
+      for (const std::string& c : gain_cells(s.gain_values[g])) row.push_back(c);
+      if (g < 2) {
+        const tuner::TuneSummary& t = *tunes[g];
+        row.push_back(sig(t.best_evaluation.cost, 5));
+        row.push_back(sig(t.best_evaluation.itae, 5));
+        row.push_back(sig(t.global.best_f, 5) + " → " + sig(t.refinement.cost, 5));
+        row.push_back(std::to_string(t.global.fevals) + " + " +
+                      std::to_string(t.refinement.simulations));
+        row.push_back(fixed(t.wall_seconds, 1));
+      } else {
+        row.push_back(sig(s.table2_evaluation.cost, 5));
+        row.push_back(sig(s.table2_evaluation.itae, 5));
+        row.insert(row.end(), {"–", "–", "–"});
+      }
+      rows.push_back(row);
+    }
+    r << table({"gains", "kp", "ki", "kd", "λ", "μ", "J", "ITAE", "J: GWO → Ceres",
+                "evaluations (GWO + Ceres)", "wall [s]"},
+               rows)
+      << "\nJ and ITAE on the tracking task; IOPID is the same tuner with λ = μ = 1 fixed. "
+         "Per-iteration history: `data/tuning_history.csv`; the tuner's own files: "
+         "`tuning/fopid/`, `tuning/iopid/`.\n\n";
+  }
+
+  r << "## 3. Tracking from the offset initial state (Figs. 5–7)\n\n"
+    << totals_table(s, 0) << "\n"
+    << per_joint_table(s, 0) << "\n"
+    << figure("fig05_tracking", "Fig. 5: joint positions vs the reference")
+    << figure("fig06_errors", "Fig. 6: tracking errors")
+    << figure("fig07_torques", "Fig. 7: applied torques, limits dashed");
+
+  r << "## 4. Impulse disturbance and sensor noise (Figs. 8–11)\n\n### Impulse at t = "
+    << (base.disturbances.empty() ? std::string("–") : sig(base.disturbances.front().start, 3))
+    << " s\n\n"
+    << totals_table(s, 1) << "\n";
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (int g = 0; g < kGainSets; ++g) {
+      const ImpulseResponse& i = s.impulse_response[g];
+      for (const int j : i.joints)
+        rows.push_back({kGainSetLabel[g], joint_label(j), sig(i.peak_deviation(j), 3),
+                        i.recovered[j] ? fixed(i.recovery_time(j), 3) : "not recovered"});
+    }
+    r << "Deviation caused by the impulse (Δe = e with impulse − e without, same gains):\n\n"
+      << table({"gains", "joint", "peak \\|Δe\\| [rad]", "back within 10 % of the peak after [s]"},
+               rows)
+      << "\n"
+      << figure("fig08_disturbance", "Fig. 8: applied torque and the external disturbance")
+      << figure("fig09_disturbance_error", "Fig. 9: errors with the impulse");
+  }
+  r << "### Sensor noise\n\n" << totals_table(s, 2) << "\n";
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (int g = 0; g < kGainSets; ++g) {
+      const NoiseResponse& nr = s.noise_response[g];
+      for (const int j : nr.joints)
+        rows.push_back({kGainSetLabel[g], joint_label(j), sig(nr.noise_std(j), 3),
+                        sig(nr.rms_deviation(j), 3),
+                        sig(nr.rms_deviation(j) / std::max(nr.noise_std(j), 1e-300), 3),
+                        sig(nr.rms_torque_change(j), 3)});
+    }
+    r << "Inside the noise window, against the noise-free run with the same gains:\n\n"
+      << table({"gains", "joint", "noise σ [rad]", "RMS Δq true [rad]", "ratio", "RMS Δτ [N·m]"},
+               rows)
+      << "\n"
+      << figure("fig10_noise_measurement", "Fig. 10: measured vs true position of joint 1")
+      << figure("fig11_noise_error", "Fig. 11: error and torque of joint 1 with sensor noise");
+  }
+
+  r << "## 5. GWO against GA and other optimisers (Fig. 12)\n\n";
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (const tuner::Algorithm a : s.options.comparison) {
+      const ComparisonStats st = comparison_stats(s, a);
+      if (st.runs == 0) continue;
+      rows.push_back({tuner::to_string(a), std::to_string(st.runs), std::to_string(st.fevals),
+                      sig(st.median_final, 5), sig(st.min_final, 5), sig(st.max_final, 5),
+                      fixed(st.median_wall, 2)});
+    }
+    r << "The FOPID tuning problem, the same evaluation budget for every algorithm, seeds 1–"
+      << b.compare_seeds << ", one thread per run (runs in parallel):\n\n"
+      << table({"algorithm", "seeds", "evaluations per run", "median final J", "best", "worst",
+                "median wall [s]"},
+               rows)
+      << "\n"
+      << figure("fig12_optimisers",
+                "Fig. 12: best J against evaluations and wall time, median and range over seeds");
+  }
+
+  r << "## 6. Robustness beyond the paper\n\nThe gains of section 2 on the tracking task with a "
+       "different plant (the controller keeps the nominal model) or operator method:\n\n";
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (std::size_t v = 0; v < s.robustness.size(); ++v) {
+      std::vector<std::string> row{s.robustness_variants[v].key,
+                                   s.robustness_variants[v].description};
+      for (int g = 0; g < kGainSets; ++g) {
+        const Metrics& m = s.robustness[v].metrics[g];
+        row.push_back(m.diverged
+                          ? "diverged"
+                          : sig(m.itae, 4) + " / " + fixed(m.settling_time.maxCoeff(), 2) + " s");
+      }
+      rows.push_back(row);
+    }
+    std::vector<std::string> nominal_row{"nominal", "as in section 3"};
+    for (int g = 0; g < kGainSets; ++g)
+      nominal_row.push_back(sig(s.cases[0][g].result.metrics.itae, 4) + " / " +
+                            fixed(s.cases[0][g].result.metrics.settling_time.maxCoeff(), 2) + " s");
+    rows.insert(rows.begin(), nominal_row);
+    r << table({"variant", "what", "FOPID (tuned): ITAE / settling", "IOPID (tuned)", "Table 2"},
+               rows)
+      << "\n"
+      << figure("robustness", "ITAE of each gain set on each plant and operator variant");
+  }
+
+  r << "## 7. Claims\n\n";
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (const Claim& c : s.claims)
+      rows.push_back({c.section, c.claim, c.paper, c.measured, "**" + c.verdict + "**", c.rule});
+    r << table({"section", "claim", "paper", "measured", "verdict", "rule"}, rows) << "\n";
+  }
+  r << "## Where this model and the paper differ\n\n"
+    << "- The inertial parameters are ARTE's set for the lighter M-710iC/50; the paper does not "
+       "publish its own. Gravity and inertia differ from the real /70, so torque levels, "
+       "feasibility and the best gains differ too.\n"
+    << "- The paper does not give the initial offset, the impulse size and width, the noise "
+       "level or the IOPID's gains; the choices above are ours, and the conclusions about the "
+       "impulse and the noise depend on them.\n"
+    << "- The paper's IOPID is not specified beyond λ = μ = 1; here it is tuned with the same "
+       "optimiser, budget and cost as the FOPID, which is the fair comparison.\n";
+  return r.str();
+}
+
+void write_outputs(const Study& s) {
+  namespace fs = std::filesystem;
+  const fs::path& dir = s.options.out_dir;
+  for (const char* sub : {"data", "scenarios", "tuning/fopid", "tuning/iopid", "figures"})
+    fs::create_directories(dir / sub);
+  for (const Variant* v : {&s.nominal, &s.impulse, &s.noise})
+    rdyn::write_file_atomically(dir / "scenarios" / (v->key + ".yaml"), v->yaml);
+  for (const Variant& v : s.robustness_variants)
+    rdyn::write_file_atomically(dir / "scenarios" / (v.key + ".yaml"), v.yaml);
+  rdyn::write_file_atomically(dir / "tuning/fopid/result.json",
+                              tuner::result_json(s.fopid_options, s.fopid_tune));
+  rdyn::write_file_atomically(dir / "tuning/fopid/history.csv", tuner::history_csv(s.fopid_tune));
+  rdyn::write_file_atomically(dir / "tuning/iopid/result.json",
+                              tuner::result_json(s.iopid_options, s.iopid_tune));
+  rdyn::write_file_atomically(dir / "tuning/iopid/history.csv", tuner::history_csv(s.iopid_tune));
+  rdyn::write_file_atomically(dir / "data/feasibility.csv", feasibility_csv(s));
+  for (std::size_t v = 0; v < 3; ++v)
+    rdyn::write_file_atomically(dir / "data" / (std::string(kCaseVariantKey[v]) + ".csv"),
+                                closed_loop_csv(s, v));
+  rdyn::write_file_atomically(dir / "data/metrics.csv", metrics_csv(s));
+  rdyn::write_file_atomically(dir / "data/tuning_history.csv", tuning_history_csv(s));
+  rdyn::write_file_atomically(dir / "data/optimiser_runs.csv", comparison_runs_csv(s));
+  rdyn::write_file_atomically(dir / "data/optimiser_summary.csv", comparison_summary_csv(s));
+  rdyn::write_file_atomically(dir / "data/robustness.csv", robustness_csv(s));
+  rdyn::write_file_atomically(dir / "results.json", results_json(s));
+  rdyn::write_file_atomically(dir / "report.md", report_markdown(s));
+}
+
+}  // namespace fopid::paper

@@ -1,0 +1,101 @@
+// Internal to fopid_paper: the data of one `fopid paper` run, from the stages (study.cpp) to
+// the files (report.cpp). See fopid/paper/paper.hpp for what each stage is for.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "fopid/paper/paper.hpp"
+#include "fopid/scenario.hpp"
+#include "fopid/simulator.hpp"
+#include "fopid/tuner/tune.hpp"
+
+namespace fopid::paper {
+
+// A scenario variant derived from the base scenario's YAML.
+struct Variant {
+  std::string key;          // "nominal", "impulse", "noise", "payload", ...
+  std::string description;  // for the report
+  std::string yaml;         // the text it was parsed from (written to DIR/scenarios/)
+  Scenario scenario;
+};
+
+// Gain sets compared throughout: the tuned FOPID, the tuned IOPID, the scenario's own gains.
+enum GainSet { kFopid = 0, kIopid = 1, kTable2 = 2, kGainSets = 3 };
+inline constexpr std::array<const char*, kGainSets> kGainSetKey{"fopid", "iopid", "table2"};
+inline constexpr std::array<const char*, kGainSets> kGainSetLabel{"FOPID (tuned)", "IOPID (tuned)",
+                                                                  "Table 2"};
+
+// One gain set on one of the three closed-loop variants, recorded every control step.
+struct CaseRun {
+  SimulationResult result;
+  JointVector torque_variation;     // Σ_k |τ_k − τ_{k−1}| of the applied torque, N·m
+  JointVector torque_effort;        // ∫ |τ_applied| dt, N·m·s
+  double error_free_time = 0.0;     // s: after it every |e_i| <= kTightBand until the end
+  double max_error_after_2s = 0.0;  // max_i max_{t >= 2 s} |e_i|, rad
+};
+
+inline constexpr double kTightBand = 1e-3;  // rad, "the error has disappeared"
+
+// Effect of the impulse: Δe = e(impulse run) − e(nominal run), same gains.
+struct ImpulseResponse {
+  std::vector<int> joints;        // disturbed joints (0-based)
+  JointVector peak_deviation;     // max |Δe_i| after the impulse, rad
+  JointVector recovery_time;      // s after the impulse until |Δe_i| <= 10 % of the peak for good
+  std::vector<bool> recovered;    // within the run
+  double start = 0.0, end = 0.0;  // the pulse, s
+};
+
+// Effect of the sensor noise: Δe = e(noise run) − e(nominal run) on the noised joints.
+struct NoiseResponse {
+  std::vector<int> joints;
+  JointVector noise_std;          // rad, the measurement noise
+  JointVector rms_deviation;      // RMS of Δe_i inside the window, rad (true position)
+  JointVector rms_torque_change;  // RMS of Δτ_i inside the window, N·m
+  double start = 0.0, end = 0.0;
+};
+
+struct ComparisonRun {
+  tuner::Algorithm algorithm = tuner::Algorithm::kGwo;
+  unsigned seed = 1;
+  tuner::GlobalSummary summary;
+};
+
+struct RobustnessRow {
+  std::string variant;
+  std::array<Metrics, kGainSets> metrics;
+};
+
+struct Study {
+  PaperOptions options;
+  Variant base, nominal, impulse, noise;
+  std::vector<Variant> robustness_variants;
+  FeasibilityReport feasibility;
+  tuner::TuneOptions fopid_options, iopid_options;
+  tuner::TuneSummary fopid_tune, iopid_tune;
+  tuner::Evaluation table2_evaluation;  // J on the tuning problem
+  std::array<Gains, kGainSets> gains;
+  std::array<std::array<double, 5>, kGainSets> gain_values{};
+  // cases[variant][gain set], variant 0 nominal, 1 impulse, 2 noise.
+  std::array<std::array<CaseRun, kGainSets>, 3> cases;
+  std::array<ImpulseResponse, kGainSets> impulse_response;
+  std::array<NoiseResponse, kGainSets> noise_response;
+  std::vector<ComparisonRun> comparison;
+  std::vector<RobustnessRow> robustness;
+  std::vector<Claim> claims;
+  bool interrupted = false;
+  double wall_seconds = 0.0;
+};
+
+inline constexpr std::array<const char*, 3> kCaseVariantKey{"nominal", "impulse", "noise"};
+
+// study.cpp: the stages.
+void run_stages(Study& study);
+// report.cpp: verdicts and files.
+std::vector<Claim> evaluate_claims(const Study& study);
+void write_outputs(const Study& study);
+std::string report_markdown(const Study& study);
+std::string results_json(const Study& study);
+
+}  // namespace fopid::paper
