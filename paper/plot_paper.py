@@ -108,9 +108,9 @@ def feasibility_figure(out_dir, data_dir):
     save(fig, out_dir, "feasibility")
 
 
-def disturbance_figure(out_dir, data, limits, joints, window):
+def disturbance_figure(out_dir, data, limits, joints, window, name, title):
     t = floats(data["t"])
-    fig, axes = joint_grid(len(joints), "Fig. 8: applied torque with the impulse disturbance")
+    fig, axes = joint_grid(len(joints), title)
     for ax, j in zip(axes, joints):
         for key, label, colour, width in GAINS:
             ax.plot(t, floats(data["%s_tau_%d" % (key, j + 1)]), color=colour, lw=width,
@@ -128,10 +128,10 @@ def disturbance_figure(out_dir, data, limits, joints, window):
         ax.set_visible(False)
     axes[0].legend(fontsize=8)
     fig.tight_layout()
-    save(fig, out_dir, "fig08_disturbance")
+    save(fig, out_dir, name)
 
 
-def noise_figures(out_dir, data, joint, window):
+def noise_figures(out_dir, data, joint, window, name, title):
     t = floats(data["t"])
     j = joint + 1
     fig, axes = plt.subplots(1, 2, figsize=(13, 4), sharey=True)
@@ -146,9 +146,9 @@ def noise_figures(out_dir, data, joint, window):
         ax.set_ylabel("q [rad]")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle("Fig. 10: sensor noise on the position measurement")
+    fig.suptitle(title("Fig. 10: sensor noise on the position measurement"))
     fig.tight_layout()
-    save(fig, out_dir, "fig10_noise_measurement")
+    save(fig, out_dir, name("fig10_noise_measurement"))
 
     fig, axes = plt.subplots(1, 2, figsize=(13, 4))
     for key, label, colour, width in GAINS:
@@ -161,9 +161,9 @@ def noise_figures(out_dir, data, joint, window):
         ax.set_xlabel("t [s]")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle("Fig. 11: effect of the sensor noise on joint %d" % j)
+    fig.suptitle(title("Fig. 11: effect of the sensor noise on joint %d" % j))
     fig.tight_layout()
-    save(fig, out_dir, "fig11_noise_error")
+    save(fig, out_dir, name("fig11_noise_error"))
 
 
 def optimiser_figure(out_dir, data_dir):
@@ -197,7 +197,8 @@ def optimiser_figure(out_dir, data_dir):
 def robustness_figure(out_dir, data_dir, results):
     r = read_csv(os.path.join(data_dir, "robustness.csv"))
     variants = list(dict.fromkeys(r["variant"])) if r else []
-    nominal = results["cases"]["nominal"]
+    last = list(results["tracks"].values())[-1]
+    nominal = last["cases"]["nominal"]
     labels = ["nominal"] + variants
     fig, ax = plt.subplots(figsize=(12, 4.5))
     width = 0.27
@@ -224,6 +225,45 @@ def robustness_figure(out_dir, data_dir, results):
     save(fig, out_dir, "robustness")
 
 
+def track_figures(out_dir, data_dir, key, track):
+    """Figs. 5-11 of one task ("paper": unprefixed files; others prefixed with the key)."""
+    def name(base):
+        return base if key == "paper" else key + "-" + base
+
+    def title(text):
+        return text if key == "paper" else text + " [" + key + " task]"
+
+    limits = track["torque_limit"]
+    nominal = read_csv(os.path.join(data_dir, name("nominal") + ".csv"))
+    save(per_joint_figure(nominal, "q", "q [rad]", title("Fig. 5: position tracking"),
+                          reference=True), out_dir, name("fig05_tracking"))
+    save(per_joint_figure(nominal, "e", "e = q_d − q [rad]", title("Fig. 6: tracking errors")),
+         out_dir, name("fig06_errors"))
+    save(per_joint_figure(nominal, "tau", "τ applied [N·m]",
+                          title("Fig. 7: torque of each actuator"), limits=limits),
+         out_dir, name("fig07_torques"))
+
+    impulse = read_csv(os.path.join(data_dir, name("impulse") + ".csv"))
+    response = track["impulse_response"]["fopid"]
+    joints = [int(j) - 1 for j in response["joints"]] or [0]
+    start = response.get("start") or 0.0
+    window = (max(0.0, start - 1.0), min(float(impulse["t"][-1]), start + 3.0))
+    disturbance_figure(out_dir, impulse, limits, joints, window, name("fig08_disturbance"),
+                       title("Fig. 8: applied torque with the impulse disturbance"))
+    save(per_joint_figure(impulse, "e", "e [rad]",
+                          title("Fig. 9: errors with the impulse disturbance"),
+                          joints=joints, window=window),
+         out_dir, name("fig09_disturbance_error"))
+
+    noise = read_csv(os.path.join(data_dir, name("noise") + ".csv"))
+    nr = track["noise_response"]["fopid"]
+    joint = int(nr["joints"][0]) - 1 if nr["joints"] else 0
+    t_end = float(noise["t"][-1])
+    noise_window = (max(0.0, (nr.get("start") or 0.0) - 1.0),
+                    min(t_end, (nr.get("end") or t_end) + 1.0))
+    noise_figures(out_dir, noise, joint, noise_window, name, title)
+
+
 def main(argv):
     if len(argv) != 2:
         sys.stderr.write("usage: plot_paper.py DIR\n")
@@ -234,35 +274,11 @@ def main(argv):
     os.makedirs(out_dir, exist_ok=True)
     with open(os.path.join(root, "results.json")) as f:
         results = json.load(f)
-    limits = results["feasibility"]["torque_limit"]
 
     feasibility_figure(out_dir, data_dir)
 
-    nominal = read_csv(os.path.join(data_dir, "nominal.csv"))
-    save(per_joint_figure(nominal, "q", "q [rad]", "Fig. 5: position tracking", reference=True),
-         out_dir, "fig05_tracking")
-    save(per_joint_figure(nominal, "e", "e = q_d − q [rad]", "Fig. 6: tracking errors"),
-         out_dir, "fig06_errors")
-    save(per_joint_figure(nominal, "tau", "τ applied [N·m]",
-                          "Fig. 7: torque of each actuator", limits=limits),
-         out_dir, "fig07_torques")
-
-    impulse = read_csv(os.path.join(data_dir, "impulse.csv"))
-    response = results["impulse_response"]["fopid"]
-    joints = [int(j) - 1 for j in response["joints"]] or [0]
-    start = response.get("start") or 0.0
-    window = (max(0.0, start - 1.0), min(float(impulse["t"][-1]), start + 3.0))
-    disturbance_figure(out_dir, impulse, limits, joints, window)
-    save(per_joint_figure(impulse, "e", "e [rad]", "Fig. 9: errors with the impulse disturbance",
-                          joints=joints, window=window),
-         out_dir, "fig09_disturbance_error")
-
-    noise = read_csv(os.path.join(data_dir, "noise.csv"))
-    nr = results["noise_response"]["fopid"]
-    joint = int(nr["joints"][0]) - 1 if nr["joints"] else 0
-    t_end = float(noise["t"][-1])
-    noise_window = (max(0.0, (nr.get("start") or 0.0) - 1.0), min(t_end, (nr.get("end") or t_end) + 1.0))
-    noise_figures(out_dir, noise, joint, noise_window)
+    for key, track in results["tracks"].items():
+        track_figures(out_dir, data_dir, key, track)
 
     optimiser_figure(out_dir, data_dir)
     robustness_figure(out_dir, data_dir, results)

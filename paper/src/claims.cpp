@@ -43,15 +43,31 @@ double relative_max(const JointVector& v, const JointVector& limit) {
   return (v.array() / limit.array()).maxCoeff();
 }
 
+// Table 2's gains against the tuned FOPID on the same cost.
+Claim table2_claim(const Track& t) {
+  const double jt = t.table2_evaluation.cost, jf = t.fopid_tune.best_evaluation.cost;
+  const double r = jt / std::max(jf, 1e-300);
+  return {"Table 2",
+          "the Table 2 gains are optimal for this task",
+          "optimal",
+          "J = ITAE + torque penalty: Table 2 " + num(jt, 4) + ", tuned FOPID " + num(jf, 4) +
+              " (" + num(r) + "×)",
+          r <= 1.05  ? kHolds
+          : r <= 1.5 ? kPartly
+                     : kNot,
+          "on our model and cost; holds if Table 2 is within 5 % of the tuned J, partly within "
+          "50 %"};
+}
+
 }  // namespace
 
-std::vector<Claim> evaluate_claims(const Study& s) {
+std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
   std::vector<Claim> c;
-  const auto& nominal = s.cases[0];
+  const auto& nominal = t.cases[0];
   const Metrics& f = nominal[kFopid].result.metrics;
   const Metrics& i = nominal[kIopid].result.metrics;
   const Metrics& t2 = nominal[kTable2].result.metrics;
-  const JointVector& limit = s.base.scenario.effort_limit;
+  const JointVector& limit = t.nominal.scenario.effort_limit;
 
   {  // C1: FOPID converges in about 2 s.
     const double m = max_settling(f);
@@ -136,9 +152,13 @@ std::vector<Claim> evaluate_claims(const Study& s) {
     const std::string v = sat == 0.0                              ? kHolds
                           : sat <= 0.05 * s.base.scenario.horizon ? kPartly
                                                                   : kNot;
-    std::string feas = s.feasibility.feasible ? "the reference is feasible"
-                                              : "the reference itself needs more than the limit on";
-    if (!s.feasibility.feasible) {
+    std::string feas;
+    if (t.key != "paper") {
+      feas = "on this task the reference is feasible (" + t.description + ")";
+    } else if (s.feasibility.feasible) {
+      feas = "the reference is feasible";
+    } else {
+      feas = "the reference itself needs more than the limit on";
       for (int j = 0; j < s.base.scenario.dof(); ++j)
         if (s.feasibility.margin(j) < 0)
           feas += " joint " + std::to_string(j + 1) + " (" + num(s.feasibility.peak_torque(j), 4) +
@@ -152,7 +172,7 @@ std::vector<Claim> evaluate_claims(const Study& s) {
                  "a limit, partly if for at most 5 % of the run"});
   }
   {  // C9: impulse rejection.
-    const ImpulseResponse& r = s.impulse_response[kFopid];
+    const ImpulseResponse& r = t.impulse_response[kFopid];
     bool all = !r.joints.empty();
     double worst = 0.0;
     for (const int j : r.joints) {
@@ -177,7 +197,7 @@ std::vector<Claim> evaluate_claims(const Study& s) {
          "within 10 % of its peak deviation within 2 s, partly if before the end"});
   }
   {  // C10: noise suppression.
-    const NoiseResponse& r = s.noise_response[kFopid];
+    const NoiseResponse& r = t.noise_response[kFopid];
     double ratio = 0.0;
     std::string text;
     for (const int j : r.joints) {
@@ -196,6 +216,10 @@ std::vector<Claim> evaluate_claims(const Study& s) {
                                   : kNot,
                  "ratio of the RMS true-position deviation (vs the noise-free run) to the noise σ: "
                  "holds < 0.5, partly < 1"});
+  }
+  if (t.key != "paper") {  // the optimiser comparison runs on the paper's task only
+    c.push_back(table2_claim(t));
+    return c;
   }
   const ComparisonStats gwo = comparison_stats(s, tuner::Algorithm::kGwo);
   const ComparisonStats ga = comparison_stats(s, tuner::Algorithm::kSga);
@@ -233,18 +257,7 @@ std::vector<Claim> evaluate_claims(const Study& s) {
     c.push_back({"4.3", "GWO has a shorter execution time than GA (Fig. 12)", "shorter",
                  "not measured (the comparison did not run)", kNot, "needs the comparison runs"});
   }
-  {  // Table 2 is optimal.
-    const double jt = s.table2_evaluation.cost, jf = s.fopid_tune.best_evaluation.cost;
-    const double r = jt / std::max(jf, 1e-300);
-    c.push_back({"Table 2", "the Table 2 gains are optimal for this task", "optimal",
-                 "J = ITAE + torque penalty: Table 2 " + num(jt, 4) + ", tuned FOPID " +
-                     num(jf, 4) + " (" + num(r) + "×)",
-                 r <= 1.05  ? kHolds
-                 : r <= 1.5 ? kPartly
-                            : kNot,
-                 "on our model and cost; holds if Table 2 is within 5 % of the tuned J, partly "
-                 "within 50 %"});
-  }
+  c.push_back(table2_claim(t));
   return c;
 }
 

@@ -64,10 +64,11 @@ void RunPaper(const PaperOptions& options, PaperSummary* summary) {
   run_stages(study);
   if (options.progress) options.progress("[6/6] writing " + options.out_dir.string());
   write_outputs(study);
-  summary->claims = study.claims;
-  summary->fopid_gains = study.gain_values[kFopid];
-  summary->iopid_gains = study.gain_values[kIopid];
-  summary->table2_gains = study.gain_values[kTable2];
+  for (const Track& t : study.tracks)
+    summary->claims.insert(summary->claims.end(), t.claims.begin(), t.claims.end());
+  summary->fopid_gains = study.tracks[0].gain_values[kFopid];
+  summary->iopid_gains = study.tracks[0].gain_values[kIopid];
+  summary->table2_gains = study.tracks[0].gain_values[kTable2];
   summary->interrupted = study.interrupted;
   summary->wall_seconds = study.wall_seconds;
   summary->report = options.out_dir / "report.md";
@@ -158,7 +159,7 @@ int run_paper(int argc, char** argv, std::ostream& out, std::ostream& err) {
   std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
   if (code != kExitOk) return code;
   int holds = 0, partly = 0, fails = 0;
-  for (const Claim& c : summary.claims) {
+  for (const Claim& c : summary.claims) {  // both tasks
     holds += c.verdict == "holds";
     partly += c.verdict == "partly";
     fails += c.verdict == "does not hold";

@@ -83,14 +83,19 @@ std::string joint_label(int j) {
   return cat("J", std::to_string(j + 1));
 }
 
-const Scenario& case_scenario(const Study& s, std::size_t v) {
-  return v == 0 ? s.nominal.scenario : v == 1 ? s.impulse.scenario : s.noise.scenario;
+const Scenario& case_scenario(const Track& t, std::size_t v) {
+  return v == 0 ? t.nominal.scenario : v == 1 ? t.impulse.scenario : t.noise.scenario;
+}
+
+// File and figure names: the paper's task unprefixed, other tasks prefixed with their key.
+std::string prefixed(const Track& t, const std::string& name) {
+  return t.key == "paper" ? name : cat(t.key, "-", name);
 }
 
 // ---- data/*.csv --------------------------------------------------------------------------
 
-std::string closed_loop_csv(const Study& s, std::size_t v) {
-  const Scenario& sc = case_scenario(s, v);
+std::string closed_loop_csv(const Track& t, std::size_t v) {
+  const Scenario& sc = case_scenario(t, v);
   const int n = sc.dof();
   std::ostringstream c;
   c << "t";
@@ -104,11 +109,11 @@ std::string closed_loop_csv(const Study& s, std::size_t v) {
       for (int j = 0; j < n; ++j) c << "," << kGainSetKey[g] << "_qm_" << j + 1;
   }
   c << "\n";
-  std::size_t rows = s.cases[v][0].result.log.size();
-  for (int g = 1; g < kGainSets; ++g) rows = std::min(rows, s.cases[v][g].result.log.size());
+  std::size_t rows = t.cases[v][0].result.log.size();
+  for (int g = 1; g < kGainSets; ++g) rows = std::min(rows, t.cases[v][g].result.log.size());
   JointVector tau_ext(n);
   for (std::size_t k = 0; k < rows; k += kCsvStride) {
-    const LogRow& first = s.cases[v][0].result.log[k];
+    const LogRow& first = t.cases[v][0].result.log[k];
     c << csv_number(first.t);
     for (int j = 0; j < n; ++j) c << "," << csv_number(first.q_desired(j));
     if (v == 1) {
@@ -117,7 +122,7 @@ std::string closed_loop_csv(const Study& s, std::size_t v) {
       for (int j = 0; j < n; ++j) c << "," << csv_number(tau_ext(j));
     }
     for (int g = 0; g < kGainSets; ++g) {
-      const LogRow& r = s.cases[v][g].result.log[k];
+      const LogRow& r = t.cases[v][g].result.log[k];
       for (const JointVector* x : {&r.q, &r.error, &r.tau_applied, &r.tau_commanded})
         for (int j = 0; j < n; ++j) c << "," << csv_number((*x)(j));
       if (v == 2)
@@ -142,21 +147,24 @@ std::string feasibility_csv(const Study& s) {
 
 std::string metrics_csv(const Study& s) {
   std::ostringstream c;
-  c << "variant,gains,joint,settling_time_s,settled,max_abs_error_rad,peak_torque_commanded_Nm,"
+  c << "task,variant,gains,joint,settling_time_s,settled,max_abs_error_rad,peak_torque_commanded_"
+       "Nm,"
        "peak_torque_applied_Nm,torque_limit_Nm,saturated_time_s,torque_variation_Nm,"
        "torque_effort_Nms\n";
-  for (std::size_t v = 0; v < 3; ++v) {
-    for (int g = 0; g < kGainSets; ++g) {
-      const CaseRun& r = s.cases[v][g];
-      const Metrics& m = r.result.metrics;
-      for (int j = 0; j < s.base.scenario.dof(); ++j) {
-        c << kCaseVariantKey[v] << "," << kGainSetKey[g] << "," << j + 1 << ","
-          << csv_number(m.settling_time(j)) << "," << (m.settled[j] ? 1 : 0) << ","
-          << csv_number(m.max_abs_error(j)) << "," << csv_number(m.peak_torque_commanded(j)) << ","
-          << csv_number(m.peak_torque_applied(j)) << ","
-          << csv_number(s.base.scenario.effort_limit(j)) << "," << csv_number(m.saturated_time(j))
-          << "," << csv_number(r.torque_variation(j)) << "," << csv_number(r.torque_effort(j))
-          << "\n";
+  for (const Track& t : s.tracks) {
+    for (std::size_t v = 0; v < 3; ++v) {
+      for (int g = 0; g < kGainSets; ++g) {
+        const CaseRun& r = t.cases[v][g];
+        const Metrics& m = r.result.metrics;
+        for (int j = 0; j < s.base.scenario.dof(); ++j) {
+          c << t.key << "," << kCaseVariantKey[v] << "," << kGainSetKey[g] << "," << j + 1 << ","
+            << csv_number(m.settling_time(j)) << "," << (m.settled[j] ? 1 : 0) << ","
+            << csv_number(m.max_abs_error(j)) << "," << csv_number(m.peak_torque_commanded(j))
+            << "," << csv_number(m.peak_torque_applied(j)) << ","
+            << csv_number(t.nominal.scenario.effort_limit(j)) << ","
+            << csv_number(m.saturated_time(j)) << "," << csv_number(r.torque_variation(j)) << ","
+            << csv_number(r.torque_effort(j)) << "\n";
+        }
       }
     }
   }
@@ -165,12 +173,14 @@ std::string metrics_csv(const Study& s) {
 
 std::string tuning_history_csv(const Study& s) {
   std::ostringstream c;
-  c << "gains,iteration,fevals,best_cost,wall_seconds\n";
-  for (const auto* t : {&s.fopid_tune, &s.iopid_tune}) {
-    const char* key = t == &s.fopid_tune ? "fopid" : "iopid";
-    for (const tuner::HistoryPoint& h : t->global.history)
-      c << key << "," << h.iteration << "," << h.fevals << "," << csv_number(h.best_cost) << ","
-        << csv_number(h.wall_seconds) << "\n";
+  c << "task,gains,iteration,fevals,best_cost,wall_seconds\n";
+  for (const Track& t : s.tracks) {
+    for (const auto* tune : {&t.fopid_tune, &t.iopid_tune}) {
+      const char* key = tune == &t.fopid_tune ? "fopid" : "iopid";
+      for (const tuner::HistoryPoint& h : tune->global.history)
+        c << t.key << "," << key << "," << h.iteration << "," << h.fevals << ","
+          << csv_number(h.best_cost) << "," << csv_number(h.wall_seconds) << "\n";
+    }
   }
   return c.str();
 }
@@ -283,11 +293,74 @@ std::string tuning_json(const tuner::TuneSummary& t, int indent) {
       .text();
 }
 
+std::string track_json(const Track& t, int indent) {
+  const JointVector& limit = t.nominal.scenario.effort_limit;
+  json::Object tr(indent);
+  tr.str("description", t.description).raw("torque_limit", json::array(limit));
+  tr.raw("tuning", json::Object(2)
+                       .raw("fopid", tuning_json(t.fopid_tune, 4))
+                       .raw("iopid", tuning_json(t.iopid_tune, 4))
+                       .raw("table2", json::Object(4)
+                                          .raw("gains", gains_json(t.gain_values[kTable2], 6))
+                                          .num("cost", t.table2_evaluation.cost)
+                                          .num("itae", t.table2_evaluation.itae)
+                                          .num("penalty", t.table2_evaluation.penalty)
+                                          .text())
+                       .text());
+  json::Object cases(2);
+  for (std::size_t v = 0; v < 3; ++v) {
+    json::Object per(4);
+    for (int g = 0; g < kGainSets; ++g)
+      per.raw(kGainSetKey[g], metrics_json(t.cases[v][g], limit, 6));
+    cases.raw(kCaseVariantKey[v], per.text());
+  }
+  tr.raw("cases", cases.text());
+  json::Object impulse(2), noise(2);
+  for (int g = 0; g < kGainSets; ++g) {
+    const ImpulseResponse& i = t.impulse_response[g];
+    std::vector<double> joints(i.joints.begin(), i.joints.end());
+    for (double& j : joints) j += 1;
+    impulse.raw(kGainSetKey[g], json::Object(4)
+                                    .raw("joints", json::array(joints))
+                                    .num("start", i.start)
+                                    .num("end", i.end)
+                                    .raw("peak_deviation", json::array(i.peak_deviation))
+                                    .raw("recovery_time", json::array(i.recovery_time))
+                                    .raw("recovered", json::array(i.recovered))
+                                    .text());
+    const NoiseResponse& n = t.noise_response[g];
+    std::vector<double> njoints(n.joints.begin(), n.joints.end());
+    for (double& j : njoints) j += 1;
+    noise.raw(kGainSetKey[g], json::Object(4)
+                                  .raw("joints", json::array(njoints))
+                                  .num("start", n.start)
+                                  .num("end", n.end)
+                                  .raw("noise_std", json::array(n.noise_std))
+                                  .raw("rms_deviation", json::array(n.rms_deviation))
+                                  .raw("rms_torque_change", json::array(n.rms_torque_change))
+                                  .text());
+  }
+  tr.raw("impulse_response", impulse.text()).raw("noise_response", noise.text());
+  std::string claims = "[";
+  for (std::size_t i = 0; i < t.claims.size(); ++i) {
+    const Claim& c = t.claims[i];
+    claims += (i ? ", " : "") + json::Object(4)
+                                    .str("section", c.section)
+                                    .str("claim", c.claim)
+                                    .str("paper", c.paper)
+                                    .str("measured", c.measured)
+                                    .str("verdict", c.verdict)
+                                    .str("rule", c.rule)
+                                    .text();
+  }
+  tr.raw("claims", claims + "]");
+  return tr.text();
+}
+
 }  // namespace
 
 std::string results_json(const Study& s) {
   const Budget& b = s.options.budget;
-  const JointVector& limit = s.base.scenario.effort_limit;
   json::Object root(0);
   root.str("command", s.options.command_line)
       .str("versions", versions_text())
@@ -312,50 +385,9 @@ std::string results_json(const Study& s) {
       .raw("torque_limit", json::array(s.feasibility.limit))
       .raw("margin", json::array(s.feasibility.margin));
   root.raw("feasibility", feas.text());
-  root.raw("tuning", json::Object(2)
-                         .raw("fopid", tuning_json(s.fopid_tune, 4))
-                         .raw("iopid", tuning_json(s.iopid_tune, 4))
-                         .raw("table2", json::Object(4)
-                                            .raw("gains", gains_json(s.gain_values[kTable2], 6))
-                                            .num("cost", s.table2_evaluation.cost)
-                                            .num("itae", s.table2_evaluation.itae)
-                                            .num("penalty", s.table2_evaluation.penalty)
-                                            .text())
-                         .text());
-  json::Object cases(2);
-  for (std::size_t v = 0; v < 3; ++v) {
-    json::Object per(4);
-    for (int g = 0; g < kGainSets; ++g)
-      per.raw(kGainSetKey[g], metrics_json(s.cases[v][g], limit, 6));
-    cases.raw(kCaseVariantKey[v], per.text());
-  }
-  root.raw("cases", cases.text());
-  json::Object impulse(2), noise(2);
-  for (int g = 0; g < kGainSets; ++g) {
-    const ImpulseResponse& i = s.impulse_response[g];
-    std::vector<double> joints(i.joints.begin(), i.joints.end());
-    for (double& j : joints) j += 1;
-    impulse.raw(kGainSetKey[g], json::Object(4)
-                                    .raw("joints", json::array(joints))
-                                    .num("start", i.start)
-                                    .num("end", i.end)
-                                    .raw("peak_deviation", json::array(i.peak_deviation))
-                                    .raw("recovery_time", json::array(i.recovery_time))
-                                    .raw("recovered", json::array(i.recovered))
-                                    .text());
-    const NoiseResponse& n = s.noise_response[g];
-    std::vector<double> njoints(n.joints.begin(), n.joints.end());
-    for (double& j : njoints) j += 1;
-    noise.raw(kGainSetKey[g], json::Object(4)
-                                  .raw("joints", json::array(njoints))
-                                  .num("start", n.start)
-                                  .num("end", n.end)
-                                  .raw("noise_std", json::array(n.noise_std))
-                                  .raw("rms_deviation", json::array(n.rms_deviation))
-                                  .raw("rms_torque_change", json::array(n.rms_torque_change))
-                                  .text());
-  }
-  root.raw("impulse_response", impulse.text()).raw("noise_response", noise.text());
+  json::Object tracks(2);
+  for (const Track& t : s.tracks) tracks.raw(t.key, track_json(t, 4));
+  root.raw("tracks", tracks.text());
   json::Object comparison(2);
   for (const tuner::Algorithm a : s.options.comparison) {
     const ComparisonStats st = comparison_stats(s, a);
@@ -388,19 +420,6 @@ std::string results_json(const Study& s) {
     robust.raw(r.variant, per.text());
   }
   root.raw("robustness", robust.text());
-  std::string claims = "[";
-  for (std::size_t i = 0; i < s.claims.size(); ++i) {
-    const Claim& c = s.claims[i];
-    claims += (i ? ", " : "") + json::Object(4)
-                                    .str("section", c.section)
-                                    .str("claim", c.claim)
-                                    .str("paper", c.paper)
-                                    .str("measured", c.measured)
-                                    .str("verdict", c.verdict)
-                                    .str("rule", c.rule)
-                                    .text();
-  }
-  root.raw("claims", claims + "]");
   return root.text() + "\n";
 }
 
@@ -417,15 +436,15 @@ std::string figure(const std::string& file, const std::string& caption) {
          ".svg`, data in `data/`)\n\n";
 }
 
-std::string per_joint_table(const Study& s, std::size_t v) {
-  const int n = s.base.scenario.dof();
+std::string per_joint_table(const Track& t, std::size_t v) {
+  const int n = t.nominal.scenario.dof();
   std::vector<std::string> header{"quantity", "gains"};
   for (int j = 0; j < n; ++j) header.push_back(joint_label(j));
   std::vector<std::vector<std::string>> rows;
   auto add = [&](const std::string& what, auto value) {
     for (int g = 0; g < kGainSets; ++g) {
       std::vector<std::string> r{what, kGainSetLabel[g]};
-      for (int j = 0; j < n; ++j) r.push_back(value(s.cases[v][g], j));
+      for (int j = 0; j < n; ++j) r.push_back(value(t.cases[v][g], j));
       rows.push_back(r);
     }
   };
@@ -443,15 +462,15 @@ std::string per_joint_table(const Study& s, std::size_t v) {
   add("Σ\\|Δτ\\| [N·m]", [](const CaseRun& c, int j) { return sig(c.torque_variation(j), 4); });
   std::string limits = "Torque limits (eq. 23):";
   for (int j = 0; j < n; ++j)
-    limits += cat(" ", joint_label(j), " ", fixed(s.base.scenario.effort_limit(j), 0));
+    limits += cat(" ", joint_label(j), " ", fixed(t.nominal.scenario.effort_limit(j), 0));
   return table(header, rows) + "\n" + limits +
          " N·m. `*`: not settled by the end of the run (the time shown is the end).\n";
 }
 
-std::string totals_table(const Study& s, std::size_t v) {
+std::string totals_table(const Track& t, std::size_t v) {
   std::vector<std::vector<std::string>> rows;
   for (int g = 0; g < kGainSets; ++g) {
-    const CaseRun& c = s.cases[v][g];
+    const CaseRun& c = t.cases[v][g];
     const Metrics& m = c.result.metrics;
     rows.push_back({kGainSetLabel[g], sig(m.itae, 5), sig(m.iae, 4), sig(m.ise, 4),
                     fixed(m.settling_time.maxCoeff(), 2), fixed(c.error_free_time, 2),
@@ -460,6 +479,88 @@ std::string totals_table(const Study& s, std::size_t v) {
   return table({"gains", "ITAE [rad·s²]", "IAE [rad·s]", "ISE [rad²·s]", "settling, slowest [s]",
                 "\\|e\\| ≤ 1e-3 rad from [s]", "saturated, Σ joints [s]", "energy [J]", "diverged"},
                rows);
+}
+
+void track_sections(std::ostream& r, const Study& s, const Track& tr) {
+  const Scenario& base = s.base.scenario;
+  r << "### Tuned gains\n\n";
+  {
+    std::vector<std::vector<std::string>> rows;
+    const std::array<const tuner::TuneSummary*, 2> tunes{&tr.fopid_tune, &tr.iopid_tune};
+    for (int g = 0; g < kGainSets; ++g) {
+      std::vector<std::string> row{kGainSetLabel[g]};
+      for (const std::string& c : gain_cells(tr.gain_values[g])) row.push_back(c);
+      if (g < 2) {
+        const tuner::TuneSummary& tune = *tunes[g];
+        row.push_back(sig(tune.best_evaluation.cost, 5));
+        row.push_back(sig(tune.best_evaluation.itae, 5));
+        row.push_back(sig(tune.global.best_f, 5) + " → " + sig(tune.refinement.cost, 5));
+        row.push_back(std::to_string(tune.global.fevals) + " + " +
+                      std::to_string(tune.refinement.simulations));
+        row.push_back(fixed(tune.wall_seconds, 1));
+      } else {
+        row.push_back(sig(tr.table2_evaluation.cost, 5));
+        row.push_back(sig(tr.table2_evaluation.itae, 5));
+        row.insert(row.end(), {"–", "–", "–"});
+      }
+      rows.push_back(row);
+    }
+    r << table({"gains", "kp", "ki", "kd", "λ", "μ", "J", "ITAE", "J: GWO → Ceres",
+                "evaluations (GWO + Ceres)", "wall [s]"},
+               rows)
+      << "\nJ and ITAE on the tracking task; IOPID is the same tuner with λ = μ = 1 fixed. "
+         "Per-iteration history: `data/tuning_history.csv`; the tuner's own files: "
+         "`tuning/"
+      << tr.key << "-fopid/`, `tuning/" << tr.key << "-iopid/`.\n\n";
+  }
+
+  r << "### Tracking from the offset initial state (Figs. 5–7)\n\n"
+    << totals_table(tr, 0) << "\n"
+    << per_joint_table(tr, 0) << "\n"
+    << figure(prefixed(tr, "fig05_tracking"), "Fig. 5: joint positions vs the reference")
+    << figure(prefixed(tr, "fig06_errors"), "Fig. 6: tracking errors")
+    << figure(prefixed(tr, "fig07_torques"), "Fig. 7: applied torques, limits dashed");
+
+  r << "### Impulse disturbance at t = "
+    << (base.disturbances.empty() ? std::string("–") : sig(base.disturbances.front().start, 3))
+    << " s (Figs. 8–9)\n\n"
+    << totals_table(tr, 1) << "\n";
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (int g = 0; g < kGainSets; ++g) {
+      const ImpulseResponse& i = tr.impulse_response[g];
+      for (const int j : i.joints)
+        rows.push_back({kGainSetLabel[g], joint_label(j), sig(i.peak_deviation(j), 3),
+                        i.recovered[j] ? fixed(i.recovery_time(j), 3) : "not recovered"});
+    }
+    r << "Deviation caused by the impulse (Δe = e with impulse − e without, same gains):\n\n"
+      << table({"gains", "joint", "peak \\|Δe\\| [rad]", "back within 10 % of the peak after [s]"},
+               rows)
+      << "\n"
+      << figure(prefixed(tr, "fig08_disturbance"),
+                "Fig. 8: applied torque and the external disturbance")
+      << figure(prefixed(tr, "fig09_disturbance_error"), "Fig. 9: errors with the impulse");
+  }
+  r << "### Sensor noise (Figs. 10–11)\n\n" << totals_table(tr, 2) << "\n";
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (int g = 0; g < kGainSets; ++g) {
+      const NoiseResponse& nr = tr.noise_response[g];
+      for (const int j : nr.joints)
+        rows.push_back({kGainSetLabel[g], joint_label(j), sig(nr.noise_std(j), 3),
+                        sig(nr.rms_deviation(j), 3),
+                        sig(nr.rms_deviation(j) / std::max(nr.noise_std(j), 1e-300), 3),
+                        sig(nr.rms_torque_change(j), 3)});
+    }
+    r << "Inside the noise window, against the noise-free run with the same gains:\n\n"
+      << table({"gains", "joint", "noise σ [rad]", "RMS Δq true [rad]", "ratio", "RMS Δτ [N·m]"},
+               rows)
+      << "\n"
+      << figure(prefixed(tr, "fig10_noise_measurement"),
+                "Fig. 10: measured vs true position of joint 1")
+      << figure(prefixed(tr, "fig11_noise_error"),
+                "Fig. 11: error and torque of joint 1 with sensor noise");
+  }
 }
 
 }  // namespace
@@ -541,82 +642,14 @@ std::string report_markdown(const Study& s) {
       << figure("feasibility", "Peak torque required by the reference vs the limits");
   }
 
-  r << "## 2. Tuned gains\n\n";
-  {
-    std::vector<std::vector<std::string>> rows;
-    const std::array<const tuner::TuneSummary*, 2> tunes{&s.fopid_tune, &s.iopid_tune};
-    for (int g = 0; g < kGainSets; ++g) {
-      std::vector<std::string> row{kGainSetLabel[g]};
-      for (const std::string& c : gain_cells(s.gain_values[g])) row.push_back(c);
-      if (g < 2) {
-        const tuner::TuneSummary& t = *tunes[g];
-        row.push_back(sig(t.best_evaluation.cost, 5));
-        row.push_back(sig(t.best_evaluation.itae, 5));
-        row.push_back(sig(t.global.best_f, 5) + " → " + sig(t.refinement.cost, 5));
-        row.push_back(std::to_string(t.global.fevals) + " + " +
-                      std::to_string(t.refinement.simulations));
-        row.push_back(fixed(t.wall_seconds, 1));
-      } else {
-        row.push_back(sig(s.table2_evaluation.cost, 5));
-        row.push_back(sig(s.table2_evaluation.itae, 5));
-        row.insert(row.end(), {"–", "–", "–"});
-      }
-      rows.push_back(row);
-    }
-    r << table({"gains", "kp", "ki", "kd", "λ", "μ", "J", "ITAE", "J: GWO → Ceres",
-                "evaluations (GWO + Ceres)", "wall [s]"},
-               rows)
-      << "\nJ and ITAE on the tracking task; IOPID is the same tuner with λ = μ = 1 fixed. "
-         "Per-iteration history: `data/tuning_history.csv`; the tuner's own files: "
-         "`tuning/fopid/`, `tuning/iopid/`.\n\n";
+  for (std::size_t k = 0; k < s.tracks.size(); ++k) {
+    const Track& track = s.tracks[k];
+    r << "## " << k + 2 << ". " << (track.key == "paper" ? "The paper's task" : "The feasible task")
+      << ": " << track.description << "\n\n";
+    track_sections(r, s, track);
   }
-
-  r << "## 3. Tracking from the offset initial state (Figs. 5–7)\n\n"
-    << totals_table(s, 0) << "\n"
-    << per_joint_table(s, 0) << "\n"
-    << figure("fig05_tracking", "Fig. 5: joint positions vs the reference")
-    << figure("fig06_errors", "Fig. 6: tracking errors")
-    << figure("fig07_torques", "Fig. 7: applied torques, limits dashed");
-
-  r << "## 4. Impulse disturbance and sensor noise (Figs. 8–11)\n\n### Impulse at t = "
-    << (base.disturbances.empty() ? std::string("–") : sig(base.disturbances.front().start, 3))
-    << " s\n\n"
-    << totals_table(s, 1) << "\n";
-  {
-    std::vector<std::vector<std::string>> rows;
-    for (int g = 0; g < kGainSets; ++g) {
-      const ImpulseResponse& i = s.impulse_response[g];
-      for (const int j : i.joints)
-        rows.push_back({kGainSetLabel[g], joint_label(j), sig(i.peak_deviation(j), 3),
-                        i.recovered[j] ? fixed(i.recovery_time(j), 3) : "not recovered"});
-    }
-    r << "Deviation caused by the impulse (Δe = e with impulse − e without, same gains):\n\n"
-      << table({"gains", "joint", "peak \\|Δe\\| [rad]", "back within 10 % of the peak after [s]"},
-               rows)
-      << "\n"
-      << figure("fig08_disturbance", "Fig. 8: applied torque and the external disturbance")
-      << figure("fig09_disturbance_error", "Fig. 9: errors with the impulse");
-  }
-  r << "### Sensor noise\n\n" << totals_table(s, 2) << "\n";
-  {
-    std::vector<std::vector<std::string>> rows;
-    for (int g = 0; g < kGainSets; ++g) {
-      const NoiseResponse& nr = s.noise_response[g];
-      for (const int j : nr.joints)
-        rows.push_back({kGainSetLabel[g], joint_label(j), sig(nr.noise_std(j), 3),
-                        sig(nr.rms_deviation(j), 3),
-                        sig(nr.rms_deviation(j) / std::max(nr.noise_std(j), 1e-300), 3),
-                        sig(nr.rms_torque_change(j), 3)});
-    }
-    r << "Inside the noise window, against the noise-free run with the same gains:\n\n"
-      << table({"gains", "joint", "noise σ [rad]", "RMS Δq true [rad]", "ratio", "RMS Δτ [N·m]"},
-               rows)
-      << "\n"
-      << figure("fig10_noise_measurement", "Fig. 10: measured vs true position of joint 1")
-      << figure("fig11_noise_error", "Fig. 11: error and torque of joint 1 with sensor noise");
-  }
-
-  r << "## 5. GWO against GA and other optimisers (Fig. 12)\n\n";
+  const std::size_t next = s.tracks.size() + 2;
+  r << "## " << next << ". GWO against GA and other optimisers (Fig. 12), on the paper's task\n\n";
   {
     std::vector<std::vector<std::string>> rows;
     for (const tuner::Algorithm a : s.options.comparison) {
@@ -636,8 +669,10 @@ std::string report_markdown(const Study& s) {
                 "Fig. 12: best J against evaluations and wall time, median and range over seeds");
   }
 
-  r << "## 6. Robustness beyond the paper\n\nThe gains of section 2 on the tracking task with a "
-       "different plant (the controller keeps the nominal model) or operator method:\n\n";
+  r << "## " << next + 1 << ". Robustness beyond the paper\n\nThe gains tuned on the "
+    << s.tracks.back().key
+    << " task, on its tracking variant with a different plant (the controller keeps the "
+       "nominal model) or operator method:\n\n";
   {
     std::vector<std::vector<std::string>> rows;
     for (std::size_t v = 0; v < s.robustness.size(); ++v) {
@@ -651,10 +686,11 @@ std::string report_markdown(const Study& s) {
       }
       rows.push_back(row);
     }
-    std::vector<std::string> nominal_row{"nominal", "as in section 3"};
+    std::vector<std::string> nominal_row{"nominal", "the tracking run above"};
     for (int g = 0; g < kGainSets; ++g)
-      nominal_row.push_back(sig(s.cases[0][g].result.metrics.itae, 4) + " / " +
-                            fixed(s.cases[0][g].result.metrics.settling_time.maxCoeff(), 2) + " s");
+      nominal_row.push_back(
+          sig(s.tracks.back().cases[0][g].result.metrics.itae, 4) + " / " +
+          fixed(s.tracks.back().cases[0][g].result.metrics.settling_time.maxCoeff(), 2) + " s");
     rows.insert(rows.begin(), nominal_row);
     r << table({"variant", "what", "FOPID (tuned): ITAE / settling", "IOPID (tuned)", "Table 2"},
                rows)
@@ -662,12 +698,14 @@ std::string report_markdown(const Study& s) {
       << figure("robustness", "ITAE of each gain set on each plant and operator variant");
   }
 
-  r << "## 7. Claims\n\n";
-  {
+  r << "## " << next + 2 << ". Claims\n\n";
+  for (const Track& t : s.tracks) {
     std::vector<std::vector<std::string>> rows;
-    for (const Claim& c : s.claims)
+    for (const Claim& c : t.claims)
       rows.push_back({c.section, c.claim, c.paper, c.measured, "**" + c.verdict + "**", c.rule});
-    r << table({"section", "claim", "paper", "measured", "verdict", "rule"}, rows) << "\n";
+    r << "### On the " << (t.key == "paper" ? "paper's task" : "feasible task") << " ("
+      << t.description << ")\n\n"
+      << table({"section", "claim", "paper", "measured", "verdict", "rule"}, rows) << "\n";
   }
   r << "## Where this model and the paper differ\n\n"
     << "- The inertial parameters are ARTE's set for the lighter M-710iC/50; the paper does not "
@@ -684,22 +722,26 @@ std::string report_markdown(const Study& s) {
 void write_outputs(const Study& s) {
   namespace fs = std::filesystem;
   const fs::path& dir = s.options.out_dir;
-  for (const char* sub : {"data", "scenarios", "tuning/fopid", "tuning/iopid", "figures"})
-    fs::create_directories(dir / sub);
-  for (const Variant* v : {&s.nominal, &s.impulse, &s.noise})
-    rdyn::write_file_atomically(dir / "scenarios" / (v->key + ".yaml"), v->yaml);
+  for (const char* sub : {"data", "scenarios", "figures"}) fs::create_directories(dir / sub);
   for (const Variant& v : s.robustness_variants)
     rdyn::write_file_atomically(dir / "scenarios" / (v.key + ".yaml"), v.yaml);
-  rdyn::write_file_atomically(dir / "tuning/fopid/result.json",
-                              tuner::result_json(s.fopid_options, s.fopid_tune));
-  rdyn::write_file_atomically(dir / "tuning/fopid/history.csv", tuner::history_csv(s.fopid_tune));
-  rdyn::write_file_atomically(dir / "tuning/iopid/result.json",
-                              tuner::result_json(s.iopid_options, s.iopid_tune));
-  rdyn::write_file_atomically(dir / "tuning/iopid/history.csv", tuner::history_csv(s.iopid_tune));
+  for (const Track& t : s.tracks) {
+    for (const Variant* v : {&t.nominal, &t.impulse, &t.noise})
+      rdyn::write_file_atomically(dir / "scenarios" / (v->key + ".yaml"), v->yaml);
+    const std::array<std::pair<const tuner::TuneOptions*, const tuner::TuneSummary*>, 2> tunes{
+        {{&t.fopid_options, &t.fopid_tune}, {&t.iopid_options, &t.iopid_tune}}};
+    for (std::size_t k = 0; k < tunes.size(); ++k) {
+      const fs::path sub = dir / "tuning" / (t.key + (k == 0 ? "-fopid" : "-iopid"));
+      fs::create_directories(sub);
+      rdyn::write_file_atomically(sub / "result.json",
+                                  tuner::result_json(*tunes[k].first, *tunes[k].second));
+      rdyn::write_file_atomically(sub / "history.csv", tuner::history_csv(*tunes[k].second));
+    }
+    for (std::size_t v = 0; v < 3; ++v)
+      rdyn::write_file_atomically(dir / "data" / (prefixed(t, kCaseVariantKey[v]) + ".csv"),
+                                  closed_loop_csv(t, v));
+  }
   rdyn::write_file_atomically(dir / "data/feasibility.csv", feasibility_csv(s));
-  for (std::size_t v = 0; v < 3; ++v)
-    rdyn::write_file_atomically(dir / "data" / (std::string(kCaseVariantKey[v]) + ".csv"),
-                                closed_loop_csv(s, v));
   rdyn::write_file_atomically(dir / "data/metrics.csv", metrics_csv(s));
   rdyn::write_file_atomically(dir / "data/tuning_history.csv", tuning_history_csv(s));
   rdyn::write_file_atomically(dir / "data/optimiser_runs.csv", comparison_runs_csv(s));

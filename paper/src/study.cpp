@@ -59,30 +59,35 @@ Variant make_variant(const Variant& base, const YAML::Node& base_yaml, const std
   return v;
 }
 
-void make_variants(Study& s) {
-  const std::filesystem::path& path = s.options.scenario;
-  s.base.key = "base";
-  s.base.scenario = load_scenario(path);  // validates the file first (errors name it)
-  s.base.description = "the scenario as given";
+std::string read_text(const std::filesystem::path& path) {
   std::ifstream in(path);
   std::stringstream text;
   text << in.rdbuf();
-  s.base.yaml = text.str();
-  const YAML::Node yaml = YAML::Load(s.base.yaml);
+  return text.str();
+}
+
+// The three closed-loop variants of a task (its YAML `yaml`, parsed as `task`).
+void make_case_variants(Track& t, const Variant& task, const YAML::Node& yaml) {
   auto drop = [](std::initializer_list<const char*> keys) {
     return [keys](YAML::Node& n) {
       for (const char* k : keys) n.remove(k);
     };
   };
-  s.nominal = make_variant(s.base, yaml, "nominal", "tracking only: no disturbance, no noise",
-                           drop({"disturbances", "noise"}));
-  s.impulse = make_variant(s.base, yaml, "impulse", "the torque disturbance only (no noise)",
+  const std::string prefix = t.key == "paper" ? "" : t.key + "-";
+  t.nominal =
+      make_variant(task, yaml, prefix + "nominal", "tracking only: no disturbance, no noise",
+                   drop({"disturbances", "noise"}));
+  t.impulse = make_variant(task, yaml, prefix + "impulse", "the torque disturbance only (no noise)",
                            drop({"noise"}));
-  s.noise = make_variant(s.base, yaml, "noise", "the sensor noise only (no torque disturbance)",
-                         drop({"disturbances"}));
-  // Robustness (section 6 of the report): the nominal task on a different plant, or with a
-  // different realisation of the fractional operators in the controller.
-  const YAML::Node nominal = YAML::Load(s.nominal.yaml);
+  t.noise = make_variant(task, yaml, prefix + "noise",
+                         "the sensor noise only (no torque disturbance)", drop({"disturbances"}));
+}
+
+// Robustness (section 6 of the report): the nominal task on a different plant, or with a
+// different realisation of the fractional operators in the controller.
+void make_robustness_variants(Study& s) {
+  const Variant& nominal_variant = s.tracks.back().nominal;  // the feasible task if there is one
+  const YAML::Node nominal = YAML::Load(nominal_variant.yaml);
   auto with = [](const char* key, YAML::Node value) {
     return [key, value](YAML::Node& n) { n[key] = value; };
   };
@@ -90,7 +95,7 @@ void make_variants(Study& s) {
   payload["payload_mass"] = 35.0;
   payload["payload_com"] = std::vector<double>{0.0, 0.0, 0.1};
   s.robustness_variants.push_back(make_variant(
-      s.nominal, nominal, "payload",
+      nominal_variant, nominal, "payload",
       "plant carries 35 kg (half the rated 70 kg) 0.1 m beyond the flange; controller unaware",
       with("mismatch", payload)));
   for (const double scale : {1.2, 0.8}) {
@@ -98,16 +103,46 @@ void make_variants(Study& s) {
     m["link_mass_scale"] = std::vector<double>(s.base.scenario.dof(), scale);
     const std::string sign = scale > 1.0 ? "+20" : "-20";
     s.robustness_variants.push_back(make_variant(
-        s.nominal, nominal, scale > 1.0 ? "mass+20" : "mass-20",
+        nominal_variant, nominal, scale > 1.0 ? "mass+20" : "mass-20",
         "plant link masses and inertias " + sign + " %; controller nominal", with("mismatch", m)));
   }
   for (const char* method : {"oustaloup", "refined-oustaloup", "gl"}) {
     YAML::Node op = YAML::Clone(nominal["operator"]);
     op["method"] = method;
     s.robustness_variants.push_back(make_variant(
-        s.nominal, nominal, std::string("op-") + method,
+        nominal_variant, nominal, std::string("op-") + method,
         std::string("controller's operators by the ") + method + " method", with("operator", op)));
   }
+}
+
+// The paper's task, and the feasible one when the reference needs more than a limit: the
+// infeasible joints' limits raised to 1.1 × the peak the reference needs (rounded up to 10 N·m).
+void make_tracks(Study& s) {
+  const YAML::Node yaml = YAML::Load(s.base.yaml);
+  Track paper;
+  paper.key = "paper";
+  paper.description = "the scenario as given";
+  make_case_variants(paper, s.base, yaml);
+  s.tracks.push_back(std::move(paper));
+  if (s.feasibility.feasible) return;
+  JointVector limit = s.base.scenario.effort_limit;
+  std::string raised;
+  for (int j = 0; j < limit.size(); ++j) {
+    if (s.feasibility.margin(j) >= 0.0) continue;
+    limit(j) = 10.0 * std::ceil(1.1 * s.feasibility.peak_torque(j) / 10.0);
+    raised += (raised.empty() ? "" : ", ") + std::string("J") + std::to_string(j + 1) + " " +
+              json::number(s.base.scenario.effort_limit(j), 6) + " → " + json::number(limit(j), 6) +
+              " N·m";
+  }
+  YAML::Node limits = yaml["limits"] ? YAML::Clone(yaml["limits"]) : YAML::Node();
+  limits["effort"] = std::vector<double>(limit.data(), limit.data() + limit.size());
+  Track feasible;
+  feasible.key = "feasible";
+  feasible.description = "limits raised where the reference is infeasible (" + raised + ")";
+  const Variant task = make_variant(s.base, yaml, "feasible", feasible.description,
+                                    [&](YAML::Node& n) { n["limits"] = limits; });
+  make_case_variants(feasible, task, YAML::Load(task.yaml));
+  s.tracks.push_back(std::move(feasible));
 }
 
 std::array<double, 5> uniform_values(const Gains& g) {
@@ -142,33 +177,34 @@ tuner::TuneOptions tune_options(const Study& s, bool iopid, const std::string& l
   return o;
 }
 
-void tune(Study& s) {
-  const auto nominal = std::make_shared<const Scenario>(s.nominal.scenario);
+void tune(Study& s, Track& t) {
+  const auto nominal = std::make_shared<const Scenario>(t.nominal.scenario);
   const Budget& b = s.options.budget;
   std::ostringstream what;
   what << "GWO " << b.population << " wolves × " << b.generations << " iterations, then Ceres ("
        << b.refine_iterations << " iterations)";
-  say(s, "[2/6] tuning FOPID on the nominal task: " + what.str());
-  s.fopid_options = tune_options(s, false, "FOPID");
-  tuner::Tune(s.fopid_options, nominal, &s.fopid_tune);
-  say(s, "      FOPID: J " + json::number(s.fopid_tune.best_evaluation.cost, 6) + " in " +
-             json::number(s.fopid_tune.wall_seconds, 3) + " s");
-  say(s, "[2/6] tuning IOPID (λ = μ = 1): " + what.str());
-  s.iopid_options = tune_options(s, true, "IOPID");
-  tuner::Tune(s.iopid_options, nominal, &s.iopid_tune);
-  say(s, "      IOPID: J " + json::number(s.iopid_tune.best_evaluation.cost, 6) + " in " +
-             json::number(s.iopid_tune.wall_seconds, 3) + " s");
+  const std::string task = " [" + t.key + " task]";
+  say(s, "[2/6] tuning FOPID on the tracking task" + task + ": " + what.str());
+  t.fopid_options = tune_options(s, false, "FOPID");
+  tuner::Tune(t.fopid_options, nominal, &t.fopid_tune);
+  say(s, "      FOPID: J " + json::number(t.fopid_tune.best_evaluation.cost, 6) + " in " +
+             json::number(t.fopid_tune.wall_seconds, 3) + " s");
+  say(s, "[2/6] tuning IOPID (λ = μ = 1)" + task + ": " + what.str());
+  t.iopid_options = tune_options(s, true, "IOPID");
+  tuner::Tune(t.iopid_options, nominal, &t.iopid_tune);
+  say(s, "      IOPID: J " + json::number(t.iopid_tune.best_evaluation.cost, 6) + " in " +
+             json::number(t.iopid_tune.wall_seconds, 3) + " s");
   s.interrupted =
-      s.interrupted || s.fopid_tune.global.interrupted || s.iopid_tune.global.interrupted;
+      s.interrupted || t.fopid_tune.global.interrupted || t.iopid_tune.global.interrupted;
   const int n = s.base.scenario.dof();
-  s.gain_values[kFopid] = s.fopid_tune.best_gains;
-  s.gain_values[kIopid] = s.iopid_tune.best_gains;
-  s.gain_values[kTable2] = uniform_values(s.base.scenario.gains);
-  for (int g = 0; g < kGainSets; ++g) s.gains[g] = to_gains(s.gain_values[g], n);
-  s.gains[kTable2] = s.base.scenario.gains;  // as given, per joint
-  const tuner::TuningProblem problem(nominal, s.fopid_options.problem);
-  const std::array<double, 5>& t2 = s.gain_values[kTable2];
-  s.table2_evaluation = problem.evaluate(pagmo::vector_double(t2.begin(), t2.end()));
+  t.gain_values[kFopid] = t.fopid_tune.best_gains;
+  t.gain_values[kIopid] = t.iopid_tune.best_gains;
+  t.gain_values[kTable2] = uniform_values(s.base.scenario.gains);
+  for (int g = 0; g < kGainSets; ++g) t.gains[g] = to_gains(t.gain_values[g], n);
+  t.gains[kTable2] = s.base.scenario.gains;  // as given, per joint
+  const tuner::TuningProblem problem(nominal, t.fopid_options.problem);
+  const std::array<double, 5>& t2 = t.gain_values[kTable2];
+  t.table2_evaluation = problem.evaluate(pagmo::vector_double(t2.begin(), t2.end()));
 }
 
 CaseRun recorded_run(const Scenario& sc, const Gains& gains) {
@@ -260,17 +296,19 @@ NoiseResponse noise_response(const Scenario& sc, const CaseRun& noisy, const Cas
   return r;
 }
 
-void closed_loop_runs(Study& s) {
-  say(s, "[3/6] closed-loop runs: tracking, impulse, noise × FOPID, IOPID, Table 2");
-  const std::array<const Scenario*, 3> variants{&s.nominal.scenario, &s.impulse.scenario,
-                                                &s.noise.scenario};
+void closed_loop_runs(const Study& s, Track& t) {
+  say(s, "[3/6] closed-loop runs [" + t.key +
+             " task]: tracking, impulse, noise × FOPID, IOPID, "
+             "Table 2");
+  const std::array<const Scenario*, 3> variants{&t.nominal.scenario, &t.impulse.scenario,
+                                                &t.noise.scenario};
   tuner::parallel_for(3 * kGainSets, s.options.threads, [&](std::size_t job) {
     const std::size_t v = job / kGainSets, g = job % kGainSets;
-    s.cases[v][g] = recorded_run(*variants[v], s.gains[g]);
+    t.cases[v][g] = recorded_run(*variants[v], t.gains[g]);
   });
   for (int g = 0; g < kGainSets; ++g) {
-    s.impulse_response[g] = impulse_response(s.impulse.scenario, s.cases[1][g], s.cases[0][g]);
-    s.noise_response[g] = noise_response(s.noise.scenario, s.cases[2][g], s.cases[0][g]);
+    t.impulse_response[g] = impulse_response(t.impulse.scenario, t.cases[1][g], t.cases[0][g]);
+    t.noise_response[g] = noise_response(t.noise.scenario, t.cases[2][g], t.cases[0][g]);
   }
 }
 
@@ -281,8 +319,8 @@ void compare_optimisers(Study& s) {
        << " algorithms × " << b.compare_seeds << " seeds, " << b.compare_population << " × ("
        << b.compare_generations << " + 1) evaluations each, one thread per run";
   say(s, what.str());
-  const auto nominal = std::make_shared<const Scenario>(s.nominal.scenario);
-  const tuner::TuningProblem udp(nominal, s.fopid_options.problem);
+  const auto nominal = std::make_shared<const Scenario>(s.tracks[0].nominal.scenario);
+  const tuner::TuningProblem udp(nominal, s.tracks[0].fopid_options.problem);
   const pagmo::problem problem{udp};
   s.comparison.clear();
   for (const tuner::Algorithm a : s.options.comparison)
@@ -312,28 +350,38 @@ void robustness(Study& s) {
   say(s, "[5/6] robustness: " + std::to_string(s.robustness_variants.size()) +
              " plant / operator variants × 3 gain sets");
   s.robustness.assign(s.robustness_variants.size(), {});
-  tuner::parallel_for(s.robustness_variants.size() * kGainSets, s.options.threads,
-                      [&](std::size_t job) {
-                        const std::size_t v = job / kGainSets, g = job % kGainSets;
-                        s.robustness[v].variant = s.robustness_variants[v].key;
-                        s.robustness[v].metrics[g] =
-                            simulate(s.robustness_variants[v].scenario, s.gains[g]).metrics;
-                      });
+  tuner::parallel_for(
+      s.robustness_variants.size() * kGainSets, s.options.threads, [&](std::size_t job) {
+        const std::size_t v = job / kGainSets, g = job % kGainSets;
+        s.robustness[v].variant = s.robustness_variants[v].key;
+        s.robustness[v].metrics[g] =
+            simulate(s.robustness_variants[v].scenario, s.tracks.back().gains[g]).metrics;
+      });
 }
 
 }  // namespace
 
 void run_stages(Study& s) {
   const auto start = std::chrono::steady_clock::now();
-  make_variants(s);
+  s.base.key = "base";
+  s.base.description = "the scenario as given";
+  s.base.scenario = load_scenario(s.options.scenario);  // validates the file (errors name it)
+  s.base.yaml = read_text(s.options.scenario);
   say(s, "[1/6] feasibility of the reference under the torque limits");
   s.feasibility = check_feasibility(s.base.scenario);
-  tune(s);
-  closed_loop_runs(s);
+  make_tracks(s);
+  make_robustness_variants(s);
+  for (Track& t : s.tracks) {
+    tune(s, t);
+    closed_loop_runs(s, t);
+  }
   if (!stopped(s)) compare_optimisers(s);
   robustness(s);
   s.interrupted = s.interrupted || stopped(s);
-  s.claims = evaluate_claims(s);
+  for (Track& t : s.tracks) {
+    t.claims = evaluate_claims(s, t);
+    for (Claim& c : t.claims) c.task = t.key;
+  }
   s.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

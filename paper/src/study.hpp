@@ -67,11 +67,14 @@ struct RobustnessRow {
   std::array<Metrics, kGainSets> metrics;
 };
 
-struct Study {
-  PaperOptions options;
-  Variant base, nominal, impulse, noise;
-  std::vector<Variant> robustness_variants;
-  FeasibilityReport feasibility;
+// One pass of tuning and closed-loop runs on one version of the task: the scenario as given
+// ("paper"), and, when its reference is infeasible under the limits, the same task with the
+// infeasible joints' limits raised just enough ("feasible"), so the controllers can be compared
+// on a task they can actually perform.
+struct Track {
+  std::string key;          // "paper" or "feasible"
+  std::string description;  // for the report
+  Variant nominal, impulse, noise;
   tuner::TuneOptions fopid_options, iopid_options;
   tuner::TuneSummary fopid_tune, iopid_tune;
   tuner::Evaluation table2_evaluation;  // J on the tuning problem
@@ -81,9 +84,17 @@ struct Study {
   std::array<std::array<CaseRun, kGainSets>, 3> cases;
   std::array<ImpulseResponse, kGainSets> impulse_response;
   std::array<NoiseResponse, kGainSets> noise_response;
-  std::vector<ComparisonRun> comparison;
-  std::vector<RobustnessRow> robustness;
   std::vector<Claim> claims;
+};
+
+struct Study {
+  PaperOptions options;
+  Variant base;
+  FeasibilityReport feasibility;
+  std::vector<Track> tracks;  // [0] the paper's task; [1] the feasible one, if needed
+  std::vector<Variant> robustness_variants;  // of the paper's task, gains of tracks[0]
+  std::vector<ComparisonRun> comparison;     // on tracks[0]'s FOPID problem
+  std::vector<RobustnessRow> robustness;
   bool interrupted = false;
   double wall_seconds = 0.0;
 };
@@ -93,7 +104,7 @@ inline constexpr std::array<const char*, 3> kCaseVariantKey{"nominal", "impulse"
 // study.cpp: the stages.
 void run_stages(Study& study);
 // report.cpp: verdicts and files.
-std::vector<Claim> evaluate_claims(const Study& study);
+std::vector<Claim> evaluate_claims(const Study& study, const Track& track);
 void write_outputs(const Study& study);
 std::string report_markdown(const Study& study);
 std::string results_json(const Study& study);

@@ -76,17 +76,18 @@ struct PaperOptions {
 
 // One claim of sections 4.1–4.3 and what this run measured.
 struct Claim {
-  std::string section;   // "4.1", ...
-  std::string claim;     // what the paper says
-  std::string paper;     // the paper's figure, e.g. "≈ 2 s"
-  std::string measured;  // our number(s)
-  std::string verdict;   // "holds", "partly", "does not hold"
-  std::string rule;      // how the verdict follows from the numbers
+  std::string section;         // "4.1", ...
+  std::string claim;           // what the paper says
+  std::string paper;           // the paper's figure, e.g. "≈ 2 s"
+  std::string measured;        // our number(s)
+  std::string verdict;         // "holds", "partly", "does not hold"
+  std::string rule;            // how the verdict follows from the numbers
+  std::string task = "paper";  // or "feasible" (limits raised where the reference needs it)
 };
 
 struct PaperSummary {
   std::vector<Claim> claims;
-  std::array<double, 5> fopid_gains{}, iopid_gains{}, table2_gains{};
+  std::array<double, 5> fopid_gains{}, iopid_gains{}, table2_gains{};  // on the paper's task
   bool interrupted = false;
   bool plotted = false;
   double wall_seconds = 0.0;
