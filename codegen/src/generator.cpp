@@ -9,6 +9,7 @@
 
 #include "rdyn/algorithm/coriolis.hpp"
 #include "rdyn/algorithm/crba.hpp"
+#include "rdyn/algorithm/newton_euler.hpp"
 #include "rdyn/algorithm/rnea.hpp"
 #include "rdyn/io.hpp"
 #include "rdyn/model.hpp"
@@ -253,7 +254,10 @@ std::string emit_function(const FunctionSpec& spec, const Model<double>& model,
     }
   }
   sym::EmitStats emit_stats;
-  const std::string body = sym::emit_function_body(graph, flat, lvalues, input_names, &emit_stats);
+  sym::EmitOptions emit_options;
+  emit_options.order = sym::EmitOrder::kDepthFirst;
+  const std::string body =
+      sym::emit_function_body(graph, flat, lvalues, input_names, &emit_stats, emit_options);
   stats->name = spec.name;
   stats->additions = emit_stats.additions + emit_stats.subtractions;
   stats->multiplications = emit_stats.multiplications;
@@ -281,7 +285,7 @@ std::vector<FunctionSpec> function_specs() {
        {"q"},
        {"M"},
        [](const Model<Expr>& m, const std::vector<SymVector>& in) {
-         return std::vector<std::vector<Expr>>{row_major(crba(m, in[0]))};
+         return std::vector<std::vector<Expr>>{row_major(crba_symmetric(m, in[0]))};
        }},
       {"coriolis_matrix",
        "Coriolis matrix C(q, qd), row-major n×n, the Christoffel-symbol one:\n"
@@ -296,14 +300,16 @@ std::vector<FunctionSpec> function_specs() {
        {"q"},
        {"g"},
        [](const Model<Expr>& m, const std::vector<SymVector>& in) {
-         return std::vector<std::vector<Expr>>{as_vector(gravity_torque(m, in[0]))};
+         const SymVector zero = SymVector::Constant(m.dof(), Expr(0.0));
+         return std::vector<std::vector<Expr>>{as_vector(newton_euler(m, in[0], zero, zero))};
        }},
       {"bias",
        "Bias torque C(q, qd)·qd + G(q), n (RNEA with qdd = 0). N·m.",
        {"q", "qd"},
        {"b"},
        [](const Model<Expr>& m, const std::vector<SymVector>& in) {
-         return std::vector<std::vector<Expr>>{as_vector(bias_torque(m, in[0], in[1]))};
+         const SymVector zero = SymVector::Constant(m.dof(), Expr(0.0));
+         return std::vector<std::vector<Expr>>{as_vector(newton_euler(m, in[0], in[1], zero))};
        }},
       {"inverse_dynamics",
        "Inverse dynamics tau = M(q)·qdd + C(q, qd)·qd + G(q), n (RNEA). Friction is not\n"
@@ -311,7 +317,7 @@ std::vector<FunctionSpec> function_specs() {
        {"q", "qd", "qdd"},
        {"tau"},
        [](const Model<Expr>& m, const std::vector<SymVector>& in) {
-         return std::vector<std::vector<Expr>>{as_vector(rnea(m, in[0], in[1], in[2]))};
+         return std::vector<std::vector<Expr>>{as_vector(newton_euler(m, in[0], in[1], in[2]))};
        }},
       {"mass_matrix_and_bias",
        "M(q) (row-major n×n) and C(q, qd)·qd + G(q) (n) in one pass: what a simulator or a\n"
@@ -319,8 +325,9 @@ std::vector<FunctionSpec> function_specs() {
        {"q", "qd"},
        {"M", "b"},
        [](const Model<Expr>& m, const std::vector<SymVector>& in) {
-         return std::vector<std::vector<Expr>>{row_major(crba(m, in[0])),
-                                               as_vector(bias_torque(m, in[0], in[1]))};
+         const SymVector zero = SymVector::Constant(m.dof(), Expr(0.0));
+         return std::vector<std::vector<Expr>>{row_major(crba_symmetric(m, in[0])),
+                                               as_vector(newton_euler(m, in[0], in[1], zero))};
        }},
   };
 }

@@ -16,6 +16,7 @@
 #include "prismatic_rpy/prismatic_rpy.hpp"
 #include "rdyn/algorithm/coriolis.hpp"
 #include "rdyn/algorithm/crba.hpp"
+#include "rdyn/algorithm/newton_euler.hpp"
 #include "rdyn/algorithm/rnea.hpp"
 #include "rdyn/urdf_chain.hpp"
 
@@ -61,6 +62,12 @@ double rel_error(const MatrixXd& a, const MatrixXd& b) {
       VectorXd tau(kDof);                                                                          \
       NS::inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data());                           \
       return tau;                                                                                  \
+    }                                                                                              \
+    static void inverse_dynamics_in_place(const VectorXd& q, const VectorXd& qd, VectorXd* qdd) {  \
+      NS::inverse_dynamics(q.data(), qd.data(), qdd->data(), qdd->data());                         \
+    }                                                                                              \
+    static void bias_in_place(const VectorXd& q, VectorXd* qd) {                                   \
+      NS::bias(q.data(), qd->data(), qd->data());                                                  \
     }                                                                                              \
     static void mass_and_bias(const VectorXd& q, const VectorXd& qd, MatrixXd* m, VectorXd* b) {   \
       RowMajor mm(kDof, kDof);                                                                     \
@@ -149,6 +156,37 @@ TYPED_TEST(GeneratedTest, BiasAndInverseDynamicsAgreeWithMassCoriolisGravity) {
     ASSERT_EQ((m2 - m).norm(), 0.0);
     ASSERT_LT(rel_error(b2, c * qd + g), kRelTol);
   }
+}
+
+// The formulations the generator emits (newton_euler.hpp), run on double, against the
+// reference algorithms they replace in the generated code.
+TYPED_TEST(GeneratedTest, EmittedFormulationsMatchReferenceAlgorithms) {
+  std::mt19937_64 rng(6);
+  const auto& model = this->model_;
+  for (int s = 0; s < kStates; ++s) {
+    VectorXd q, qd, qdd;
+    this->random_state(rng, q, qd, qdd);
+    ASSERT_LT(rel_error(rdyn::newton_euler(model, q, qd, qdd), rdyn::rnea(model, q, qd, qdd)),
+              1e-12);
+    const MatrixXd m = rdyn::crba_symmetric(model, q);
+    ASSERT_LT(rel_error(m, rdyn::crba(model, q)), 1e-12);
+    ASSERT_EQ((m - m.transpose()).norm(), 0.0);
+  }
+}
+
+// Every input is read before the first output is written, so an output may share storage with
+// an input (in-place use).
+TYPED_TEST(GeneratedTest, OutputsMayAliasInputs) {
+  std::mt19937_64 rng(7);
+  VectorXd q, qd, qdd;
+  this->random_state(rng, q, qd, qdd);
+  const VectorXd tau = TypeParam::inverse_dynamics(q, qd, qdd);
+  VectorXd in_place = qdd;  // q̈ in, τ out
+  TypeParam::inverse_dynamics_in_place(q, qd, &in_place);
+  EXPECT_EQ((in_place - tau).norm(), 0.0);
+  VectorXd b = qd;  // q̇ in, C q̇ + G out
+  TypeParam::bias_in_place(q, &b);
+  EXPECT_EQ((b - TypeParam::bias(q, qd)).norm(), 0.0);
 }
 
 TYPED_TEST(GeneratedTest, FrictionFromUrdf) {

@@ -631,6 +631,97 @@ TEST(Emit, NegatedDifferencesAreSwapped) {
   EXPECT_EQ(stats.negations, 0u);
 }
 
+// Built one statement at a time, so that node ids (and with them operand order) do not depend
+// on the compiler's order of evaluation.
+std::vector<Expr> depth_first_outputs(Expr x, Expr y) {
+  const Expr yy = y * y;
+  const Expr x1 = x + 1.0;
+  const Expr difference = x - y;
+  const Expr big = x1 * difference;
+  const Expr sine = sin(x);
+  const Expr product = sine * big;
+  const Expr xy = x * y;
+  const Expr negated = -(y - xy);
+  return {yy + product, yy, x, Expr(2.0), negated};
+}
+
+// kDepthFirst: inputs read into locals first, then calls of inputs, then each output's tree
+// depth first (larger argument first), each output stored as soon as it is known; outputs
+// that are constants or inputs at the end. The same values as kCreation.
+TEST(Emit, DepthFirstOrderReadsInputsFirstAndStoresOutputsEarly) {
+  Graph g;
+  const Expr x = g.variable(0);
+  const Expr y = g.variable(1);
+  const std::vector<Expr> outputs = depth_first_outputs(x, y);
+  rdyn::sym::EmitOptions options;
+  options.order = rdyn::sym::EmitOrder::kDepthFirst;
+  EmitStats depth_first, creation;
+  const rdyn::sym::InputNames names{"x[0]", "y[0]"};
+  EXPECT_EQ(emit(g, outputs, names, &depth_first, options),
+            "  const T i_x0 = x[0];\n"
+            "  const T i_y0 = y[0];\n"
+            "  const T s_x0 = sin(i_x0);\n"
+            "  const T t0 = 1.0 + i_x0;\n"
+            "  const T t1 = i_x0 - i_y0;\n"
+            "  const T t2 = t0 * t1;\n"
+            "  const T t3 = t2 * s_x0;\n"
+            "  const T t4 = i_y0 * i_y0;\n"
+            "  out[1] = t4;\n"
+            "  const T t5 = t4 + t3;\n"
+            "  out[0] = t5;\n"
+            "  const T t6 = i_x0 * i_y0;\n"
+            "  const T t7 = t6 - i_y0;\n"
+            "  out[4] = t7;\n"
+            "  out[2] = i_x0;\n"
+            "  out[3] = T(2.0);\n");
+  emit(g, outputs, names, &creation);
+  EXPECT_EQ(depth_first.operations, creation.operations);
+  EXPECT_EQ(depth_first.negations, 0u);
+  // The emitted locals' prefix is not available to outputs.
+  const std::vector<std::string> lvalue{"i_x[0]"};
+  const std::vector<Expr> one{x + 1.0};
+  EXPECT_THROW(emit_function_body(g, one, lvalue, {"x[0]"}, nullptr, options),
+               std::invalid_argument);
+}
+
+// The kDepthFirst text above, compiled: the same values as the graph.
+template <class T>
+void depth_first_function(const T* x, const T* y, T* out) {
+  using std::sin;
+  const T i_x0 = x[0];
+  const T i_y0 = y[0];
+  const T s_x0 = sin(i_x0);
+  const T t0 = 1.0 + i_x0;
+  const T t1 = i_x0 - i_y0;
+  const T t2 = t0 * t1;
+  const T t3 = t2 * s_x0;
+  const T t4 = i_y0 * i_y0;
+  out[1] = t4;
+  const T t5 = t4 + t3;
+  out[0] = t5;
+  const T t6 = i_x0 * i_y0;
+  const T t7 = t6 - i_y0;
+  out[4] = t7;
+  out[2] = i_x0;
+  out[3] = T(2.0);
+}
+
+TEST(Emit, DepthFirstTextComputesTheGraphsValues) {
+  Graph g;
+  const Expr x = g.variable(0);
+  const Expr y = g.variable(1);
+  const std::vector<Expr> outputs = depth_first_outputs(x, y);
+  const std::vector<double> at{0.7, -1.3};
+  double out[5];
+  depth_first_function(&at[0], &at[1], out);
+  const std::vector<double> expected = g.evaluate(outputs, at);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(out[k], expected[k]) << k;
+  // In place: the output array is also the input array.
+  double buffer[5] = {0.7, -1.3};
+  depth_first_function(&buffer[0], &buffer[1], buffer);
+  for (int k = 0; k < 5; ++k) EXPECT_EQ(buffer[k], expected[k]) << k;
+}
+
 TEST(Emit, OptionsChangeIndentAndScalar) {
   Graph g;
   const Expr x = g.variable(0);

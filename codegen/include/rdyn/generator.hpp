@@ -5,8 +5,9 @@
 //   const rdyn::GeneratedHeader header = rdyn::generate_header(chain, options);
 //   // header.text is the file; header.functions lists the operation count of each function.
 //
-// Each dynamics algorithm (CRBA, RNEA, the recursive Coriolis matrix) runs once on the symbolic
-// scalar rdyn::sym::Expr; the resulting expression graph, with exact zeros and ones propagated
+// Each dynamics algorithm (CRBA, Newton–Euler, the recursive Coriolis matrix; see
+// algorithm/newton_euler.hpp for the forms emitted) runs once on the symbolic scalar
+// rdyn::sym::Expr; the resulting expression graph, with exact zeros and ones propagated
 // and every common subexpression shared, is printed as straight-line code, one function per
 // quantity, templated on the scalar T (double, ceres::Jet, ...).
 //

@@ -48,15 +48,15 @@ bool is_input_name(std::string_view s) {
   return eat(s, pos, '[') && eat_digits(s, pos) && eat(s, pos, ']') && pos == s.size();
 }
 
-// An identifier that cannot be one of the emitted temporaries (t<digits>, s_..., c_...) nor a
-// reserved one (no "__").
+// An identifier that cannot be one of the emitted temporaries (t<digits>, s_..., c_...), an
+// input local (i_...) nor a reserved one (no "__").
 bool is_output_identifier(std::string_view s) {
   if (s.empty() || !is_alpha(s[0])) return false;
   for (const char c : s) {
     if (!is_alpha(c) && !is_digit(c) && c != '_') return false;
   }
   if (s.find("__") != std::string_view::npos) return false;
-  if (s.starts_with("s_") || s.starts_with("c_")) return false;
+  if (s.starts_with("s_") || s.starts_with("c_") || s.starts_with("i_")) return false;
   if (s.size() > 1 && s[0] == 't' && s.find_first_not_of("0123456789", 1) == std::string::npos) {
     return false;
   }
@@ -132,6 +132,11 @@ const char* function_name(Op op) {
   }
 }
 
+bool is_call(Op op) {
+  return op == Op::kSin || op == Op::kCos || op == Op::kSqrt || op == Op::kExp || op == Op::kLog ||
+         op == Op::kTanh;
+}
+
 void count(Op op, EmitStats& s) {
   switch (op) {
     case Op::kAdd:
@@ -164,6 +169,67 @@ void check_options(const EmitOptions& options) {
     throw std::invalid_argument("emit_function_body: indent must be spaces and tabs");
   }
   if (options.scalar.empty()) throw std::invalid_argument("emit_function_body: empty scalar");
+}
+
+// The live nodes in the order they are printed. kCreation: id order. kDepthFirst: for each
+// output in turn, its not yet printed arguments depth first (post-order), so that a value is
+// computed close to where it is used and outputs can be stored as soon as they are known;
+// between the two arguments of a node, the one with the larger tree goes first (Sethi–Ullman).
+std::vector<NodeId> emission_order(std::span<const Node> nodes, const std::vector<bool>& live,
+                                   std::span<const Expr> outputs, bool depth_first) {
+  std::vector<NodeId> order;
+  if (!depth_first) {
+    for (NodeId id = 0; id < nodes.size(); ++id)
+      if (live[id]) order.push_back(id);
+    return order;
+  }
+  // size[id]: operations in the tree of id, saturated (shared nodes counted per use).
+  std::vector<std::uint32_t> size(nodes.size(), 0);
+  for (NodeId id = 0; id < nodes.size(); ++id) {
+    if (!live[id]) continue;
+    const Node& n = nodes[id];
+    const int k = arity(n.op);
+    if (k == 0) continue;
+    std::uint64_t total = 1 + std::uint64_t{size[n.a]} + (k == 2 ? size[n.b] : 0);
+    size[id] = static_cast<std::uint32_t>(std::min<std::uint64_t>(total, 1u << 30));
+  }
+  std::vector<bool> done(nodes.size(), false);
+  // Function calls of an input (sin q0, cos q0, ...) come first: a call clobbers every
+  // floating-point register, so it is cheapest while nothing else is live.
+  for (NodeId id = 0; id < nodes.size(); ++id) {
+    const Node& n = nodes[id];
+    if (live[id] && is_call(n.op) && nodes[n.a].op == Op::kVariable) {
+      done[id] = done[n.a] = true;
+      order.push_back(n.a);
+      order.push_back(id);
+    }
+  }
+  std::vector<std::pair<NodeId, bool>> stack;  // (node, arguments already pushed)
+  for (const Expr e : outputs) {
+    if (e.is_constant()) continue;
+    stack.push_back({e.id(), false});
+    while (!stack.empty()) {
+      auto [id, expanded] = stack.back();
+      if (done[id]) {
+        stack.pop_back();
+        continue;
+      }
+      const Node& n = nodes[id];
+      const int k = arity(n.op);
+      if (expanded || k == 0) {
+        stack.pop_back();
+        done[id] = true;
+        order.push_back(id);
+        continue;
+      }
+      stack.back().second = true;
+      NodeId first = n.a, second = k == 2 ? n.b : kNoNode;
+      if (second != kNoNode && size[second] > size[first]) std::swap(first, second);
+      if (second != kNoNode && !done[second]) stack.push_back({second, false});  // runs last
+      if (!done[first]) stack.push_back({first, false});
+    }
+  }
+  return order;
 }
 
 }  // namespace
@@ -241,18 +307,44 @@ std::string emit_function_body(const Graph& graph, std::span<const Expr> outputs
   std::string out;
   out.reserve(40 * static_cast<std::size_t>(std::count(live.begin(), live.end(), true)) +
               32 * outputs.size());
-  std::size_t next_temporary = 0;
+  const bool scheduled = options.order == EmitOrder::kDepthFirst;
   for (NodeId id = 0; id < nodes.size(); ++id) {
-    if (!live[id] || folded[id]) continue;
+    if (!live[id]) continue;
     const Node& n = nodes[id];
-    if (n.op == Op::kConstant) {
-      text[id] = constant_operand(n.value);
-      continue;
-    }
-    if (n.op == Op::kVariable) {
+    if (n.op == Op::kConstant) text[id] = constant_operand(n.value);
+    if (n.op != Op::kVariable) continue;
+    if (!scheduled) {
       text[id] = input_name(n);
       continue;
     }
+    // Every input is read into a local before the first output is written, so outputs may
+    // alias inputs and the compiler need not reload inputs after each store.
+    text[id] = "i_" + input_identifier(input_name(n));
+    out += options.indent;
+    out += "const ";
+    out += options.scalar;
+    out += ' ';
+    out += text[id];
+    out += " = ";
+    out += input_name(n);
+    out += ";\n";
+  }
+  // Which outputs take node id's value, to store them as soon as it is computed (kDepthFirst).
+  std::vector<std::vector<std::size_t>> stored_at(scheduled ? nodes.size() : 0);
+  if (scheduled) {
+    for (std::size_t k = 0; k < outputs.size(); ++k) {
+      if (!outputs[k].is_constant() && nodes[outputs[k].id()].op != Op::kVariable) {
+        stored_at[outputs[k].id()].push_back(k);
+      }
+    }
+  }
+  std::vector<bool> stored(outputs.size(), false);
+  const std::vector<NodeId> order = emission_order(nodes, live, outputs, scheduled);
+  std::size_t next_temporary = 0;
+  for (const NodeId id : order) {
+    if (folded[id]) continue;
+    const Node& n = nodes[id];
+    if (n.op == Op::kConstant || n.op == Op::kVariable) continue;
 
     std::string name;
     if ((n.op == Op::kSin || n.op == Op::kCos) && nodes[n.a].op == Op::kVariable) {
@@ -291,9 +383,20 @@ std::string emit_function_body(const Graph& graph, std::span<const Expr> outputs
     out += ";\n";
     count(printed, counts);
     text[id] = std::move(name);
+    if (scheduled) {
+      for (const std::size_t k : stored_at[id]) {
+        out += options.indent;
+        out += output_lvalues[k];
+        out += " = ";
+        out += text[id];
+        out += ";\n";
+        stored[k] = true;
+      }
+    }
   }
 
   for (std::size_t k = 0; k < outputs.size(); ++k) {
+    if (stored[k]) continue;
     out += options.indent;
     out += output_lvalues[k];
     out += " = ";

@@ -16,21 +16,24 @@
 //     M[0] = t1;
 //     M[1] = T(0.0);
 //
-// Only nodes reachable from the outputs are printed, one `const T` per operation node, in id
-// order (a topological order). Temporaries are named t0, t1, ... in order of appearance, except
-// sin/cos of an input, which are s_<input>/c_<input> (q[0] -> s_q0). A negated difference
-// -(a - b) is printed as b - a, and a - b is left out if nothing else uses it. Constants are
-// printed as
-// the shortest text that parses back to the same double, always as a floating literal ("2.0",
-// "1e+300"; negative ones parenthesised), because T = ceres::Jet accepts `jet * 2.0` but not
-// `jet * 2`. Functions are called unqualified (sin, cos, sqrt, exp, log, tanh); the caller puts
-// the matching `using std::sin;` etc. at the top of the function. The same graph and arguments
-// always give the same bytes.
+// Only nodes reachable from the outputs are printed, one `const T` per operation node, by
+// default in id order (a topological order) with every output assigned at the end;
+// EmitOrder::kDepthFirst (what urdf2dyn uses) reads the inputs into locals i_<input> first and
+// prints each output's operations depth first, storing it as soon as it is known. Temporaries
+// are named t0, t1, ... in order of appearance, except sin/cos of an input, which are
+// s_<input>/c_<input> (q[0] -> s_q0). A negated difference -(a - b) is printed as b - a, and
+// a - b is left out if nothing else uses it. Constants are printed as the shortest text that
+// parses back to the same double, always as a floating literal ("2.0", "1e+300"; negative ones
+// parenthesised), because T = ceres::Jet accepts `jet * 2.0` but not `jet * 2`. Functions are
+// called unqualified (sin, cos, sqrt, exp, log, tanh); the caller puts the matching
+// `using std::sin;` etc. at the top of the function. The same graph and arguments always give
+// the same bytes.
 //
 // The names come from the code generator, never from a model file, and are still checked:
 // inputs must look like `q[0]` (lower-case words joined by single underscores, then an index),
 // output lvalues like `M[3]`, `tau[0]` or `M(1, 2)` (an identifier that cannot clash with the
-// temporaries, then an index). Anything else throws std::invalid_argument.
+// temporaries or the input locals: not t<digits>, s_..., c_..., i_...; then an index).
+// Anything else throws std::invalid_argument.
 #pragma once
 
 #include <cstddef>
@@ -59,9 +62,20 @@ struct EmitStats {
   std::size_t operations = 0;   // additions + subtractions + ... + calls
 };
 
+// The order in which the operations are printed.
+enum class EmitOrder {
+  // Node creation (id) order; every output assigned at the end.
+  kCreation,
+  // Inputs first read into locals (`const T i_q0 = q[0];`), then each output's operations depth
+  // first, the larger argument tree first, and each output stored as soon as it is computed:
+  // shorter live ranges, so less spilling in large functions. Outputs may alias inputs.
+  kDepthFirst,
+};
+
 struct EmitOptions {
   std::string indent = "  ";  // put before every line; spaces and tabs only
   std::string scalar = "T";   // the scalar type's name in the emitted code
+  EmitOrder order = EmitOrder::kCreation;
 };
 
 // Emits `output_lvalues[k] = <outputs[k]>;` for every k, preceded by the temporaries it needs.
