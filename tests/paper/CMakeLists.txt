@@ -1,0 +1,12 @@
+# `fopid paper --quick` end to end (files, figures, report vs JSON, limits, verdicts, bad
+# input, SIGINT and SIGKILL). Runs the fopid executable, so it needs the whole build. One ctest
+# entry for the whole binary (not one per TEST as gtest_discover_tests would make): the
+# PaperQuick tests share one `fopid paper --quick` run of ~15–40 s.
+add_executable(test_paper test_paper.cpp)
+target_link_libraries(test_paper PRIVATE GTest::gtest_main yaml-cpp)
+target_compile_definitions(test_paper PRIVATE
+  FOPID_TEST_DATA_DIR="${FOPID_TEST_DATA_DIR}" FOPID_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FOPID_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+fopid_project_warnings(test_paper)
+add_dependencies(test_paper fopid)
+add_test(NAME PaperCommand.QuickRunEndToEnd COMMAND test_paper)

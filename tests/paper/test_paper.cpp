@@ -1,0 +1,272 @@
+// `fopid paper --quick` end to end: it exits 0, writes every file and figure the report refers
+// to, the report's tables agree with results.json, nothing is NaN, applied torques respect the
+// limits, every claim has a verdict; bad input exits 2 and writes nothing; SIGINT still writes
+// complete results, SIGKILL leaves the previous complete files in place.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kFopid = fs::path(FOPID_BIN_DIR) / "fopid";
+const fs::path kScenario = fs::path(FOPID_SOURCE_DIR) / "scenarios" / "paper.yaml";
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A child `fopid paper ...` whose stdout is read line by line; `until` (if not empty) sends
+// `signal` once a line containing it appears. Returns the exit status as waitpid reports it.
+struct ChildRun {
+  int status = -1;
+  std::string output;
+};
+
+ChildRun run_fopid(const std::vector<std::string>& args, const std::string& until = "",
+                   int signal = 0) {
+  int pipe_fd[2];
+  if (::pipe(pipe_fd) != 0) return {};
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(pipe_fd[1], STDOUT_FILENO);
+    ::close(pipe_fd[0]);
+    ::close(pipe_fd[1]);
+    std::vector<char*> argv{const_cast<char*>(kFopid.c_str())};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(kFopid.c_str(), argv.data());
+    ::_exit(127);
+  }
+  ::close(pipe_fd[1]);
+  ChildRun run;
+  bool sent = false;
+  char buffer[4096];
+  for (ssize_t n; (n = ::read(pipe_fd[0], buffer, sizeof buffer)) > 0;) {
+    run.output.append(buffer, static_cast<std::size_t>(n));
+    if (!sent && !until.empty() && run.output.find(until) != std::string::npos) {
+      ::kill(pid, signal);
+      sent = true;
+    }
+  }
+  ::close(pipe_fd[0]);
+  ::waitpid(pid, &run.status, 0);
+  return run;
+}
+
+int exit_code(const ChildRun& r) {
+  return WIFEXITED(r.status) ? WEXITSTATUS(r.status) : -1;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("fopid_paper_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+// Every scalar of a YAML/JSON tree, with its path.
+void scalars(const YAML::Node& n, const std::string& path,
+             std::vector<std::pair<std::string, std::string>>& out) {
+  if (n.IsScalar()) {
+    out.emplace_back(path, n.Scalar());
+  } else if (n.IsNull()) {
+    out.emplace_back(path, "null");
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i)
+      scalars(n[i], path + "[" + std::to_string(i) + "]", out);
+  } else if (n.IsMap()) {
+    for (const auto& kv : n) scalars(kv.second, path + "." + kv.first.as<std::string>(), out);
+  }
+}
+
+std::string sig(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
+class PaperQuick : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fresh_dir("quick");
+    run_ =
+        run_fopid({"paper", "--quick", "--scenario", kScenario.string(), "--out", dir_->string()});
+  }
+  static void TearDownTestSuite() { fs::remove_all(*dir_); }
+  static YAML::Node results() { return YAML::LoadFile((*dir_ / "results.json").string()); }
+  static inline std::optional<fs::path> dir_;
+  static inline std::optional<ChildRun> run_;
+};
+
+TEST_F(PaperQuick, ExitsZeroWithProgressAndEveryFile) {
+  ASSERT_EQ(exit_code(*run_), 0) << run_->output;
+  for (const char* stage : {"[1/6]", "[2/6]", "[3/6]", "[4/6]", "[5/6]", "[6/6]"})
+    EXPECT_NE(run_->output.find(stage), std::string::npos) << stage << "\n" << run_->output;
+  for (const char* f :
+       {"report.md", "results.json", "data/feasibility.csv", "data/nominal.csv", "data/impulse.csv",
+        "data/noise.csv", "data/metrics.csv", "data/optimiser_runs.csv",
+        "data/optimiser_summary.csv", "data/robustness.csv", "data/tuning_history.csv",
+        "tuning/paper-fopid/result.json", "tuning/paper-iopid/result.json",
+        "scenarios/nominal.yaml"})
+    EXPECT_TRUE(fs::is_regular_file(*dir_ / f)) << f;
+}
+
+TEST_F(PaperQuick, EveryFigureTheReportNamesExistsAsPngAndSvg) {
+  ASSERT_EQ(exit_code(*run_), 0) << run_->output;
+  const std::string report = read(*dir_ / "report.md");
+  const std::regex link(R"(\]\(figures/([A-Za-z0-9_+\-]+)\.png\))");
+  std::set<std::string> names;
+  for (auto it = std::sregex_iterator(report.begin(), report.end(), link);
+       it != std::sregex_iterator(); ++it)
+    names.insert((*it)[1]);
+  EXPECT_GE(names.size(), 10u);  // Figs. 5–12, feasibility, robustness
+  for (const std::string& n : names) {
+    const std::string png = read(*dir_ / "figures" / (n + ".png"));
+    ASSERT_GE(png.size(), 8u) << n;
+    EXPECT_EQ(png.substr(1, 3), "PNG") << n;
+    EXPECT_NE(read(*dir_ / "figures" / (n + ".svg")).find("<svg"), std::string::npos) << n;
+  }
+  for (const auto& e : fs::directory_iterator(*dir_ / "figures"))  // no temporary leftovers
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST_F(PaperQuick, ResultsHaveNoNonFiniteNumbers) {
+  ASSERT_EQ(exit_code(*run_), 0) << run_->output;
+  std::vector<std::pair<std::string, std::string>> all;
+  scalars(results(), "", all);
+  EXPECT_GT(all.size(), 200u);
+  for (const auto& [path, value] : all) {
+    EXPECT_NE(value, "null") << path;  // json::number writes null for NaN and ±inf
+    EXPECT_EQ(value.find("nan"), std::string::npos) << path;
+  }
+  const std::string report = read(*dir_ / "report.md");
+  EXPECT_EQ(report.find("NaN"), std::string::npos);
+  EXPECT_EQ(report.find("| |"), std::string::npos);  // no empty table cell
+}
+
+TEST_F(PaperQuick, AppliedTorqueNeverExceedsTheLimits) {
+  ASSERT_EQ(exit_code(*run_), 0) << run_->output;
+  const YAML::Node tracks = results()["tracks"];
+  ASSERT_TRUE(tracks["paper"]);
+  int checked = 0;
+  for (const auto& track : tracks) {
+    for (const auto& variant : track.second["cases"]) {
+      for (const auto& gains : variant.second) {
+        const auto peak = gains.second["peak_torque_applied"].as<std::vector<double>>();
+        const auto limit = gains.second["torque_limit"].as<std::vector<double>>();
+        ASSERT_EQ(peak.size(), limit.size());
+        for (std::size_t j = 0; j < peak.size(); ++j) {
+          EXPECT_LE(peak[j], limit[j] * (1 + 1e-12)) << track.first << " joint " << j + 1;
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GE(checked, 2 * 3 * 3 * 6);  // both tasks (the paper's is infeasible), 3 × 3 cases
+}
+
+TEST_F(PaperQuick, EveryClaimHasAVerdictAndAppearsInTheReport) {
+  ASSERT_EQ(exit_code(*run_), 0) << run_->output;
+  const std::string report = read(*dir_ / "report.md");
+  const std::set<std::string> verdicts{"holds", "partly", "does not hold"};
+  int claims = 0;
+  for (const auto& track : results()["tracks"]) {
+    for (const auto& c : track.second["claims"]) {
+      const std::string verdict = c["verdict"].as<std::string>();
+      EXPECT_TRUE(verdicts.count(verdict)) << verdict;
+      EXPECT_FALSE(c["measured"].as<std::string>().empty());
+      const std::string row = c["claim"].as<std::string>();
+      EXPECT_NE(report.find(row), std::string::npos) << row;
+      ++claims;
+    }
+  }
+  EXPECT_GE(claims, 12 + 10);  // the paper's task (with Fig. 12) and the feasible one
+}
+
+TEST_F(PaperQuick, ReportTablesMatchTheJson) {
+  ASSERT_EQ(exit_code(*run_), 0) << run_->output;
+  const std::string report = read(*dir_ / "report.md");
+  const YAML::Node paper = results()["tracks"]["paper"];
+  const YAML::Node g = paper["tuning"]["fopid"]["gains"];
+  const std::string gains_row =
+      "| FOPID (tuned) | " + sig(g["kp"].as<double>(), 5) + " | " + sig(g["ki"].as<double>(), 5) +
+      " | " + sig(g["kd"].as<double>(), 5) + " | " + sig(g["lambda"].as<double>(), 4) + " | " +
+      sig(g["mu"].as<double>(), 4) + " | ";
+  EXPECT_NE(report.find(gains_row), std::string::npos) << gains_row;
+  for (const char* key : {"fopid", "iopid", "table2"}) {
+    const double itae = paper["cases"]["nominal"][key]["itae"].as<double>();
+    EXPECT_NE(report.find(" | " + sig(itae, 5) + " | "), std::string::npos) << key;
+  }
+  // The data behind the figures: a rectangular CSV with the run's samples.
+  std::istringstream csv(read(*dir_ / "data/nominal.csv"));
+  std::string line;
+  std::getline(csv, line);
+  const auto columns = std::count(line.begin(), line.end(), ',');
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns);
+    ++rows;
+  }
+  EXPECT_GE(rows, 1000);  // 10 s every 5 ms
+}
+
+TEST(PaperCommand, BadScenarioExitsTwoAndWritesNothing) {
+  const fs::path dir = fresh_dir("bad");
+  const fs::path bad = fs::path(FOPID_TEST_DATA_DIR) / "bad_scenarios";
+  ASSERT_TRUE(fs::is_directory(bad));
+  const fs::path first = *fs::directory_iterator(bad);
+  const ChildRun r =
+      run_fopid({"paper", "--quick", "--scenario", first.string(), "--out", dir.string()});
+  EXPECT_EQ(exit_code(r), 2) << first;
+  EXPECT_FALSE(fs::exists(dir));
+  const ChildRun usage = run_fopid({"paper", "--no-such-option"});
+  EXPECT_EQ(exit_code(usage), 2);
+}
+
+TEST(PaperCommand, SigintStopsEarlyAndStillWritesCompleteResults) {
+  const fs::path dir = fresh_dir("sigint");
+  const ChildRun r = run_fopid(
+      {"paper", "--quick", "--no-plots", "--scenario", kScenario.string(), "--out", dir.string()},
+      "[2/6] tuning FOPID", SIGINT);
+  ASSERT_EQ(exit_code(r), 0) << r.output;
+  EXPECT_NE(r.output.find("interrupted"), std::string::npos) << r.output;
+  const std::string report = read(dir / "report.md");
+  EXPECT_NE(report.find("**interrupted**"), std::string::npos);
+  EXPECT_NE(report.find("Where this model and the paper differ"), std::string::npos);  // the end
+  EXPECT_TRUE(YAML::LoadFile((dir / "results.json").string())["interrupted"].as<bool>());
+  fs::remove_all(dir);
+}
+
+TEST(PaperCommand, SigkillLeavesThePreviousCompleteFiles) {
+  const fs::path dir = fresh_dir("sigkill");
+  const std::vector<std::string> args{
+      "paper", "--quick", "--no-plots", "--scenario", kScenario.string(), "--out", dir.string()};
+  ASSERT_EQ(exit_code(run_fopid(args)), 0);
+  const std::string report = read(dir / "report.md"), results = read(dir / "results.json");
+  const ChildRun killed = run_fopid(args, "[3/6]", SIGKILL);
+  ASSERT_TRUE(WIFSIGNALED(killed.status));
+  EXPECT_EQ(read(dir / "report.md"), report);  // untouched: written last, atomically
+  EXPECT_EQ(read(dir / "results.json"), results);
+  fs::remove_all(dir);
+}
+
+}  // namespace
