@@ -35,6 +35,15 @@ def floats(values):
     return [float(v) for v in values]
 
 
+def windowed(data, window):
+    """The rows of `data` with t inside `window` (so the y axis scales to what is shown)."""
+    if not window:
+        return data
+    t = floats(data["t"])
+    keep = [i for i, x in enumerate(t) if window[0] <= x <= window[1]]
+    return {key: [values[i] for i in keep] for key, values in data.items()}
+
+
 def save(fig, out_dir, name):
     for ext in ("png", "svg"):
         final = os.path.join(out_dir, name + "." + ext)
@@ -60,6 +69,7 @@ def per_joint_figure(data, quantity, ylabel, title, limits=None, reference=False
                      joints=None, window=None):
     n = dof_of(data)
     joints = list(range(n)) if joints is None else joints
+    data = windowed(data, window)
     t = floats(data["t"])
     fig, axes = joint_grid(len(joints), title)
     for ax, j in zip(axes, joints):
@@ -109,6 +119,7 @@ def feasibility_figure(out_dir, data_dir):
 
 
 def disturbance_figure(out_dir, data, limits, joints, window, name, title):
+    data = windowed(data, window)
     t = floats(data["t"])
     fig, axes = joint_grid(len(joints), title)
     for ax, j in zip(axes, joints):
@@ -132,18 +143,21 @@ def disturbance_figure(out_dir, data, limits, joints, window, name, title):
 
 
 def noise_figures(out_dir, data, joint, window, name, title):
+    data = windowed(data, window)
     t = floats(data["t"])
     j = joint + 1
-    fig, axes = plt.subplots(1, 2, figsize=(13, 4), sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4))
+    qd = floats(data["qd_%d" % j])
     for ax, (key, label, colour, _) in zip(axes, GAINS[:2]):
-        ax.plot(t, floats(data["%s_qm_%d" % (key, j)]), color="0.6", lw=0.8,
-                label="measured (with noise)")
-        ax.plot(t, floats(data["%s_q_%d" % (key, j)]), color=colour, lw=1.6, label="true position")
-        ax.plot(t, floats(data["qd_%d" % j]), "k--", lw=1.2, label="reference")
+        # Relative to the reference: the noise (mrad) would be invisible on the joint's travel.
+        measured = [m - r for m, r in zip(floats(data["%s_qm_%d" % (key, j)]), qd)]
+        true = [q - r for q, r in zip(floats(data["%s_q_%d" % (key, j)]), qd)]
+        ax.plot(t, measured, color="0.6", lw=0.8, label="measured − reference (with noise)")
+        ax.plot(t, true, color=colour, lw=1.6, label="true − reference")
         ax.set_xlim(*window)
         ax.set_title("%s, joint %d" % (label, j))
         ax.set_xlabel("t [s]")
-        ax.set_ylabel("q [rad]")
+        ax.set_ylabel("q − q_d [rad]")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
     fig.suptitle(title("Fig. 10: sensor noise on the position measurement"))
