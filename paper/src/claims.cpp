@@ -165,8 +165,9 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
                   " > " + num(s.feasibility.limit(j), 4) + " N·m)";
     }
     c.push_back({"4.1 / eq. (23)", "the tuned FOPID respects the torque limits", "respected",
-                 "applied peak " + num(applied) + " of the limit; commanded beyond it for " +
-                     num(sat) + " s in total (joints summed); " + feas,
+                 "applied peak " + num(100.0 * applied) +
+                     " % of the limit; commanded beyond it for " + num(sat) +
+                     " s in total (joints summed); " + feas,
                  v,
                  "applied torque is clamped by construction; holds if the command never exceeds "
                  "a limit, partly if for at most 5 % of the run"});

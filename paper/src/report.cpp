@@ -55,28 +55,38 @@ std::string versions_text() {
   return s.str();
 }
 
-// A Markdown table.
-std::string table(const std::vector<std::string>& header,
-                  const std::vector<std::vector<std::string>>& rows) {
-  std::string t = "|";
-  for (const std::string& h : header) t += " " + h + " |";
-  t += "\n|";
-  for (std::size_t i = 0; i < header.size(); ++i) t += i == 0 ? "---|" : "---:|";
-  t += "\n";
-  for (const auto& r : rows) {
-    t += "|";
-    for (const std::string& cell : r) t += " " + cell + " |";
-    t += "\n";
-  }
-  return t;
-}
-
 // Concatenation by appending (g++ 12 warns falsely (-Wrestrict) on "literal" + std::string).
 template <class... Parts>
 std::string cat(const Parts&... parts) {
   std::string s;
   ((s += parts), ...);
   return s;
+}
+
+// A cell's text with its table separators escaped ("|" -> "\\|", unless already escaped).
+std::string escape_cell(const std::string& text) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '|' && (i == 0 || text[i - 1] != '\\')) out += '\\';
+    out += text[i];
+  }
+  return out;
+}
+
+// A Markdown table; columns after the first are right-aligned (numbers) unless `text`.
+std::string table(const std::vector<std::string>& header,
+                  const std::vector<std::vector<std::string>>& rows, bool text = false) {
+  std::string t = "|";
+  for (const std::string& h : header) t += cat(" ", escape_cell(h), " |");
+  t += "\n|";
+  for (std::size_t i = 0; i < header.size(); ++i) t += i == 0 || text ? "---|" : "---:|";
+  t += "\n";
+  for (const auto& r : rows) {
+    t += "|";
+    for (const std::string& cell : r) t += cat(" ", escape_cell(cell), " |");
+    t += "\n";
+  }
+  return t;
 }
 
 std::string joint_label(int j) {
@@ -705,7 +715,7 @@ std::string report_markdown(const Study& s) {
       rows.push_back({c.section, c.claim, c.paper, c.measured, "**" + c.verdict + "**", c.rule});
     r << "### On the " << (t.key == "paper" ? "paper's task" : "feasible task") << " ("
       << t.description << ")\n\n"
-      << table({"section", "claim", "paper", "measured", "verdict", "rule"}, rows) << "\n";
+      << table({"section", "claim", "paper", "measured", "verdict", "rule"}, rows, true) << "\n";
   }
   r << "## Where this model and the paper differ\n\n"
     << "- The inertial parameters are ARTE's set for the lighter M-710iC/50; the paper does not "

@@ -48,7 +48,7 @@ struct Budget {
   int refine_iterations = 15;  // Ceres iterations after the global stage
   // Fig. 12: every algorithm gets population × (generations + 1) evaluations per seed.
   unsigned compare_population = 20;
-  unsigned compare_generations = 30;
+  unsigned compare_generations = 20;
   unsigned compare_seeds = 5;  // seeds 1 .. compare_seeds
 };
 
