@@ -39,6 +39,9 @@ struct Reader {
     if (!node.IsMap()) fail(node, key, "expected a map");
     std::set<std::string> seen;
     for (const auto& item : node) {
+      // A key that is a list or a map (`{[a]: 1}`, `? [x]`) has no string value: as<std::string>
+      // would throw YAML::TypedBadConversion past the caller (found by fuzz/scenario_yaml).
+      if (!item.first.IsScalar()) fail(item.first, key, "a key must be a plain string");
       const std::string name = item.first.as<std::string>();
       const std::string full = key.empty() ? name : key + "." + name;
       if (!allowed.count(name)) {

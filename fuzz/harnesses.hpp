@@ -1,0 +1,28 @@
+// Fuzz entry points: one function per harness, with the libFuzzer signature's semantics
+// (returns 0; a broken invariant aborts the process). They are compiled twice: into the
+// libFuzzer executables of fuzz/ (FOPID_FUZZ=ON, clang), and into a normal library that
+// tests/fuzz_regression/ replays the regression and seed corpora through, so the ordinary test
+// suite needs no fuzzer.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace fopid::fuzz {
+
+// URDF text -> rdyn::parse_chain -> rdyn::generate_header (twice); checks the header text.
+int urdf_codegen(const std::uint8_t* data, std::size_t size);
+
+// Scenario YAML text -> fopid::parse_scenario; must succeed or throw ScenarioError.
+int scenario_yaml(const std::uint8_t* data, std::size_t size);
+
+// Bytes -> gains, operator method and a short horizon on planar_2r -> fopid::simulate; the
+// metrics must be finite, or the run marked diverged with a finite cost.
+int simulate_gains(const std::uint8_t* data, std::size_t size);
+
+// Size limits of the harnesses (inputs above them are skipped, so one input stays fast).
+inline constexpr std::size_t kMaxUrdfInput = 16 * 1024;
+inline constexpr int kMaxUrdfDof = 6;
+inline constexpr std::size_t kMaxScenarioInput = 16 * 1024;
+
+}  // namespace fopid::fuzz
