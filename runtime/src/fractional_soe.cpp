@@ -57,20 +57,21 @@ Rule gauss_jacobi_unit(int n, double beta) {
   return rule;
 }
 
-// z with Γ(β, z)/Γ(β) <= tol, from the bound z^(β-1) e^-z / Γ(β) (fixed point, z > 1).
+// z >= 1 with Γ(β, z)/Γ(β) <= tol, from the bound z^(β-1) e^-z / Γ(β) (fixed point). The
+// iterate is kept >= 1: for small β and a loose tol the bound holds at every z >= 1, and an
+// unclamped iterate would go negative (its logarithm NaN).
 double tail_cutoff(double beta, double tol) {
-  double z = -std::log(tol);
-  for (int i = 0; i < 50; ++i) z = -std::log(tol) + (beta - 1.0) * std::log(z) - std::lgamma(beta);
-  return std::max(z, 1.0);
-}
-
-double exact_kernel(double alpha, double tau) {
-  return std::pow(tau, alpha - 1.0) / std::tgamma(alpha);
+  double z = std::max(-std::log(tol), 1.0);
+  for (int i = 0; i < 50; ++i) {
+    z = std::max(-std::log(tol) + (beta - 1.0) * std::log(z) - std::lgamma(beta), 1.0);
+  }
+  return z;
 }
 
 std::vector<double> log_grid(double lo, double hi, int per_decade, double offset) {
   const int n = std::max(2, static_cast<int>(std::ceil(std::log10(hi / lo) * per_decade)));
   std::vector<double> tau;
+  tau.reserve(static_cast<std::size_t>(n) + 1);
   for (int i = 0; i <= n; ++i) {
     const double f = std::min(1.0, (i + offset) / n);
     tau.push_back(lo * std::pow(hi / lo, f));
@@ -78,25 +79,36 @@ std::vector<double> log_grid(double lo, double hi, int per_decade, double offset
   return tau;
 }
 
+// The dense check grid of (S1): τ = h, then 240 points per decade on [h, T] offset by half a
+// spacing, the last one τ = T.
+Eigen::ArrayXd check_grid(double h, double horizon) {
+  const std::vector<double> tau = log_grid(h, horizon, 240, 0.5);
+  Eigen::ArrayXd grid(static_cast<Eigen::Index>(tau.size()) + 1);
+  grid(0) = h;
+  grid.tail(static_cast<Eigen::Index>(tau.size())) =
+      Eigen::Map<const Eigen::ArrayXd>(tau.data(), static_cast<Eigen::Index>(tau.size()));
+  return grid;
+}
+
+// 1 / k_α(τ) = Γ(α) τ^(1-α) on a grid.
+Eigen::ArrayXd inverse_kernel(double alpha, const Eigen::ArrayXd& tau) {
+  return std::tgamma(alpha) * tau.pow(1.0 - alpha);
+}
+
 struct Modes {
   std::vector<double> s, w;
 };
 
-// max_τ |k - SOE| / k and max_τ Σ|w| e^(-sτ) / k over a grid.
-std::pair<double, double> errors(const Modes& m, double alpha, const std::vector<double>& tau) {
-  double err = 0.0, amp = 0.0;
-  for (double t : tau) {
-    double sum = 0.0, abs_sum = 0.0;
-    for (std::size_t l = 0; l < m.s.size(); ++l) {
-      const double term = m.w[l] * std::exp(-m.s[l] * t);
-      sum += term;
-      abs_sum += std::abs(term);
-    }
-    const double k = exact_kernel(alpha, t);
-    err = std::max(err, std::abs(sum - k) / k);
-    amp = std::max(amp, abs_sum / k);
+// max_τ |k - SOE| / k over a grid (inv_k = 1/k on it), with std::exp; NaN if any term is.
+double max_error(const Modes& m, const Eigen::ArrayXd& tau, const Eigen::ArrayXd& inv_k) {
+  double err = 0.0;
+  for (Eigen::Index i = 0; i < tau.size(); ++i) {
+    double sum = 0.0;
+    for (std::size_t l = 0; l < m.s.size(); ++l) sum += m.w[l] * std::exp(-m.s[l] * tau(i));
+    const double e = std::abs(sum * inv_k(i) - 1.0);
+    if (std::isnan(e) || e > err) err = e;  // a NaN stays (std::max would drop it)
   }
-  return {err, amp};
+  return err;
 }
 
 // Quadrature of (S2) with n nodes per Gauss–Jacobi block and per ln-s panel.
@@ -125,31 +137,79 @@ Modes quadrature_modes(double alpha, double h, double horizon, double epsilon, i
   return m;
 }
 
-// Column-pivoted QR selects nodes; least squares refits the weights to the relative kernel.
-Modes reduce(const Modes& full, double alpha, const std::vector<double>& fit_tau,
-             const std::vector<double>& check_tau, double epsilon) {
-  const Eigen::Index rows = static_cast<Eigen::Index>(fit_tau.size());
-  const Eigen::Index cols = static_cast<Eigen::Index>(full.s.size());
+// Relative-error matrix on a grid, E(i, l) = w_l e^(-s_l τ_i) / k_α(τ_i) > 0: the SOE with
+// weights c_l w_l has relative error |(E c)_i − 1| and amplitude (E |c|)_i at τ_i. The
+// exponentials are Eigen's vectorised exp (within 2 ulp of std::exp: far below the rounding of
+// the sums themselves, ~r · 8 · 1e-16 for r modes of amplitude <= 8).
+Eigen::MatrixXd relative_matrix(const Modes& m, const Eigen::ArrayXd& tau,
+                                const Eigen::ArrayXd& inv_k) {
+  Eigen::MatrixXd e(tau.size(), static_cast<Eigen::Index>(m.s.size()));
+  for (std::size_t l = 0; l < m.s.size(); ++l) {
+    e.col(static_cast<Eigen::Index>(l)).array() = (-m.s[l] * tau).exp() * (m.w[l] * inv_k);
+  }
+  return e;
+}
+
+// max_i |(E c)_i − 1| of the full quadrature (all c_l = 1).
+double quadrature_error(const Eigen::MatrixXd& e) {
+  return (e.rowwise().sum().array() - 1.0).abs().maxCoeff<Eigen::PropagateNaN>();
+}
+
+// The refit of the first r pivoted columns: max_i |Σ_j c_j E(i, p_j) − 1| and
+// max_i Σ_j |c_j| E(i, p_j) over the rows of e.
+std::pair<double, double> refit_errors(const Eigen::MatrixXd& e, const Eigen::VectorXi& perm,
+                                       const Eigen::VectorXd& c) {
+  Eigen::VectorXd sum = Eigen::VectorXd::Constant(e.rows(), -1.0);
+  Eigen::VectorXd abs_sum = Eigen::VectorXd::Zero(e.rows());
+  for (Eigen::Index j = 0; j < c.size(); ++j) {
+    sum.noalias() += c(j) * e.col(perm(j));
+    abs_sum.noalias() += std::abs(c(j)) * e.col(perm(j));
+  }
+  return {sum.cwiseAbs().maxCoeff<Eigen::PropagateNaN>(), abs_sum.maxCoeff<Eigen::PropagateNaN>()};
+}
+
+// Reduction. One column-pivoted QR of the relative-error matrix on the fit rows (every 4th
+// check row from τ = h, 60 per decade, and τ = T), A P = Q R, orders the nodes; the least-squares
+// refit on the first r pivoted columns is then R[:r,:r]⁻¹ (Qᵀ1)[:r], with residual norm
+// ‖(Qᵀ1)[r:]‖. The smallest r whose refit meets ε on the whole check grid with amplitude <= 8 is
+// kept. The fit rows are check rows, so an r that already fails on them (RMS residual > 2ε, or the
+// max over the fit rows above ε or 8) is passed over without the full check.
+Modes reduce(const Modes& full, const Eigen::MatrixXd& check, double epsilon) {
+  const Eigen::Index cols = check.cols();
+  std::vector<Eigen::Index> fit_rows;
+  for (Eigen::Index i = 0; i < check.rows(); i += 4) fit_rows.push_back(i);
+  if (fit_rows.back() != check.rows() - 1) fit_rows.push_back(check.rows() - 1);
+  const Eigen::Index rows = static_cast<Eigen::Index>(fit_rows.size());
+  const Eigen::Index rank_max = std::min(rows, cols);
   Eigen::MatrixXd a(rows, cols);
   for (Eigen::Index i = 0; i < rows; ++i) {
-    const double k = exact_kernel(alpha, fit_tau[i]);
-    for (Eigen::Index j = 0; j < cols; ++j)
-      a(i, j) = full.w[j] * std::exp(-full.s[j] * fit_tau[i]) / k;
+    a.row(i) = check.row(fit_rows[static_cast<std::size_t>(i)]);
   }
-  const Eigen::VectorXd ones = Eigen::VectorXd::Ones(rows);
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
-  const auto& perm = qr.colsPermutation().indices();
-  for (Eigen::Index r = 1; r < cols; ++r) {
-    Eigen::MatrixXd sub(rows, r);
-    for (Eigen::Index j = 0; j < r; ++j) sub.col(j) = a.col(perm(j));
-    const Eigen::VectorXd coef = sub.colPivHouseholderQr().solve(ones);
+  const Eigen::MatrixXd fit = a;
+  const Eigen::ColPivHouseholderQR<Eigen::Ref<Eigen::MatrixXd>> qr(a);  // in place
+  const Eigen::VectorXi perm = qr.colsPermutation().indices().cast<int>();
+  Eigen::VectorXd qtb = Eigen::VectorXd::Ones(rows);
+  qtb.applyOnTheLeft(qr.householderQ().adjoint());
+  // tail(r) = ‖(Qᵀ1)[r:]‖², the least-squares residual with r columns.
+  Eigen::VectorXd tail(rank_max + 1);
+  tail(rank_max) = qtb.tail(rows - rank_max).squaredNorm();
+  for (Eigen::Index r = rank_max - 1; r >= 0; --r) tail(r) = tail(r + 1) + qtb(r) * qtb(r);
+  const double rms_bound = 2.0 * epsilon * std::sqrt(static_cast<double>(rows));
+  for (Eigen::Index r = 1; r < cols && r <= rank_max; ++r) {
+    if (std::sqrt(tail(r)) > rms_bound) continue;
+    Eigen::VectorXd coef = qtb.head(r);
+    qr.matrixQR().topLeftCorner(r, r).triangularView<Eigen::Upper>().solveInPlace(coef);
+    if (!coef.allFinite()) continue;
+    const auto [fit_err, fit_amp] = refit_errors(fit, perm, coef);
+    if (!(fit_err <= epsilon && fit_amp <= 8.0)) continue;
+    const auto [err, amp] = refit_errors(check, perm, coef);
+    if (!(err <= epsilon && amp <= 8.0)) continue;
     Modes cand;
     for (Eigen::Index j = 0; j < r; ++j) {
-      cand.s.push_back(full.s[perm(j)]);
-      cand.w.push_back(full.w[perm(j)] * coef(j));
+      cand.s.push_back(full.s[static_cast<std::size_t>(perm(j))]);
+      cand.w.push_back(full.w[static_cast<std::size_t>(perm(j))] * coef(j));
     }
-    const auto [err, amp] = errors(cand, alpha, check_tau);
-    if (err <= epsilon && amp <= 8.0) return cand;
+    return cand;
   }
   return full;
 }
@@ -177,15 +237,29 @@ SoeKernel SoeKernel::build(double alpha, double h, double horizon, double epsilo
     kernel.unreduced_size_ = 1;
     return kernel;
   }
-  const std::vector<double> fit_tau = log_grid(h, horizon, 60, 0.0);
-  const std::vector<double> check_tau = log_grid(h, horizon, 240, 0.5);
+  // Node count: the smallest n (4, 6, 8, ...) whose quadrature meets ε/4 on the check grid. A
+  // candidate is first tried on every 16th check point (failing there fails the grid).
+  const Eigen::ArrayXd check_tau = check_grid(h, horizon);
+  const Eigen::ArrayXd inv_k = inverse_kernel(alpha, check_tau);
+  const Eigen::Index coarse_rows = (check_tau.size() + 15) / 16;
+  const Eigen::ArrayXd coarse_tau =
+      Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<16>>(check_tau.data(), coarse_rows);
+  const Eigen::ArrayXd coarse_inv_k =
+      Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<16>>(inv_k.data(), coarse_rows);
+  constexpr int kMaxNodes = 64;
   Modes full;
-  for (int n = 4; n <= 64; n += 2) {
+  Eigen::MatrixXd check;
+  for (int n = 4; n <= kMaxNodes; n += 2) {
     full = quadrature_modes(alpha, h, horizon, epsilon, n);
-    if (errors(full, alpha, check_tau).first <= 0.25 * epsilon) break;
+    if (n < kMaxNodes &&
+        !(quadrature_error(relative_matrix(full, coarse_tau, coarse_inv_k)) <= 0.25 * epsilon)) {
+      continue;
+    }
+    check = relative_matrix(full, check_tau, inv_k);
+    if (quadrature_error(check) <= 0.25 * epsilon) break;
   }
   kernel.unreduced_size_ = full.s.size();
-  const Modes reduced = reduce(full, alpha, fit_tau, check_tau, epsilon);
+  const Modes reduced = reduce(full, check, epsilon);
   // Store modes by increasing rate (deterministic order, slow modes first).
   std::vector<std::size_t> order(reduced.s.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
@@ -206,8 +280,9 @@ double SoeKernel::operator()(double tau) const {
 
 double SoeKernel::max_relative_error() const {
   if (alpha_ == 1.0) return 0.0;
-  Modes m{nodes_, weights_};
-  return errors(m, alpha_, log_grid(h_, horizon_, 240, 0.5)).first;
+  const Modes m{nodes_, weights_};
+  const Eigen::ArrayXd tau = check_grid(h_, horizon_);
+  return max_error(m, tau, inverse_kernel(alpha_, tau));
 }
 
 namespace {
@@ -242,22 +317,26 @@ SoeQuadrature::SoeQuadrature(ProductRule rule, const SoeKernel& kernel)
   const std::size_t m = kernel.size();
   const std::size_t padded = (m + 3) / 4 * 4;  // zero modes pad to the unrolled width
   decay_.assign(padded, 0.0);
-  coef_prev_.assign(padded, 0.0);
   coef_now_.assign(padded, 0.0);
+  coef_carry_.assign(padded, 0.0);
   state_.assign(padded, 0.0);
   modes_ = m;
   for (std::size_t l = 0; l < m; ++l) {
     const double z = kernel.nodes()[l] * rule.h;
     const double w = kernel.weights()[l];
     const Moments g = exp_moments(z);
-    decay_[l] = std::exp(-z);
+    const double e = std::exp(-z);
+    decay_[l] = e;
     if (rule.rule == LocalRule::kProductTrapezoid) {
-      coef_now_[l] = w * rule.h * decay_[l] * g.g1;
-      coef_prev_[l] = w * rule.h * decay_[l] * g.g2;
+      // B = w h e g1, A = w h e g2: D = e B + A = w h e (e g1 + g2).
+      coef_now_[l] = w * rule.h * e * g.g1;
+      coef_carry_[l] = w * rule.h * e * (e * g.g1 + g.g2);
     } else {
-      coef_now_[l] = w * decay_[l] * g.g0;
-      coef_prev_[l] = -coef_now_[l];
+      // B = w e g0, A = −B: D = (e − 1) B.
+      coef_now_[l] = w * e * g.g0;
+      coef_carry_[l] = std::expm1(-z) * coef_now_[l];
     }
+    sum_now_ += coef_now_[l];
   }
 }
 
@@ -266,7 +345,7 @@ double SoeQuadrature::history() const {
   for (std::size_t l = 0; l < state_.size(); l += 4) {
     for (std::size_t i = 0; i < 4; ++i) acc[i] += state_[l + i];
   }
-  return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+  return sum_now_ * prev_ + ((acc[0] + acc[1]) + (acc[2] + acc[3]));
 }
 
 double SoeQuadrature::evaluate(double x) const {
@@ -274,25 +353,26 @@ double SoeQuadrature::evaluate(double x) const {
 }
 
 double SoeQuadrature::step(double x) {
-  if (!started_) {
+  const std::size_t m = state_.size();
+  double* s = state_.data();
+  if (!started_) {  // V = 0 at t_0: Z = −B x_0
     started_ = true;
     prev_ = x;
+    for (std::size_t l = 0; l < m; ++l) s[l] = -coef_now_[l] * x;
     return 0.0;
   }
   double acc[4] = {0.0, 0.0, 0.0, 0.0};
-  const std::size_t m = state_.size();
-  double* s = state_.data();
   const double* e = decay_.data();
-  const double* a = coef_prev_.data();
-  const double* b = coef_now_.data();
+  const double* d = coef_carry_.data();
   const double p = prev_;
   for (std::size_t l = 0; l < m; l += 4) {
     for (std::size_t i = 0; i < 4; ++i) {
       acc[i] += s[l + i];
-      s[l + i] = e[l + i] * s[l + i] + a[l + i] * p + b[l + i] * x;
+      s[l + i] = e[l + i] * s[l + i] + d[l + i] * p;
     }
   }
-  const double y = c_now_ * x + c_prev_ * p + ((acc[0] + acc[1]) + (acc[2] + acc[3]));
+  const double y =
+      c_now_ * x + c_prev_ * p + (sum_now_ * p + ((acc[0] + acc[1]) + (acc[2] + acc[3])));
   prev_ = x;
   return y;
 }

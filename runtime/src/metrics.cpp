@@ -14,6 +14,7 @@ MetricsAccumulator::MetricsAccumulator(const JointVector& settling_band,
   m_.peak_torque_commanded.setZero(n);
   m_.peak_torque_applied.setZero(n);
   m_.saturated_time.setZero(n);
+  m_.torque_excess.setZero(n);
   last_outside_.setConstant(n, -1.0);
   outside_now_.assign(n, false);
 }
@@ -47,7 +48,12 @@ void MetricsAccumulator::add_step(const JointVector& tau_commanded, const JointV
     const double a = std::abs(tau_applied(i));
     m_.peak_torque_commanded(i) = std::max(m_.peak_torque_commanded(i), c);
     m_.peak_torque_applied(i) = std::max(m_.peak_torque_applied(i), a);
-    if (limit_(i) > 0.0 && c > limit_(i)) m_.saturated_time(i) += h_;
+    const double l = limit_(i);
+    if (l > 0.0 && c > l) {
+      m_.saturated_time(i) += h_;
+      const double over = (c - l) / l;
+      if (std::isfinite(over)) m_.torque_excess(i) += h_ * over;
+    }
     m_.energy += h_ * std::abs(tau_applied(i) * qd(i));
   }
 }

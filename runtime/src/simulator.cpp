@@ -5,64 +5,111 @@
 #include <cmath>
 #include <optional>
 #include <sstream>
+#include <type_traits>
 
 namespace fopid {
 
 namespace {
 
-// Cholesky solve M x = rhs (Eigen LLT). Six joints (the study's arm) take a fixed-size LLT,
-// which Eigen unrolls; other sizes the fixed-max-size one. False if M is not positive definite.
+// Views of the first n entries of a JointVector as an Eigen vector of compile-time size N (6
+// for the study's arm, so that Eigen unrolls the RK4 vector algebra) or of runtime size.
+template <int N>
+Eigen::Map<Eigen::Matrix<double, N, 1>> view(JointVector& v) {
+  return {v.data(), v.size()};
+}
+template <int N>
+Eigen::Map<const Eigen::Matrix<double, N, 1>> view(const JointVector& v) {
+  return {v.data(), v.size()};
+}
+
+// Cholesky solve M x = rhs, M = L Lᵀ (lower triangle of M read). N = 6: a fixed-size
+// factorisation written out (the same column-by-column algorithm as Eigen's unblocked LLT,
+// which Eigen does not unroll and which also computes a norm we do not need); other sizes
+// Eigen's fixed-max-size LLT. False if M is not positive definite (a pivot <= 0), as Eigen.
+template <int N>
 class SpdSolver {
  public:
   bool solve(const JointMatrix& M, const JointVector& rhs, JointVector& x) {
-    if (M.rows() == 6) {
-      llt6_.compute(Eigen::Map<const Eigen::Matrix<double, 6, 6>>(M.data()));
-      if (llt6_.info() != Eigen::Success) return false;
-      x.resize(6);
-      Eigen::Map<Eigen::Matrix<double, 6, 1>>(x.data()) =
-          llt6_.solve(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(rhs.data()));
+    x.resize(rhs.size());
+    if constexpr (N == Eigen::Dynamic) {
+      llt_.compute(M);
+      if (llt_.info() != Eigen::Success) return false;
+      x = llt_.solve(rhs);
+      return true;
+    } else {
+      const double* a = M.data();  // compact column-major, leading dimension N
+      double l[N][N];              // l[i][k] = L(i, k), k <= i
+#pragma GCC unroll 6
+      for (int j = 0; j < N; ++j) {
+        double d = a[j + j * N];
+#pragma GCC unroll 6
+        for (int k = 0; k < j; ++k) d -= l[j][k] * l[j][k];
+        if (d <= 0.0) return false;
+        const double ljj = std::sqrt(d);
+        l[j][j] = ljj;
+#pragma GCC unroll 6
+        for (int i = j + 1; i < N; ++i) {
+          double v = a[i + j * N];
+#pragma GCC unroll 6
+          for (int k = 0; k < j; ++k) v -= l[i][k] * l[j][k];
+          l[i][j] = v / ljj;
+        }
+      }
+      double y[N];
+#pragma GCC unroll 6
+      for (int i = 0; i < N; ++i) {  // L y = rhs
+        double v = rhs(i);
+#pragma GCC unroll 6
+        for (int k = 0; k < i; ++k) v -= l[i][k] * y[k];
+        y[i] = v / l[i][i];
+      }
+#pragma GCC unroll 6
+      for (int i = N - 1; i >= 0; --i) {  // Lᵀ x = y
+        double v = y[i];
+#pragma GCC unroll 6
+        for (int k = i + 1; k < N; ++k) v -= l[k][i] * x(k);
+        x(i) = v / l[i][i];
+      }
       return true;
     }
-    llt_.compute(M);
-    if (llt_.info() != Eigen::Success) return false;
-    x = llt_.solve(rhs);
-    return true;
   }
 
  private:
-  Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt6_;
-  Eigen::LLT<JointMatrix> llt_;
+  std::conditional_t<N == Eigen::Dynamic, Eigen::LLT<JointMatrix>, char> llt_{};
 };
 
-// tau = M v (+= b), with the same fixed-size fast path.
+// tau = M v + b.
+template <int N>
 void multiply_add(const JointMatrix& M, const JointVector& v, const JointVector& b,
                   JointVector& tau) {
-  if (M.rows() == 6) {
-    tau.resize(6);
-    Eigen::Map<Eigen::Matrix<double, 6, 1>>(tau.data()) =
-        Eigen::Map<const Eigen::Matrix<double, 6, 6>>(M.data()) *
-            Eigen::Map<const Eigen::Matrix<double, 6, 1>>(v.data()) +
-        Eigen::Map<const Eigen::Matrix<double, 6, 1>>(b.data());
-    return;
-  }
-  tau.noalias() = M * v;
-  tau += b;
+  tau.resize(v.size());
+  const Eigen::Map<const Eigen::Matrix<double, N, N>> m(M.data(), M.rows(), M.cols());
+  view<N>(tau).noalias() = m * view<N>(v);
+  view<N>(tau) += view<N>(b);
 }
 
-// The plant of eq. (1) with RK4; state (q, q̇).
+// The plant of eq. (1) with RK4; state (q, q̇). N = the number of joints when known at compile
+// time (6), else Eigen::Dynamic.
+template <int N>
 class Plant {
  public:
   Plant(const RobotDynamics& dynamics, const FrictionOptions& friction, const JointVector& armature)
-      : dynamics_(dynamics), friction_(friction), armature_(armature) {}
+      : dynamics_(dynamics), friction_(friction), armature_(armature) {
+    const Eigen::Index n = armature.size();
+    for (JointVector* v :
+         {&b_, &rhs_, &a1_, &a2_, &a3_, &a4_, &q2_, &q3_, &q4_, &v2_, &v3_, &v4_}) {
+      v->setZero(n);
+    }
+  }
 
   // q̈ = M⁻¹ (τ − C q̇ − G − F) with M (armature included), b = C q̇ + G given. False if M is
   // not positive definite.
   bool acceleration_from(const JointMatrix& M, const JointVector& b, const JointVector& qd,
                          const JointVector& tau, JointVector& qdd) {
-    rhs_ = tau - b;
+    view<N>(rhs_) = view<N>(tau) - view<N>(b);
     if (friction_.plant) {
       dynamics_.friction(qd, friction_.velocity_scale, f_);
-      rhs_ -= f_;
+      view<N>(rhs_) -= view<N>(f_);
     }
     return solver_.solve(M, rhs_, qdd);
   }
@@ -82,18 +129,21 @@ class Plant {
     } else if (!acceleration(q, qd, tau, a1_)) {
       return false;
     }
-    const JointVector v1 = qd;
-    q2_ = q + 0.5 * dt * v1;
-    v2_ = qd + 0.5 * dt * a1_;
+    const auto Q = view<N>(q);
+    const auto V = view<N>(qd);
+    const Eigen::Matrix<double, N, 1> v1 = V;
+    view<N>(q2_) = Q + 0.5 * dt * v1;
+    view<N>(v2_) = V + 0.5 * dt * view<N>(a1_);
     if (!acceleration(q2_, v2_, tau, a2_)) return false;
-    q3_ = q + 0.5 * dt * v2_;
-    v3_ = qd + 0.5 * dt * a2_;
+    view<N>(q3_) = Q + 0.5 * dt * view<N>(v2_);
+    view<N>(v3_) = V + 0.5 * dt * view<N>(a2_);
     if (!acceleration(q3_, v3_, tau, a3_)) return false;
-    q4_ = q + dt * v3_;
-    v4_ = qd + dt * a3_;
+    view<N>(q4_) = Q + dt * view<N>(v3_);
+    view<N>(v4_) = V + dt * view<N>(a3_);
     if (!acceleration(q4_, v4_, tau, a4_)) return false;
-    q += (dt / 6.0) * (v1 + 2.0 * v2_ + 2.0 * v3_ + v4_);
-    qd += (dt / 6.0) * (a1_ + 2.0 * a2_ + 2.0 * a3_ + a4_);
+    view<N>(q) += (dt / 6.0) * (v1 + 2.0 * view<N>(v2_) + 2.0 * view<N>(v3_) + view<N>(v4_));
+    view<N>(qd) +=
+        (dt / 6.0) * (view<N>(a1_) + 2.0 * view<N>(a2_) + 2.0 * view<N>(a3_) + view<N>(a4_));
     return true;
   }
 
@@ -103,28 +153,21 @@ class Plant {
   JointVector armature_;
   JointMatrix M_;
   JointVector b_, f_, rhs_, a1_, a2_, a3_, a4_, q2_, q3_, q4_, v2_, v3_, v4_;
-  SpdSolver solver_;
+  SpdSolver<N> solver_;
 };
 
 JointVector settling_band(const Reference& reference) {
   return (0.02 * reference.travel().array()).max(1e-3).matrix();
 }
 
-}  // namespace
-
-SimulationResult simulate(const Scenario& sc, const Gains& gains,
-                          const SimulationOptions& options) {
+// The loop of simulate() for N joints (N = Eigen::Dynamic: any number).
+template <int N>
+SimulationResult run(const Scenario& sc, const Gains& gains, const SimulationOptions& options,
+                     const OperatorBank& bank) {
   const int n = sc.dof();
-  validate(gains, n);
-  std::optional<OperatorBank> own_bank;
-  const OperatorBank* bank = options.operators;
-  if (bank == nullptr || !bank->matches(gains, sc.operators)) {
-    own_bank.emplace(OperatorBank::build(gains, sc.operators));
-    bank = &*own_bank;
-  }
-  FopidLaw law(gains, *bank);
+  FopidLaw law(gains, bank);
   NoiseGenerator noise(sc.noise, n, sc.control_period, sc.seed);
-  Plant plant(*sc.plant, sc.friction, sc.armature);
+  Plant<N> plant(*sc.plant, sc.friction, sc.armature);
   const bool shared_model = sc.plant.get() == sc.model.get();
   const double friction_scale = sc.friction.compensate ? sc.friction.velocity_scale : -1.0;
 
@@ -167,7 +210,7 @@ SimulationResult simulate(const Scenario& sc, const Gains& gains,
     law.step(ref, qm, qd, v);
     sc.model->mass_and_bias(qm, qd, M_hat, b_hat);
     M_hat.diagonal() += sc.armature;
-    multiply_add(M_hat, v, b_hat, tau_cmd);
+    multiply_add<N>(M_hat, v, b_hat, tau_cmd);
     if (friction_scale >= 0.0) {
       sc.model->friction(qd, friction_scale, friction_hat);
       tau_cmd += friction_hat;
@@ -208,6 +251,21 @@ SimulationResult simulate(const Scenario& sc, const Gains& gains,
   }
   result.metrics = metrics.finish(t, sc.horizon, diverged, reason, sc.divergence.penalty);
   return result;
+}
+
+}  // namespace
+
+SimulationResult simulate(const Scenario& sc, const Gains& gains,
+                          const SimulationOptions& options) {
+  validate(gains, sc.dof());
+  std::optional<OperatorBank> own_bank;
+  const OperatorBank* bank = options.operators;
+  if (bank == nullptr || !bank->matches(gains, sc.operators)) {
+    own_bank.emplace(OperatorBank::build(gains, sc.operators));
+    bank = &*own_bank;
+  }
+  if (sc.dof() == 6) return run<6>(sc, gains, options, *bank);
+  return run<Eigen::Dynamic>(sc, gains, options, *bank);
 }
 
 FeasibilityReport check_feasibility(const Scenario& sc) {

@@ -257,6 +257,29 @@ TEST(FractionalSoe, AgreesWithFullMemoryOverHorizon) {
   }
 }
 
+// (S1) checked independently of the construction's grid: max over a log grid of `per_decade`
+// points per decade on [h, T] (both ends included) of the relative error and of the amplitude
+// Σ|w_l| e^(-s_l τ) / k_α(τ). NaN if any term is NaN.
+std::pair<double, double> kernel_error_and_amplitude(const SoeKernel& k, int per_decade) {
+  const double decades = std::log10(k.horizon() / k.h());
+  const int n = std::max(1, static_cast<int>(std::ceil(decades * per_decade)));
+  double err = 0.0, amp = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double tau = k.h() * std::pow(k.horizon() / k.h(), static_cast<double>(i) / n);
+    const double exact = std::pow(tau, k.alpha() - 1.0) / std::tgamma(k.alpha());
+    double sum = 0.0, abs_sum = 0.0;
+    for (std::size_t l = 0; l < k.size(); ++l) {
+      const double term = k.weights()[l] * std::exp(-k.nodes()[l] * tau);
+      sum += term;
+      abs_sum += std::abs(term);
+    }
+    const double e = std::abs(sum - exact) / exact, a = abs_sum / exact;
+    if (std::isnan(e) || e > err) err = e;
+    if (std::isnan(a) || a > amp) amp = a;
+  }
+  return {err, amp};
+}
+
 TEST(FractionalSoe, KernelMeetsToleranceAndIsSmall) {
   for (double alpha : {0.01, 0.106, 0.3, 0.5, 0.7, 0.9, 0.99}) {
     const SoeKernel k = SoeKernel::build(alpha, 1e-3, 10.0, 1e-10);
@@ -264,11 +287,50 @@ TEST(FractionalSoe, KernelMeetsToleranceAndIsSmall) {
                 k.size(), k.unreduced_size(), k.max_relative_error());
     EXPECT_LE(k.max_relative_error(), 1e-10);
     for (double s : k.nodes()) EXPECT_GE(s, 0.0);
+    // Between the construction's check points too (2000 per decade), and no cancellation.
+    const auto [err, amp] = kernel_error_and_amplitude(k, 2000);
+    EXPECT_LE(err, 1e-10) << "alpha " << alpha;
+    EXPECT_LE(amp, 8.0) << "alpha " << alpha;
   }
   const SoeKernel loose = SoeKernel::build(0.5, 1e-3, 10.0, 1e-6);
   const SoeKernel tight = SoeKernel::build(0.5, 1e-3, 10.0, 1e-12);
   EXPECT_LT(loose.size(), tight.size());
   EXPECT_LE(tight.max_relative_error(), 1e-12);
+}
+
+// Orders close to 1 with a loose tolerance: the tail cutoff s_max must stay finite (its fixed
+// point used to go negative for small β = 1 − α, which gave NaN modes), and (S1) must hold.
+TEST(FractionalSoe, OrdersNearOneWithLooseTolerance) {
+  for (double alpha : {0.99, 0.999, 0.9999}) {
+    for (double eps : {1e-2, 1e-3, 1e-4, 1e-6}) {
+      const SoeKernel k = SoeKernel::build(alpha, 1e-3, 10.0, eps);
+      for (std::size_t l = 0; l < k.size(); ++l) {
+        EXPECT_TRUE(std::isfinite(k.nodes()[l]) && std::isfinite(k.weights()[l]))
+            << "alpha " << alpha << " eps " << eps << " mode " << l;
+      }
+      EXPECT_LE(k.max_relative_error(), eps) << "alpha " << alpha << " eps " << eps;
+      const auto [err, amp] = kernel_error_and_amplitude(k, 500);
+      EXPECT_LE(err, eps) << "alpha " << alpha << " eps " << eps;
+      EXPECT_LE(amp, 8.0) << "alpha " << alpha << " eps " << eps;
+    }
+  }
+}
+
+// (S1) over other steps, horizons and tolerances, on an independent grid.
+TEST(FractionalSoe, KernelMeetsToleranceAcrossParameters) {
+  struct Case {
+    double h, horizon, eps;
+  };
+  for (const Case c : {Case{1e-4, 100.0, 1e-10}, Case{1e-2, 0.02, 1e-10}, Case{1e-3, 10.0, 1e-6},
+                       Case{5e-3, 30.0, 1e-8}, Case{1e-3, 1e-3, 1e-10}}) {
+    for (double alpha : {0.01, 0.3, 0.7, 0.95}) {
+      const SoeKernel k = SoeKernel::build(alpha, c.h, c.horizon, c.eps);
+      const auto [err, amp] = kernel_error_and_amplitude(k, 500);
+      EXPECT_LE(err, c.eps) << "alpha " << alpha << " h " << c.h << " T " << c.horizon;
+      EXPECT_LE(amp, 8.0) << "alpha " << alpha << " h " << c.h << " T " << c.horizon;
+      EXPECT_LE(k.size(), k.unreduced_size());
+    }
+  }
 }
 
 // λ = μ = 1 give exactly the integer PID operators, for every method.

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <thread>
 
@@ -161,6 +162,31 @@ TEST(Simulator, AppliedTorqueNeverExceedsLimits) {
   EXPECT_TRUE(saturated);  // joint 2 cannot hold q_fin (eq. (23))
   EXPECT_GT(r.metrics.saturated_time(1), 0.1);
   EXPECT_LE(r.metrics.peak_torque_applied(1), 800.0);
+}
+
+// The exact torque-excess metric against the every-step log: Σ_k h max(0, |τ_cmd| − L) / L over
+// the control steps k = 0 .. N−1 (the command logged at t_N is not applied within the horizon).
+TEST(Metrics, TorqueExcessIsTheExactIntegralOfTheLog) {
+  const Scenario sc = load_scenario(fs::path(FOPID_SOURCE_DIR) / "scenarios" / "paper.yaml");
+  const SimulationResult r = simulate(sc, sc.gains, {.record = true, .decimation = 1});
+  const std::size_t steps = static_cast<std::size_t>(r.steps);
+  ASSERT_EQ(r.log.size(), steps + 1);
+  ASSERT_EQ(r.metrics.torque_excess.size(), sc.dof());
+  for (int i = 0; i < sc.dof(); ++i) {
+    const double limit = sc.effort_limit(i);
+    double excess = 0.0;
+    for (std::size_t k = 0; k < steps; ++k) {
+      const double over = std::abs(r.log[k].tau_commanded(i)) - limit;
+      if (over > 0.0) excess += sc.control_period * (over / limit);
+    }
+    EXPECT_DOUBLE_EQ(r.metrics.torque_excess(i), excess) << "joint " << i + 1;
+    EXPECT_EQ(r.metrics.torque_excess(i) > 0.0, r.metrics.saturated_time(i) > 0.0);
+  }
+  EXPECT_GT(r.metrics.torque_excess(1), 0.0);  // joint 2 cannot hold q_fin
+  // Without limits nothing is in excess.
+  Scenario unlimited = sc;
+  unlimited.effort_limit.setConstant(std::numeric_limits<double>::infinity());
+  EXPECT_EQ(simulate(unlimited, sc.gains).metrics.torque_excess.cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(Simulator, SameSeedSameBytes) {

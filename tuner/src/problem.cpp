@@ -112,9 +112,10 @@ Evaluation TuningProblem::evaluate(const pagmo::vector_double& x, const Operator
     bank = cached.get();
   }
   sim.operators = bank;
-  const int stride = std::max(1, options_.penalty_decimation);
-  sim.record = options_.penalty == Penalty::kExcess || result != nullptr;
-  sim.decimation = result != nullptr ? 1 : stride;
+  // The excess integral is the simulator's exact metric (every control step), so the log is
+  // recorded only when the caller asks for it.
+  sim.record = result != nullptr;
+  sim.decimation = 1;
   SimulationResult local;
   SimulationResult& r = result ? *result : local;
   r = simulate(*scenario_, g, sim);
@@ -122,15 +123,7 @@ Evaluation TuningProblem::evaluate(const pagmo::vector_double& x, const Operator
   e.metrics = r.metrics;
   e.itae = r.metrics.itae;
   e.diverged = r.metrics.diverged;
-  if (sim.record) {
-    const double h = scenario_->control_period;
-    const std::vector<double> ex = result != nullptr
-                                       ? torque_excess(r, scenario_->effort_limit, h, stride)
-                                       : torque_excess(r, scenario_->effort_limit, h * stride, 1);
-    for (const double v : ex) {
-      e.excess += v;
-    }
-  }
+  e.excess = r.metrics.torque_excess.sum();
   double saturated = 0.0;
   for (Eigen::Index i = 0; i < r.metrics.saturated_time.size(); ++i) {
     saturated += r.metrics.saturated_time[i];

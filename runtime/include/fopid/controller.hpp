@@ -11,7 +11,7 @@
 //   (trapezoidal integral, D e = ė).
 //
 // Usage
-//   const fopid::OperatorBank bank = fopid::OperatorBank::build(gains, options);  // ~10 ms/order
+//   const fopid::OperatorBank bank = fopid::OperatorBank::build(gains, options);  // ~1 ms/order
 //   fopid::FopidLaw law(gains, bank);            // cheap: copies the prototypes
 //   law.step(ref_sample, q_meas, qd_meas, v);     // v = q̈_d + kp e + ki I^λ e + kd D^μ e
 //   fopid::computed_torque(*model, q_meas, qd_meas, v, friction_scale, tau);

@@ -61,8 +61,12 @@ class SoeKernel {
 //   y_n = c_now x_n + c_prev x_{n-1} + Σ_l V_l,
 //   V_l <- e^(-s_l h) V_l + A_l x_{n-1} + B_l x_n     (after the output at t_n),
 // where A_l, B_l integrate w_l e^(-s_l (t_{n+1} - σ)) exactly against the interpolant on
-// [t_{n-1}, t_n] (closed forms with expm1 and series, no cancellation). Cost: 1 FMA-triple per
-// mode per step, contiguous arrays (vectorised).
+// [t_{n-1}, t_n] (closed forms with expm1 and series, no cancellation). Stored as
+// Z_l = V_l − B_l x_{n-1}, the same recursion with one input term:
+//   Z_l <- e^(-s_l h) Z_l + D_l x_{n-1},  D_l = e^(-s_l h) B_l + A_l,
+//   y_n = c_now x_n + (c_prev + Σ_l B_l) x_{n-1} + Σ_l Z_l
+// (D_l by its closed form, with expm1 for L1). Cost: one multiply-add pair per mode per step,
+// contiguous arrays (vectorised).
 class SoeQuadrature {
  public:
   SoeQuadrature(ProductRule rule, const SoeKernel& kernel);
@@ -72,11 +76,12 @@ class SoeQuadrature {
   std::size_t modes() const { return modes_; }
 
  private:
-  double history() const;
+  double history() const;  // Σ_l V_l
 
   double c_now_, c_prev_;
+  double sum_now_ = 0.0;  // Σ_l B_l
   std::size_t modes_ = 0;
-  std::vector<double> decay_, coef_prev_, coef_now_, state_;
+  std::vector<double> decay_, coef_now_, coef_carry_, state_;  // e, B, D, Z
   double prev_ = 0.0;
   bool started_ = false;
 };

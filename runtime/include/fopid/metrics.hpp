@@ -10,6 +10,10 @@
 //     settled_i = false and settling_time_i = the run's end time.
 //   peak_torque_commanded_i / peak_torque_applied_i = max |τ_i| over the control steps;
 //   saturated_time_i = h · #{steps with |τ_cmd,i| > limit_i}.
+//   torque_excess_i = Σ_k h max(0, |τ_cmd,i| − limit_i) / limit_i over the same steps: the
+//     exact integral of the commanded torque beyond the limit, relative to it (s; torque held
+//     over each step); 0 for a joint without a limit (<= 0 or inf); a non-finite command adds
+//     nothing (the run is then flagged diverged).
 //   energy = Σ_k h Σ_i |τ_applied,i q̇_i| (mechanical work of the actuators, J; each joint's
 //     power counted in absolute value — no regeneration), torque held over each step.
 // A run that diverges (non-finite state, |e_i| beyond the bound, M not positive definite)
@@ -35,6 +39,7 @@ struct Metrics {
   JointVector peak_torque_commanded;  // N·m
   JointVector peak_torque_applied;    // N·m
   JointVector saturated_time;         // s
+  JointVector torque_excess;          // s, Σ_k h max(0, |τ_cmd,i| − L_i) / L_i
   double energy = 0.0;                // J
   bool diverged = false;
   double divergence_time = 0.0;   // s (when diverged)
