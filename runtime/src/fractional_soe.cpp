@@ -60,10 +60,14 @@ Rule gauss_jacobi_unit(int n, double beta) {
 // z >= 1 with Γ(β, z)/Γ(β) <= tol, from the bound z^(β-1) e^-z / Γ(β) (fixed point). The
 // iterate is kept >= 1: for small β and a loose tol the bound holds at every z >= 1, and an
 // unclamped iterate would go negative (its logarithm NaN).
+// log Γ(β) as log(tgamma(β)), not std::lgamma: glibc's lgamma writes the global `signgam`, a
+// data race when kernels are built on several threads (the tuner does); β ∈ (0, 1) here, where
+// Γ(β) is finite and positive.
 double tail_cutoff(double beta, double tol) {
+  const double log_gamma = std::log(std::tgamma(beta));
   double z = std::max(-std::log(tol), 1.0);
   for (int i = 0; i < 50; ++i) {
-    z = std::max(-std::log(tol) + (beta - 1.0) * std::log(z) - std::lgamma(beta), 1.0);
+    z = std::max(-std::log(tol) + (beta - 1.0) * std::log(z) - log_gamma, 1.0);
   }
   return z;
 }

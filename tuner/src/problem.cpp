@@ -47,9 +47,6 @@ TuningProblem::TuningProblem(std::shared_ptr<const Scenario> scenario, ProblemOp
       throw std::invalid_argument("TuningProblem: bad bounds for parameter " + std::to_string(k));
     }
   }
-  if (options_.penalty_decimation < 1) {
-    throw std::invalid_argument("TuningProblem: penalty_decimation must be >= 1");
-  }
   if (options_.lower[3] <= 0.0 || options_.lower[4] <= 0.0 || options_.upper[3] > 1.0 ||
       options_.upper[4] >= 2.0) {
     throw std::invalid_argument("TuningProblem: λ bounds must lie in (0, 1], μ bounds in (0, 2)");

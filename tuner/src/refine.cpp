@@ -49,10 +49,10 @@ class Residuals {
     }
     double* p = r + samples_ * dof_;
     if (problem_.options().penalty == Penalty::kExcess) {
-      const std::vector<double> ex = torque_excess(sim, problem_.scenario().effort_limit, h,
-                                                   problem_.options().penalty_decimation);
+      // The exact per-joint excess the simulator accumulates every step (the same as J's).
+      const JointVector& ex = sim.metrics.torque_excess;
       for (int i = 0; i < dof_; ++i) {
-        p[i] = std::sqrt(problem_.options().penalty_weight * ex[static_cast<std::size_t>(i)]);
+        p[i] = std::sqrt(problem_.options().penalty_weight * std::max(0.0, ex(i)));
       }
     } else {
       p[0] = std::sqrt(std::max(0.0, e.penalty));

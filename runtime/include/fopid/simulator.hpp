@@ -20,7 +20,7 @@
 //   r.metrics.cost  // ITAE, or a finite penalty when diverged
 // simulate() reads the scenario only, allocates O(1) per run outside the optional log, and has
 // no shared mutable state: call it from many threads at once. Without a matching bank it builds
-// the operators itself (soe kernels: ~10 ms per distinct order).
+// the operators itself (soe kernels: ~1 ms per distinct order).
 #pragma once
 
 #include <string>

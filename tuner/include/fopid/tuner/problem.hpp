@@ -52,14 +52,12 @@ struct ProblemOptions {
   Penalty penalty = Penalty::kExcess;
   double penalty_weight = 10.0;  // w above
   double death_cost = 1.0e4;     // kDeath
-  // Operator banks (~40 ms to build, 2× a simulation) kept for this many distinct (λ, μ);
+  // Operator banks (~2 ms to build, a sixth of a simulation) kept for this many distinct (λ, μ);
   // shared by copies of the problem, thread-safe; 0 = build every time. Repeats come from
   // wolves clamped to a bound, the IOPID (λ = μ = 1 always) and the refinement's kp/ki/kd steps.
   std::size_t bank_cache_size = 64;
-  // The excess integral is sampled every this many control steps (rectangle rule over
-  // decimation · h): recording every step costs ~65 ms per paper run, 3× the simulation, every
-  // 10th ~2 ms. 1 = exact.
-  int penalty_decimation = 10;
+  // (The excess integral is exact: the simulator accumulates it every control step,
+  // Metrics::torque_excess.)
 };
 
 class BankCache;  // problem.cpp
