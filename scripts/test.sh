@@ -28,8 +28,10 @@ if [ "${1:-}" = "--tsan" ]; then
   # Every report fails the run (exitcode), except the documented ones of tests/tsan.supp, which
   # lie inside prebuilt, uninstrumented libraries.
   export TSAN_OPTIONS="halt_on_error=1 exitcode=66 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp"
-  # Only test_tuner is built: the other binaries appear as <name>_NOT_BUILT placeholders.
-  ctest --test-dir "$dir" --output-on-failure -j "$(nproc)" -E '_NOT_BUILT$|^clang_format$'
+  # Only test_tuner is built: the other gtest binaries appear as <name>_NOT_BUILT placeholders;
+  # the paper's end-to-end test (a plain ctest entry) needs the fopid executable.
+  ctest --test-dir "$dir" --output-on-failure -j "$(nproc)" \
+    -E '_NOT_BUILT$|^clang_format$|^PaperCommand\.'
 else
   ctest --test-dir "$dir" --output-on-failure -j "$(nproc)"
 fi
