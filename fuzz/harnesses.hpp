@@ -7,8 +7,17 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
+#include <iostream>
+#include <string>
 
 namespace fopid::fuzz {
+
+// A harness's invariant does not hold: say which and abort, so the fuzzer records the input.
+[[noreturn]] inline void invariant_broken(const char* harness, const std::string& what) {
+  std::cerr << harness << ": invariant broken: " << what << "\n";
+  std::abort();
+}
 
 // URDF text -> rdyn::parse_chain -> rdyn::generate_header (twice); checks the header text.
 int urdf_codegen(const std::uint8_t* data, std::size_t size);

@@ -20,8 +20,7 @@ namespace fopid::fuzz {
 namespace {
 
 [[noreturn]] void fail(const std::string& what) {
-  std::cerr << "scenario_yaml: invariant broken: " << what << "\n";
-  std::abort();
+  invariant_broken("scenario_yaml", what);
 }
 
 }  // namespace

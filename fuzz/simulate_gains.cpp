@@ -32,8 +32,7 @@ namespace fopid::fuzz {
 namespace {
 
 [[noreturn]] void fail(const std::string& what) {
-  std::cerr << "simulate_gains: invariant broken: " << what << "\n";
-  std::abort();
+  invariant_broken("simulate_gains", what);
 }
 
 class Bytes {

@@ -19,8 +19,7 @@ namespace fopid::fuzz {
 namespace {
 
 [[noreturn]] void fail(const std::string& what) {
-  std::cerr << "urdf_codegen: invariant broken: " << what << "\n";
-  std::abort();
+  invariant_broken("urdf_codegen", what);
 }
 
 bool is_comment_line(std::string_view line) {
