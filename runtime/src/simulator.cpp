@@ -22,10 +22,13 @@ Eigen::Map<const Eigen::Matrix<double, N, 1>> view(const JointVector& v) {
   return {v.data(), v.size()};
 }
 
-// Cholesky solve M x = rhs, M = L Lᵀ (lower triangle of M read). N = 6: a fixed-size
-// factorisation written out (the same column-by-column algorithm as Eigen's unblocked LLT,
-// which Eigen does not unroll and which also computes a norm we do not need); other sizes
-// Eigen's fixed-max-size LLT. False if M is not positive definite (a pivot <= 0), as Eigen.
+// Solve M x = rhs for symmetric positive definite M (lower triangle read). N = 6: a
+// fixed-size LDLᵀ factorisation written out, M = L D Lᵀ with L unit lower triangular, and the
+// reciprocals 1/D_j kept: one division per column and no square root. The simulator's RK4
+// stages are a serial chain (M → q̈ → the next stage's state → M), so the solve's latency, not
+// its throughput, is what counts, and the square roots and divisions of L Lᵀ are the long
+// links of that chain. Other sizes: Eigen's fixed-max-size LLT. False if M is not positive
+// definite (a pivot D_j <= 0; Eigen's LLT: a pivot <= 0 as well).
 template <int N>
 class SpdSolver {
  public:
@@ -38,21 +41,23 @@ class SpdSolver {
       return true;
     } else {
       const double* a = M.data();  // compact column-major, leading dimension N
-      double l[N][N];              // l[i][k] = L(i, k), k <= i
+      double l[N][N];              // l[i][k] = L(i, k), k < i
+      double ld[N][N];             // ld[i][k] = L(i, k) D_k
+      double inv_d[N];             // 1 / D_j
 #pragma GCC unroll 6
       for (int j = 0; j < N; ++j) {
         double d = a[j + j * N];
 #pragma GCC unroll 6
-        for (int k = 0; k < j; ++k) d -= l[j][k] * l[j][k];
+        for (int k = 0; k < j; ++k) d -= l[j][k] * ld[j][k];
         if (d <= 0.0) return false;
-        const double ljj = std::sqrt(d);
-        l[j][j] = ljj;
+        inv_d[j] = 1.0 / d;
 #pragma GCC unroll 6
         for (int i = j + 1; i < N; ++i) {
           double v = a[i + j * N];
 #pragma GCC unroll 6
-          for (int k = 0; k < j; ++k) v -= l[i][k] * l[j][k];
-          l[i][j] = v / ljj;
+          for (int k = 0; k < j; ++k) v -= l[i][k] * ld[j][k];
+          ld[i][j] = v;  // L(i, j) D_j
+          l[i][j] = v * inv_d[j];
         }
       }
       double y[N];
@@ -61,14 +66,14 @@ class SpdSolver {
         double v = rhs(i);
 #pragma GCC unroll 6
         for (int k = 0; k < i; ++k) v -= l[i][k] * y[k];
-        y[i] = v / l[i][i];
+        y[i] = v;
       }
 #pragma GCC unroll 6
-      for (int i = N - 1; i >= 0; --i) {  // Lᵀ x = y
-        double v = y[i];
+      for (int i = N - 1; i >= 0; --i) {  // D Lᵀ x = y
+        double v = y[i] * inv_d[i];
 #pragma GCC unroll 6
         for (int k = i + 1; k < N; ++k) v -= l[k][i] * x(k);
-        x(i) = v / l[i][i];
+        x(i) = v;
       }
       return true;
     }
