@@ -105,23 +105,62 @@ bool OperatorBank::matches(const Gains& gains, const OperatorOptions& o) const {
          o.epsilon == options_.epsilon;
 }
 
+namespace {
+
+static_assert(kMaxDof <= SoeQuadratureBatch::kMaxChannels, "a batch must hold every joint");
+
+// The soe quadrature every operator of `ops` is, when they are all the same plain soe operator
+// (one order for all joints: a bank builds equal orders once and copies them), else null.
+const SoeQuadrature* shared_soe(const std::vector<FractionalOperator>& ops) {
+  if (ops.empty() || ops.front().bare_soe() == nullptr) return nullptr;
+  for (const FractionalOperator& op : ops) {
+    if (op.spec().order != ops.front().spec().order) return nullptr;
+  }
+  return ops.front().bare_soe();
+}
+
+// Advances one term's operators: as a batch when there is one, else joint by joint.
+void step_term(std::optional<SoeQuadratureBatch>& batch, std::vector<FractionalOperator>& ops,
+               const double* x, double* y, int n) {
+  if (batch) {
+    batch->step(x, y);
+    return;
+  }
+  for (int i = 0; i < n; ++i) y[i] = ops[static_cast<std::size_t>(i)].step(x[i]);
+}
+
+}  // namespace
+
 FopidLaw::FopidLaw(const Gains& gains, const OperatorBank& bank)
     : gains_(gains),
-      velocity_input_(bank.options().derivative_input == DerivativeInput::kVelocity),
-      integrals_(bank.integrals()),
-      derivatives_(bank.derivatives()) {}
+      velocity_input_(bank.options().derivative_input == DerivativeInput::kVelocity) {
+  const int n = gains.dof();
+  if (const SoeQuadrature* soe = shared_soe(bank.integrals())) {
+    integral_batch_.emplace(*soe, n);
+  } else {
+    integrals_ = bank.integrals();
+  }
+  if (const SoeQuadrature* soe = shared_soe(bank.derivatives())) {
+    derivative_batch_.emplace(*soe, n);
+  } else {
+    derivatives_ = bank.derivatives();
+  }
+}
 
 void FopidLaw::step(const ReferenceSample& reference, const JointVector& q_measured,
                     const JointVector& qd_measured, JointVector& v) {
   const int n = gains_.dof();
+  double e[kMaxDof], e_dot[kMaxDof], integral[kMaxDof], derivative[kMaxDof];
+  for (int i = 0; i < n; ++i) {
+    e[i] = reference.position(i) - q_measured(i);
+    e_dot[i] = reference.velocity(i) - qd_measured(i);
+  }
+  step_term(integral_batch_, integrals_, e, integral, n);                                  // I^λ e
+  step_term(derivative_batch_, derivatives_, velocity_input_ ? e_dot : e, derivative, n);  // D^μ e
   v.resize(n);
   for (int i = 0; i < n; ++i) {
-    const double e = reference.position(i) - q_measured(i);
-    const double e_dot = reference.velocity(i) - qd_measured(i);
-    const double integral = integrals_[i].step(e);                                // I^λ e
-    const double derivative = derivatives_[i].step(velocity_input_ ? e_dot : e);  // D^μ e
-    v(i) = reference.acceleration(i) + gains_.kp(i) * e + gains_.ki(i) * integral +
-           gains_.kd(i) * derivative;  // eq. (11), u = −(v − q̈_d)
+    v(i) = reference.acceleration(i) + gains_.kp(i) * e[i] + gains_.ki(i) * integral[i] +
+           gains_.kd(i) * derivative[i];  // eq. (11), u = −(v − q̈_d)
   }
 }
 

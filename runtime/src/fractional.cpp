@@ -256,6 +256,12 @@ void FractionalOperator::reset() {
   x0_ = v0_ = u0_ = prev_input_ = 0.0;
 }
 
+const SoeQuadrature* FractionalOperator::bare_soe() const {
+  const bool bare = !cond_.difference && !cond_.subtract_initial && !cond_.subtract_slope &&
+                    cond_.rl_order == 0.0;
+  return bare ? std::get_if<SoeQuadrature>(&core_) : nullptr;
+}
+
 std::size_t FractionalOperator::modes() const {
   if (const auto* soe = std::get_if<SoeQuadrature>(&core_)) return soe->modes();
   if (const auto* iir = std::get_if<IirCascade>(&core_)) return iir->sections();

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace fopid {
 namespace {
@@ -384,6 +385,84 @@ double SoeQuadrature::step(double x) {
 void SoeQuadrature::reset() {
   std::fill(state_.begin(), state_.end(), 0.0);
   prev_ = 0.0;
+  started_ = false;
+}
+
+namespace {
+
+// One step of the batched recursion for C channels (C even, known at compile time so that the
+// per-channel sums stay in registers): acc[c] = Σ_l Z[l][c], then Z[l][c] <- e_l Z[l][c] +
+// D_l p[c].
+template <int C>
+void soe_batch_step(std::size_t modes, const double* e, const double* d, const double* p, double* z,
+                    double* acc) {
+  double sum[C] = {};
+  double prev[C];
+  for (int c = 0; c < C; ++c) prev[c] = p[c];
+  for (std::size_t l = 0; l < modes; ++l, z += C) {
+    const double el = e[l], dl = d[l];
+    for (int c = 0; c < C; ++c) {
+      sum[c] += z[c];
+      z[c] = el * z[c] + dl * prev[c];
+    }
+  }
+  for (int c = 0; c < C; ++c) acc[c] = sum[c];
+}
+
+template <int... C>
+void soe_batch_dispatch(int stride, std::size_t modes, const double* e, const double* d,
+                        const double* p, double* z, double* acc, std::integer_sequence<int, C...>) {
+  ((stride == 2 * (C + 1) ? soe_batch_step<2 * (C + 1)>(modes, e, d, p, z, acc) : void()), ...);
+}
+
+}  // namespace
+
+SoeQuadratureBatch::SoeQuadratureBatch(const SoeQuadrature& prototype, int channels)
+    : channels_(channels),
+      stride_((channels + 1) / 2 * 2),
+      c_now_(prototype.c_now_),
+      c_prev_(prototype.c_prev_),
+      sum_now_(prototype.sum_now_),
+      modes_(prototype.modes_),
+      decay_(prototype.decay_.begin(), prototype.decay_.begin() + prototype.modes_),
+      coef_now_(prototype.coef_now_.begin(), prototype.coef_now_.begin() + prototype.modes_),
+      coef_carry_(prototype.coef_carry_.begin(), prototype.coef_carry_.begin() + prototype.modes_) {
+  if (channels < 1 || channels > kMaxChannels) {
+    throw std::invalid_argument("channels: must be in [1, " + std::to_string(kMaxChannels) +
+                                "], got " + std::to_string(channels));
+  }
+  state_.assign(modes_ * static_cast<std::size_t>(stride_), 0.0);
+  prev_.assign(static_cast<std::size_t>(stride_), 0.0);
+}
+
+void SoeQuadratureBatch::step(const double* x, double* y) {
+  const std::size_t stride = static_cast<std::size_t>(stride_);
+  if (!started_) {  // V = 0 at t_0: Z = −B x_0
+    started_ = true;
+    for (int c = 0; c < channels_; ++c) {
+      prev_[static_cast<std::size_t>(c)] = x[c];
+      y[c] = 0.0;
+    }
+    for (std::size_t l = 0; l < modes_; ++l) {
+      for (int c = 0; c < channels_; ++c) {
+        state_[l * stride + static_cast<std::size_t>(c)] = -coef_now_[l] * x[c];
+      }
+    }
+    return;
+  }
+  double acc[kMaxChannels];
+  soe_batch_dispatch(stride_, modes_, decay_.data(), coef_carry_.data(), prev_.data(),
+                     state_.data(), acc, std::make_integer_sequence<int, kMaxChannels / 2>{});
+  for (int c = 0; c < channels_; ++c) {
+    const double p = prev_[static_cast<std::size_t>(c)];
+    y[c] = c_now_ * x[c] + c_prev_ * p + (sum_now_ * p + acc[c]);
+    prev_[static_cast<std::size_t>(c)] = x[c];
+  }
+}
+
+void SoeQuadratureBatch::reset() {
+  std::fill(state_.begin(), state_.end(), 0.0);
+  std::fill(prev_.begin(), prev_.end(), 0.0);
   started_ = false;
 }
 

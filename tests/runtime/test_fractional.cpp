@@ -257,6 +257,49 @@ TEST(FractionalSoe, AgreesWithFullMemoryOverHorizon) {
   }
 }
 
+// A batch of channels through one soe quadrature gives each channel what its own operator
+// gives, up to the order of the sum over modes, for odd and even channel counts and both rules.
+TEST(FractionalSoe, BatchMatchesSeparateOperators) {
+  const double h = 1e-3;
+  for (OperatorKind kind : {OperatorKind::kIntegral, OperatorKind::kDerivative}) {
+    for (double q : {0.106, 0.99}) {
+      for (int channels : {1, 5, 6}) {
+        const FractionalOperator prototype = make_operator({.kind = kind, .order = q, .step = h});
+        ASSERT_NE(prototype.bare_soe(), nullptr);
+        SoeQuadratureBatch batch(*prototype.bare_soe(), channels);
+        EXPECT_EQ(batch.modes(), prototype.modes());
+        std::vector<FractionalOperator> separate(static_cast<std::size_t>(channels), prototype);
+        double max_diff = 0.0, scale = 0.0;
+        std::vector<double> x(static_cast<std::size_t>(channels)), y(x.size());
+        for (int n = 0; n <= 10000; ++n) {
+          const double t = n * h;
+          for (int c = 0; c < channels; ++c) x[c] = std::sin((c + 1.0) * t) + 0.3 * c - 0.5;
+          batch.step(x.data(), y.data());
+          for (int c = 0; c < channels; ++c) {
+            const double expected = separate[c].step(x[c]);
+            max_diff = std::max(max_diff, std::abs(y[c] - expected));
+            scale = std::max(scale, std::abs(expected));
+          }
+        }
+        EXPECT_LE(max_diff, 1e-13 * scale)
+            << "kind " << static_cast<int>(kind) << " order " << q << " channels " << channels;
+        EXPECT_GT(scale, 0.1);
+      }
+    }
+  }
+  const FractionalOperator op = make_operator({.order = 0.5});
+  EXPECT_THROW(SoeQuadratureBatch(*op.bare_soe(), 0), std::invalid_argument);
+  EXPECT_THROW(SoeQuadratureBatch(*op.bare_soe(), SoeQuadratureBatch::kMaxChannels + 1),
+               std::invalid_argument);
+  // Conditioned operators are not bare: a Riemann–Liouville derivative adds x_0 t^-μ / Γ(1-μ).
+  EXPECT_EQ(make_operator({.kind = OperatorKind::kDerivative,
+                           .order = 0.5,
+                           .definition = Definition::kRiemannLiouville})
+                .bare_soe(),
+            nullptr);
+  EXPECT_EQ(make_operator({.order = 1.0}).bare_soe(), nullptr);  // trapezoid, not soe
+}
+
 // (S1) checked independently of the construction's grid: max over a log grid of `per_decade`
 // points per decade on [h, T] (both ends included) of the relative error and of the amplitude
 // Σ|w_l| e^(-s_l τ) / k_α(τ). NaN if any term is NaN.

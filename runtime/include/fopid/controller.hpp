@@ -8,7 +8,8 @@
 //   by default computed from the measured velocity error ė (D^μ e = I^(1−μ) ė for μ < 1, ė for
 //   μ = 1, Caputo by construction; see docs/fractional.md), advanced once per control step.
 //   `computed_torque` closes eq. (12) with the model. λ = μ = 1 is exactly the integer PID
-//   (trapezoidal integral, D e = ė).
+//   (trapezoidal integral, D e = ė). When all joints share one λ (one μ) and the operators are
+//   plain soe quadratures, the six joints' operators of a term run as one SoeQuadratureBatch.
 //
 // Usage
 //   const fopid::OperatorBank bank = fopid::OperatorBank::build(gains, options);  // ~1 ms/order
@@ -20,6 +21,7 @@
 // operators' state of one run. Gains are per joint (Gains::uniform for the paper's scalars).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -85,7 +87,9 @@ class FopidLaw {
  private:
   Gains gains_;
   bool velocity_input_;
+  // Per joint, or (one order for all joints, soe) a batch per term; the unused form is empty.
   std::vector<FractionalOperator> integrals_, derivatives_;
+  std::optional<SoeQuadratureBatch> integral_batch_, derivative_batch_;
 };
 
 // τ = M̂(q) v + Ĉ(q, q̇) q̇ + Ĝ(q) + F̂(q̇) (eq. (12)) with `model`; friction_scale < 0 leaves

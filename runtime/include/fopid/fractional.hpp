@@ -93,6 +93,10 @@ class FractionalOperator {
   void reset();
 
   const OperatorSpec& spec() const { return spec_; }
+  // The soe quadrature this operator is, when it is nothing more (no input conditioning, no
+  // Riemann–Liouville term: step(x) is the quadrature's step(x)); else null. Lets a caller run
+  // operators of one order as a SoeQuadratureBatch.
+  const SoeQuadrature* bare_soe() const;
   // soe: number of exponential modes; oustaloup: number of first-order sections; else 0.
   std::size_t modes() const;
   std::size_t steps_taken() const { return n_; }

@@ -69,6 +69,7 @@ class SoeKernel {
 // contiguous arrays (vectorised).
 class SoeQuadrature {
  public:
+  friend class SoeQuadratureBatch;
   SoeQuadrature(ProductRule rule, const SoeKernel& kernel);
   double step(double x);
   double evaluate(double x) const;
@@ -83,6 +84,43 @@ class SoeQuadrature {
   std::size_t modes_ = 0;
   std::vector<double> decay_, coef_now_, coef_carry_, state_;  // e, B, D, Z
   double prev_ = 0.0;
+  bool started_ = false;
+};
+
+// Several signals through one SoeQuadrature: the same rule and kernel, one state per channel.
+//
+// What it is for
+//   A FOPID with one λ and one μ for all joints (the paper's gains, and what the tuner searches)
+//   runs six operators per term that share one kernel. Stored mode-major, Z[l][c], each mode's
+//   coefficients are loaded once for all channels and the channels' inputs stay in registers:
+//   one batch step costs less than `channels` separate SoeQuadrature steps.
+//
+// Usage
+//   fopid::SoeQuadratureBatch batch(prototype, 6);   // only prototype's coefficients are used
+//   batch.step(x, y);                                // x[0..5] in, y[0..5] out, t_n = n h
+//
+// Each channel gives what its own SoeQuadrature would, up to the order of the sum over modes
+// (one running sum per channel here, four interleaved ones there): a few ulp of the history.
+class SoeQuadratureBatch {
+ public:
+  // At most kMaxChannels channels; throws std::invalid_argument otherwise.
+  static constexpr int kMaxChannels = 16;
+  SoeQuadratureBatch(const SoeQuadrature& prototype, int channels);
+
+  // Push x[c] (channel c's sample at t_n) and write its output at t_n to y[c].
+  void step(const double* x, double* y);
+  void reset();
+  int channels() const { return channels_; }
+  std::size_t modes() const { return modes_; }
+
+ private:
+  int channels_ = 0;
+  int stride_ = 0;  // channels rounded up to even: rows of the state are whole 2-wide packets
+  double c_now_ = 0.0, c_prev_ = 0.0, sum_now_ = 0.0;
+  std::size_t modes_ = 0;
+  std::vector<double> decay_, coef_now_, coef_carry_;  // per mode: e, B, D
+  std::vector<double> state_;                          // Z[l][c], modes × stride
+  std::vector<double> prev_;                           // x_{n-1}[c], stride entries
   bool started_ = false;
 };
 
