@@ -16,7 +16,11 @@
 
 namespace rdyn {
 
-void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
+namespace {
+
+// Writes `content` to a new temporary file next to `path`, flushed and closed; returns its
+// name. Throws std::runtime_error naming `path` (and leaves no temporary) on failure.
+std::string write_temporary(const std::filesystem::path& path, const std::string& content) {
   const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
   // Built by appending: GCC 12 gives a false -Wrestrict for chained std::string operator+.
   std::string stem = ".";
@@ -50,10 +54,43 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
     ::unlink(temporary.c_str());
     throw std::runtime_error(path.string() + ": close failed: " + std::strerror(errno));
   }
+  return temporary;
+}
+
+// Renames `temporary` over `path`; on failure removes the temporary and throws.
+void rename_into_place(const std::string& temporary, const std::filesystem::path& path) {
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
     const int error = errno;
     ::unlink(temporary.c_str());
     throw std::runtime_error(path.string() + ": rename failed: " + std::strerror(error));
+  }
+}
+
+}  // namespace
+
+void write_file_atomically(const std::filesystem::path& path, const std::string& content) {
+  rename_into_place(write_temporary(path, content), path);
+}
+
+void write_files_atomically(const std::vector<FileContent>& files) {
+  std::vector<std::string> temporaries;
+  temporaries.reserve(files.size());
+  auto remove_from = [&](std::size_t first) {
+    for (std::size_t i = first; i < temporaries.size(); ++i) ::unlink(temporaries[i].c_str());
+  };
+  try {
+    for (const FileContent& f : files) temporaries.push_back(write_temporary(f.path, f.content));
+  } catch (...) {
+    remove_from(0);
+    throw;
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    try {
+      rename_into_place(temporaries[i], files[i].path);
+    } catch (...) {
+      remove_from(i + 1);
+      throw;
+    }
   }
 }
 

@@ -1,6 +1,7 @@
 // The files of `fopid paper` (fopid/paper/paper.hpp): data CSVs, results.json, report.md.
-// Every file is written to a temporary name in its folder and renamed (rdyn::write_file_
-// atomically), report.md last, so a folder never holds a truncated file.
+// Every file is written to a temporary name in its folder, and only when all are written are
+// they renamed into place (rdyn::write_files_atomically), report.md last: a folder never holds
+// a truncated file, and a run that fails or is killed while writing leaves the previous files.
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
@@ -733,32 +734,35 @@ void write_outputs(const Study& s) {
   namespace fs = std::filesystem;
   const fs::path& dir = s.options.out_dir;
   for (const char* sub : {"data", "scenarios", "figures"}) fs::create_directories(dir / sub);
+  // One set: nothing is renamed into place until every file is written, and report.md comes
+  // last, so a failure or a kill leaves the previous run's files as they were.
+  std::vector<rdyn::FileContent> files;
   for (const Variant& v : s.robustness_variants)
-    rdyn::write_file_atomically(dir / "scenarios" / (v.key + ".yaml"), v.yaml);
+    files.push_back({dir / "scenarios" / (v.key + ".yaml"), v.yaml});
   for (const Track& t : s.tracks) {
     for (const Variant* v : {&t.nominal, &t.impulse, &t.noise})
-      rdyn::write_file_atomically(dir / "scenarios" / (v->key + ".yaml"), v->yaml);
+      files.push_back({dir / "scenarios" / (v->key + ".yaml"), v->yaml});
     const std::array<std::pair<const tuner::TuneOptions*, const tuner::TuneSummary*>, 2> tunes{
         {{&t.fopid_options, &t.fopid_tune}, {&t.iopid_options, &t.iopid_tune}}};
     for (std::size_t k = 0; k < tunes.size(); ++k) {
       const fs::path sub = dir / "tuning" / (t.key + (k == 0 ? "-fopid" : "-iopid"));
       fs::create_directories(sub);
-      rdyn::write_file_atomically(sub / "result.json",
-                                  tuner::result_json(*tunes[k].first, *tunes[k].second));
-      rdyn::write_file_atomically(sub / "history.csv", tuner::history_csv(*tunes[k].second));
+      files.push_back({sub / "result.json", tuner::result_json(*tunes[k].first, *tunes[k].second)});
+      files.push_back({sub / "history.csv", tuner::history_csv(*tunes[k].second)});
     }
     for (std::size_t v = 0; v < 3; ++v)
-      rdyn::write_file_atomically(dir / "data" / (prefixed(t, kCaseVariantKey[v]) + ".csv"),
-                                  closed_loop_csv(t, v));
+      files.push_back(
+          {dir / "data" / (prefixed(t, kCaseVariantKey[v]) + ".csv"), closed_loop_csv(t, v)});
   }
-  rdyn::write_file_atomically(dir / "data/feasibility.csv", feasibility_csv(s));
-  rdyn::write_file_atomically(dir / "data/metrics.csv", metrics_csv(s));
-  rdyn::write_file_atomically(dir / "data/tuning_history.csv", tuning_history_csv(s));
-  rdyn::write_file_atomically(dir / "data/optimiser_runs.csv", comparison_runs_csv(s));
-  rdyn::write_file_atomically(dir / "data/optimiser_summary.csv", comparison_summary_csv(s));
-  rdyn::write_file_atomically(dir / "data/robustness.csv", robustness_csv(s));
-  rdyn::write_file_atomically(dir / "results.json", results_json(s));
-  rdyn::write_file_atomically(dir / "report.md", report_markdown(s));
+  files.push_back({dir / "data/feasibility.csv", feasibility_csv(s)});
+  files.push_back({dir / "data/metrics.csv", metrics_csv(s)});
+  files.push_back({dir / "data/tuning_history.csv", tuning_history_csv(s)});
+  files.push_back({dir / "data/optimiser_runs.csv", comparison_runs_csv(s)});
+  files.push_back({dir / "data/optimiser_summary.csv", comparison_summary_csv(s)});
+  files.push_back({dir / "data/robustness.csv", robustness_csv(s)});
+  files.push_back({dir / "results.json", results_json(s)});
+  files.push_back({dir / "report.md", report_markdown(s)});
+  rdyn::write_files_atomically(files);
 }
 
 }  // namespace fopid::paper

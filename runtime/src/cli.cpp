@@ -272,10 +272,11 @@ int run_simulate(const SimulateCommand& command, std::ostream& out, std::ostream
     const SimulationResult result =
         simulate(sc, gains, {.record = true, .decimation = command.decimation});
     std::filesystem::create_directories(command.out_dir);
-    rdyn::write_file_atomically(command.out_dir / "trajectory.csv",
-                                trajectory_csv(result, sc.dof()));
-    rdyn::write_file_atomically(command.out_dir / "summary.json",
-                                summary_json(sc, gains, result, feasibility));
+    // Written as a pair: a failure leaves neither file changed, never a new trajectory beside
+    // an old summary.
+    rdyn::write_files_atomically(
+        {{command.out_dir / "trajectory.csv", trajectory_csv(result, sc.dof())},
+         {command.out_dir / "summary.json", summary_json(sc, gains, result, feasibility)}});
     print_summary(out, result);
     out << "wrote " << (command.out_dir / "trajectory.csv").string() << " and "
         << (command.out_dir / "summary.json").string() << "\n";

@@ -2,6 +2,7 @@
 // rejection, divergence, feasibility.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -320,4 +321,31 @@ TEST(Simulator, ConcurrentRunsShareTheScenario) {
   }
   for (std::thread& t : threads) t.join();
   for (double v : itae) EXPECT_EQ(v, expected);
+}
+
+// Outputs that belong together (fopid simulate's trajectory and summary, a tuning's result and
+// history, the paper's folder) are written as one set: when one file of the set cannot be
+// written, none is changed and no temporary is left behind.
+TEST(FileOutput, SetIsWrittenWhollyOrNotAtAll) {
+  const fs::path dir = scratch("file_set");
+  rdyn::write_files_atomically({{dir / "a.txt", "old a"}, {dir / "b.txt", "old b"}});
+  EXPECT_EQ(rdyn::read_file(dir / "a.txt"), "old a");
+  EXPECT_EQ(rdyn::read_file(dir / "b.txt"), "old b");
+  // The second file's folder does not exist: its temporary cannot be created.
+  try {
+    rdyn::write_files_atomically({{dir / "a.txt", "new a"}, {dir / "missing" / "c.txt", "c"}});
+    ADD_FAILURE() << "expected std::runtime_error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("c.txt"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(rdyn::read_file(dir / "a.txt"), "old a");
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    names.push_back(entry.path().filename().string());
+  }
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"a.txt", "b.txt"}));
+  rdyn::write_files_atomically({{dir / "a.txt", "new a"}, {dir / "b.txt", "new b"}});
+  EXPECT_EQ(rdyn::read_file(dir / "a.txt"), "new a");
+  EXPECT_EQ(rdyn::read_file(dir / "b.txt"), "new b");
 }

@@ -252,8 +252,8 @@ int run_tune(int argc, char** argv, std::ostream& out, std::ostream& err) {
   if (tty) out << "\n";
   try {
     std::filesystem::create_directories(out_dir);
-    rdyn::write_file_atomically(out_dir / "result.json", result_json(options, summary));
-    rdyn::write_file_atomically(out_dir / "history.csv", history_csv(summary));
+    rdyn::write_files_atomically({{out_dir / "result.json", result_json(options, summary)},
+                                  {out_dir / "history.csv", history_csv(summary)}});
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitFailure;
