@@ -335,3 +335,17 @@ TEST(Problem, BankCacheDoesNotChangeTheCost) {
     EXPECT_EQ(cached.evaluate(x).cost, uncached.evaluate(x).cost);
   }
 }
+
+// The names `fopid tune` accepts and results.json records map back to the same enumerators.
+TEST(Names, PenaltyAndAlgorithmRoundTrip) {
+  for (Penalty p : {Penalty::kExcess, Penalty::kSaturatedTime, Penalty::kDeath, Penalty::kNone}) {
+    EXPECT_EQ(parse_penalty(to_string(p)), p) << to_string(p);
+  }
+  EXPECT_EQ(to_string(Penalty::kSaturatedTime), "time");
+  EXPECT_FALSE(parse_penalty("Excess").has_value());
+  for (Algorithm a :
+       {Algorithm::kGwo, Algorithm::kSga, Algorithm::kPso, Algorithm::kDe, Algorithm::kCmaes}) {
+    EXPECT_EQ(parse_algorithm(to_string(a)), a) << to_string(a);
+  }
+  EXPECT_FALSE(parse_algorithm("ga").has_value());
+}

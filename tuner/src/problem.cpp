@@ -9,6 +9,30 @@
 
 namespace fopid::tuner {
 
+namespace {
+
+// One table for both directions of the penalty names.
+constexpr std::pair<Penalty, const char*> kPenaltyNames[] = {{Penalty::kExcess, "excess"},
+                                                             {Penalty::kSaturatedTime, "time"},
+                                                             {Penalty::kDeath, "death"},
+                                                             {Penalty::kNone, "none"}};
+
+}  // namespace
+
+std::string to_string(Penalty penalty) {
+  for (const auto& [p, name] : kPenaltyNames) {
+    if (p == penalty) return name;
+  }
+  return "?";
+}
+
+std::optional<Penalty> parse_penalty(const std::string& name) {
+  for (const auto& [p, n] : kPenaltyNames) {
+    if (n == name) return p;
+  }
+  return std::nullopt;
+}
+
 // FIFO cache of operator banks keyed by the exact orders; banks are built outside the lock (two
 // threads may build the same one; the first stored wins, both are identical).
 class BankCache {

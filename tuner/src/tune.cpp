@@ -81,20 +81,6 @@ std::string evaluation_object(const Evaluation& e, const std::string& indent) {
   return s.str();
 }
 
-std::string penalty_name(Penalty p) {
-  switch (p) {
-    case Penalty::kExcess:
-      return "excess";
-    case Penalty::kSaturatedTime:
-      return "time";
-    case Penalty::kDeath:
-      return "death";
-    case Penalty::kNone:
-      return "none";
-  }
-  return "?";
-}
-
 }  // namespace
 
 std::string result_json(const TuneOptions& options, const TuneSummary& s) {
@@ -113,7 +99,7 @@ std::string result_json(const TuneOptions& options, const TuneSummary& s) {
     << "  \"seed\": " << options.global.seed << ",\n"
     << "  \"threads\": " << resolve_threads(options.global.threads) << ",\n"
     << "  \"iopid\": " << (options.problem.iopid ? "true" : "false") << ",\n"
-    << "  \"penalty\": {\"kind\": " << quoted(penalty_name(options.problem.penalty))
+    << "  \"penalty\": {\"kind\": " << quoted(to_string(options.problem.penalty))
     << ", \"weight\": " << number(options.problem.penalty_weight)
     << ", \"death_cost\": " << number(options.problem.death_cost) << "},\n"
     << "  \"global\": {\n"
@@ -214,10 +200,7 @@ int run_tune(int argc, char** argv, std::ostream& out, std::ostream& err) {
   }
   options.global.algorithm = *parse_algorithm(algorithm);
   options.refine = !no_refine;
-  options.problem.penalty = penalty == "excess"  ? Penalty::kExcess
-                            : penalty == "time"  ? Penalty::kSaturatedTime
-                            : penalty == "death" ? Penalty::kDeath
-                                                 : Penalty::kNone;
+  options.problem.penalty = *parse_penalty(penalty);  // checked by IsMember above
   std::shared_ptr<const Scenario> scenario;
   try {
     scenario = std::make_shared<const Scenario>(load_scenario(scenario_path));

@@ -30,6 +30,7 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,6 +44,11 @@
 namespace fopid::tuner {
 
 enum class Penalty { kExcess, kSaturatedTime, kDeath, kNone };
+
+// "excess", "time", "death", "none" (the `fopid tune --penalty` names and results.json's).
+std::string to_string(Penalty penalty);
+// The penalty of that name; nullopt otherwise.
+std::optional<Penalty> parse_penalty(const std::string& name);
 
 struct ProblemOptions {
   // Bounds of (kp, ki, kd, λ, μ); the defaults contain Table 2 (131.1, 155, 200, 0.106, 0.99).
