@@ -304,6 +304,16 @@ std::string tuning_json(const tuner::TuneSummary& t, int indent) {
       .text();
 }
 
+// What the impulse and noise responses share: the joints (1-based, as in the report) and the
+// time window [start, end] in s.
+json::Object response_window(const std::vector<int>& joints, double start, double end) {
+  std::vector<double> one_based(joints.begin(), joints.end());
+  for (double& j : one_based) j += 1;
+  json::Object o(4);
+  o.raw("joints", json::array(one_based)).num("start", start).num("end", end);
+  return o;
+}
+
 std::string track_json(const Track& t, int indent) {
   const JointVector& limit = t.nominal.scenario.effort_limit;
   json::Object tr(indent);
@@ -329,23 +339,13 @@ std::string track_json(const Track& t, int indent) {
   json::Object impulse(2), noise(2);
   for (int g = 0; g < kGainSets; ++g) {
     const ImpulseResponse& i = t.impulse_response[g];
-    std::vector<double> joints(i.joints.begin(), i.joints.end());
-    for (double& j : joints) j += 1;
-    impulse.raw(kGainSetKey[g], json::Object(4)
-                                    .raw("joints", json::array(joints))
-                                    .num("start", i.start)
-                                    .num("end", i.end)
+    impulse.raw(kGainSetKey[g], response_window(i.joints, i.start, i.end)
                                     .raw("peak_deviation", json::array(i.peak_deviation))
                                     .raw("recovery_time", json::array(i.recovery_time))
                                     .raw("recovered", json::array(i.recovered))
                                     .text());
     const NoiseResponse& n = t.noise_response[g];
-    std::vector<double> njoints(n.joints.begin(), n.joints.end());
-    for (double& j : njoints) j += 1;
-    noise.raw(kGainSetKey[g], json::Object(4)
-                                  .raw("joints", json::array(njoints))
-                                  .num("start", n.start)
-                                  .num("end", n.end)
+    noise.raw(kGainSetKey[g], response_window(n.joints, n.start, n.end)
                                   .raw("noise_std", json::array(n.noise_std))
                                   .raw("rms_deviation", json::array(n.rms_deviation))
                                   .raw("rms_torque_change", json::array(n.rms_torque_change))

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <functional>
 #include <memory>
 #include <sstream>
@@ -13,6 +12,7 @@
 
 #include "fopid/json.hpp"
 #include "fopid/tuner/parallel.hpp"
+#include "rdyn/io.hpp"
 #include "study.hpp"
 
 namespace fopid::paper {
@@ -59,11 +59,22 @@ Variant make_variant(const Variant& base, const YAML::Node& base_yaml, const std
   return v;
 }
 
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+// The scenario file as given: its text (what the variants are derived from) and the scenario
+// parsed from that same text, so the two cannot differ even if the file changes meanwhile.
+// Errors are load_scenario's: a ScenarioError naming the file.
+Variant read_base(const std::filesystem::path& path) {
+  Variant base;
+  base.key = "base";
+  base.description = "the scenario as given";
+  try {
+    base.yaml = rdyn::read_file(path);
+  } catch (const std::exception& e) {
+    throw ScenarioError(e.what());
+  }
+  const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
+  base.scenario = parse_scenario(base.yaml, path.string(), dir);
+  base.scenario.source = path;
+  return base;
 }
 
 // The three closed-loop variants of a task (its YAML `yaml`, parsed as `task`).
@@ -363,10 +374,7 @@ void robustness(Study& s) {
 
 void run_stages(Study& s) {
   const auto start = std::chrono::steady_clock::now();
-  s.base.key = "base";
-  s.base.description = "the scenario as given";
-  s.base.scenario = load_scenario(s.options.scenario);  // validates the file (errors name it)
-  s.base.yaml = read_text(s.options.scenario);
+  s.base = read_base(s.options.scenario);
   say(s, "[1/6] feasibility of the reference under the torque limits");
   s.feasibility = check_feasibility(s.base.scenario);
   make_tracks(s);
