@@ -75,6 +75,37 @@ const bool kRegistered = [] {
   return true;
 }();
 
+// Six channels through one soe quadrature (what FopidLaw runs for a six-joint arm with one λ,
+// one μ): per_step is per channel, to compare with the soe column above.
+void run_batch(benchmark::State& state, const fopid::FractionalOperator& prototype) {
+  constexpr int kChannels = 6;
+  const std::vector<double>& x = input_signal();
+  double in[kChannels], out[kChannels];
+  for (auto _ : state) {
+    fopid::SoeQuadratureBatch batch(*prototype.bare_soe(), kChannels);
+    double acc = 0.0;
+    for (double v : x) {
+      for (int c = 0; c < kChannels; ++c) in[c] = v + 0.1 * c;
+      batch.step(in, out);
+      for (int c = 0; c < kChannels; ++c) acc += out[c];
+    }
+    benchmark::DoNotOptimize(acc);
+  }
+  state.counters["per_step"] =
+      benchmark::Counter(kSteps * kChannels, benchmark::Counter::kIsIterationInvariantRate |
+                                                 benchmark::Counter::kInvert);
+  state.counters["modes"] = static_cast<double>(prototype.modes());
+}
+
+const bool kBatchRegistered = [] {
+  for (const Case& c : {kCases[0], kCases[3]}) {  // Table 2's λ and μ
+    const std::string name = std::string("step/soe-batch6/") + c.label;
+    benchmark::RegisterBenchmark(name.c_str(), run_batch, make(c, Method::kSoe))
+        ->Unit(benchmark::kMicrosecond);
+  }
+  return true;
+}();
+
 void BM_SoeKernelBuild(benchmark::State& state) {
   const double alpha = static_cast<double>(state.range(0)) / 1000.0;
   for (auto _ : state) {
