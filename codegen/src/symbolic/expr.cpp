@@ -448,4 +448,56 @@ double Graph::evaluate(Expr e, std::span<const double> variable_values) const {
   return evaluate(std::span<const Expr>(&e, 1), variable_values).front();
 }
 
+std::vector<Expr> rebuild(const Graph& from, std::span<const Expr> outputs, Graph& to,
+                          const std::function<std::optional<Expr>(NodeId, const Node&)>& replace) {
+  if (&from == &to) throw std::invalid_argument("rdyn::sym::rebuild: from and to are one graph");
+  const std::vector<bool> live = from.reachable(outputs);
+  std::vector<Expr> image(from.size());
+  for (NodeId id = 0; id < from.size(); ++id) {
+    if (!live[id]) continue;
+    const Node& n = from.node(id);
+    if (std::optional<Expr> r = replace(id, n)) {
+      image[id] = *r;
+      continue;
+    }
+    const Expr a = arity(n.op) >= 1 ? image[n.a] : Expr();
+    const Expr b = arity(n.op) == 2 ? image[n.b] : Expr();
+    switch (n.op) {
+      case Op::kConstant:
+        image[id] = Expr(n.value);
+        break;
+      case Op::kVariable:
+        image[id] = to.variable(n.variable_index());
+        break;
+      case Op::kAdd:
+        image[id] = a + b;
+        break;
+      case Op::kSub:
+        image[id] = a - b;
+        break;
+      case Op::kMul:
+        image[id] = a * b;
+        break;
+      case Op::kDiv:
+        image[id] = a / b;
+        break;
+      case Op::kNeg:
+        image[id] = -a;
+        break;
+      case Op::kSin:
+      case Op::kCos:
+      case Op::kSqrt:
+      case Op::kExp:
+      case Op::kLog:
+      case Op::kTanh:
+        image[id] = a.is_constant() ? Expr(detail::apply(n.op, a.value())) : detail::apply(n.op, a);
+        break;
+    }
+  }
+  std::vector<Expr> rebuilt;
+  rebuilt.reserve(outputs.size());
+  for (const Expr e : outputs) rebuilt.push_back(e.is_constant() ? e : image[e.id()]);
+  return rebuilt;
+}
+
 }  // namespace rdyn::sym
