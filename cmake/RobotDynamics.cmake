@@ -1,5 +1,5 @@
 # add_robot_dynamics(<target> URDF <file> [NAME <name>] [ROOT <link>] [TIP <link>]
-#                    [GRAVITY <x,y,z>] [URDF2DYN <executable>])
+#                    [GRAVITY <x,y,z>] [MAX_PIECE_OPS <n>] [URDF2DYN <executable>])
 #
 # Generates <name>.hpp (closed-form M, C, G, friction; see codegen/README.md) from <file> at
 # build time, regenerating it whenever the URDF or the generator changes, and creates an
@@ -8,10 +8,11 @@
 #   add_robot_dynamics(my_arm_dynamics URDF ${CMAKE_SOURCE_DIR}/my_arm.urdf)
 #   target_link_libraries(my_controller PRIVATE my_arm_dynamics)
 #
-# NAME defaults to the URDF's file stem made into an identifier. URDF2DYN defaults to this
-# project's urdf2dyn target.
+# NAME defaults to the URDF's file stem made into an identifier. MAX_PIECE_OPS is urdf2dyn's
+# --max-piece-ops (functions above it are cut into pieces; tests use a low value to exercise
+# that on small models). URDF2DYN defaults to this project's urdf2dyn target.
 function(add_robot_dynamics target)
-  cmake_parse_arguments(ARG "" "URDF;NAME;ROOT;TIP;GRAVITY;URDF2DYN" "" ${ARGN})
+  cmake_parse_arguments(ARG "" "URDF;NAME;ROOT;TIP;GRAVITY;MAX_PIECE_OPS;URDF2DYN" "" ${ARGN})
   if(NOT ARG_URDF)
     message(FATAL_ERROR "add_robot_dynamics(${target}): URDF is required")
   endif()
@@ -32,6 +33,9 @@ function(add_robot_dynamics target)
   endif()
   if(ARG_GRAVITY)
     list(APPEND options --gravity ${ARG_GRAVITY})
+  endif()
+  if(DEFINED ARG_MAX_PIECE_OPS)
+    list(APPEND options --max-piece-ops ${ARG_MAX_PIECE_OPS})
   endif()
 
   set(include_dir ${CMAKE_CURRENT_BINARY_DIR}/robot_dynamics/${target})

@@ -1,5 +1,6 @@
 #include "rdyn/generator.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <functional>
@@ -195,6 +196,17 @@ std::string comment_text(std::string_view text) {
   return out;
 }
 
+// comment_text of each space-separated word, so that a command line stays readable.
+std::string comment_words(std::string_view text) {
+  std::string out;
+  for (std::size_t start = 0; start <= text.size();) {
+    const std::size_t end = std::min(text.find(' ', start), text.size());
+    out.append(start ? " " : "").append(comment_text(text.substr(start, end - start)));
+    start = end + 1;
+  }
+  return out;
+}
+
 template <class Values>
 std::string double_array(const Values& values) {
   std::string out = "{";
@@ -227,8 +239,56 @@ std::vector<Expr> as_vector(const SymVector& v) {
   return {v.data(), v.data() + v.size()};
 }
 
+// `[[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, T* C`, and so on.
+std::string parameter_list(const FunctionSpec& spec, bool outputs_maybe_unused) {
+  std::string out;
+  for (const std::string& in : spec.inputs) out += "[[maybe_unused]] const T* " + in + ", ";
+  for (std::size_t o = 0; o < spec.outputs.size(); ++o) {
+    out += (outputs_maybe_unused ? "[[maybe_unused]] T* " : "T* ") + spec.outputs[o];
+    out += o + 1 < spec.outputs.size() ? ", " : "";
+  }
+  return out;
+}
+
+// The arguments the public function passes on to its pieces: its own parameters, then w.
+std::string piece_arguments(const FunctionSpec& spec) {
+  std::string out;
+  for (const std::string& in : spec.inputs) out += in + ", ";
+  for (const std::string& o : spec.outputs) out += o + ", ";
+  return out + "w";
+}
+
+// The helpers of a split function, in NAME::detail, and the public function calling them.
+std::string split_function(const FunctionSpec& spec, const sym::EmittedBody& body, long operations,
+                           std::size_t limit) {
+  std::ostringstream out;
+  out << "// The " << body.pieces.size() << " pieces of " << spec.name << " (below), " << operations
+      << " operations in all, at most " << limit << " each,\n"
+      << "// called in order: an optimiser needs memory and time superlinear in the size of one\n"
+      << "// function. w carries the values that one piece computes and a later one reads.\n"
+      << "// noinline: so that no compiler inlines the pieces, each called once, back into one\n"
+      << "// block (compilers that do not know gnu:: attributes ignore it).\n"
+      << "namespace detail {\n";
+  for (std::size_t p = 0; p < body.pieces.size(); ++p) {
+    out << "\ntemplate <class T>\n[[gnu::noinline]] void " << spec.name << "_part" << p << "("
+        << parameter_list(spec, true) << ", [[maybe_unused]] T* w) {\n"
+        << "  using std::cos;\n  using std::sin;\n"
+        << body.pieces[p] << "}\n";
+  }
+  out << "\n}  // namespace detail\n\n";
+  std::istringstream doc(spec.doc);
+  for (std::string line; std::getline(doc, line);) out << "// " << line << "\n";
+  out << "template <class T>\nvoid " << spec.name << "(" << parameter_list(spec, false) << ") {\n"
+      << "  T w[" << body.scratch_size << "];  // values passed from one piece to a later one\n";
+  for (std::size_t p = 0; p < body.pieces.size(); ++p) {
+    out << "  detail::" << spec.name << "_part" << p << "(" << piece_arguments(spec) << ");\n";
+  }
+  out << "}\n";
+  return out.str();
+}
+
 std::string emit_function(const FunctionSpec& spec, const Model<double>& model,
-                          FunctionStats* stats) {
+                          std::size_t max_piece_operations, FunctionStats* stats) {
   const int n = model.dof();
   sym::Graph graph;
   std::vector<SymVector> inputs;
@@ -256,25 +316,26 @@ std::string emit_function(const FunctionSpec& spec, const Model<double>& model,
   sym::EmitStats emit_stats;
   sym::EmitOptions emit_options;
   emit_options.order = sym::EmitOrder::kDepthFirst;
-  const std::string body =
-      sym::emit_function_body(graph, flat, lvalues, input_names, &emit_stats, emit_options);
+  emit_options.max_piece_operations = max_piece_operations;
+  const sym::EmittedBody body =
+      sym::emit_function_pieces(graph, flat, lvalues, input_names, &emit_stats, emit_options);
   stats->name = spec.name;
   stats->additions = emit_stats.additions + emit_stats.subtractions;
   stats->multiplications = emit_stats.multiplications;
   stats->divisions = emit_stats.divisions;
   stats->negations = emit_stats.negations;
   stats->calls = emit_stats.calls;
+  stats->pieces = static_cast<long>(body.pieces.size());
+  if (body.pieces.size() > 1) {
+    return split_function(spec, body, stats->total(), max_piece_operations);
+  }
 
   std::ostringstream out;
   std::istringstream doc(spec.doc);
   for (std::string line; std::getline(doc, line);) out << "// " << line << "\n";
-  out << "template <class T>\nvoid " << spec.name << "(";
-  for (const std::string& in : spec.inputs) out << "[[maybe_unused]] const T* " << in << ", ";
-  for (std::size_t o = 0; o < spec.outputs.size(); ++o) {
-    out << "T* " << spec.outputs[o] << (o + 1 < spec.outputs.size() ? ", " : "");
-  }
-  out << ") {\n  using std::cos;\n  using std::sin;\n";
-  out << body << "}\n";
+  out << "template <class T>\nvoid " << spec.name << "(" << parameter_list(spec, false) << ") {\n"
+      << "  using std::cos;\n  using std::sin;\n"
+      << body.pieces.front() << "}\n";
   return out.str();
 }
 
@@ -448,7 +509,7 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
   std::string functions;
   for (const FunctionSpec& spec : function_specs()) {
     FunctionStats stats;
-    functions.append("\n").append(emit_function(spec, model, &stats));
+    functions.append("\n").append(emit_function(spec, model, options.max_piece_operations, &stats));
     header.functions.push_back(stats);
   }
   functions.append("\n").append(friction_function(chain));
@@ -461,7 +522,7 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
       << "// Generated by urdf2dyn " << kGeneratorVersion << ". Do not edit: regenerate with\n"
       << "//   urdf2dyn " << comment_text(options.source_file_name) << " --out DIR --name "
       << options.name << (options.extra_arguments.empty() ? "" : " ")
-      << comment_text(options.extra_arguments) << "\n"
+      << comment_words(options.extra_arguments) << "\n"
       << "// Source: " << comment_text(options.source_file_name) << " (SHA-256 "
       << comment_text(options.source_sha256) << ")\n"
       << "// Chain: " << comment_text(chain.root_link) << " -> " << comment_text(chain.tip_link)
@@ -479,6 +540,12 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
     padded.resize(22, ' ');
     out << "//   " << padded << s.additions << ", " << s.multiplications << ", " << s.divisions
         << ", " << s.negations << ", " << s.calls << " = " << s.total() << "\n";
+  }
+  if (std::any_of(header.functions.begin(), header.functions.end(),
+                  [](const FunctionStats& s) { return s.pieces > 1; })) {
+    out << "// Functions of more than " << options.max_piece_operations
+        << " operations are cut into pieces (namespace " << options.name << "::detail)\n"
+        << "// that they call in order, so that a compiler can optimise them in bounded memory.\n";
   }
   out << "#pragma once\n\n#include <cmath>\n\nnamespace " << options.name << " {\n\n"
       << constants_block(chain, options.gravity) << functions << "\n}  // namespace "

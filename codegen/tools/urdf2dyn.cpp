@@ -1,7 +1,7 @@
 // urdf2dyn: URDF in, closed-form dynamics header out.
 //
 //   urdf2dyn MODEL.urdf --out DIR [--name NAME] [--root LINK --tip LINK] [--gravity X,Y,Z]
-//            [--check]
+//            [--check] [--max-piece-ops N]
 //
 // Writes DIR/NAME.hpp atomically (see rdyn/generator.hpp for what it contains). With --check
 // nothing is written; the exit code says whether DIR/NAME.hpp is up to date.
@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <cstddef>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -34,6 +35,7 @@ struct Arguments {
   std::string tip;
   std::vector<double> gravity = {0.0, 0.0, -9.81};
   bool check = false;
+  std::size_t max_piece_operations = rdyn::kMaxPieceOperations;
 };
 
 int run(const Arguments& args) {
@@ -64,8 +66,13 @@ int run(const Arguments& args) {
   if (!args.root.empty()) extra << "--root " << args.root << " ";
   if (!args.tip.empty()) extra << "--tip " << args.tip << " ";
   if (args.gravity != std::vector<double>{0.0, 0.0, -9.81}) {
-    extra << "--gravity " << args.gravity[0] << "," << args.gravity[1] << "," << args.gravity[2];
+    extra << "--gravity " << args.gravity[0] << "," << args.gravity[1] << "," << args.gravity[2]
+          << " ";
   }
+  if (args.max_piece_operations != rdyn::kMaxPieceOperations) {
+    extra << "--max-piece-ops " << args.max_piece_operations;
+  }
+  options.max_piece_operations = args.max_piece_operations;
   options.extra_arguments = extra.str();
   while (!options.extra_arguments.empty() && options.extra_arguments.back() == ' ') {
     options.extra_arguments.pop_back();
@@ -110,6 +117,11 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->expected(3);
   app.add_flag("--check", args.check, "write nothing; exit 1 if the header is stale");
+  app.add_option("--max-piece-ops", args.max_piece_operations,
+                 "cut functions of more than N operations into helper pieces so that compilers "
+                 "need bounded memory (default " +
+                     std::to_string(rdyn::kMaxPieceOperations) +
+                     "; 0: never; lower values are for tests)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,13 @@ foreach(model fanuc_m710ic70 planar_2r fixed_chain prismatic_rpy arm_7dof)
   add_robot_dynamics(test_dyn_${model} URDF ${PROJECT_SOURCE_DIR}/models/${model}.urdf)
   list(APPEND generated_models test_dyn_${model})
 endforeach()
+# The same models cut into pieces of a few hundred operations (production splits only above
+# rdyn::kMaxPieceOperations, which no model here reaches), to test the split code's numbers.
+add_robot_dynamics(test_dyn_arm_7dof_split URDF ${PROJECT_SOURCE_DIR}/models/arm_7dof.urdf
+                   NAME arm_7dof_split MAX_PIECE_OPS 300)
+add_robot_dynamics(test_dyn_fanuc_split URDF ${PROJECT_SOURCE_DIR}/models/fanuc_m710ic70.urdf
+                   NAME fanuc_m710ic70_split MAX_PIECE_OPS 100)
+list(APPEND generated_models test_dyn_arm_7dof_split test_dyn_fanuc_split)
 fopid_add_gtest(test_generated SOURCES test_generated.cpp
                 LIBS rdyn test_kdl Ceres::ceres ${generated_models})
 fopid_add_gtest(test_urdf2dyn SOURCES test_urdf2dyn.cpp LIBS rdyn)

@@ -10,7 +10,9 @@
 #include "../common/kdl_reference.hpp"
 #include "../common/random_state.hpp"
 #include "arm_7dof/arm_7dof.hpp"
+#include "arm_7dof_split/arm_7dof_split.hpp"
 #include "fanuc_m710ic70/fanuc_m710ic70.hpp"
+#include "fanuc_m710ic70_split/fanuc_m710ic70_split.hpp"
 #include "fixed_chain/fixed_chain.hpp"
 #include "planar_2r/planar_2r.hpp"
 #include "prismatic_rpy/prismatic_rpy.hpp"
@@ -18,6 +20,7 @@
 #include "rdyn/algorithm/crba.hpp"
 #include "rdyn/algorithm/newton_euler.hpp"
 #include "rdyn/algorithm/rnea.hpp"
+#include "rdyn/symbolic/expr.hpp"
 #include "rdyn/urdf_chain.hpp"
 
 namespace {
@@ -33,10 +36,10 @@ double rel_error(const MatrixXd& a, const MatrixXd& b) {
   return (a - b).norm() / std::max(1.0, b.norm());
 }
 
-// Adapts one generated namespace to a common interface.
-#define GENERATED_MODEL(NS)                                                                        \
+// Adapts one generated namespace, generated from models/URDF.urdf, to a common interface.
+#define GENERATED_MODEL_OF(NS, URDF)                                                               \
   struct NS##_model {                                                                              \
-    static constexpr const char* kName = #NS;                                                      \
+    static constexpr const char* kName = #URDF;                                                    \
     static constexpr int kDof = NS::kDof;                                                          \
     static MatrixXd mass(const VectorXd& q) {                                                      \
       RowMajor m(kDof, kDof);                                                                      \
@@ -86,11 +89,17 @@ double rel_error(const MatrixXd& a, const MatrixXd& b) {
     }                                                                                              \
   };
 
+#define GENERATED_MODEL(NS) GENERATED_MODEL_OF(NS, NS)
+
 GENERATED_MODEL(fanuc_m710ic70)
 GENERATED_MODEL(planar_2r)
 GENERATED_MODEL(fixed_chain)
 GENERATED_MODEL(prismatic_rpy)
 GENERATED_MODEL(arm_7dof)
+// Generated with a low --max-piece-ops (tests/codegen/CMakeLists.txt): every function of more
+// than a few hundred operations is cut into pieces, so every test below also runs split code.
+GENERATED_MODEL_OF(arm_7dof_split, arm_7dof)
+GENERATED_MODEL_OF(fanuc_m710ic70_split, fanuc_m710ic70)
 
 template <class Generated>
 class GeneratedTest : public ::testing::Test {
@@ -107,8 +116,9 @@ class GeneratedTest : public ::testing::Test {
   rdyn::Model<double> model_;
 };
 
-using Models = ::testing::Types<fanuc_m710ic70_model, planar_2r_model, fixed_chain_model,
-                                prismatic_rpy_model, arm_7dof_model>;
+using Models =
+    ::testing::Types<fanuc_m710ic70_model, planar_2r_model, fixed_chain_model, prismatic_rpy_model,
+                     arm_7dof_model, arm_7dof_split_model, fanuc_m710ic70_split_model>;
 TYPED_TEST_SUITE(GeneratedTest, Models);
 
 TYPED_TEST(GeneratedTest, MatchesKdl) {
@@ -219,6 +229,67 @@ TYPED_TEST(GeneratedTest, RunsOnJets) {
       EXPECT_NEAR(mj[i * n + j].a, reference(i, j).a, 1e-12);
       EXPECT_LT((mj[i * n + j].v - reference(i, j).v).norm(), 1e-9);
     }
+}
+
+// Split against unsplit code of the same model: the pieces print the same operations in the
+// same order, so the numbers agree to rounding (here: 1e-12 relative), for every function.
+template <class Split, class Whole>
+void expect_split_matches_whole(const char* urdf) {
+  static_assert(Split::kDof == Whole::kDof);
+  const rdyn::Chain chain = rdyn::load_chain(std::string(FOPID_MODELS_DIR) + "/" + urdf);
+  std::mt19937_64 rng(8);
+  for (int s = 0; s < kStates; ++s) {
+    VectorXd q, qd, qdd;
+    fopid_test::random_state(chain, rng, q, qd, qdd);
+    ASSERT_LT(rel_error(Split::mass(q), Whole::mass(q)), 1e-12) << s;
+    ASSERT_LT(rel_error(Split::coriolis(q, qd), Whole::coriolis(q, qd)), 1e-12) << s;
+    ASSERT_LT(rel_error(Split::gravity(q), Whole::gravity(q)), 1e-12) << s;
+    ASSERT_LT(rel_error(Split::bias(q, qd), Whole::bias(q, qd)), 1e-12) << s;
+    ASSERT_LT(rel_error(Split::inverse_dynamics(q, qd, qdd), Whole::inverse_dynamics(q, qd, qdd)),
+              1e-12)
+        << s;
+    MatrixXd m_split, m_whole;
+    VectorXd b_split, b_whole;
+    Split::mass_and_bias(q, qd, &m_split, &b_split);
+    Whole::mass_and_bias(q, qd, &m_whole, &b_whole);
+    ASSERT_LT(rel_error(m_split, m_whole), 1e-12) << s;
+    ASSERT_LT(rel_error(b_split, b_whole), 1e-12) << s;
+  }
+}
+
+TEST(SplitFunctions, AreCutIntoPiecesInTheDetailNamespace) {
+  // Taking the address instantiates the pieces: they exist, and are templates on the scalar.
+  EXPECT_NE(&arm_7dof_split::detail::coriolis_matrix_part0<double>, nullptr);
+  EXPECT_NE(&arm_7dof_split::detail::coriolis_matrix_part9<double>, nullptr);
+  EXPECT_NE(&arm_7dof_split::detail::mass_matrix_part1<float>, nullptr);
+  EXPECT_NE(&fanuc_m710ic70_split::detail::inverse_dynamics_part4<double>, nullptr);
+}
+
+TEST(SplitFunctions, MatchUnsplitCode) {
+  expect_split_matches_whole<arm_7dof_split_model, arm_7dof_model>("arm_7dof.urdf");
+  expect_split_matches_whole<fanuc_m710ic70_split_model, fanuc_m710ic70_model>(
+      "fanuc_m710ic70.urdf");
+}
+
+// T = rdyn::sym::Expr through the split pieces: the expression they build evaluates to what the
+// double code computes.
+TEST(SplitFunctions, RunOnTheSymbolicScalar) {
+  using rdyn::sym::Expr;
+  constexpr int n = arm_7dof_split::kDof;
+  rdyn::sym::Graph graph;
+  std::vector<Expr> q(n), qd(n), b(n);
+  for (int i = 0; i < n; ++i) {
+    q[i] = graph.variable(i);
+    qd[i] = graph.variable(n + i);
+  }
+  arm_7dof_split::bias(q.data(), qd.data(), b.data());
+  std::vector<double> at(2 * n);
+  for (int i = 0; i < 2 * n; ++i) at[i] = 0.3 * i - 1.1;
+  double expected[n];
+  arm_7dof::bias(at.data(), at.data() + n, expected);
+  const std::vector<double> values = graph.evaluate(b, at);
+  for (int i = 0; i < n; ++i)
+    EXPECT_NEAR(values[i], expected[i], 1e-12 * (1.0 + std::abs(expected[i])));
 }
 
 // Spong, Hutchinson & Vidyasagar, "Robot Modeling and Control" (2006), §7.4.2: planar elbow

@@ -70,6 +70,26 @@ TEST(Urdf2dyn, IsDeterministic) {
   EXPECT_EQ(rdyn::read_file(a.path() / "x.hpp"), rdyn::read_file(b.path() / "x.hpp"));
 }
 
+// --max-piece-ops (documented in --help) cuts large functions into pieces; the regenerate
+// command in the header says so, and the default leaves the Fanuc header in one piece each.
+TEST(Urdf2dyn, MaxPieceOpsSplitsFunctionsAndIsRecordedInTheHeader) {
+  const Result help = run("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.output.find("--max-piece-ops"), std::string::npos) << help.output;
+  EXPECT_EQ(rdyn::read_file(kCheckedIn).find("namespace detail"), std::string::npos);
+  TempDir dir;
+  const std::string out = " --out " + quote(dir.path().string());
+  ASSERT_EQ(run(quote(kFanuc) + out + " --max-piece-ops 1000").exit_code, 0);
+  const std::string split = rdyn::read_file(dir.path() / "fanuc_m710ic70.hpp");
+  EXPECT_NE(split.find("--name fanuc_m710ic70 --max-piece-ops 1000\n"), std::string::npos);
+  EXPECT_NE(split.find("namespace detail {"), std::string::npos);
+  EXPECT_NE(split.find("[[gnu::noinline]] void coriolis_matrix_part2("), std::string::npos);
+  EXPECT_EQ(split.find("coriolis_matrix_part3"), std::string::npos);  // 2 988 ops: 3 pieces
+  EXPECT_EQ(run(quote(kFanuc) + out + " --max-piece-ops 1000 --check").exit_code, 0);
+  EXPECT_EQ(run(quote(kFanuc) + out + " --check").exit_code, 1);  // default: not split
+  EXPECT_EQ(run(quote(kFanuc) + out + " --max-piece-ops many").exit_code, 2);
+}
+
 TEST(Urdf2dyn, CheckDetectsStaleAndMissingHeaders) {
   TempDir dir;
   const std::string out = " --out " + quote(dir.path().string());

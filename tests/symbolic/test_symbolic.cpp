@@ -10,7 +10,9 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -804,7 +806,7 @@ TEST(Emit, RejectsBadNamesAndMismatchedOutputs) {
 
   const std::vector<std::string> good{"x[0]"};
   for (const char* bad : {"out", "t3[0]", "s_q[0]", "c_x[1]", "out[0] = 1; x", "out[a]", "M(1,",
-                          "M(1, 2, 3)", "1M[0]", "o__ut[0]"}) {
+                          "M(1, 2, 3)", "1M[0]", "o__ut[0]", "w[0]"}) {
     const std::vector<std::string> lvalue{bad};
     EXPECT_THROW(emit_function_body(g, one, lvalue, good, nullptr), std::invalid_argument) << bad;
   }
@@ -817,6 +819,189 @@ TEST(Emit, RejectsBadNamesAndMismatchedOutputs) {
   Graph other;
   const std::vector<Expr> foreign{other.variable(0)};
   EXPECT_THROW(emit_function_body(g, foreign, good, good, nullptr), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Splitting a body into pieces (EmitOptions::max_piece_operations)
+
+// Runs emitted pieces as text, one scope per piece in call order, with a shared scratch array,
+// and fails the test if a name is read before it is defined in its piece, defined twice, or
+// loaded from a scratch slot that does not hold it. Understands exactly what the emitter
+// prints: `const T a = b op c;`, `-b`, `f(b)`, `b`, and `lvalue = b;`.
+class PieceRunner {
+ public:
+  PieceRunner(std::map<std::string, double> inputs, std::size_t outputs, std::size_t scratch)
+      : inputs_(std::move(inputs)), out_(outputs, std::nan("")), w_(scratch), held_(scratch) {}
+
+  void run(const std::string& piece) {
+    locals_.clear();
+    std::istringstream lines(piece);
+    for (std::string line; std::getline(lines, line);) statement(line.substr(2));
+  }
+  const std::vector<double>& outputs() const { return out_; }
+  std::size_t operation_lines = 0;  // in the last piece run
+
+ private:
+  static std::size_t index_of(const std::string& lvalue) {
+    return std::stoul(lvalue.substr(lvalue.find('[') + 1));
+  }
+
+  void statement(const std::string& line) {
+    ASSERT_EQ(line.back(), ';') << line;
+    const std::size_t eq = line.find(" = ");
+    ASSERT_NE(eq, std::string::npos) << line;
+    std::string lhs = line.substr(0, eq);
+    const std::string rhs = line.substr(eq + 3, line.size() - eq - 4);
+    if (lhs.starts_with("const T ")) {
+      lhs = lhs.substr(8);
+      ASSERT_EQ(locals_.count(lhs), 0u) << "defined twice: " << line;
+      if (rhs.starts_with("w[")) {
+        ASSERT_EQ(held_[index_of(rhs)], lhs) << "slot does not hold it: " << line;
+      } else if (inputs_.count(rhs) == 0) {
+        ++operation_lines;
+      }
+      locals_[lhs] = value(rhs);
+    } else if (lhs.starts_with("w[")) {
+      held_[index_of(lhs)] = rhs;
+      w_[index_of(lhs)] = operand(rhs);
+    } else {
+      out_[index_of(lhs)] = value(rhs);
+    }
+  }
+
+  double value(const std::string& e) {
+    if (e.starts_with("T(")) return operand(e.substr(2, e.size() - 3));
+    const std::size_t space = e.find(' ');
+    if (space != std::string::npos) {
+      const double a = operand(e.substr(0, space)), b = operand(e.substr(space + 3));
+      switch (e[space + 1]) {
+        case '+':
+          return a + b;
+        case '-':
+          return a - b;
+        case '*':
+          return a * b;
+        default:
+          return a / b;
+      }
+    }
+    if (e[0] == '-' && !std::isdigit(static_cast<unsigned char>(e[1])))
+      return -operand(e.substr(1));
+    if (e.starts_with("sin(")) return std::sin(operand(e.substr(4, e.size() - 5)));
+    if (e.starts_with("cos(")) return std::cos(operand(e.substr(4, e.size() - 5)));
+    return operand(e);
+  }
+
+  double operand(const std::string& e) {
+    if (e.starts_with("w[")) return w_[index_of(e)];
+    if (e[0] == '(') return std::stod(e.substr(1, e.size() - 2));
+    if (std::isdigit(static_cast<unsigned char>(e[0]))) return std::stod(e);
+    if (inputs_.count(e)) return inputs_.at(e);
+    EXPECT_EQ(locals_.count(e), 1u) << "used before it is defined in this piece: " << e;
+    return locals_[e];
+  }
+
+  std::map<std::string, double> inputs_;
+  std::vector<double> out_, w_;
+  std::vector<std::string> held_;  // which name each scratch slot holds
+  std::map<std::string, double> locals_;
+};
+
+// A graph with plenty of sharing across outputs: the 6×6 product A Aᵀ, sin and cos of inputs.
+std::vector<Expr> shared_outputs(Graph& g, std::vector<double>* at) {
+  std::vector<Expr> a;
+  for (int i = 0; i < 12; ++i) {
+    a.push_back(g.variable(i));
+    at->push_back(0.1 * i - 0.45);
+  }
+  std::vector<Expr> outputs;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) {
+      Expr sum(0.0);
+      for (int k = 0; k < 2; ++k) sum = sum + sin(a[i + 6 * k]) * cos(a[j + 6 * k]) * a[i];
+      outputs.push_back(sum);
+    }
+  outputs.push_back(a[3]);       // an input
+  outputs.push_back(Expr(2.0));  // a constant
+  outputs.push_back(-(a[0] - outputs[5]));
+  return outputs;
+}
+
+rdyn::sym::EmittedBody emit_pieces(const Graph& g, const std::vector<Expr>& outputs,
+                                   const rdyn::sym::InputNames& inputs, EmitStats* stats,
+                                   const rdyn::sym::EmitOptions& options) {
+  std::vector<std::string> lvalues;
+  for (std::size_t k = 0; k < outputs.size(); ++k)
+    lvalues.push_back("out[" + std::to_string(k) + "]");
+  return rdyn::sym::emit_function_pieces(g, outputs, lvalues, inputs, stats, options);
+}
+
+TEST(EmitSplit, PiecesComputeTheGraphsValuesAndDefineEveryNameBeforeUse) {
+  Graph g;
+  std::vector<double> at;
+  const std::vector<Expr> outputs = shared_outputs(g, &at);
+  rdyn::sym::InputNames names;
+  std::map<std::string, double> inputs;
+  for (int i = 0; i < 12; ++i) {
+    names.push_back("x[" + std::to_string(i) + "]");
+    inputs[names.back()] = at[i];
+  }
+  const std::vector<double> expected = g.evaluate(outputs, at);
+  for (const auto order : {rdyn::sym::EmitOrder::kDepthFirst, rdyn::sym::EmitOrder::kCreation}) {
+    rdyn::sym::EmitOptions options;
+    options.order = order;
+    options.max_piece_operations = 7;
+    EmitStats split_stats, whole_stats;
+    const rdyn::sym::EmittedBody body = emit_pieces(g, outputs, names, &split_stats, options);
+    emit(g, outputs, names, &whole_stats, options);
+    EXPECT_EQ(split_stats.operations, whole_stats.operations);  // the whole function's count
+    ASSERT_EQ(body.pieces.size(), (whole_stats.operations + 6) / 7);
+    EXPECT_GT(body.scratch_size, 0u);
+    PieceRunner runner(inputs, outputs.size(), body.scratch_size);
+    std::size_t operations = 0;
+    for (const std::string& piece : body.pieces) {
+      runner.operation_lines = 0;
+      runner.run(piece);
+      EXPECT_LE(runner.operation_lines, 7u);
+      operations += runner.operation_lines;
+    }
+    EXPECT_EQ(operations, whole_stats.operations);
+    for (std::size_t k = 0; k < outputs.size(); ++k) EXPECT_EQ(runner.outputs()[k], expected[k]);
+  }
+}
+
+// The inputs are read in the first piece only (so outputs may alias them); at or below the limit
+// the body is emit_function_body's, byte for byte.
+TEST(EmitSplit, InputsAreReadFirstAndSmallBodiesAreNotSplit) {
+  Graph g;
+  std::vector<double> at;
+  const std::vector<Expr> outputs = shared_outputs(g, &at);
+  rdyn::sym::InputNames names;
+  for (int i = 0; i < 12; ++i) names.push_back("x[" + std::to_string(i) + "]");
+  rdyn::sym::EmitOptions options;
+  options.order = rdyn::sym::EmitOrder::kDepthFirst;
+  options.max_piece_operations = 10;
+  const rdyn::sym::EmittedBody body = emit_pieces(g, outputs, names, nullptr, options);
+  ASSERT_GT(body.pieces.size(), 2u);
+  EXPECT_NE(body.pieces[0].find("const T i_x0 = x[0];"), std::string::npos);
+  for (std::size_t p = 1; p < body.pieces.size(); ++p) {
+    EXPECT_EQ(body.pieces[p].find(" = x["), std::string::npos) << body.pieces[p];
+  }
+  EmitStats stats;
+  const std::string whole = emit(g, outputs, names, &stats, options);
+  EXPECT_EQ(emit(g, outputs, names, nullptr, options), whole);  // emit_function_body never splits
+  for (const std::size_t limit : {stats.operations, stats.operations + 1, std::size_t{0}}) {
+    options.max_piece_operations = limit;
+    const rdyn::sym::EmittedBody one = emit_pieces(g, outputs, names, nullptr, options);
+    ASSERT_EQ(one.pieces.size(), 1u);
+    EXPECT_EQ(one.pieces[0], whole);
+    EXPECT_EQ(one.scratch_size, 0u);
+  }
+  // Deterministic.
+  options.max_piece_operations = 10;
+  const rdyn::sym::EmittedBody again = emit_pieces(g, outputs, names, nullptr, options);
+  EXPECT_EQ(again.pieces, body.pieces);
+  EXPECT_EQ(again.scratch_size, body.scratch_size);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,15 @@ inline constexpr const char* kGeneratorVersion = "0.1.0";
 // several GB (docs/robustness.md). Longer chains run on the templated algorithms.
 inline constexpr int kMaxGeneratedDof = 100;
 
+// Functions of more than this many operations are cut into pieces of at most this many (see
+// rdyn/symbolic/emit.hpp, "Splitting"), which the public function calls in order, because
+// g++'s optimiser is superlinear in the size of one function. Measured with g++ 12 -O2
+// (codegen/README.md, "Large chains"): a 48-DoF header, out of memory at 10.6 GB in one block
+// per function, compiles in about 5 minutes and 2 GB cut this way; lower limits compile faster
+// still but also cut mid-sized functions, where the scratch traffic costs run time. Every
+// model in models/ stays one block per function (the Fanuc's largest has 2 988 operations).
+inline constexpr std::size_t kMaxPieceOperations = 20000;
+
 struct GeneratorOptions {
   // Namespace of the generated code and stem of the header; must match [A-Za-z_][A-Za-z0-9_]*
   // and not be a C++ keyword (see is_valid_identifier).
@@ -43,6 +53,8 @@ struct GeneratorOptions {
   std::string source_sha256;
   // Extra arguments of the regenerate command shown in the header (e.g. "--root a --tip b").
   std::string extra_arguments;
+  // Functions above this many operations are split (kMaxPieceOperations); 0 never splits.
+  std::size_t max_piece_operations = kMaxPieceOperations;
 };
 
 struct FunctionStats {
@@ -51,7 +63,8 @@ struct FunctionStats {
   long multiplications = 0;
   long divisions = 0;
   long negations = 0;
-  long calls = 0;  // sin, cos, ...
+  long calls = 0;   // sin, cos, ...
+  long pieces = 1;  // helper functions it is split into (1: not split)
   long total() const { return additions + multiplications + divisions + negations + calls; }
 };
 

@@ -5,6 +5,8 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <set>
 #include <stdexcept>
 #include <string_view>
 #include <unordered_set>
@@ -49,7 +51,7 @@ bool is_input_name(std::string_view s) {
 }
 
 // An identifier that cannot be one of the emitted temporaries (t<digits>, s_..., c_...), an
-// input local (i_...) nor a reserved one (no "__").
+// input local (i_...), the scratch array (w) nor a reserved one (no "__").
 bool is_output_identifier(std::string_view s) {
   if (s.empty() || !is_alpha(s[0])) return false;
   for (const char c : s) {
@@ -57,6 +59,7 @@ bool is_output_identifier(std::string_view s) {
   }
   if (s.find("__") != std::string_view::npos) return false;
   if (s.starts_with("s_") || s.starts_with("c_") || s.starts_with("i_")) return false;
+  if (s == "w") return false;  // the scratch array of split bodies
   if (s.size() > 1 && s[0] == 't' && s.find_first_not_of("0123456789", 1) == std::string::npos) {
     return false;
   }
@@ -232,23 +235,23 @@ std::vector<NodeId> emission_order(std::span<const Node> nodes, const std::vecto
   return order;
 }
 
-}  // namespace
+// One printed line, without indent and newline: `const T name = ...;` or `out[k] = name;`.
+struct Line {
+  std::string text;
+  NodeId defines = kNoNode;                      // the node this line names, if a `const T` line
+  std::array<NodeId, 2> uses{kNoNode, kNoNode};  // named nodes it reads
+  bool operation = false;                        // counted in EmitStats::operations
+};
 
-std::string double_literal(double value) {
-  if (!std::isfinite(value)) {
-    throw std::invalid_argument("rdyn::sym::double_literal: not a finite number");
-  }
-  std::array<char, 64> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  std::string text(buffer.data(), result.ptr);
-  if (text.find_first_of(".e") == std::string::npos) text += ".0";
-  return text;
-}
+// The whole body as lines, in print order, and what they count.
+struct Listing {
+  std::vector<Line> lines;
+  std::vector<std::string> names;  // per node: how it is referred to
+  EmitStats counts;
+};
 
-std::string emit_function_body(const Graph& graph, std::span<const Expr> outputs,
-                               std::span<const std::string> output_lvalues,
-                               const InputNames& inputs, EmitStats* stats,
-                               const EmitOptions& options) {
+void check_arguments(std::span<const Expr> outputs, std::span<const std::string> output_lvalues,
+                     const InputNames& inputs, const EmitOptions& options) {
   check_options(options);
   if (outputs.size() != output_lvalues.size()) {
     throw std::invalid_argument("emit_function_body: " + std::to_string(outputs.size()) +
@@ -270,21 +273,12 @@ std::string emit_function_body(const Graph& graph, std::span<const Expr> outputs
       throw std::invalid_argument("emit_function_body: input name '" + name + "' used twice");
     }
   }
+}
 
-  const std::vector<bool> live = graph.reachable(outputs);  // also checks graph membership
-  const std::span<const Node> nodes = graph.nodes();
-  std::vector<std::string> text(nodes.size());  // how node id is referred to
-  const auto input_name = [&inputs](const Node& n) -> const std::string& {
-    const auto index = static_cast<std::size_t>(n.variable_index());
-    if (index >= inputs.size() || inputs[index].empty()) {
-      throw std::invalid_argument("emit_function_body: variable " + std::to_string(index) +
-                                  " has no input name");
-    }
-    return inputs[index];
-  };
-
-  // -(a - b) is printed as b - a (one operation, not dependent on a - b); a difference used
-  // only by its negation is then not printed at all.
+// Sub nodes printed inside their negation: -(a - b) is printed as b - a (one operation, not
+// dependent on a - b); a difference used only by its negation is then not printed at all.
+std::vector<bool> folded_differences(std::span<const Node> nodes, const std::vector<bool>& live,
+                                     std::span<const Expr> outputs) {
   std::vector<std::uint32_t> uses(nodes.size(), 0);
   for (NodeId id = 0; id < nodes.size(); ++id) {
     if (!live[id]) continue;
@@ -295,123 +289,312 @@ std::string emit_function_body(const Graph& graph, std::span<const Expr> outputs
   for (const Expr e : outputs) {
     if (!e.is_constant()) ++uses[e.id()];
   }
-  std::vector<bool> folded(nodes.size(), false);  // Sub nodes printed inside their negation
+  std::vector<bool> folded(nodes.size(), false);
   for (NodeId id = 0; id < nodes.size(); ++id) {
     const Node& n = nodes[id];
     if (live[id] && n.op == Op::kNeg && nodes[n.a].op == Op::kSub && uses[n.a] == 1) {
       folded[n.a] = true;
     }
   }
+  return folded;
+}
 
-  EmitStats counts;
-  std::string out;
-  out.reserve(40 * static_cast<std::size_t>(std::count(live.begin(), live.end(), true)) +
-              32 * outputs.size());
-  const bool scheduled = options.order == EmitOrder::kDepthFirst;
-  for (NodeId id = 0; id < nodes.size(); ++id) {
-    if (!live[id]) continue;
-    const Node& n = nodes[id];
-    if (n.op == Op::kConstant) text[id] = constant_operand(n.value);
-    if (n.op != Op::kVariable) continue;
-    if (!scheduled) {
-      text[id] = input_name(n);
-      continue;
-    }
-    // Every input is read into a local before the first output is written, so outputs may
-    // alias inputs and the compiler need not reload inputs after each store.
-    text[id] = "i_" + input_identifier(input_name(n));
-    out += options.indent;
-    out += "const ";
-    out += options.scalar;
-    out += ' ';
-    out += text[id];
-    out += " = ";
-    out += input_name(n);
-    out += ";\n";
+// Builds the lines of the body; see the header for the order and the naming.
+class Lister {
+ public:
+  Lister(const Graph& graph, std::span<const Expr> outputs,
+         std::span<const std::string> output_lvalues, const InputNames& inputs,
+         const EmitOptions& options)
+      : nodes_(graph.nodes()),
+        outputs_(outputs),
+        lvalues_(output_lvalues),
+        inputs_(inputs),
+        options_(options),
+        live_(graph.reachable(outputs)),  // also checks graph membership
+        scheduled_(options.order == EmitOrder::kDepthFirst) {
+    listing_.names.resize(nodes_.size());
+    named_.assign(nodes_.size(), false);
   }
-  // Which outputs take node id's value, to store them as soon as it is computed (kDepthFirst).
-  std::vector<std::vector<std::size_t>> stored_at(scheduled ? nodes.size() : 0);
-  if (scheduled) {
-    for (std::size_t k = 0; k < outputs.size(); ++k) {
-      if (!outputs[k].is_constant() && nodes[outputs[k].id()].op != Op::kVariable) {
-        stored_at[outputs[k].id()].push_back(k);
-      }
-    }
-  }
-  std::vector<bool> stored(outputs.size(), false);
-  const std::vector<NodeId> order = emission_order(nodes, live, outputs, scheduled);
-  std::size_t next_temporary = 0;
-  for (const NodeId id : order) {
-    if (folded[id]) continue;
-    const Node& n = nodes[id];
-    if (n.op == Op::kConstant || n.op == Op::kVariable) continue;
 
-    std::string name;
-    if ((n.op == Op::kSin || n.op == Op::kCos) && nodes[n.a].op == Op::kVariable) {
-      name = n.op == Op::kSin ? "s_" : "c_";
-      name += input_identifier(input_name(nodes[n.a]));
-    } else {
-      name = "t";
-      name += std::to_string(next_temporary++);
-    }
-    out += options.indent;
-    out += "const ";
-    out += options.scalar;
-    out += ' ';
-    out += name;
-    out += " = ";
-    Op printed = n.op;
-    if (arity(n.op) == 2) {
-      out += text[n.a];
-      out += binary_symbol(n.op);
-      out += text[n.b];
-    } else if (n.op == Op::kNeg && nodes[n.a].op == Op::kSub) {
-      const Node& difference = nodes[n.a];
-      out += text[difference.b];
-      out += binary_symbol(Op::kSub);
-      out += text[difference.a];
-      printed = Op::kSub;
-    } else if (n.op == Op::kNeg) {
-      out += '-';
-      out += text[n.a];
-    } else {
-      out += function_name(n.op);
-      out += '(';
-      out += text[n.a];
-      out += ')';
-    }
-    out += ";\n";
-    count(printed, counts);
-    text[id] = std::move(name);
-    if (scheduled) {
+  Listing run() {
+    listing_.lines.reserve(static_cast<std::size_t>(std::count(live_.begin(), live_.end(), true)) +
+                           outputs_.size());
+    name_leaves();
+    const std::vector<bool> folded = folded_differences(nodes_, live_, outputs_);
+    const std::vector<std::vector<std::size_t>> stored_at = early_stores();
+    std::vector<bool> stored(outputs_.size(), false);
+    for (const NodeId id : emission_order(nodes_, live_, outputs_, scheduled_)) {
+      const Op op = nodes_[id].op;
+      if (folded[id] || op == Op::kConstant || op == Op::kVariable) continue;
+      add_operation(id);
+      if (!scheduled_) continue;
       for (const std::size_t k : stored_at[id]) {
-        out += options.indent;
-        out += output_lvalues[k];
-        out += " = ";
-        out += text[id];
-        out += ";\n";
+        add_store(k);
         stored[k] = true;
       }
     }
+    for (std::size_t k = 0; k < outputs_.size(); ++k) {
+      if (!stored[k]) add_store(k);
+    }
+    return std::move(listing_);
   }
 
-  for (std::size_t k = 0; k < outputs.size(); ++k) {
-    if (stored[k]) continue;
-    out += options.indent;
-    out += output_lvalues[k];
-    out += " = ";
-    if (outputs[k].is_constant()) {
-      out += options.scalar;
-      out += '(';
-      out += double_literal(outputs[k].value());
-      out += ')';
-    } else {
-      out += text[outputs[k].id()];
+ private:
+  const std::string& input_name(const Node& n) const {
+    const auto index = static_cast<std::size_t>(n.variable_index());
+    if (index >= inputs_.size() || inputs_[index].empty()) {
+      throw std::invalid_argument("emit_function_body: variable " + std::to_string(index) +
+                                  " has no input name");
     }
-    out += ";\n";
+    return inputs_[index];
   }
-  if (stats) *stats = counts;
+
+  // Constants are printed in place; inputs too (kCreation) or read into locals first
+  // (kDepthFirst): then every input is read before the first output is written, so outputs
+  // may alias inputs and the compiler need not reload inputs after each store.
+  void name_leaves() {
+    for (NodeId id = 0; id < nodes_.size(); ++id) {
+      if (!live_[id]) continue;
+      const Node& n = nodes_[id];
+      std::string& name = listing_.names[id];
+      if (n.op == Op::kConstant) name = constant_operand(n.value);
+      if (n.op != Op::kVariable) continue;
+      if (!scheduled_) {
+        name = input_name(n);
+        continue;
+      }
+      name = "i_" + input_identifier(input_name(n));
+      add_line("const " + options_.scalar + ' ' + name + " = " + input_name(n) + ';', id, {},
+               false);
+    }
+  }
+
+  // Which outputs take node id's value, to store them as soon as it is computed (kDepthFirst).
+  std::vector<std::vector<std::size_t>> early_stores() const {
+    std::vector<std::vector<std::size_t>> stored_at(scheduled_ ? nodes_.size() : 0);
+    if (!scheduled_) return stored_at;
+    for (std::size_t k = 0; k < outputs_.size(); ++k) {
+      if (!outputs_[k].is_constant() && nodes_[outputs_[k].id()].op != Op::kVariable) {
+        stored_at[outputs_[k].id()].push_back(k);
+      }
+    }
+    return stored_at;
+  }
+
+  void add_line(std::string text, NodeId defines, std::array<NodeId, 2> reads, bool operation) {
+    Line line{std::move(text), defines, {kNoNode, kNoNode}, operation};
+    for (std::size_t i = 0; i < reads.size(); ++i) {
+      if (reads[i] != kNoNode && named_[reads[i]]) line.uses[i] = reads[i];
+    }
+    if (defines != kNoNode) named_[defines] = true;
+    listing_.lines.push_back(std::move(line));
+  }
+
+  void add_operation(NodeId id) {
+    const Node& n = nodes_[id];
+    const std::vector<std::string>& names = listing_.names;
+    std::string name;
+    if ((n.op == Op::kSin || n.op == Op::kCos) && nodes_[n.a].op == Op::kVariable) {
+      name = n.op == Op::kSin ? "s_" : "c_";
+      name += input_identifier(input_name(nodes_[n.a]));
+    } else {
+      name = "t";
+      name += std::to_string(next_temporary_++);
+    }
+    std::string text = "const " + options_.scalar + ' ' + name + " = ";
+    Op printed = n.op;
+    std::array<NodeId, 2> reads{n.a, kNoNode};
+    if (arity(n.op) == 2) {
+      text.append(names[n.a]).append(binary_symbol(n.op)).append(names[n.b]);
+      reads[1] = n.b;
+    } else if (n.op == Op::kNeg && nodes_[n.a].op == Op::kSub) {
+      const Node& difference = nodes_[n.a];
+      text.append(names[difference.b]).append(binary_symbol(Op::kSub)).append(names[difference.a]);
+      reads = {difference.b, difference.a};
+      printed = Op::kSub;
+    } else if (n.op == Op::kNeg) {
+      text.append("-").append(names[n.a]);
+    } else {
+      text.append(function_name(n.op)).append("(").append(names[n.a]).append(")");
+    }
+    text += ';';
+    count(printed, listing_.counts);
+    listing_.names[id] = std::move(name);
+    add_line(std::move(text), id, reads, true);
+  }
+
+  void add_store(std::size_t k) {
+    const Expr e = outputs_[k];
+    std::string text = lvalues_[k] + " = ";
+    if (e.is_constant()) {
+      text.append(options_.scalar).append("(").append(double_literal(e.value())).append(")");
+    } else {
+      text += listing_.names[e.id()];
+    }
+    text += ';';
+    add_line(std::move(text), kNoNode, {e.is_constant() ? kNoNode : e.id(), kNoNode}, false);
+  }
+
+  std::span<const Node> nodes_;
+  std::span<const Expr> outputs_;
+  std::span<const std::string> lvalues_;
+  const InputNames& inputs_;
+  const EmitOptions& options_;
+  std::vector<bool> live_;
+  bool scheduled_;
+  std::vector<bool> named_;  // has a `const T` line already
+  std::size_t next_temporary_ = 0;
+  Listing listing_;
+};
+
+void append_line(std::string& out, const std::string& indent, std::string_view text) {
+  out.append(indent).append(text).append("\n");
+}
+
+std::string join(const Listing& listing, const EmitOptions& options) {
+  std::string out;
+  std::size_t size = 0;
+  for (const Line& line : listing.lines) size += options.indent.size() + line.text.size() + 1;
+  out.reserve(size);
+  for (const Line& line : listing.lines) append_line(out, options.indent, line.text);
   return out;
+}
+
+// Index of the first line of each piece: about equal operation counts, at most `limit` each.
+// A cut goes before an operation line, so that outputs stay with the line that computes them.
+std::vector<std::size_t> piece_starts(const std::vector<Line>& lines, std::size_t operations,
+                                      std::size_t limit) {
+  const std::size_t pieces = (operations + limit - 1) / limit;
+  const std::size_t per_piece = (operations + pieces - 1) / pieces;
+  std::vector<std::size_t> starts{0};
+  std::size_t in_piece = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (!lines[i].operation) continue;
+    if (in_piece == per_piece) {
+      starts.push_back(i);
+      in_piece = 0;
+    }
+    ++in_piece;
+  }
+  return starts;
+}
+
+// Prints the pieces of a split body with their scratch stores and loads (emit.hpp, Splitting).
+class Splitter {
+ public:
+  Splitter(const Listing& listing, std::size_t node_count, const EmitOptions& options)
+      : listing_(listing),
+        options_(options),
+        piece_of_(node_count, 0),
+        last_piece_(node_count, 0),
+        slot_(node_count, 0),
+        loaded_in_(node_count, kNone) {}
+
+  EmittedBody run(const std::vector<std::size_t>& starts) {
+    find_ranges(starts);
+    EmittedBody body;
+    std::vector<std::vector<NodeId>> released(starts.size());  // slots free after piece p
+    for (std::uint32_t p = 0; p < starts.size(); ++p) {
+      if (p > 0) {
+        for (const NodeId v : released[p - 1]) free_slots_.insert(slot_[v]);
+      }
+      const std::size_t end = p + 1 < starts.size() ? starts[p + 1] : listing_.lines.size();
+      std::string out;
+      for (std::size_t i = starts[p]; i < end; ++i) print(listing_.lines[i], p, out, released);
+      body.pieces.push_back(std::move(out));
+    }
+    body.scratch_size = std::max<std::size_t>(scratch_size_, 1);
+    return body;
+  }
+
+ private:
+  static constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+
+  // The piece each named node is computed in and the last piece that reads it.
+  void find_ranges(const std::vector<std::size_t>& starts) {
+    std::uint32_t p = 0;
+    for (std::size_t i = 0; i < listing_.lines.size(); ++i) {
+      while (p + 1 < starts.size() && starts[p + 1] == i) ++p;
+      const Line& line = listing_.lines[i];
+      for (const NodeId u : line.uses) {
+        if (u != kNoNode) last_piece_[u] = p;
+      }
+      if (line.defines != kNoNode) piece_of_[line.defines] = last_piece_[line.defines] = p;
+    }
+  }
+
+  void print(const Line& line, std::uint32_t p, std::string& out,
+             std::vector<std::vector<NodeId>>& released) {
+    for (const NodeId u : line.uses) {
+      if (u == kNoNode || piece_of_[u] == p || loaded_in_[u] == p) continue;
+      loaded_in_[u] = p;
+      append_line(out, options_.indent,
+                  "const " + options_.scalar + ' ' + listing_.names[u] + " = w[" +
+                      std::to_string(slot_[u]) + "];");
+    }
+    append_line(out, options_.indent, line.text);
+    const NodeId v = line.defines;
+    if (v == kNoNode || last_piece_[v] == p) return;
+    slot_[v] = take_slot();
+    released[last_piece_[v]].push_back(v);
+    append_line(out, options_.indent,
+                "w[" + std::to_string(slot_[v]) + "] = " + listing_.names[v] + ";");
+  }
+
+  std::size_t take_slot() {
+    if (free_slots_.empty()) return scratch_size_++;
+    const std::size_t slot = *free_slots_.begin();
+    free_slots_.erase(free_slots_.begin());
+    return slot;
+  }
+
+  const Listing& listing_;
+  const EmitOptions& options_;
+  std::vector<std::uint32_t> piece_of_;
+  std::vector<std::uint32_t> last_piece_;
+  std::vector<std::size_t> slot_;
+  std::vector<std::uint32_t> loaded_in_;  // the last piece that loaded the node from w
+  std::set<std::size_t> free_slots_;
+  std::size_t scratch_size_ = 0;
+};
+
+}  // namespace
+
+std::string double_literal(double value) {
+  if (!std::isfinite(value)) {
+    throw std::invalid_argument("rdyn::sym::double_literal: not a finite number");
+  }
+  std::array<char, 64> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  std::string text(buffer.data(), result.ptr);
+  if (text.find_first_of(".e") == std::string::npos) text += ".0";
+  return text;
+}
+
+EmittedBody emit_function_pieces(const Graph& graph, std::span<const Expr> outputs,
+                                 std::span<const std::string> output_lvalues,
+                                 const InputNames& inputs, EmitStats* stats,
+                                 const EmitOptions& options) {
+  check_arguments(outputs, output_lvalues, inputs, options);
+  const Listing listing = Lister(graph, outputs, output_lvalues, inputs, options).run();
+  if (stats) *stats = listing.counts;
+  const std::size_t limit = options.max_piece_operations;
+  if (limit == 0 || listing.counts.operations <= limit) {
+    return EmittedBody{{join(listing, options)}, 0};
+  }
+  const std::vector<std::size_t> starts =
+      piece_starts(listing.lines, listing.counts.operations, limit);
+  return Splitter(listing, graph.nodes().size(), options).run(starts);
+}
+
+std::string emit_function_body(const Graph& graph, std::span<const Expr> outputs,
+                               std::span<const std::string> output_lvalues,
+                               const InputNames& inputs, EmitStats* stats,
+                               const EmitOptions& options) {
+  EmitOptions unsplit = options;
+  unsplit.max_piece_operations = 0;
+  return emit_function_pieces(graph, outputs, output_lvalues, inputs, stats, unsplit)
+      .pieces.front();
 }
 
 }  // namespace rdyn::sym

@@ -29,11 +29,25 @@
 // `using std::sin;` etc. at the top of the function. The same graph and arguments always give
 // the same bytes.
 //
+// Splitting (EmitOptions::max_piece_operations, used by emit_function_pieces): g++ -O2 needs
+// memory and time superlinear in the size of one function (a 48-DoF Coriolis matrix, 433 574
+// operations in one block, exhausts 10 GB), so a body of more than max_piece_operations
+// operations is cut, between statements, into pieces of at most that many operations, printed
+// in the same order and with the same temporaries. A value that one piece computes and a later
+// one reads goes through a scratch array `w` that the caller passes to every piece: the piece
+// that computes it stores `w[k] = t7;` right after computing it, each later piece that reads it
+// loads `const T t7 = w[k];` just before its first use there, so what is live in a register
+// never crosses a piece boundary. Slots are reused once the last piece reading them is done
+// (lowest free slot first), so the scratch array holds only what is live across a boundary.
+// Inputs are read into their i_ locals in the first piece only, so outputs may still alias
+// inputs. Bodies at or below the limit are exactly what emit_function_body prints. urdf2dyn's
+// limit is rdyn::kMaxPieceOperations (generator.hpp; why that value: codegen/README.md).
+//
 // The names come from the code generator, never from a model file, and are still checked:
 // inputs must look like `q[0]` (lower-case words joined by single underscores, then an index),
 // output lvalues like `M[3]`, `tau[0]` or `M(1, 2)` (an identifier that cannot clash with the
-// temporaries or the input locals: not t<digits>, s_..., c_..., i_...; then an index).
-// Anything else throws std::invalid_argument.
+// temporaries, the input locals or the scratch array: not t<digits>, s_..., c_..., i_..., w;
+// then an index). Anything else throws std::invalid_argument.
 #pragma once
 
 #include <cstddef>
@@ -76,15 +90,35 @@ struct EmitOptions {
   std::string indent = "  ";  // put before every line; spaces and tabs only
   std::string scalar = "T";   // the scalar type's name in the emitted code
   EmitOrder order = EmitOrder::kCreation;
+  // emit_function_pieces only: a body of more than this many operations is split into pieces
+  // of at most this many (see the top of this file); 0 never splits.
+  std::size_t max_piece_operations = 0;
+};
+
+// A function body, possibly split: pieces[i] is the body of the i-th helper, to be called in
+// order with the function's own parameters followed by `T* w`, a scratch array of
+// scratch_size elements owned by the caller. One piece (scratch_size 0) means not split: the
+// body is the function's own, as emit_function_body prints it.
+struct EmittedBody {
+  std::vector<std::string> pieces;
+  std::size_t scratch_size = 0;
 };
 
 // Emits `output_lvalues[k] = <outputs[k]>;` for every k, preceded by the temporaries it needs.
 // outputs and output_lvalues must have the same size; every Expr is a constant or belongs to
-// `graph`. If `stats` is given it is overwritten with the counts of this body.
+// `graph`. If `stats` is given it is overwritten with the counts of this body. Never splits
+// (options.max_piece_operations is ignored).
 std::string emit_function_body(const Graph& graph, std::span<const Expr> outputs,
                                std::span<const std::string> output_lvalues,
                                const InputNames& inputs, EmitStats* stats = nullptr,
                                const EmitOptions& options = {});
+
+// emit_function_body with splitting (options.max_piece_operations); stats counts the whole
+// function's operations, not the scratch loads and stores.
+EmittedBody emit_function_pieces(const Graph& graph, std::span<const Expr> outputs,
+                                 std::span<const std::string> output_lvalues,
+                                 const InputNames& inputs, EmitStats* stats = nullptr,
+                                 const EmitOptions& options = {});
 
 // The literal for a finite double: shortest round-trip text, always floating ("1.0", "0.1",
 // "1e-300", "-0.0"); not parenthesised. Throws std::invalid_argument for NaN and infinities.
