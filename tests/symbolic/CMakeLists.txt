@@ -1,2 +1,2 @@
 find_package(Ceres REQUIRED)  # ceres::Jet, to instantiate emitted code with a non-double scalar
-fopid_add_gtest(test_symbolic SOURCES test_symbolic.cpp test_rebuild.cpp LIBS rdyn Ceres::ceres)
+fopid_add_gtest(test_symbolic SOURCES test_symbolic.cpp LIBS rdyn Ceres::ceres)

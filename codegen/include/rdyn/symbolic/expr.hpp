@@ -45,10 +45,8 @@
 #include <Eigen/Core>
 #include <bit>
 #include <cstdint>
-#include <functional>
 #include <iosfwd>
 #include <limits>
-#include <optional>
 #include <span>
 #include <type_traits>
 #include <unordered_map>
@@ -273,15 +271,6 @@ class Graph {
   std::vector<Slot> table_;  // hash set of node ids: open addressing, linear probing
   std::unordered_map<NodeId, DerivativeCache> derivatives_;  // by variable node id
 };
-
-// Rebuilds `outputs` (expressions of `from`) in the graph `to`, node by node in id order through
-// the simplifying operations, except that a node for which replace(id, node) returns an Expr of
-// `to` becomes that Expr; a variable that is not replaced becomes the variable of the same
-// index in `to`. Returns the rebuilt outputs (constants unchanged). What it is for: code that
-// takes sin q_i and cos q_i as inputs of their own (the generator replaces each sin/cos of a
-// joint variable with a new variable). `from` and `to` must be different graphs.
-std::vector<Expr> rebuild(const Graph& from, std::span<const Expr> outputs, Graph& to,
-                          const std::function<std::optional<Expr>(NodeId, const Node&)>& replace);
 
 }  // namespace rdyn::sym
 
