@@ -8,7 +8,7 @@
 //   3. v = q̈_d + kp e_m + ki I^λ e_m + kd D^μ e_m, τ_cmd = M̂(q_m) v + Ĉ q̇_m + Ĝ + F̂ (model);
 //   4. τ = clamp(τ_cmd, ±limit); τ_d = disturbances at t_k;
 //   5. plant: h/h_p RK4 steps of M q̈ = τ + τ_d − C q̇ − G − F (plant model), τ and τ_d held
-//      (zero-order hold); q̈ from a Cholesky solve (Eigen LLT, fixed-max-size), never M⁻¹.
+//      (zero-order hold); q̈ from an LDLᵀ solve (6×6 written out; Eigen LLT otherwise), never M⁻¹.
 //   Armature (reflected rotor inertia, scenario key) is added to the diagonal of M in both.
 //   The plant's friction uses tanh(q̇ / velocity_scale) for sign(q̇) so the right-hand side is
 //   smooth and RK4 keeps its order.
