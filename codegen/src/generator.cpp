@@ -250,6 +250,15 @@ std::string parameter_list(const FunctionSpec& spec, bool outputs_maybe_unused) 
   return out;
 }
 
+// The public function's doc comment and opening line, `template <class T>\nvoid NAME(...) {`.
+std::string public_head(const FunctionSpec& spec) {
+  std::ostringstream out;
+  std::istringstream doc(spec.doc);
+  for (std::string line; std::getline(doc, line);) out << "// " << line << "\n";
+  out << "template <class T>\nvoid " << spec.name << "(" << parameter_list(spec, false) << ") {\n";
+  return out.str();
+}
+
 // The arguments the public function passes on to its pieces: its own parameters, then w.
 std::string piece_arguments(const FunctionSpec& spec) {
   std::string out;
@@ -276,10 +285,8 @@ std::string split_function(const FunctionSpec& spec, const sym::EmittedBody& bod
         << body.pieces[p] << "}\n";
   }
   out << "\n}  // namespace detail\n\n";
-  std::istringstream doc(spec.doc);
-  for (std::string line; std::getline(doc, line);) out << "// " << line << "\n";
-  out << "template <class T>\nvoid " << spec.name << "(" << parameter_list(spec, false) << ") {\n"
-      << "  T w[" << body.scratch_size << "];  // values passed from one piece to a later one\n";
+  out << public_head(spec) << "  T w[" << body.scratch_size
+      << "];  // values passed from one piece to a later one\n";
   for (std::size_t p = 0; p < body.pieces.size(); ++p) {
     out << "  detail::" << spec.name << "_part" << p << "(" << piece_arguments(spec) << ");\n";
   }
@@ -331,10 +338,7 @@ std::string emit_function(const FunctionSpec& spec, const Model<double>& model,
   }
 
   std::ostringstream out;
-  std::istringstream doc(spec.doc);
-  for (std::string line; std::getline(doc, line);) out << "// " << line << "\n";
-  out << "template <class T>\nvoid " << spec.name << "(" << parameter_list(spec, false) << ") {\n"
-      << "  using std::cos;\n  using std::sin;\n"
+  out << public_head(spec) << "  using std::cos;\n  using std::sin;\n"
       << body.pieces.front() << "}\n";
   return out.str();
 }
