@@ -12,7 +12,6 @@
 
 #include "fopid/json.hpp"
 #include "fopid/tuner/parallel.hpp"
-#include "rdyn/io.hpp"
 #include "study.hpp"
 
 namespace fopid::paper {
@@ -61,19 +60,11 @@ Variant make_variant(const Variant& base, const YAML::Node& base_yaml, const std
 
 // The scenario file as given: its text (what the variants are derived from) and the scenario
 // parsed from that same text, so the two cannot differ even if the file changes meanwhile.
-// Errors are load_scenario's: a ScenarioError naming the file.
 Variant read_base(const std::filesystem::path& path) {
   Variant base;
   base.key = "base";
   base.description = "the scenario as given";
-  try {
-    base.yaml = rdyn::read_file(path);
-  } catch (const std::exception& e) {
-    throw ScenarioError(e.what());
-  }
-  const std::filesystem::path dir = path.parent_path().empty() ? "." : path.parent_path();
-  base.scenario = parse_scenario(base.yaml, path.string(), dir);
-  base.scenario.source = path;
+  base.scenario = load_scenario(path, {}, &base.yaml);
   return base;
 }
 

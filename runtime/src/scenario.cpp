@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "rdyn/io.hpp"
 #include "rdyn/urdf_chain.hpp"
@@ -499,17 +500,19 @@ Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
   return sc;
 }
 
-Scenario load_scenario(const std::filesystem::path& path, const LoadOptions& options) {
-  std::string text;
+Scenario load_scenario(const std::filesystem::path& path, const LoadOptions& options,
+                       std::string* text) {
+  std::string yaml;
   try {
-    text = rdyn::read_file(path);
+    yaml = rdyn::read_file(path);
   } catch (const std::exception& e) {
     throw ScenarioError(e.what());
   }
   Scenario sc = parse_scenario(
-      text, path.string(),
+      yaml, path.string(),
       path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path(), options);
   sc.source = path;
+  if (text != nullptr) *text = std::move(yaml);
   return sc;
 }
 

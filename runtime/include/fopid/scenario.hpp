@@ -82,7 +82,10 @@ struct LoadOptions {
                                      // repository's models/ (next to scenarios/)
 };
 
-Scenario load_scenario(const std::filesystem::path& path, const LoadOptions& options = {});
+// `text`, if given, receives the file's text as read: the exact YAML the scenario was parsed
+// from (for callers that derive variants from it).
+Scenario load_scenario(const std::filesystem::path& path, const LoadOptions& options = {},
+                       std::string* text = nullptr);
 // From YAML text; relative model paths are resolved against `base_dir`.
 Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
                         const std::filesystem::path& base_dir, const LoadOptions& options = {});
