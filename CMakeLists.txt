@@ -2,7 +2,10 @@ cmake_minimum_required(VERSION 3.22)
 project(fopid_ctc VERSION 0.1.0 LANGUAGES CXX)
 
 # Closed-form robot dynamics (urdf2dyn) and fractional-order computed-torque control (fopid).
-# Layout and dependency direction: codegen -> generated -> runtime -> tuner. See README.md.
+# Layout and dependency direction: codegen -> core -> app -> tuner -> paper. See README.md.
+# `cmake --install` gives the headers, the libraries (fopid::rdyn, fopid::codegen, fopid::core,
+# fopid::app, fopid::tuner), urdf2dyn, fopid, RobotDynamics.cmake and the package config
+# (find_package(fopid)); docs/api.md.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -13,9 +16,13 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# The static libraries also go into the Python module (a shared object).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 
 option(FOPID_BUILD_TESTS "Build the test suite" ON)
 option(FOPID_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(FOPID_BUILD_TUNER "Build the tuner and the study (pagmo, Ceres); OFF leaves codegen, the core and the application layer" ON)
 option(FOPID_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test.sh --sanitize)" OFF)
 option(FOPID_TSAN "Build everything with ThreadSanitizer (scripts/test.sh --tsan)" OFF)
 option(FOPID_FUZZ "Build the libFuzzer harnesses of fuzz/ under ASan + UBSan; clang only (scripts/fuzz.sh)" OFF)
@@ -62,6 +69,21 @@ if(FOPID_FUZZ)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
+# A library of the installed package: namespaced alias fopid::<export_name>, its include/ folder
+# as the public include path (build and install), C++20 for users, the project's warnings, and
+# its headers installed.
+function(fopid_public_library target export_name)
+  add_library(fopid::${export_name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  fopid_project_warnings(${target})
+  install(TARGETS ${target} EXPORT fopidTargets)
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -71,9 +93,13 @@ include(RobotDynamics)
 
 add_subdirectory(codegen)
 add_subdirectory(generated)
-add_subdirectory(runtime)
-add_subdirectory(tuner)
-add_subdirectory(paper)
+add_subdirectory(core)
+add_subdirectory(app)
+if(FOPID_BUILD_TUNER)
+  add_subdirectory(tuner)
+  add_subdirectory(paper)
+endif()
+add_subdirectory(cmake)
 
 if(FOPID_BUILD_TESTS)
   enable_testing()

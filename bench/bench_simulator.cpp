@@ -14,6 +14,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "fopid/scenario_yaml.hpp"
 #include "fopid/simulator.hpp"
 #include "rdyn/urdf_chain.hpp"
 

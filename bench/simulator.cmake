@@ -5,7 +5,7 @@ find_package(orocos_kdl REQUIRED)
 find_library(KDL_PARSER_LIBRARY_SIM_BENCH kdl_parser REQUIRED)
 find_package(tinyxml2 REQUIRED)
 add_executable(bench_simulator ${CMAKE_CURRENT_LIST_DIR}/bench_simulator.cpp)
-target_link_libraries(bench_simulator PRIVATE fopid_simulator benchmark::benchmark
+target_link_libraries(bench_simulator PRIVATE fopid_app benchmark::benchmark
                       ${KDL_PARSER_LIBRARY_SIM_BENCH} ${orocos_kdl_LIBRARIES}
                       urdfdom::urdfdom_model tinyxml2::tinyxml2)
 target_include_directories(bench_simulator PRIVATE ${orocos_kdl_INCLUDE_DIRS})

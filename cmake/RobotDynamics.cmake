@@ -10,7 +10,8 @@
 #
 # NAME defaults to the URDF's file stem made into an identifier. MAX_PIECE_OPS is urdf2dyn's
 # --max-piece-ops (functions above it are cut into pieces; tests use a low value to exercise
-# that on small models). URDF2DYN defaults to this project's urdf2dyn target.
+# that on small models). URDF2DYN defaults to this project's urdf2dyn target in its own build,
+# and to the installed one (fopid::urdf2dyn) after find_package(fopid).
 function(add_robot_dynamics target)
   cmake_parse_arguments(ARG "" "URDF;NAME;ROOT;TIP;GRAVITY;MAX_PIECE_OPS;URDF2DYN" "" ${ARGN})
   if(NOT ARG_URDF)
@@ -22,7 +23,14 @@ function(add_robot_dynamics target)
     string(MAKE_C_IDENTIFIER "${ARG_NAME}" ARG_NAME)
   endif()
   if(NOT ARG_URDF2DYN)
-    set(ARG_URDF2DYN urdf2dyn)
+    if(TARGET urdf2dyn)
+      set(ARG_URDF2DYN urdf2dyn)
+    elseif(TARGET fopid::urdf2dyn)
+      set(ARG_URDF2DYN fopid::urdf2dyn)
+    else()
+      message(FATAL_ERROR "add_robot_dynamics(${target}): no urdf2dyn (build it in this project, "
+                          "find_package(fopid), or give URDF2DYN)")
+    endif()
   endif()
   set(options --name ${ARG_NAME})
   if(ARG_ROOT)

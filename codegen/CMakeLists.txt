@@ -8,18 +8,18 @@ add_library(rdyn
   src/mass_check.cpp
   src/io.cpp
 )
-target_include_directories(rdyn PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+fopid_public_library(rdyn rdyn)
 target_link_libraries(rdyn PUBLIC Eigen3::Eigen PRIVATE urdfdom::urdfdom_model OpenSSL::Crypto)
-fopid_project_warnings(rdyn)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/symbolic.cmake OPTIONAL)
 
 # The generator (symbolic algorithms + emitter) is its own library so that the runtime does not
 # pay for compiling it.
 add_library(rdyn_codegen src/generator.cpp)
+fopid_public_library(rdyn_codegen codegen)
 target_link_libraries(rdyn_codegen PUBLIC rdyn)
-fopid_project_warnings(rdyn_codegen)
 
 add_executable(urdf2dyn tools/urdf2dyn.cpp)
 target_link_libraries(urdf2dyn PRIVATE rdyn_codegen CLI11::CLI11)
 fopid_project_warnings(urdf2dyn)
+install(TARGETS urdf2dyn EXPORT fopidTargets)

@@ -4,7 +4,7 @@
 # compiled into a normal library by tests/fuzz_regression/ to replay the corpora without a fuzzer.
 add_library(fopid_fuzz_harnesses STATIC urdf_codegen.cpp scenario_yaml.cpp simulate_gains.cpp)
 target_include_directories(fopid_fuzz_harnesses PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(fopid_fuzz_harnesses PUBLIC rdyn_codegen fopid_simulator)
+target_link_libraries(fopid_fuzz_harnesses PUBLIC rdyn_codegen fopid_app)
 target_compile_definitions(fopid_fuzz_harnesses PRIVATE FOPID_FUZZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fopid_project_warnings(fopid_fuzz_harnesses)
 

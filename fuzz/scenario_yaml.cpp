@@ -9,7 +9,7 @@
 #include <iostream>
 #include <string>
 
-#include "fopid/scenario.hpp"
+#include "fopid/scenario_yaml.hpp"
 #include "harnesses.hpp"
 
 #ifndef FOPID_FUZZ_SOURCE_DIR

@@ -20,7 +20,7 @@
 #include <optional>
 #include <string>
 
-#include "fopid/scenario.hpp"
+#include "fopid/scenario_yaml.hpp"
 #include "fopid/simulator.hpp"
 #include "harnesses.hpp"
 

@@ -11,8 +11,7 @@ add_library(fopid_paper
   src/report.cpp
   src/command.cpp)
 target_include_directories(fopid_paper PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fopid_paper PUBLIC fopid_tuner
-                      PRIVATE Ceres::ceres CLI11::CLI11 yaml-cpp rdyn)
+target_link_libraries(fopid_paper PUBLIC fopid_tuner PRIVATE Ceres::ceres CLI11::CLI11 yaml-cpp)
 target_compile_definitions(fopid_paper PRIVATE FOPID_VERSION="${PROJECT_VERSION}")
 fopid_project_warnings(fopid_paper)
 
@@ -20,6 +19,9 @@ fopid_project_warnings(fopid_paper)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/plot_paper.py
                ${PROJECT_BINARY_DIR}/share/fopid/plot_paper.py COPYONLY)
 
+install(FILES ${CMAKE_CURRENT_SOURCE_DIR}/plot_paper.py DESTINATION ${CMAKE_INSTALL_DATADIR}/fopid)
+
 add_executable(fopid ${CMAKE_CURRENT_SOURCE_DIR}/tools/fopid_main.cpp)
 target_link_libraries(fopid PRIVATE fopid_paper)
 fopid_project_warnings(fopid)
+install(TARGETS fopid)

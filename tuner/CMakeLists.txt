@@ -11,7 +11,5 @@ add_library(fopid_tuner
   src/global.cpp
   src/refine.cpp
   src/tune.cpp)
-target_include_directories(fopid_tuner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fopid_tuner PUBLIC fopid_simulator Pagmo::pagmo
-                      PRIVATE Ceres::ceres CLI11::CLI11 rdyn)
-fopid_project_warnings(fopid_tuner)
+fopid_public_library(fopid_tuner tuner)
+target_link_libraries(fopid_tuner PUBLIC fopid_app Pagmo::pagmo PRIVATE Ceres::ceres CLI11::CLI11)

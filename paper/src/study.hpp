@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "fopid/paper/paper.hpp"
-#include "fopid/scenario.hpp"
+#include "fopid/scenario_yaml.hpp"
 #include "fopid/simulator.hpp"
 #include "fopid/tuner/tune.hpp"
 

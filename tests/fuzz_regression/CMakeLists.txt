@@ -7,10 +7,10 @@ add_library(fopid_fuzz_replay STATIC
   ${PROJECT_SOURCE_DIR}/fuzz/scenario_yaml.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/simulate_gains.cpp)
 target_include_directories(fopid_fuzz_replay PUBLIC ${PROJECT_SOURCE_DIR}/fuzz)
-target_link_libraries(fopid_fuzz_replay PUBLIC rdyn_codegen fopid_simulator)
+target_link_libraries(fopid_fuzz_replay PUBLIC rdyn_codegen fopid_app)
 target_compile_definitions(fopid_fuzz_replay PRIVATE FOPID_FUZZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fopid_project_warnings(fopid_fuzz_replay)
 
 find_package(yaml-cpp REQUIRED)
 fopid_add_gtest(test_fuzz_regression SOURCES test_fuzz_regression.cpp test_fuzz_findings.cpp
-                LIBS fopid_fuzz_replay rdyn fopid_simulator)
+                LIBS fopid_fuzz_replay rdyn fopid_app)

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "fopid/scenario.hpp"
+#include "fopid/scenario_yaml.hpp"
 
 namespace {
 

@@ -1,2 +1,2 @@
 # Runtime component tests.
-fopid_add_gtest(test_fractional SOURCES test_fractional.cpp LIBS fopid_fractional)
+fopid_add_gtest(test_fractional SOURCES test_fractional.cpp LIBS fopid_core)

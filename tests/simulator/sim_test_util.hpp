@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "fopid/scenario.hpp"
+#include "fopid/scenario_yaml.hpp"
 
 namespace fopid::test {
 

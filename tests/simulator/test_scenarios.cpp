@@ -7,7 +7,7 @@
 #include <regex>
 
 #include "fopid/cli.hpp"
-#include "fopid/scenario.hpp"
+#include "fopid/scenario_yaml.hpp"
 #include "sim_test_util.hpp"
 
 namespace fs = std::filesystem;

@@ -8,11 +8,13 @@
 #include <fstream>
 #include <limits>
 #include <numbers>
+#include <sstream>
 #include <thread>
 
 #include "fopid/cli.hpp"
 #include "fopid/disturbance.hpp"
 #include "fopid/dynamics.hpp"
+#include "fopid/models.hpp"
 #include "fopid/simulator.hpp"
 #include "fopid/trajectory.hpp"
 #include "rdyn/io.hpp"
@@ -33,20 +35,29 @@ fs::path scratch(const std::string& name) {
 
 }  // namespace
 
-TEST(Registry, EveryModelIsCompiledInWithItsHash) {
-  int urdfs = 0;
-  for (const auto& entry : fs::directory_iterator(FOPID_MODELS_DIR)) {
-    if (entry.path().extension() != ".urdf") continue;
-    ++urdfs;
-    const std::string sha = rdyn::sha256_hex(rdyn::read_file(entry.path()));
+// FOPID_COMPILED_MODELS (a CMake list, passed as "a,b") names the models compiled in: each is
+// registered under its stem and the SHA-256 of its file, and nothing else is.
+TEST(Registry, TheConfiguredModelsAreCompiledInWithTheirHash) {
+  std::vector<std::string> stems;
+  std::stringstream list(FOPID_COMPILED_MODELS);
+  for (std::string stem; std::getline(list, stem, ',');) stems.push_back(stem);
+  ASSERT_FALSE(stems.empty());
+  for (const std::string& stem : stems) {
+    const fs::path urdf = fs::path(FOPID_MODELS_DIR) / (stem + ".urdf");
+    const std::string sha = rdyn::sha256_hex(rdyn::read_file(urdf));
     bool found = false;
     for (const CompiledModel& m : compiled_models()) {
-      found = found || (entry.path().stem() == m.stem && sha == m.sha256);
+      found = found || (stem == m.stem && sha == m.sha256);
     }
-    EXPECT_TRUE(found) << entry.path();
-    EXPECT_EQ(make_dynamics(entry.path())->info().implementation, "generated") << entry.path();
+    EXPECT_TRUE(found) << urdf;
+    EXPECT_EQ(make_dynamics(urdf)->info().implementation, "generated") << urdf;
   }
-  EXPECT_EQ(static_cast<int>(compiled_models().size()), urdfs);
+  EXPECT_EQ(compiled_models().size(), stems.size());
+  // A model of models/ that is not in the list takes the templated path.
+  const fs::path other = fs::path(FOPID_MODELS_DIR) / "arm_7dof.urdf";
+  if (std::find(stems.begin(), stems.end(), "arm_7dof") == stems.end()) {
+    EXPECT_EQ(make_dynamics(other)->info().implementation, "templated");
+  }
 }
 
 TEST(Registry, ChangedFileFallsBackToTemplatedWithANote) {

@@ -16,6 +16,7 @@
 #include <pagmo/problems/rastrigin.hpp>
 #include <pagmo/problems/rosenbrock.hpp>
 
+#include "fopid/scenario_yaml.hpp"
 #include "fopid/tuner/global.hpp"
 #include "fopid/tuner/gwo.hpp"
 #include "fopid/tuner/parallel.hpp"

@@ -1,5 +1,5 @@
-// Scenario YAML loading and validation (keys documented in scenarios/README.md).
-#include "fopid/scenario.hpp"
+// Scenario YAML loading (keys documented in scenarios/README.md).
+#include "fopid/scenario_yaml.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,10 +11,6 @@
 
 #include "rdyn/io.hpp"
 #include "rdyn/urdf_chain.hpp"
-
-#ifndef FOPID_MODELS_DIR_DEFAULT
-#define FOPID_MODELS_DIR_DEFAULT ""
-#endif
 
 namespace fopid {
 
@@ -135,8 +131,8 @@ std::filesystem::path resolve_model(const Reader& r, const YAML::Node& node,
     candidates.push_back(options.models_dir / name);
   } else {
     candidates.push_back(base_dir / ".." / "models" / name);
-    const std::filesystem::path built_in = FOPID_MODELS_DIR_DEFAULT;
-    if (!built_in.empty()) candidates.push_back(built_in / name);
+    const std::filesystem::path shipped = data_dir();
+    if (!shipped.empty()) candidates.push_back(shipped / "models" / name);
   }
   for (const auto& c : candidates) {
     if (std::filesystem::is_regular_file(c)) return c.lexically_normal();
@@ -342,26 +338,6 @@ void check_step_sizes(const Reader& r, const YAML::Node& root, const Scenario& s
 }
 
 }  // namespace
-
-void validate(const Scenario& sc) {
-  const auto fail = [&](const std::string& m) { throw ScenarioError(sc.name + ": " + m); };
-  if (!sc.model || !sc.plant) fail("no model");
-  const int n = sc.dof();
-  if (sc.plant->dof() != n || sc.reference.dof() != n) fail("model and plant sizes differ");
-  if (!(sc.control_period > 0.0) || !(sc.integration_step > 0.0) || !(sc.horizon > 0.0)) {
-    fail("step sizes and horizon must be > 0");
-  }
-  if (sc.initial_offset.size() != n || sc.initial_velocity.size() != n || sc.armature.size() != n ||
-      sc.effort_limit.size() != n) {
-    fail("vector sizes differ from the model's dof");
-  }
-  if (!(sc.effort_limit.array() > 0.0).all()) fail("limits.effort must be > 0");
-  if ((sc.armature.array() < 0.0).any()) fail("armature must be >= 0");
-  if (!(sc.divergence.error_bound > 0.0) || !std::isfinite(sc.divergence.penalty)) {
-    fail("divergence bound and penalty must be > 0 and finite");
-  }
-  if (sc.output_decimation < 1) fail("output.decimation must be >= 1");
-}
 
 Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
                         const std::filesystem::path& base_dir, const LoadOptions& options) {

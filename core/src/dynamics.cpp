@@ -1,17 +1,15 @@
-// RobotDynamics: shared friction, the templated implementation, mismatch and make_dynamics.
+// RobotDynamics: shared friction, the templated implementation and plant mismatch.
 #include "fopid/dynamics.hpp"
 
 #include <cmath>
 #include <limits>
-#include <ostream>
 #include <stdexcept>
 #include <utility>
 
 #include "rdyn/algorithm/crba.hpp"
 #include "rdyn/algorithm/rnea.hpp"
-#include "rdyn/io.hpp"
 #include "rdyn/model.hpp"
-#include "rdyn/urdf_chain.hpp"
+#include "rdyn/urdf_chain.hpp"  // rdyn::ModelError
 
 namespace fopid {
 
@@ -82,7 +80,8 @@ Eigen::Matrix3d point_inertia(const Eigen::Vector3d& r, double mass) {
 DynamicsPtr make_templated_dynamics(const rdyn::Chain& chain) {
   if (chain.dof() > kMaxDof) {
     throw rdyn::ModelError(chain.source + ": " + std::to_string(chain.dof()) +
-                           " joints; the simulator handles at most " + std::to_string(kMaxDof));
+                           " joints; the simulator handles at most " + std::to_string(kMaxDof) +
+                           " (FOPID_MAX_DOF; configure the library with -DFOPID_MAX_DOF=N)");
   }
   return std::make_shared<TemplatedDynamics>(chain);
 }
@@ -125,24 +124,6 @@ rdyn::Chain apply_mismatch(const rdyn::Chain& chain, const PlantMismatch& mismat
     body.com = com;
   }
   return out;
-}
-
-DynamicsPtr make_dynamics(const std::filesystem::path& urdf, const DynamicsOptions& options) {
-  const std::string bytes = rdyn::read_file(urdf);
-  const std::string stem = urdf.stem().string();
-  if (options.allow_generated) {
-    const std::string sha = rdyn::sha256_hex(bytes);
-    for (const CompiledModel& model : compiled_models()) {
-      if (stem == model.stem && sha == model.sha256) return model.make(urdf.string());
-    }
-  }
-  const rdyn::Chain chain = rdyn::parse_chain(bytes, urdf.string());
-  if (options.notes != nullptr && options.allow_generated) {
-    *options.notes << "note: " << urdf.string()
-                   << " is not one of the models compiled in (stem and SHA-256); using the "
-                      "templated algorithms. Generating it (add_robot_dynamics) is faster.\n";
-  }
-  return make_templated_dynamics(chain);
 }
 
 }  // namespace fopid

@@ -3,30 +3,31 @@
 //
 // What it is for
 //   `RobotDynamics` is an immutable interface (dof, names, limits, M and C q̇ + G in one call,
-//   friction, inverse dynamics). Two implementations:
-//     * GeneratedDynamics<Robot>: wraps a urdf2dyn header (straight-line closed form; fastest).
-//       Every URDF in the repository's models/ is generated and compiled in at build time
-//       (runtime/simulator.cmake) and registered under its file stem and SHA-256.
-//     * the templated `double` algorithms (rdyn::crba, rdyn::bias_torque) on an rdyn::Model
-//       loaded at run time (any URDF; make_templated_dynamics).
-//   make_dynamics(path) returns the compiled-in one when the file's stem and SHA-256 match a
-//   registered model, else the templated one (with a note that the generated path is faster).
+//   friction, inverse dynamics). The providers:
+//     * GeneratedDynamics<Robot>: wraps a urdf2dyn header (straight-line closed form; fastest),
+//       for a header generated at build time (add_robot_dynamics) and compiled in;
+//     * the templated `double` algorithms (rdyn::crba, rdyn::bias_torque) on an rdyn::Chain
+//       (any chain; make_templated_dynamics).
+//   The application layer's model registry (fopid/models.hpp, make_dynamics(path)) picks the
+//   compiled-in provider for a URDF file when one matches it, else the templated one.
 //
 // Usage
-//   std::shared_ptr<const fopid::RobotDynamics> robot = fopid::make_dynamics("models/x.urdf");
+//   #include "my_arm/my_arm.hpp"              // from add_robot_dynamics(... NAME my_arm)
+//   FOPID_DEFINE_GENERATED_ROBOT(MyArm, ::my_arm);
+//   fopid::DynamicsPtr robot = std::make_shared<fopid::GeneratedDynamics<MyArm>>("my_arm");
 //   fopid::JointVector q = ..., qd = ...;  fopid::JointMatrix M;  fopid::JointVector b;
 //   robot->mass_and_bias(q, qd, M, b);     // M(q), C(q, q̇) q̇ + G(q)
 //
-// Vectors and matrices are Eigen fixed-max-size types (at most kMaxDof joints): no heap use in
-// the hot path of the generated implementation. M is symmetric, so its storage order does not
-// matter. Objects are immutable after construction: share them freely between threads.
+// Size limit: vectors and matrices are Eigen fixed-max-size types of at most kMaxDof joints
+// (FOPID_MAX_DOF, 10 unless the library was configured with -DFOPID_MAX_DOF=N; the value is a
+// compile definition of the fopid::core target, so every user of the headers sees the same
+// one). No heap use in the hot path. A model with more joints is refused with a message naming
+// the limit. M is symmetric, so its storage order does not matter. Objects are immutable after
+// construction: share them freely between threads.
 #pragma once
 
 #include <Eigen/Core>
-#include <filesystem>
-#include <iosfwd>
 #include <memory>
-#include <span>
 #include <string>
 #include <vector>
 
@@ -34,8 +35,11 @@
 
 namespace fopid {
 
-// Most joints the simulator handles (fixed-max-size storage).
-inline constexpr int kMaxDof = 10;
+#ifndef FOPID_MAX_DOF
+#define FOPID_MAX_DOF 10
+#endif
+// Most joints the simulator handles (fixed-max-size storage; see "Size limit" above).
+inline constexpr int kMaxDof = FOPID_MAX_DOF;
 
 using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxDof, 1>;
 using JointMatrix =
@@ -158,26 +162,5 @@ struct PlantMismatch {
 // `chain` with the payload lumped into its last body and the link masses scaled. Throws
 // std::invalid_argument on a negative mass, a non-positive scale or a size mismatch.
 rdyn::Chain apply_mismatch(const rdyn::Chain& chain, const PlantMismatch& mismatch);
-
-// A model compiled in at build time (one per URDF in models/).
-struct CompiledModel {
-  const char* stem;    // file stem, e.g. "fanuc_m710ic70"
-  const char* sha256;  // lower-case hex SHA-256 of the URDF file it was generated from
-  DynamicsPtr (*make)(const std::string& source);
-};
-
-// Every compiled-in model (generated registry, sorted by stem).
-std::span<const CompiledModel> compiled_models();
-
-struct DynamicsOptions {
-  bool allow_generated = true;    // false forces the templated path
-  std::ostream* notes = nullptr;  // where the "generated path is faster" note goes; null =
-                                  // silent (the fopid command passes std::cerr)
-};
-
-// The compiled-in dynamics when the file's stem and SHA-256 match a registered model, else the
-// templated algorithms on the loaded chain. Throws rdyn::ModelError (bad URDF) or
-// std::runtime_error (unreadable file).
-DynamicsPtr make_dynamics(const std::filesystem::path& urdf, const DynamicsOptions& options = {});
 
 }  // namespace fopid

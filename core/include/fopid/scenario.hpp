@@ -1,21 +1,22 @@
 // A simulation scenario: robot model, reference, gains, operators, disturbances, noise, step
-// sizes, mismatch — everything a run needs, loaded from YAML (see scenarios/README.md for the
-// keys, their units and defaults; scenarios/paper.yaml for the paper's section 4).
+// sizes, mismatch — everything a run needs, as a plain value of the core (no file I/O here).
+// The application layer fills it from YAML (fopid/scenario_yaml.hpp, keys in
+// scenarios/README.md); a C++ caller may also fill it directly and check it with validate().
 //
 // What it is for
-//   `Scenario` is an immutable value once loaded: the model files are resolved and loaded
-//   (compiled-in dynamics when available), the reference is built, every number validated.
-//   simulate() (simulator.hpp) only reads it, so one Scenario serves many concurrent runs.
+//   `Scenario` is an immutable value once built: models loaded, the reference built, every
+//   number validated. simulate() (simulator.hpp) only reads it, so one Scenario serves many
+//   concurrent runs.
 //
 // Usage
-//   const fopid::Scenario scenario = fopid::load_scenario("scenarios/paper.yaml");
-//   const fopid::SimulationResult r = fopid::simulate(scenario, scenario.gains);
+//   fopid::Scenario sc;  sc.model = sc.plant = fopid::make_templated_dynamics(chain);
+//   sc.reference = ...;  sc.gains = fopid::Gains::uniform(sc.dof(), 50, 10, 20, 0.5, 0.9);
+//   ... (the vectors sized to sc.dof())
+//   fopid::validate(sc);                       // throws ScenarioError naming the field
+//   const fopid::SimulationResult r = fopid::simulate(sc, sc.gains);
 //
-// Errors: every refusal throws ScenarioError whose message is "file:line:column: key: reason"
-// (line and column 1-based, from yaml-cpp's Mark) — unknown keys, wrong types, NaN/inf, step
-// sizes that are not positive or where the RK4 step does not divide the control period, T_f <= 0,
-// λ ∉ (0, 1], μ ∉ (0, 2), limits <= 0, noise windows outside [0, horizon], unknown operator
-// methods or definitions, vectors of the wrong length, unreadable or invalid models.
+// Errors: ScenarioError is the project's input error for scenarios; the YAML loader's messages
+// read "file:line:column: key: reason".
 #pragma once
 
 #include <cstdint>
@@ -75,20 +76,6 @@ struct Scenario {
 
   int dof() const { return model ? model->dof() : 0; }
 };
-
-struct LoadOptions {
-  DynamicsOptions dynamics;          // generated vs templated, where notes go
-  std::filesystem::path models_dir;  // fallback folder for `model:`; empty = the
-                                     // repository's models/ (next to scenarios/)
-};
-
-// `text`, if given, receives the file's text as read: the exact YAML the scenario was parsed
-// from (for callers that derive variants from it).
-Scenario load_scenario(const std::filesystem::path& path, const LoadOptions& options = {},
-                       std::string* text = nullptr);
-// From YAML text; relative model paths are resolved against `base_dir`.
-Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
-                        const std::filesystem::path& base_dir, const LoadOptions& options = {});
 
 // Validation shared by the loader and simulate(): throws ScenarioError (without a position).
 void validate(const Scenario& scenario);
