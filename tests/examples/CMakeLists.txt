@@ -1,0 +1,9 @@
+# examples/ built and run against an installed prefix (scripts/test-examples.sh): the package
+# config, the installed urdf2dyn behind add_robot_dynamics, the C++ API and the Python module.
+set(example_args ${PROJECT_BINARY_DIR})
+if(FOPID_BUILD_PYTHON)
+  list(APPEND example_args --python)
+endif()
+add_test(NAME examples.InstalledPrefix
+         COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-examples.sh ${example_args})
+set_tests_properties(examples.InstalledPrefix PROPERTIES TIMEOUT 600)
