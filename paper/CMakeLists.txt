@@ -12,7 +12,7 @@ add_library(fopid_paper
   src/command.cpp)
 target_include_directories(fopid_paper PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fopid_paper PUBLIC fopid_tuner
-                      PRIVATE Ceres::ceres CLI11::CLI11 yaml-cpp rdyn)
+                      PRIVATE Ceres::ceres CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp rdyn)
 target_compile_definitions(fopid_paper PRIVATE FOPID_VERSION="${PROJECT_VERSION}")
 fopid_project_warnings(fopid_paper)
 
@@ -21,5 +21,5 @@ configure_file(${CMAKE_CURRENT_SOURCE_DIR}/plot_paper.py
                ${PROJECT_BINARY_DIR}/share/fopid/plot_paper.py COPYONLY)
 
 add_executable(fopid ${CMAKE_CURRENT_SOURCE_DIR}/tools/fopid_main.cpp)
-target_link_libraries(fopid PRIVATE fopid_paper)
+target_link_libraries(fopid PRIVATE fopid_paper CLI11::CLI11)
 fopid_project_warnings(fopid)

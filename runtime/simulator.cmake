@@ -77,7 +77,7 @@ add_library(fopid_simulator
   ${fopid_model_objects})
 target_include_directories(fopid_simulator PUBLIC ${CMAKE_CURRENT_LIST_DIR}/include)
 target_link_libraries(fopid_simulator PUBLIC fopid_fractional rdyn Eigen3::Eigen
-                      PRIVATE yaml-cpp CLI11::CLI11)
+                      PRIVATE yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(fopid_simulator PRIVATE
                            FOPID_MODELS_DIR_DEFAULT="${PROJECT_SOURCE_DIR}/models")
 fopid_project_warnings(fopid_simulator)

@@ -13,5 +13,5 @@ add_library(fopid_tuner
   src/tune.cpp)
 target_include_directories(fopid_tuner PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(fopid_tuner PUBLIC fopid_simulator Pagmo::pagmo
-                      PRIVATE Ceres::ceres CLI11::CLI11 rdyn)
+                      PRIVATE Ceres::ceres CLI11::CLI11 nlohmann_json::nlohmann_json rdyn)
 fopid_project_warnings(fopid_tuner)

@@ -5,7 +5,9 @@
 #include <csignal>
 #include <cstring>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -94,34 +96,12 @@ extern "C" void on_paper_sigint(int) {
 
 }  // namespace
 
-int run_paper(int argc, char** argv, std::ostream& out, std::ostream& err) {
-  CLI::App app{"fopid paper: reproduce section 4 of Rezali et al. (2023), report and figures"};
-  app.name("fopid paper");
-  PaperOptions options;
-  bool no_plots = false;
-  app.add_option("--scenario", options.scenario, "base scenario (default scenarios/paper.yaml)");
-  app.add_option("--out", options.out_dir, "output folder (default out/paper)");
-  app.add_flag("--quick", options.quick, "a small budget (for tests; numbers are not the study's)");
-  app.add_option("--seed", options.seed, "tuning seed (default 1)");
-  app.add_option("--threads", options.threads, "threads, 0 = all cores (default)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--seeds", options.budget.compare_seeds,
-                 "seeds per algorithm in the optimiser comparison (default 5)")
-      ->check(CLI::Range(1u, 1000u));
-  app.add_flag("--no-plots", no_plots, "write data and report only");
-  app.add_option("--python", options.python, "Python with matplotlib (default /usr/bin/python3)");
-  app.add_option("--plot-script", options.plot_script,
-                 "plotting script (default: share/fopid/plot_paper.py next to bin/)");
-  std::string command = "fopid paper";
-  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e, out, err);
-    return code == 0 ? kExitOk : kExitUsage;
-  }
+namespace {
+
+int run_paper_command(PaperOptions options, bool seeds_given, bool no_plots,
+                      const std::string& command, std::ostream& out, std::ostream& err) {
   if (options.quick) {
-    const unsigned seeds = app.count("--seeds") ? options.budget.compare_seeds : 2u;
+    const unsigned seeds = seeds_given ? options.budget.compare_seeds : 2u;
     options.budget = quick_budget();
     options.budget.compare_seeds = seeds;
   }
@@ -146,15 +126,8 @@ int run_paper(int argc, char** argv, std::ostream& out, std::ostream& err) {
   PaperSummary summary;
   try {
     RunPaper(options, &summary);
-  } catch (const ScenarioError& e) {
-    err << "error: " << e.what() << "\n";
-    code = kExitUsage;
-  } catch (const std::invalid_argument& e) {
-    err << "error: " << e.what() << "\n";
-    code = kExitUsage;
-  } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    code = kExitFailure;
+  } catch (...) {
+    code = report_exception(err);
   }
   std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
   if (code != kExitOk) return code;
@@ -169,6 +142,48 @@ int run_paper(int argc, char** argv, std::ostream& out, std::ostream& err) {
       << "wrote " << summary.report.string() << (summary.plotted ? " and figures/" : "") << " in "
       << summary.wall_seconds << " s\n";
   return kExitOk;
+}
+
+}  // namespace
+
+void add_paper_command(CLI::App& parent, CommandContext& context) {
+  struct Parsed {
+    PaperOptions options;
+    bool no_plots = false;
+  };
+  const auto p = std::make_shared<Parsed>();
+  CLI::App* app = parent.add_subcommand(
+      "paper", "reproduce section 4 of Rezali et al. (2023): report, data and figures");
+  PaperOptions& options = p->options;
+  app->add_option("--scenario", options.scenario, "base scenario (default scenarios/paper.yaml)");
+  app->add_option("--out", options.out_dir, "output folder (default out/paper)");
+  app->add_flag("--quick", options.quick,
+                "a small budget (for tests; numbers are not the study's)");
+  app->add_option("--seed", options.seed, "tuning seed (default 1)");
+  app->add_option("--threads", options.threads, "threads, 0 = all cores (default)")
+      ->check(thread_count_check());
+  app->add_option("--seeds", options.budget.compare_seeds,
+                  "seeds per algorithm in the optimiser comparison (default 5)")
+      ->check(CLI::Range(1u, 1000u));
+  app->add_flag("--no-plots", p->no_plots, "write data and report only");
+  app->add_option("--python", options.python, "Python with matplotlib (default /usr/bin/python3)");
+  app->add_option("--plot-script", options.plot_script,
+                  "plotting script (default: share/fopid/plot_paper.py next to bin/)");
+  app->callback([p, app, &context] {
+    context.code = run_paper_command(p->options, app->count("--seeds") > 0, p->no_plots,
+                                     context.command_line, *context.out, *context.err);
+  });
+}
+
+int run_paper(int argc, char** argv, std::ostream& out, std::ostream& err) {
+  CLI::App app{"fopid paper"};
+  app.name("fopid");
+  app.require_subcommand(1);
+  CommandContext context{.out = &out, .err = &err};
+  add_paper_command(app, context);
+  std::vector<const char*> args{"fopid"};
+  args.insert(args.end(), argv, argv + argc);  // argv[0] is "paper"
+  return run_app(app, context, static_cast<int>(args.size()), args.data());
 }
 
 }  // namespace fopid::paper

@@ -44,8 +44,9 @@ std::string sig(double v, int digits = 4) {
   return b;
 }
 
+// Data CSVs read back to the same doubles (the report's tables round for people instead).
 std::string csv_number(double v) {
-  return json::number(v, 10);
+  return json::shortest(v);
 }
 
 std::string versions_text() {
@@ -253,185 +254,189 @@ std::string robustness_csv(const Study& s) {
 
 // ---- results.json ------------------------------------------------------------------------
 
-std::string gains_json(const std::array<double, 5>& g, int indent) {
-  return json::Object(indent)
-      .num("kp", g[0])
-      .num("ki", g[1])
-      .num("kd", g[2])
-      .num("lambda", g[3])
-      .num("mu", g[4])
-      .text();
+using json::Json;
+
+Json gains_json(const std::array<double, 5>& g) {
+  Json j;
+  j["kp"] = g[0];
+  j["ki"] = g[1];
+  j["kd"] = g[2];
+  j["lambda"] = g[3];
+  j["mu"] = g[4];
+  return j;
 }
 
-std::string metrics_json(const CaseRun& r, const JointVector& limit, int indent) {
+Json metrics_json(const CaseRun& r, const JointVector& limit) {
   const Metrics& m = r.result.metrics;
-  return json::Object(indent)
-      .num("itae", m.itae)
-      .num("iae", m.iae)
-      .num("ise", m.ise)
-      .num("itse", m.itse)
-      .raw("settling_time", json::array(m.settling_time))
-      .raw("settled", json::array(m.settled))
-      .raw("max_abs_error", json::array(m.max_abs_error))
-      .raw("peak_torque_commanded", json::array(m.peak_torque_commanded))
-      .raw("peak_torque_applied", json::array(m.peak_torque_applied))
-      .raw("torque_limit", json::array(limit))
-      .raw("saturated_time", json::array(m.saturated_time))
-      .raw("torque_variation", json::array(r.torque_variation))
-      .raw("torque_effort", json::array(r.torque_effort))
-      .num("energy", m.energy)
-      .num("error_free_time", r.error_free_time)
-      .num("max_error_after_2s", r.max_error_after_2s)
-      .boolean("diverged", m.diverged)
-      .text();
+  Json j;
+  j["itae"] = m.itae;
+  j["iae"] = m.iae;
+  j["ise"] = m.ise;
+  j["itse"] = m.itse;
+  j["settling_time"] = json::array(m.settling_time);
+  j["settled"] = m.settled;
+  j["max_abs_error"] = json::array(m.max_abs_error);
+  j["peak_torque_commanded"] = json::array(m.peak_torque_commanded);
+  j["peak_torque_applied"] = json::array(m.peak_torque_applied);
+  j["torque_limit"] = json::array(limit);
+  j["saturated_time"] = json::array(m.saturated_time);
+  j["torque_variation"] = json::array(r.torque_variation);
+  j["torque_effort"] = json::array(r.torque_effort);
+  j["energy"] = m.energy;
+  j["error_free_time"] = r.error_free_time;
+  j["max_error_after_2s"] = r.max_error_after_2s;
+  j["diverged"] = m.diverged;
+  return j;
 }
 
-std::string tuning_json(const tuner::TuneSummary& t, int indent) {
-  return json::Object(indent)
-      .raw("gains", gains_json(t.best_gains, indent + 2))
-      .num("cost", t.best_evaluation.cost)
-      .num("itae", t.best_evaluation.itae)
-      .num("penalty", t.best_evaluation.penalty)
-      .num("global_cost", t.global.best_f)
-      .raw("global_fevals", std::to_string(t.global.fevals))
-      .num("refine_cost_before", t.refinement.cost_start)
-      .num("refine_cost_after", t.refinement.cost)
-      .boolean("refine_improved", t.refinement.improved)
-      .raw("refine_simulations", std::to_string(t.refinement.simulations))
-      .str("ceres", t.refinement.brief_report)
-      .num("wall_seconds", t.wall_seconds)
-      .boolean("interrupted", t.global.interrupted)
-      .text();
+Json tuning_json(const tuner::TuneSummary& t) {
+  Json j;
+  j["gains"] = gains_json(t.best_gains);
+  j["cost"] = t.best_evaluation.cost;
+  j["itae"] = t.best_evaluation.itae;
+  j["penalty"] = t.best_evaluation.penalty;
+  j["global_cost"] = t.global.best_f;
+  j["global_fevals"] = t.global.fevals;
+  j["refine_cost_before"] = t.refinement.cost_start;
+  j["refine_cost_after"] = t.refinement.cost;
+  j["refine_improved"] = t.refinement.improved;
+  j["refine_simulations"] = t.refinement.simulations;
+  j["ceres"] = t.refinement.brief_report;
+  j["wall_seconds"] = t.wall_seconds;
+  j["interrupted"] = t.global.interrupted;
+  return j;
 }
 
 // What the impulse and noise responses share: the joints (1-based, as in the report) and the
 // time window [start, end] in s.
-json::Object response_window(const std::vector<int>& joints, double start, double end) {
-  std::vector<double> one_based(joints.begin(), joints.end());
-  for (double& j : one_based) j += 1;
-  json::Object o(4);
-  o.raw("joints", json::array(one_based)).num("start", start).num("end", end);
+Json response_window(const std::vector<int>& joints, double start, double end) {
+  Json one_based = Json::array();
+  for (const int j : joints) one_based.push_back(j + 1);
+  Json o;
+  o["joints"] = std::move(one_based);
+  o["start"] = start;
+  o["end"] = end;
   return o;
 }
 
-std::string track_json(const Track& t, int indent) {
+Json track_json(const Track& t) {
   const JointVector& limit = t.nominal.scenario.effort_limit;
-  json::Object tr(indent);
-  tr.str("description", t.description).raw("torque_limit", json::array(limit));
-  tr.raw("tuning", json::Object(2)
-                       .raw("fopid", tuning_json(t.fopid_tune, 4))
-                       .raw("iopid", tuning_json(t.iopid_tune, 4))
-                       .raw("table2", json::Object(4)
-                                          .raw("gains", gains_json(t.gain_values[kTable2], 6))
-                                          .num("cost", t.table2_evaluation.cost)
-                                          .num("itae", t.table2_evaluation.itae)
-                                          .num("penalty", t.table2_evaluation.penalty)
-                                          .text())
-                       .text());
-  json::Object cases(2);
+  Json tr;
+  tr["description"] = t.description;
+  tr["torque_limit"] = json::array(limit);
+  Json table2;
+  table2["gains"] = gains_json(t.gain_values[kTable2]);
+  table2["cost"] = t.table2_evaluation.cost;
+  table2["itae"] = t.table2_evaluation.itae;
+  table2["penalty"] = t.table2_evaluation.penalty;
+  Json tuning;
+  tuning["fopid"] = tuning_json(t.fopid_tune);
+  tuning["iopid"] = tuning_json(t.iopid_tune);
+  tuning["table2"] = std::move(table2);
+  tr["tuning"] = std::move(tuning);
+  Json cases;
   for (std::size_t v = 0; v < 3; ++v) {
-    json::Object per(4);
-    for (int g = 0; g < kGainSets; ++g)
-      per.raw(kGainSetKey[g], metrics_json(t.cases[v][g], limit, 6));
-    cases.raw(kCaseVariantKey[v], per.text());
+    Json per;
+    for (int g = 0; g < kGainSets; ++g) per[kGainSetKey[g]] = metrics_json(t.cases[v][g], limit);
+    cases[kCaseVariantKey[v]] = std::move(per);
   }
-  tr.raw("cases", cases.text());
-  json::Object impulse(2), noise(2);
+  tr["cases"] = std::move(cases);
+  Json impulse, noise;
   for (int g = 0; g < kGainSets; ++g) {
     const ImpulseResponse& i = t.impulse_response[g];
-    impulse.raw(kGainSetKey[g], response_window(i.joints, i.start, i.end)
-                                    .raw("peak_deviation", json::array(i.peak_deviation))
-                                    .raw("recovery_time", json::array(i.recovery_time))
-                                    .raw("recovered", json::array(i.recovered))
-                                    .text());
+    Json ir = response_window(i.joints, i.start, i.end);
+    ir["peak_deviation"] = json::array(i.peak_deviation);
+    ir["recovery_time"] = json::array(i.recovery_time);
+    ir["recovered"] = i.recovered;
+    impulse[kGainSetKey[g]] = std::move(ir);
     const NoiseResponse& n = t.noise_response[g];
-    noise.raw(kGainSetKey[g], response_window(n.joints, n.start, n.end)
-                                  .raw("noise_std", json::array(n.noise_std))
-                                  .raw("rms_deviation", json::array(n.rms_deviation))
-                                  .raw("rms_torque_change", json::array(n.rms_torque_change))
-                                  .text());
+    Json nr = response_window(n.joints, n.start, n.end);
+    nr["noise_std"] = json::array(n.noise_std);
+    nr["rms_deviation"] = json::array(n.rms_deviation);
+    nr["rms_torque_change"] = json::array(n.rms_torque_change);
+    noise[kGainSetKey[g]] = std::move(nr);
   }
-  tr.raw("impulse_response", impulse.text()).raw("noise_response", noise.text());
-  std::string claims = "[";
-  for (std::size_t i = 0; i < t.claims.size(); ++i) {
-    const Claim& c = t.claims[i];
-    claims += (i ? ", " : "") + json::Object(4)
-                                    .str("section", c.section)
-                                    .str("claim", c.claim)
-                                    .str("paper", c.paper)
-                                    .str("measured", c.measured)
-                                    .str("verdict", c.verdict)
-                                    .str("rule", c.rule)
-                                    .text();
+  tr["impulse_response"] = std::move(impulse);
+  tr["noise_response"] = std::move(noise);
+  Json claims = Json::array();
+  for (const Claim& c : t.claims) {
+    Json o;
+    o["section"] = c.section;
+    o["claim"] = c.claim;
+    o["paper"] = c.paper;
+    o["measured"] = c.measured;
+    o["verdict"] = c.verdict;
+    o["rule"] = c.rule;
+    claims.push_back(std::move(o));
   }
-  tr.raw("claims", claims + "]");
-  return tr.text();
+  tr["claims"] = std::move(claims);
+  return tr;
 }
 
 }  // namespace
 
 std::string results_json(const Study& s) {
   const Budget& b = s.options.budget;
-  json::Object root(0);
-  root.str("command", s.options.command_line)
-      .str("versions", versions_text())
-      .str("scenario", s.base.scenario.source.filename().string())
-      .boolean("quick", s.options.quick)
-      .boolean("interrupted", s.interrupted)
-      .num("wall_seconds", s.wall_seconds)
-      .raw("seed", std::to_string(s.options.seed))
-      .raw("threads", std::to_string(tuner::resolve_threads(s.options.threads)))
-      .raw("budget", json::Object(2)
-                         .raw("population", std::to_string(b.population))
-                         .raw("generations", std::to_string(b.generations))
-                         .raw("refine_iterations", std::to_string(b.refine_iterations))
-                         .raw("compare_population", std::to_string(b.compare_population))
-                         .raw("compare_generations", std::to_string(b.compare_generations))
-                         .raw("compare_seeds", std::to_string(b.compare_seeds))
-                         .text());
-  json::Object feas(2);
-  feas.boolean("feasible", s.feasibility.feasible)
-      .raw("peak_torque_required", json::array(s.feasibility.peak_torque))
-      .raw("peak_time", json::array(s.feasibility.peak_time))
-      .raw("torque_limit", json::array(s.feasibility.limit))
-      .raw("margin", json::array(s.feasibility.margin));
-  root.raw("feasibility", feas.text());
-  json::Object tracks(2);
-  for (const Track& t : s.tracks) tracks.raw(t.key, track_json(t, 4));
-  root.raw("tracks", tracks.text());
-  json::Object comparison(2);
+  Json root;
+  root["command"] = s.options.command_line;
+  root["versions"] = versions_text();
+  root["scenario"] = s.base.scenario.source.filename().string();
+  root["quick"] = s.options.quick;
+  root["interrupted"] = s.interrupted;
+  root["wall_seconds"] = s.wall_seconds;
+  root["seed"] = s.options.seed;
+  root["threads"] = tuner::resolve_threads(s.options.threads);
+  Json budget;
+  budget["population"] = b.population;
+  budget["generations"] = b.generations;
+  budget["refine_iterations"] = b.refine_iterations;
+  budget["compare_population"] = b.compare_population;
+  budget["compare_generations"] = b.compare_generations;
+  budget["compare_seeds"] = b.compare_seeds;
+  root["budget"] = std::move(budget);
+  Json feas;
+  feas["feasible"] = s.feasibility.feasible;
+  feas["peak_torque_required"] = json::array(s.feasibility.peak_torque);
+  feas["peak_time"] = json::array(s.feasibility.peak_time);
+  feas["torque_limit"] = json::array(s.feasibility.limit);
+  feas["margin"] = json::array(s.feasibility.margin);
+  root["feasibility"] = std::move(feas);
+  Json tracks;
+  for (const Track& t : s.tracks) tracks[t.key] = track_json(t);
+  root["tracks"] = std::move(tracks);
+  Json comparison;
   for (const tuner::Algorithm a : s.options.comparison) {
     const ComparisonStats st = comparison_stats(s, a);
     std::vector<double> finals;
     for (const ComparisonRun& r : s.comparison)
       if (r.algorithm == a) finals.push_back(r.summary.best_f);
-    comparison.raw(tuner::to_string(a), json::Object(4)
-                                            .raw("runs", std::to_string(st.runs))
-                                            .raw("fevals_per_run", std::to_string(st.fevals))
-                                            .raw("final_cost", json::array(finals))
-                                            .num("median_final_cost", st.median_final)
-                                            .num("min_final_cost", st.min_final)
-                                            .num("max_final_cost", st.max_final)
-                                            .num("median_wall_seconds", st.median_wall)
-                                            .text());
+    Json c;
+    c["runs"] = st.runs;
+    c["fevals_per_run"] = st.fevals;
+    c["final_cost"] = finals;
+    c["median_final_cost"] = st.median_final;
+    c["min_final_cost"] = st.min_final;
+    c["max_final_cost"] = st.max_final;
+    c["median_wall_seconds"] = st.median_wall;
+    comparison[tuner::to_string(a)] = std::move(c);
   }
-  root.raw("comparison", comparison.text());
-  json::Object robust(2);
+  root["comparison"] = std::move(comparison);
+  Json robust;
   for (const RobustnessRow& r : s.robustness) {
-    json::Object per(4);
+    Json per;
     for (int g = 0; g < kGainSets; ++g) {
       const Metrics& m = r.metrics[g];
-      per.raw(kGainSetKey[g], json::Object(6)
-                                  .num("itae", m.itae)
-                                  .num("max_settling_time", m.settling_time.maxCoeff())
-                                  .num("saturated_time", m.saturated_time.sum())
-                                  .boolean("diverged", m.diverged)
-                                  .text());
+      Json o;
+      o["itae"] = m.itae;
+      o["max_settling_time"] = m.settling_time.maxCoeff();
+      o["saturated_time"] = m.saturated_time.sum();
+      o["diverged"] = m.diverged;
+      per[kGainSetKey[g]] = std::move(o);
     }
-    robust.raw(r.variant, per.text());
+    robust[r.variant] = std::move(per);
   }
-  root.raw("robustness", robust.text());
-  return root.text() + "\n";
+  root["robustness"] = std::move(robust);
+  return json::dump(root);
 }
 
 // ---- report.md ---------------------------------------------------------------------------

@@ -4,13 +4,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
 
-#include "fopid/json.hpp"
 #include "fopid/tuner/parallel.hpp"
 #include "study.hpp"
 
@@ -28,6 +28,13 @@ Budget quick_budget() {
 }
 
 namespace {
+
+// %.{digits}g: numbers in progress lines and descriptions, for people.
+std::string sig(double v, int digits) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+  return buffer;
+}
 
 void say(const Study& s, const std::string& line) {
   if (s.options.progress) s.options.progress(line);
@@ -133,8 +140,7 @@ void make_tracks(Study& s) {
     if (s.feasibility.margin(j) >= 0.0) continue;
     limit(j) = 10.0 * std::ceil(1.1 * s.feasibility.peak_torque(j) / 10.0);
     raised += (raised.empty() ? "" : ", ") + std::string("J") + std::to_string(j + 1) + " " +
-              json::number(s.base.scenario.effort_limit(j), 6) + " → " + json::number(limit(j), 6) +
-              " N·m";
+              sig(s.base.scenario.effort_limit(j), 6) + " → " + sig(limit(j), 6) + " N·m";
   }
   YAML::Node limits = yaml["limits"] ? YAML::Clone(yaml["limits"]) : YAML::Node();
   limits["effort"] = std::vector<double>(limit.data(), limit.data() + limit.size());
@@ -189,13 +195,13 @@ void tune(Study& s, Track& t) {
   say(s, "[2/6] tuning FOPID on the tracking task" + task + ": " + what.str());
   t.fopid_options = tune_options(s, false, "FOPID");
   tuner::Tune(t.fopid_options, nominal, &t.fopid_tune);
-  say(s, "      FOPID: J " + json::number(t.fopid_tune.best_evaluation.cost, 6) + " in " +
-             json::number(t.fopid_tune.wall_seconds, 3) + " s");
+  say(s, "      FOPID: J " + sig(t.fopid_tune.best_evaluation.cost, 6) + " in " +
+             sig(t.fopid_tune.wall_seconds, 3) + " s");
   say(s, "[2/6] tuning IOPID (λ = μ = 1)" + task + ": " + what.str());
   t.iopid_options = tune_options(s, true, "IOPID");
   tuner::Tune(t.iopid_options, nominal, &t.iopid_tune);
-  say(s, "      IOPID: J " + json::number(t.iopid_tune.best_evaluation.cost, 6) + " in " +
-             json::number(t.iopid_tune.wall_seconds, 3) + " s");
+  say(s, "      IOPID: J " + sig(t.iopid_tune.best_evaluation.cost, 6) + " in " +
+             sig(t.iopid_tune.wall_seconds, 3) + " s");
   s.interrupted =
       s.interrupted || t.fopid_tune.global.interrupted || t.iopid_tune.global.interrupted;
   const int n = s.base.scenario.dof();

@@ -1,19 +1,23 @@
 // fopid: FOPID computed-torque simulation, gain tuning and the paper's reproduction
-// (fopid/cli.hpp, fopid/tuner/tune.hpp, fopid/paper/paper.hpp). `fopid tune ...` goes to the
-// tuner, `fopid paper ...` to the study, every other subcommand to run_cli.
+// (fopid/cli.hpp, fopid/tuner/tune.hpp, fopid/paper/paper.hpp). One CLI11 app on which each
+// layer registers its subcommands, so `fopid --help` lists them all.
+#include <CLI/CLI.hpp>
 #include <iostream>
-#include <string_view>
 
 #include "fopid/cli.hpp"
 #include "fopid/paper/paper.hpp"
 #include "fopid/tuner/tune.hpp"
 
 int main(int argc, char** argv) {
-  if (argc > 1 && std::string_view(argv[1]) == "tune") {
-    return fopid::tuner::run_tune(argc - 1, argv + 1);
-  }
-  if (argc > 1 && std::string_view(argv[1]) == "paper") {
-    return fopid::paper::run_paper(argc - 1, argv + 1, std::cout, std::cerr);
-  }
-  return fopid::run_cli(argc, argv, std::cout, std::cerr);
+  CLI::App app{"fopid: fractional-order PID computed-torque control of a robot arm"};
+  app.name("fopid");
+  app.require_subcommand(1);
+  app.footer(
+      "Exit codes: 0 ok, 1 runtime failure, 2 bad usage or bad input,\n"
+      "3 (check) the reference is infeasible under the torque limits.");
+  fopid::CommandContext context{.out = &std::cout, .err = &std::cerr};
+  fopid::add_simulate_commands(app, context);
+  fopid::tuner::add_tune_command(app, context);
+  fopid::paper::add_paper_command(app, context);
+  return fopid::run_app(app, context, argc, argv);
 }

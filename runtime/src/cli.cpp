@@ -2,9 +2,11 @@
 #include "fopid/cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
+#include <memory>
 #include <ostream>
 #include <sstream>
 
@@ -16,118 +18,118 @@ namespace fopid {
 
 namespace {
 
-using json::array;
-using json::quoted;
-using JsonObject = json::Object;
+using json::Json;
 
-std::string format_number(double v, int digits = 12) {
-  return json::number(v, digits);
+// Numbers for people (the terminal summary), not for reading back.
+std::string sig(double v, int digits) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+  return buffer;
+}
+
+std::string list(const JointVector& v) {
+  std::string s = "[";
+  for (int i = 0; i < v.size(); ++i) s += (i ? ", " : "") + sig(v(i), 12);
+  return s + "]";
 }
 
 std::string_view definition_name(Definition d) {
   return d == Definition::kCaputo ? "caputo" : "riemann-liouville";
 }
 
-std::string gains_json(const Gains& g, int indent) {
-  return JsonObject(indent)
-      .raw("kp", array(g.kp))
-      .raw("ki", array(g.ki))
-      .raw("kd", array(g.kd))
-      .raw("lambda", array(g.lambda))
-      .raw("mu", array(g.mu))
-      .text();
+Json gains_json(const Gains& g) {
+  Json j;
+  j["kp"] = json::array(g.kp);
+  j["ki"] = json::array(g.ki);
+  j["kd"] = json::array(g.kd);
+  j["lambda"] = json::array(g.lambda);
+  j["mu"] = json::array(g.mu);
+  return j;
 }
 
-std::string feasibility_json(const FeasibilityReport& f, int indent) {
-  return JsonObject(indent)
-      .boolean("feasible", f.feasible)
-      .raw("peak_torque_required", array(f.peak_torque))
-      .raw("peak_time", array(f.peak_time))
-      .raw("torque_limit", array(f.limit))
-      .raw("margin", array(f.margin))
-      .raw("warnings", array(f.warnings))
-      .text();
+Json feasibility_json(const FeasibilityReport& f) {
+  Json j;
+  j["feasible"] = f.feasible;
+  j["peak_torque_required"] = json::array(f.peak_torque);
+  j["peak_time"] = json::array(f.peak_time);
+  j["torque_limit"] = json::array(f.limit);
+  j["margin"] = json::array(f.margin);
+  j["warnings"] = f.warnings;
+  return j;
 }
 
-std::string scenario_json(const Scenario& sc, int indent) {
-  std::string disturbances = "[";
-  for (std::size_t i = 0; i < sc.disturbances.size(); ++i) {
-    const TorqueDisturbance& d = sc.disturbances[i];
-    disturbances += (i ? ", " : "");
-    disturbances += JsonObject(indent + 4)
-                        .str("type", d.shape == DisturbanceShape::kPulse ? "pulse" : "step")
-                        .num("start", d.start)
-                        .num("width", d.shape == DisturbanceShape::kPulse ? d.width : 0.0)
-                        .raw("torque", array(d.torque))
-                        .text();
+Json scenario_json(const Scenario& sc) {
+  Json disturbances = Json::array();
+  for (const TorqueDisturbance& d : sc.disturbances) {
+    Json o;
+    o["type"] = d.shape == DisturbanceShape::kPulse ? "pulse" : "step";
+    o["start"] = d.start;
+    o["width"] = d.shape == DisturbanceShape::kPulse ? d.width : 0.0;
+    o["torque"] = json::array(d.torque);
+    disturbances.push_back(std::move(o));
   }
-  disturbances += "]";
-  std::string noise = "[";
-  for (std::size_t i = 0; i < sc.noise.size(); ++i) {
-    const SensorNoise& s = sc.noise[i];
-    JointVector joints(static_cast<int>(s.joints.size()));
-    for (std::size_t k = 0; k < s.joints.size(); ++k) joints(k) = s.joints[k] + 1;
-    noise += (i ? ", " : "");
-    noise += JsonObject(indent + 4)
-                 .raw("joints", array(joints))
-                 .raw("std", array(s.std_dev))
-                 .num("start", s.start)
-                 .num("end", s.end)
-                 .num("cutoff_hz", s.cutoff_hz)
-                 .text();
+  Json noise = Json::array();
+  for (const SensorNoise& s : sc.noise) {
+    Json joints = Json::array();
+    for (const int k : s.joints) joints.push_back(k + 1);  // 1-based, as in the YAML
+    Json o;
+    o["joints"] = std::move(joints);
+    o["std"] = json::array(s.std_dev);
+    o["start"] = s.start;
+    o["end"] = s.end;
+    o["cutoff_hz"] = s.cutoff_hz;
+    noise.push_back(std::move(o));
   }
-  noise += "]";
   JointVector scale = JointVector::Ones(sc.dof());
   for (std::size_t i = 0; i < sc.mismatch.link_mass_scale.size(); ++i) {
     scale(i) = sc.mismatch.link_mass_scale[i];
   }
-  const JointVector com = sc.mismatch.payload_com;
-  return JsonObject(indent)
-      .str("name", sc.name)
-      .str("model", sc.model_path.filename().string())
-      .str("model_dynamics", sc.model->info().implementation)
-      .str("plant_dynamics", sc.plant->info().implementation)
-      .raw("joint_names", array(sc.model->info().joint_names))
-      .raw("q_start", array(sc.reference.start()))
-      .raw("q_end", array(sc.reference.end()))
-      .num("trajectory_duration", sc.reference.duration())
-      .raw("initial_offset", array(sc.initial_offset))
-      .raw("initial_velocity", array(sc.initial_velocity))
-      .raw("armature", array(sc.armature))
-      .num("horizon", sc.horizon)
-      .num("control_period", sc.control_period)
-      .num("integration_step", sc.integration_step)
-      .str("operator_method", std::string(to_string(sc.operators.method)))
-      .str("operator_definition", std::string(definition_name(sc.operators.definition)))
-      .str("derivative_input",
-           sc.operators.derivative_input == DerivativeInput::kVelocity ? "velocity" : "signal")
-      .num("operator_epsilon", sc.operators.epsilon)
-      .num("operator_horizon", sc.operators.horizon)
-      .boolean("plant_friction", sc.friction.plant)
-      .boolean("friction_compensation", sc.friction.compensate)
-      .num("friction_velocity_scale", sc.friction.velocity_scale)
-      .raw("disturbances", disturbances)
-      .raw("noise", noise)
-      .raw("seed", std::to_string(sc.seed))
-      .num("payload_mass", sc.mismatch.payload_mass)
-      .raw("payload_com", array(com))
-      .raw("link_mass_scale", array(scale))
-      .num("divergence_bound", sc.divergence.error_bound)
-      .num("divergence_penalty", sc.divergence.penalty)
-      .text();
+  Json j;
+  j["name"] = sc.name;
+  j["model"] = sc.model_path.filename().string();
+  j["model_dynamics"] = sc.model->info().implementation;
+  j["plant_dynamics"] = sc.plant->info().implementation;
+  j["joint_names"] = sc.model->info().joint_names;
+  j["q_start"] = json::array(sc.reference.start());
+  j["q_end"] = json::array(sc.reference.end());
+  j["trajectory_duration"] = sc.reference.duration();
+  j["initial_offset"] = json::array(sc.initial_offset);
+  j["initial_velocity"] = json::array(sc.initial_velocity);
+  j["armature"] = json::array(sc.armature);
+  j["horizon"] = sc.horizon;
+  j["control_period"] = sc.control_period;
+  j["integration_step"] = sc.integration_step;
+  j["operator_method"] = std::string(to_string(sc.operators.method));
+  j["operator_definition"] = std::string(definition_name(sc.operators.definition));
+  j["derivative_input"] =
+      sc.operators.derivative_input == DerivativeInput::kVelocity ? "velocity" : "signal";
+  j["operator_epsilon"] = sc.operators.epsilon;
+  j["operator_horizon"] = sc.operators.horizon;
+  j["plant_friction"] = sc.friction.plant;
+  j["friction_compensation"] = sc.friction.compensate;
+  j["friction_velocity_scale"] = sc.friction.velocity_scale;
+  j["disturbances"] = std::move(disturbances);
+  j["noise"] = std::move(noise);
+  j["seed"] = sc.seed;
+  j["payload_mass"] = sc.mismatch.payload_mass;
+  j["payload_com"] = json::array(sc.mismatch.payload_com);
+  j["link_mass_scale"] = json::array(scale);
+  j["divergence_bound"] = sc.divergence.error_bound;
+  j["divergence_penalty"] = sc.divergence.penalty;
+  return j;
 }
 
 void print_summary(std::ostream& out, const SimulationResult& r) {
   const Metrics& m = r.metrics;
-  out << "ITAE " << format_number(m.itae, 6) << "  IAE " << format_number(m.iae, 6) << "  ISE "
-      << format_number(m.ise, 6) << "  energy " << format_number(m.energy, 6) << " J\n";
-  out << "max |e| [rad]       " << array(m.max_abs_error) << "\n";
-  out << "settling time [s]   " << array(m.settling_time) << "\n";
-  out << "peak applied [N·m]  " << array(m.peak_torque_applied) << "\n";
-  out << "saturated time [s]  " << array(m.saturated_time) << "\n";
+  out << "ITAE " << sig(m.itae, 6) << "  IAE " << sig(m.iae, 6) << "  ISE " << sig(m.ise, 6)
+      << "  energy " << sig(m.energy, 6) << " J\n";
+  out << "max |e| [rad]       " << list(m.max_abs_error) << "\n";
+  out << "settling time [s]   " << list(m.settling_time) << "\n";
+  out << "peak applied [N·m]  " << list(m.peak_torque_applied) << "\n";
+  out << "saturated time [s]  " << list(m.saturated_time) << "\n";
   if (m.diverged) {
     out << "DIVERGED at t = " << m.divergence_time << " s (" << m.divergence_reason
-        << "); cost = " << format_number(m.cost) << "\n";
+        << "); cost = " << sig(m.cost, 12) << "\n";
   }
 }
 
@@ -141,6 +143,7 @@ Scenario load_for_command(const std::filesystem::path& path, bool templated, std
 }  // namespace
 
 Gains parse_gains(const std::string& text, int dof) {
+  static constexpr const char* kNames[] = {"kp", "ki", "kd", "lambda", "mu"};
   std::vector<double> values;
   std::stringstream s(text);
   std::string item;
@@ -155,9 +158,14 @@ Gains parse_gains(const std::string& text, int dof) {
   if (values.size() != 5) {
     throw std::invalid_argument("--gains: expected kp,ki,kd,lambda,mu (5 numbers)");
   }
-  Gains g = Gains::uniform(dof, values[0], values[1], values[2], values[3], values[4]);
-  validate(g, dof);
-  return g;
+  for (std::size_t k = 0; k < 5; ++k) {
+    const std::string why = gain_rule_violation(kNames[k], values[k]);
+    if (!why.empty()) {
+      throw std::invalid_argument("--gains: " + std::string(kNames[k]) + ": " + why + ", got " +
+                                  sig(values[k], 12));
+    }
+  }
+  return Gains::uniform(dof, values[0], values[1], values[2], values[3], values[4]);
 }
 
 std::string trajectory_csv(const SimulationResult& result, int dof) {
@@ -171,12 +179,12 @@ std::string trajectory_csv(const SimulationResult& result, int dof) {
   }
   s += "\n";
   for (const LogRow& row : result.log) {
-    s += format_number(row.t, 10);
+    s += json::shortest(row.t);
     for (const JointVector* v :
          {&row.q, &row.qd, &row.q_desired, &row.error, &row.tau_commanded, &row.tau_applied}) {
       for (int i = 0; i < dof; ++i) {
         s += ',';
-        s += format_number((*v)(i), 10);
+        s += json::shortest((*v)(i));
       }
     }
     s += "\n";
@@ -187,29 +195,28 @@ std::string trajectory_csv(const SimulationResult& result, int dof) {
 std::string summary_json(const Scenario& sc, const Gains& gains, const SimulationResult& r,
                          const FeasibilityReport& feasibility) {
   const Metrics& m = r.metrics;
-  return JsonObject()
-             .num("itae", m.itae)
-             .num("iae", m.iae)
-             .num("ise", m.ise)
-             .num("itse", m.itse)
-             .raw("max_abs_error", array(m.max_abs_error))
-             .raw("settling_time", array(m.settling_time))
-             .raw("settled", array(m.settled))
-             .raw("peak_torque_commanded", array(m.peak_torque_commanded))
-             .raw("peak_torque_applied", array(m.peak_torque_applied))
-             .raw("torque_limit", array(sc.effort_limit))
-             .raw("saturated_time", array(m.saturated_time))
-             .num("energy", m.energy)
-             .boolean("diverged", m.diverged)
-             .num("divergence_time", m.divergence_time)
-             .str("divergence_reason", m.divergence_reason)
-             .num("cost", m.cost)
-             .raw("steps", std::to_string(r.steps))
-             .raw("gains", gains_json(gains, 2))
-             .raw("feasibility", feasibility_json(feasibility, 2))
-             .raw("scenario", scenario_json(sc, 2))
-             .text() +
-         "\n";
+  Json j;
+  j["itae"] = m.itae;
+  j["iae"] = m.iae;
+  j["ise"] = m.ise;
+  j["itse"] = m.itse;
+  j["max_abs_error"] = json::array(m.max_abs_error);
+  j["settling_time"] = json::array(m.settling_time);
+  j["settled"] = m.settled;
+  j["peak_torque_commanded"] = json::array(m.peak_torque_commanded);
+  j["peak_torque_applied"] = json::array(m.peak_torque_applied);
+  j["torque_limit"] = json::array(sc.effort_limit);
+  j["saturated_time"] = json::array(m.saturated_time);
+  j["energy"] = m.energy;
+  j["diverged"] = m.diverged;
+  j["divergence_time"] = m.divergence_time;
+  j["divergence_reason"] = m.divergence_reason;
+  j["cost"] = m.cost;
+  j["steps"] = r.steps;
+  j["gains"] = gains_json(gains);
+  j["feasibility"] = feasibility_json(feasibility);
+  j["scenario"] = scenario_json(sc);
+  return json::dump(j);
 }
 
 std::string feasibility_table(const Scenario& sc, const FeasibilityReport& f) {
@@ -232,17 +239,35 @@ std::string feasibility_table(const Scenario& sc, const FeasibilityReport& f) {
   return s.str();
 }
 
-int run_check(const CheckCommand& command, std::ostream& out, std::ostream& err) {
+int report_exception(std::ostream& err) {
   try {
-    const Scenario sc = load_for_command(command.scenario, command.templated, err);
-    out << feasibility_table(sc, check_feasibility(sc));
-    return kExitOk;
+    throw;
   } catch (const ScenarioError& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const rdyn::ModelError& e) {
+    err << "error: " << e.what() << "\n";
+    return kExitUsage;
+  } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitUsage;
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitFailure;
+  } catch (...) {
+    err << "error: unknown failure\n";
+    return kExitFailure;
+  }
+}
+
+int run_check(const CheckCommand& command, std::ostream& out, std::ostream& err) {
+  try {
+    const Scenario sc = load_for_command(command.scenario, command.templated, err);
+    const FeasibilityReport feasibility = check_feasibility(sc);
+    out << feasibility_table(sc, feasibility);
+    return feasibility.feasible ? kExitOk : kExitInfeasible;
+  } catch (...) {
+    return report_exception(err);
   }
 }
 
@@ -252,15 +277,8 @@ int run_simulate(const SimulateCommand& command, std::ostream& out, std::ostream
   try {
     sc = load_for_command(command.scenario, command.templated, err);
     gains = command.gains ? parse_gains(*command.gains, sc.dof()) : sc.gains;
-  } catch (const ScenarioError& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const std::invalid_argument& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitFailure;
+  } catch (...) {
+    return report_exception(err);
   }
   try {
     const FeasibilityReport feasibility = check_feasibility(sc);
@@ -281,49 +299,78 @@ int run_simulate(const SimulateCommand& command, std::ostream& out, std::ostream
     out << "wrote " << (command.out_dir / "trajectory.csv").string() << " and "
         << (command.out_dir / "summary.json").string() << "\n";
     return kExitOk;
-  } catch (const std::invalid_argument& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitUsage;
-  } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitFailure;
+  } catch (...) {
+    // The inputs are loaded and checked by now: only a std::invalid_argument from the
+    // simulator (gains it refuses) is still the user's; a failed write is 1.
+    return report_exception(err);
   }
+}
+
+void add_simulate_commands(CLI::App& app, CommandContext& context) {
+  struct Options {
+    SimulateCommand simulate;
+    std::string gains;
+    bool every_step = false;
+    CheckCommand check;
+  };
+  const auto o = std::make_shared<Options>();
+  CLI::App* sim = app.add_subcommand("simulate", "closed-loop run -> trajectory.csv, summary.json");
+  sim->add_option("scenario", o->simulate.scenario, "scenario YAML")->required();
+  sim->add_option("--gains", o->gains, "kp,ki,kd,lambda,mu for every joint (overrides gains)");
+  sim->add_option("--out", o->simulate.out_dir, "output folder (default: out)");
+  sim->add_option("--decimate", o->simulate.decimation,
+                  "keep every N-th control sample (default: output.decimation, 10)")
+      ->check(CLI::PositiveNumber);
+  sim->add_flag("--every-step", o->every_step, "keep every control sample");
+  sim->add_flag("--templated", o->simulate.templated,
+                "use the templated algorithms even if the model is compiled in");
+  sim->callback([o, &context] {
+    SimulateCommand command = o->simulate;
+    if (!o->gains.empty()) command.gains = o->gains;
+    if (o->every_step) command.decimation = 1;
+    context.code = run_simulate(command, *context.out, *context.err);
+  });
+  CLI::App* check = app.add_subcommand(
+      "check", "torque the reference needs vs the limits (exit 3 when infeasible)");
+  check->add_option("scenario", o->check.scenario, "scenario YAML")->required();
+  check->add_flag("--templated", o->check.templated,
+                  "use the templated algorithms even if the model is compiled in");
+  check->callback(
+      [o, &context] { context.code = run_check(o->check, *context.out, *context.err); });
+}
+
+int run_app(CLI::App& app, CommandContext& context, int argc, const char* const* argv) {
+  context.command_line = "fopid";
+  for (int i = 1; i < argc; ++i) context.command_line += std::string(" ") + argv[i];
+  context.code = kExitOk;
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e, *context.out, *context.err);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+  return context.code;
+}
+
+const CLI::Validator& thread_count_check() {
+  // Instead of CLI::NonNegativeNumber, whose message prints the largest double in full.
+  static const CLI::Validator check(
+      [](const std::string& text) -> std::string {
+        long long v = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+        const bool negative = ec == std::errc() ? v < 0 : !text.empty() && text[0] == '-';
+        return negative ? "must be 0 (all cores) or a positive count" : "";
+      },
+      "0 = all cores, or N >= 1");
+  return check;
 }
 
 int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"fopid: fractional-order PID computed-torque control of a robot arm"};
   app.require_subcommand(1);
-  app.footer("Also: fopid tune SCENARIO.yaml ... (gain tuning; see fopid tune --help)");
-  SimulateCommand simulate_command;
-  std::string gains_text;
-  bool every_step = false;
-  CLI::App* sim = app.add_subcommand("simulate", "closed-loop run -> trajectory.csv, summary.json");
-  sim->add_option("scenario", simulate_command.scenario, "scenario YAML")->required();
-  sim->add_option("--gains", gains_text, "kp,ki,kd,lambda,mu for every joint (overrides gains)");
-  sim->add_option("--out", simulate_command.out_dir, "output folder (default: out)");
-  sim->add_option("--decimate", simulate_command.decimation,
-                  "keep every N-th control sample (default: output.decimation, 10)")
-      ->check(CLI::PositiveNumber);
-  sim->add_flag("--every-step", every_step, "keep every control sample");
-  sim->add_flag("--templated", simulate_command.templated,
-                "use the templated algorithms even if the model is compiled in");
-  CheckCommand check_command;
-  CLI::App* check = app.add_subcommand("check", "torque the reference needs vs the limits");
-  check->add_option("scenario", check_command.scenario, "scenario YAML")->required();
-  check->add_flag("--templated", check_command.templated,
-                  "use the templated algorithms even if the model is compiled in");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e, out, err);
-    return code == 0 ? kExitOk : kExitUsage;
-  }
-  if (*sim) {
-    if (!gains_text.empty()) simulate_command.gains = gains_text;
-    if (every_step) simulate_command.decimation = 1;
-    return run_simulate(simulate_command, out, err);
-  }
-  return run_check(check_command, out, err);
+  CommandContext context{.out = &out, .err = &err};
+  add_simulate_commands(app, context);
+  return run_app(app, context, argc, argv);
 }
 
 }  // namespace fopid

@@ -16,6 +16,12 @@ Gains Gains::uniform(int dof, double kp, double ki, double kd, double lambda, do
   return g;
 }
 
+std::string gain_rule_violation(std::string_view name, double value) {
+  if (name == "lambda") return value > 0.0 && value <= 1.0 ? "" : "must be in (0, 1]";
+  if (name == "mu") return value > 0.0 && value < 2.0 ? "" : "must be in (0, 2)";
+  return value >= 0.0 ? "" : "must be >= 0";
+}
+
 void validate(const Gains& gains, int dof) {
   const std::pair<const char*, const JointVector*> all[] = {{"kp", &gains.kp},
                                                             {"ki", &gains.ki},
@@ -29,13 +35,13 @@ void validate(const Gains& gains, int dof) {
     }
     if (!v->allFinite()) throw std::invalid_argument(std::string(name) + ": not finite");
   }
-  for (int i = 0; i < dof; ++i) {
-    if (!(gains.lambda(i) > 0.0 && gains.lambda(i) <= 1.0)) {
-      throw std::invalid_argument("lambda: must be in (0, 1], got " +
-                                  std::to_string(gains.lambda(i)));
-    }
-    if (!(gains.mu(i) > 0.0 && gains.mu(i) < 2.0)) {
-      throw std::invalid_argument("mu: must be in (0, 2), got " + std::to_string(gains.mu(i)));
+  for (const auto& [name, v] : {all[3], all[4]}) {
+    for (int i = 0; i < dof; ++i) {
+      const std::string why = gain_rule_violation(name, (*v)(i));
+      if (!why.empty()) {
+        throw std::invalid_argument(std::string(name) + ": " + why + ", got " +
+                                    std::to_string((*v)(i)));
+      }
     }
   }
 }

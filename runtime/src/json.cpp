@@ -1,81 +1,24 @@
 // See fopid/json.hpp.
 #include "fopid/json.hpp"
 
-#include <cmath>
-#include <cstdio>
+#include <charconv>
 
 namespace fopid::json {
 
-std::string number(double v, int digits) {
-  if (!std::isfinite(v)) return "null";
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
-  return buffer;
+Json array(const JointVector& v) {
+  Json a = Json::array();
+  for (int i = 0; i < v.size(); ++i) a.push_back(v(i));
+  return a;
 }
 
-std::string quoted(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
-      out += b;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
+std::string dump(const Json& j) {
+  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
-namespace {
-
-template <class Range, class Format>
-std::string join(const Range& r, Format format) {
-  std::string s = "[";
-  bool first = true;
-  for (const auto& x : r) {
-    if (!first) s += ", ";
-    first = false;
-    s += format(x);
-  }
-  return s + "]";
-}
-
-}  // namespace
-
-std::string array(const JointVector& v) {
-  return array(std::vector<double>(v.data(), v.data() + v.size()));
-}
-
-std::string array(const std::vector<double>& v) {
-  return join(v, [](double x) { return number(x); });
-}
-
-std::string array(const std::vector<bool>& v) {
-  return join(v, [](bool x) { return std::string(x ? "true" : "false"); });
-}
-
-std::string array(const std::vector<std::string>& v) {
-  return join(v, [](const std::string& x) { return quoted(x); });
-}
-
-Object& Object::raw(const std::string& key, const std::string& value) {
-  std::string item(indent_ + 2, ' ');
-  item += quoted(key);
-  item += ": ";
-  item += value;
-  items_.push_back(std::move(item));
-  return *this;
-}
-
-std::string Object::text() const {
-  std::string s = "{\n";
-  for (std::size_t i = 0; i < items_.size(); ++i)
-    s += items_[i] + (i + 1 < items_.size() ? ",\n" : "\n");
-  return s + std::string(indent_, ' ') + "}";
+std::string shortest(double v) {
+  char buffer[32];  // the longest shortest form is 24 characters ("-2.2250738585072014e-308")
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
 }
 
 }  // namespace fopid::json

@@ -185,13 +185,10 @@ Gains read_gains(const Reader& r, const YAML::Node& node, int n) {
     if (!v) continue;
     const std::string key = std::string("gains.") + name;
     *value = r.joints(v, key, n);
-    if ((value->array() < 0.0).any()) r.fail(v, key, "must be >= 0");
-  }
-  if (node["lambda"] && !((g.lambda.array() > 0.0).all() && (g.lambda.array() <= 1.0).all())) {
-    r.fail(node["lambda"], "gains.lambda", "must be in (0, 1]");
-  }
-  if (node["mu"] && !((g.mu.array() > 0.0).all() && (g.mu.array() < 2.0).all())) {
-    r.fail(node["mu"], "gains.mu", "must be in (0, 2)");
+    for (int i = 0; i < n; ++i) {
+      const std::string why = gain_rule_violation(name, (*value)(i));
+      if (!why.empty()) r.fail(v, key, why);
+    }
   }
   return g;
 }

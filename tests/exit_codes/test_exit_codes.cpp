@@ -1,8 +1,10 @@
 // Exit codes and output folders of the command-line tools, run as child processes.
 //
 //   0 success, 1 runtime failure (e.g. the output folder cannot be written), 2 bad usage or bad
-//   input (README.md). On failure nothing half-written may be left in the output folder: no
-//   temporary files of rdyn::write_file_atomically and no truncated results.
+//   input, 3 `fopid check` on a reference that is infeasible under the torque limits (README.md).
+//   On failure nothing half-written may be left in the output folder: no temporary files of
+//   rdyn::write_file_atomically and no truncated results. Usage errors say what is allowed in a
+//   short line; `--gains` is refused for the same reasons, in the same words, as the YAML.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -15,7 +17,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -126,6 +130,20 @@ const std::string kFopid = (kBin / "fopid").string();
 const std::string kModel = (kSource / "models" / "planar_2r.urdf").string();
 const std::string kQuick = (kSource / "scenarios" / "tune_quick.yaml").string();
 
+// tune_quick.yaml needs 86 N·m on joint 1 against a 60 N·m limit (it is meant to saturate), and
+// no shipped scenario is feasible: this copy in `dir` raises that limit to 100 N·m.
+std::string feasible_quick(const fs::path& dir) {
+  std::ifstream in(kQuick);
+  std::string yaml((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string limits = "effort: [60, 30]";
+  const std::size_t at = yaml.find(limits);
+  if (at == std::string::npos) return "tune_quick.yaml has changed: update feasible_quick";
+  yaml.replace(at, limits.size(), "effort: [100, 30]");
+  const fs::path path = dir / "feasible_quick.yaml";
+  std::ofstream(path) << yaml;
+  return path.string();
+}
+
 // ---- urdf2dyn ----
 
 TEST_F(ExitCodes, Urdf2dynSuccessIsZero) {
@@ -202,11 +220,13 @@ TEST_F(ExitCodes, FopidBadScenarioIsTwoAndWritesNothing) {
 
 TEST_F(ExitCodes, FopidSimulateAndCheckSucceedWithZero) {
   const fs::path out = dir_ / "out";
-  EXPECT_EQ(run({kFopid, "check", kQuick}, dir_ / "log"), 0) << read_text(dir_ / "log");
+  EXPECT_EQ(run({kFopid, "check", feasible_quick(dir_)}, dir_ / "log"), 0)
+      << read_text(dir_ / "log");
   EXPECT_EQ(run({kFopid, "simulate", kQuick, "--out", out.string()}, dir_ / "log"), 0)
       << read_text(dir_ / "log");
   EXPECT_EQ(entries(out), (std::set<std::string>{"summary.json", "trajectory.csv"}));
   EXPECT_TRUE(complete_json(out / "summary.json"));
+  fs::remove(dir_ / "feasible_quick.yaml");
 }
 
 TEST_F(ExitCodes, FopidSimulateUnwritableOutputIsOneAndLeavesNoTemporary) {
@@ -219,6 +239,109 @@ TEST_F(ExitCodes, FopidSimulateUnwritableOutputIsOneAndLeavesNoTemporary) {
   EXPECT_EQ(run({kFopid, "simulate", kQuick, "--out", out.string()}, dir_ / "log"), 1);
   EXPECT_EQ(entries(out), std::set<std::string>{"trajectory.csv"});  // no temporaries
   EXPECT_EQ(entries(dir_), (std::set<std::string>{"file", "log", "out"}));
+}
+
+TEST_F(ExitCodes, FopidHelpListsEverySubcommand) {
+  ASSERT_EQ(run({kFopid, "--help"}, dir_ / "log"), 0);
+  const std::string help = read_text(dir_ / "log");
+  for (const char* sub : {"check", "simulate", "tune", "paper"}) {
+    // A row of the "Subcommands:" list: the name indented, then its description.
+    EXPECT_TRUE(std::regex_search(help, std::regex(std::string("\n +") + sub + " +\\S")))
+        << sub << "\n"
+        << help;
+  }
+  // Each subcommand's own help still works and names its options.
+  const std::pair<const char*, const char*> own[] = {{"check", "--templated"},
+                                                     {"simulate", "--gains"},
+                                                     {"tune", "--algorithm"},
+                                                     {"paper", "--quick"}};
+  for (const auto& [sub, option] : own) {
+    EXPECT_EQ(run({kFopid, sub, "--help"}, dir_ / "log"), 0) << sub;
+    EXPECT_NE(read_text(dir_ / "log").find(option), std::string::npos) << sub;
+  }
+}
+
+TEST_F(ExitCodes, FopidCheckIsThreeWhenInfeasibleAndZeroWhenFeasible) {
+  // scenarios/paper.yaml as published needs more torque on joint 2 than its limit.
+  const std::string paper = (kSource / "scenarios" / "paper.yaml").string();
+  EXPECT_EQ(run({kFopid, "check", paper}, dir_ / "log"), 3) << read_text(dir_ / "log");
+  EXPECT_NE(read_text(dir_ / "log").find("feasible: NO"), std::string::npos);
+  EXPECT_EQ(run({kFopid, "check", kQuick}, dir_ / "log"), 3) << read_text(dir_ / "log");
+  EXPECT_EQ(run({kFopid, "check", feasible_quick(dir_)}, dir_ / "log"), 0)
+      << read_text(dir_ / "log");
+  EXPECT_NE(read_text(dir_ / "log").find("feasible: yes"), std::string::npos);
+  // simulate runs an infeasible reference all the same (a warning, exit 0).
+  EXPECT_EQ(run({kFopid, "simulate", paper, "--out", (dir_ / "o").string()}, dir_ / "log"), 0)
+      << read_text(dir_ / "log");
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream s(text);
+  for (std::string line; std::getline(s, line);) out.push_back(line);
+  return out;
+}
+
+TEST_F(ExitCodes, NegativeThreadsIsTwoWithOneShortLine) {
+  const std::vector<std::vector<std::string>> commands = {
+      {kFopid, "tune", kQuick, "--threads", "-1", "--out", (dir_ / "o").string()},
+      {kFopid, "paper", "--quick", "--threads", "-3", "--out", (dir_ / "o").string()}};
+  for (const auto& command : commands) {
+    EXPECT_EQ(run(command, dir_ / "log"), 2) << command[1];
+    const std::vector<std::string> out = lines(read_text(dir_ / "log"));
+    ASSERT_FALSE(out.empty()) << command[1];
+    EXPECT_EQ(out[0], "--threads: must be 0 (all cores) or a positive count") << command[1];
+    for (const std::string& line : out) EXPECT_LT(line.size(), 80u) << line;
+    EXPECT_LE(out.size(), 2u) << read_text(dir_ / "log");  // and CLI11's "Run with --help"
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "o"));
+  // 0 is all cores and still accepted.
+  EXPECT_EQ(run({kFopid, "tune", kQuick, "--pop", "4", "--iters", "1", "--threads", "0",
+                 "--no-refine", "--out", (dir_ / "o").string()},
+                dir_ / "log"),
+            0)
+      << read_text(dir_ / "log");
+}
+
+// `--gains kp,ki,kd,lambda,mu` and the scenario's `gains:` refuse the same values, with the
+// same reason: the reason after "gains.<name>: " in the YAML error must appear after
+// "<name>: " in the --gains error.
+TEST_F(ExitCodes, GainsOptionRefusesWhatTheYamlRefusesWithTheSameReason) {
+  const std::string quick = read_text(kQuick);
+  const std::string table2 = "gains: {kp: 131.1, ki: 155, kd: 200, lambda: 0.106, mu: 0.99}";
+  ASSERT_NE(quick.find(table2), std::string::npos);
+  struct Case {
+    const char* name;
+    const char* yaml_gains;
+    const char* option;
+  };
+  for (const Case& c : {Case{"kp", "gains: {kp: -1}", "-1,155,200,0.106,0.99"},
+                        Case{"kd", "gains: {kd: -0.5}", "131.1,155,-0.5,0.106,0.99"},
+                        Case{"lambda", "gains: {lambda: 1.5}", "131.1,155,200,1.5,0.99"},
+                        Case{"mu", "gains: {mu: 0}", "131.1,155,200,0.106,0"}}) {
+    std::string yaml = quick;
+    yaml.replace(yaml.find(table2), table2.size(), c.yaml_gains);
+    const fs::path scenario = dir_ / (std::string("bad_") + c.name + ".yaml");
+    std::ofstream(scenario) << yaml;
+    EXPECT_EQ(run({kFopid, "check", scenario.string()}, dir_ / "log"), 2) << c.name;
+    const std::string yaml_error = read_text(dir_ / "log");
+    const std::string key = std::string("gains.") + c.name + ": ";
+    const std::size_t at = yaml_error.find(key);
+    ASSERT_NE(at, std::string::npos) << yaml_error;
+    const std::size_t from = at + key.size();
+    const std::string reason = yaml_error.substr(from, yaml_error.find('\n', from) - from);
+    ASSERT_FALSE(reason.empty());
+
+    EXPECT_EQ(run({kFopid, "simulate", kQuick, "--gains", c.option, "--out", (dir_ / "o").string()},
+                  dir_ / "log"),
+              2)
+        << c.name;
+    const std::string option_error = read_text(dir_ / "log");
+    EXPECT_NE(option_error.find("--gains: " + std::string(c.name) + ": " + reason),
+              std::string::npos)
+        << "YAML: " << yaml_error << "--gains: " << option_error;
+    EXPECT_FALSE(fs::exists(dir_ / "o"));
+  }
 }
 
 // ---- fopid tune ----

@@ -1,13 +1,22 @@
 // Scenario loading: the shipped scenarios load; every file of the bad-scenario corpus is
-// refused with the key, line and column it names (first line "# expect: <text>"); CLI exit codes.
+// refused with the key, line and column it names (first line "# expect: <text>"); CLI exit codes;
+// summary.json and trajectory.csv read back to the very doubles the run computed.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 
 #include "fopid/cli.hpp"
 #include "fopid/scenario.hpp"
+#include "rdyn/io.hpp"
 #include "sim_test_util.hpp"
 
 namespace fs = std::filesystem;
@@ -89,10 +98,18 @@ TEST(Cli, ExitCodes) {
   EXPECT_EQ(run({"fopid"}), kExitUsage);
   EXPECT_EQ(run({"fopid", "frobnicate"}), kExitUsage);
   EXPECT_EQ(run({"fopid", "--help"}), kExitOk);
-  EXPECT_EQ(run({"fopid", "check", paper}), kExitOk);
+  EXPECT_EQ(run({"fopid", "check", paper}), kExitInfeasible);  // joint 2, as published
+  // No shipped scenario is feasible; tune_quick.yaml is once its joint-1 limit (60 N·m, the
+  // reference needs 86) is raised.
+  const fs::path feasible = fs::path(testing::TempDir()) / "fopid_feasible_quick.yaml";
+  std::ofstream(feasible) << std::regex_replace(
+      rdyn::read_file(fs::path(FOPID_SOURCE_DIR) / "scenarios" / "tune_quick.yaml"),
+      std::regex(R"(effort: \[60, 30\])"), "effort: [100, 30]");
+  EXPECT_EQ(run({"fopid", "check", feasible.string()}), kExitOk);
   EXPECT_EQ(run({"fopid", "check", "no_such.yaml"}), kExitUsage);
   EXPECT_EQ(run({"fopid", "simulate", paper, "--gains", "1,2,3"}), kExitUsage);
   EXPECT_EQ(run({"fopid", "simulate", paper, "--gains", "1,2,3,1.5,0.5"}), kExitUsage);
+  EXPECT_EQ(run({"fopid", "simulate", paper, "--gains", "-1,2,3,0.5,0.5"}), kExitUsage);
   const fs::path blocked = fs::path(testing::TempDir()) / "fopid_blocked_file";
   std::ofstream(blocked) << "x";  // a file where the output folder should be
   EXPECT_EQ(run({"fopid", "simulate", paper, "--out", blocked.string()}), kExitFailure);
@@ -118,7 +135,10 @@ TEST(Cli, GainsOverrideAndSummaryKeys) {
         "\"feasibility\"", "\"scenario\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
-  EXPECT_NE(json.find("\"kp\": [100, 100"), std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(json);
+  ASSERT_EQ(j["gains"]["kp"].size(), 6u);
+  for (const auto& kp : j["gains"]["kp"]) EXPECT_EQ(kp.get<double>(), 100.0);
+  EXPECT_EQ(j["gains"]["mu"][5].get<double>(), 1.0);
   std::ifstream csv(out_dir / "trajectory.csv");
   std::string header;
   std::getline(csv, header);
@@ -126,4 +146,82 @@ TEST(Cli, GainsOverrideAndSummaryKeys) {
   int rows = 0;
   for (std::string line; std::getline(csv, line);) ++rows;
   EXPECT_EQ(rows, 1001);  // every 10 ms over 10 s
+}
+
+namespace {
+
+std::uint64_t bits(double v) {
+  return std::bit_cast<std::uint64_t>(v);
+}
+
+}  // namespace
+
+// Doubles that %.12g (the old writer) could not carry: they must come back bit for bit, and
+// NaN / inf must become null (JSON has neither).
+TEST(Cli, SummaryJsonNumbersReadBackBitExactly) {
+  const Scenario sc = load_scenario(fs::path(FOPID_SOURCE_DIR) / "scenarios" / "tune_quick.yaml");
+  SimulationResult r = simulate(sc, sc.gains);
+  const double awkward[] = {0.1 + 0.2,
+                            1.0 / 3.0,
+                            std::nextafter(1.0, 2.0),
+                            5e-324,
+                            -2.2250738585072014e-308,
+                            1.7976931348623157e308};
+  r.metrics.itae = awkward[0];
+  r.metrics.iae = awkward[1];
+  r.metrics.ise = awkward[2];
+  r.metrics.itse = awkward[3];
+  r.metrics.energy = awkward[4];
+  r.metrics.cost = awkward[5];
+  r.metrics.divergence_time = std::numeric_limits<double>::quiet_NaN();
+  r.metrics.max_abs_error(0) = std::numeric_limits<double>::infinity();
+  const nlohmann::json j =
+      nlohmann::json::parse(summary_json(sc, sc.gains, r, check_feasibility(sc)));
+  const char* keys[] = {"itae", "iae", "ise", "itse", "energy", "cost"};
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_EQ(bits(j[keys[k]].get<double>()), bits(awkward[k])) << keys[k];
+  }
+  EXPECT_TRUE(j["divergence_time"].is_null());
+  EXPECT_TRUE(j["max_abs_error"][0].is_null());
+  EXPECT_EQ(bits(j["max_abs_error"][1].get<double>()), bits(r.metrics.max_abs_error(1)));
+  EXPECT_EQ(bits(j["scenario"]["control_period"].get<double>()), bits(sc.control_period));
+  EXPECT_EQ(j["scenario"]["seed"].get<std::uint64_t>(), sc.seed);
+}
+
+// The files `fopid simulate` writes hold the run's numbers exactly: the same run in-process
+// gives the same bits in summary.json and in the last row of trajectory.csv.
+TEST(Cli, SimulateFilesReadBackToTheRunsDoubles) {
+  const fs::path scenario = fs::path(FOPID_SOURCE_DIR) / "scenarios" / "tune_quick.yaml";
+  const fs::path out_dir = fs::path(testing::TempDir()) / "fopid_cli_round_trip";
+  fs::remove_all(out_dir);
+  std::ostringstream out, err;
+  ASSERT_EQ(run_simulate({.scenario = scenario, .out_dir = out_dir}, out, err), kExitOk)
+      << err.str();
+  const Scenario sc = load_scenario(scenario);
+  const SimulationResult r = simulate(sc, sc.gains, {.record = true});
+  std::ifstream in(out_dir / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(bits(j["itae"].get<double>()), bits(r.metrics.itae));
+  EXPECT_EQ(bits(j["energy"].get<double>()), bits(r.metrics.energy));
+  for (int i = 0; i < sc.dof(); ++i) {
+    EXPECT_EQ(bits(j["peak_torque_applied"][i].get<double>()),
+              bits(r.metrics.peak_torque_applied(i)));
+  }
+  std::ifstream csv(out_dir / "trajectory.csv");
+  std::string line, last;
+  while (std::getline(csv, line)) last = line;
+  ASSERT_FALSE(r.log.empty());
+  const LogRow& row = r.log.back();
+  std::vector<double> expected{row.t};
+  for (const JointVector* v :
+       {&row.q, &row.qd, &row.q_desired, &row.error, &row.tau_commanded, &row.tau_applied})
+    expected.insert(expected.end(), v->data(), v->data() + v->size());
+  std::stringstream cells(last);
+  std::size_t k = 0;
+  for (std::string cell; std::getline(cells, cell, ','); ++k) {
+    ASSERT_LT(k, expected.size());
+    EXPECT_EQ(bits(std::strtod(cell.c_str(), nullptr)), bits(expected[k])) << "column " << k;
+  }
+  EXPECT_EQ(k, expected.size());
+  fs::remove_all(out_dir);
 }

@@ -7,8 +7,10 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include <unistd.h>
 
@@ -51,33 +53,37 @@ void Tune(const TuneOptions& options, std::shared_ptr<const Scenario> scenario,
 
 namespace {
 
-using json::number;
-using json::quoted;
+using json::Json;
 
-std::string array(const pagmo::vector_double& v) {
-  return json::array(v);
-}
-std::string array(const JointVector& v) {
-  return json::array(v);
-}
-
-std::string gains_object(const std::array<double, 5>& g) {
-  return "{\"kp\": " + number(g[0]) + ", \"ki\": " + number(g[1]) + ", \"kd\": " + number(g[2]) +
-         ", \"lambda\": " + number(g[3]) + ", \"mu\": " + number(g[4]) + "}";
+Json gains_object(const std::array<double, 5>& g) {
+  Json j;
+  j["kp"] = g[0];
+  j["ki"] = g[1];
+  j["kd"] = g[2];
+  j["lambda"] = g[3];
+  j["mu"] = g[4];
+  return j;
 }
 
-std::string evaluation_object(const Evaluation& e, const std::string& indent) {
+Json evaluation_object(const Evaluation& e) {
+  Json j;
+  j["cost"] = e.cost;
+  j["itae"] = e.itae;
+  j["penalty"] = e.penalty;
+  j["torque_excess_s"] = e.excess;
+  j["diverged"] = e.diverged;
+  j["saturated_time"] = json::array(e.metrics.saturated_time);
+  j["peak_torque_commanded"] = json::array(e.metrics.peak_torque_commanded);
+  j["peak_torque_applied"] = json::array(e.metrics.peak_torque_applied);
+  return j;
+}
+
+// For the terminal.
+std::string list(const JointVector& v) {
   std::ostringstream s;
-  s << "{\n"
-    << indent << "  \"cost\": " << number(e.cost) << ",\n"
-    << indent << "  \"itae\": " << number(e.itae) << ",\n"
-    << indent << "  \"penalty\": " << number(e.penalty) << ",\n"
-    << indent << "  \"torque_excess_s\": " << number(e.excess) << ",\n"
-    << indent << "  \"diverged\": " << (e.diverged ? "true" : "false") << ",\n"
-    << indent << "  \"saturated_time\": " << array(e.metrics.saturated_time) << ",\n"
-    << indent << "  \"peak_torque_commanded\": " << array(e.metrics.peak_torque_commanded) << ",\n"
-    << indent << "  \"peak_torque_applied\": " << array(e.metrics.peak_torque_applied) << "\n"
-    << indent << "}";
+  s << "[";
+  for (int i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v(i);
+  s << "]";
   return s.str();
 }
 
@@ -89,67 +95,72 @@ std::string result_json(const TuneOptions& options, const TuneSummary& s) {
     for (std::size_t k = 0; k < x.size() && k < 5; ++k) g[k] = x[k];
     return g;
   };
-  std::ostringstream j;
-  j << "{\n"
-    << "  \"scenario\": " << quoted(s.scenario_name) << ",\n"
-    << "  \"problem\": " << quoted(s.problem_name) << ",\n"
-    << "  \"algorithm\": " << quoted(to_string(options.global.algorithm)) << ",\n"
-    << "  \"population\": " << options.global.population << ",\n"
-    << "  \"generations\": " << options.global.generations << ",\n"
-    << "  \"seed\": " << options.global.seed << ",\n"
-    << "  \"threads\": " << resolve_threads(options.global.threads) << ",\n"
-    << "  \"iopid\": " << (options.problem.iopid ? "true" : "false") << ",\n"
-    << "  \"penalty\": {\"kind\": " << quoted(to_string(options.problem.penalty))
-    << ", \"weight\": " << number(options.problem.penalty_weight)
-    << ", \"death_cost\": " << number(options.problem.death_cost) << "},\n"
-    << "  \"global\": {\n"
-    << "    \"gains\": " << gains_object(full(s.global.best_x)) << ",\n"
-    << "    \"x\": " << array(s.global.best_x) << ",\n"
-    << "    \"cost\": " << number(s.global.best_f) << ",\n"
-    << "    \"evaluation\": " << evaluation_object(s.global_evaluation, "    ") << ",\n"
-    << "    \"fevals\": " << s.global.fevals << ",\n"
-    << "    \"wall_seconds\": " << number(s.global.wall_seconds) << ",\n"
-    << "    \"interrupted\": " << (s.global.interrupted ? "true" : "false") << ",\n"
-    << "    \"history\": [";
-  for (std::size_t i = 0; i < s.global.history.size(); ++i) {
-    const HistoryPoint& h = s.global.history[i];
-    j << (i ? ",\n      " : "\n      ") << "{\"iteration\": " << h.iteration
-      << ", \"fevals\": " << h.fevals << ", \"best_cost\": " << number(h.best_cost)
-      << ", \"wall_seconds\": " << number(h.wall_seconds) << "}";
+  Json j;
+  j["scenario"] = s.scenario_name;
+  j["problem"] = s.problem_name;
+  j["algorithm"] = to_string(options.global.algorithm);
+  j["population"] = options.global.population;
+  j["generations"] = options.global.generations;
+  j["seed"] = options.global.seed;
+  j["threads"] = resolve_threads(options.global.threads);
+  j["iopid"] = options.problem.iopid;
+  // Sub-objects are filled as locals and then moved in: a reference into an ordered_json is
+  // invalidated when a key is added to its parent.
+  Json penalty;
+  penalty["kind"] = to_string(options.problem.penalty);
+  penalty["weight"] = options.problem.penalty_weight;
+  penalty["death_cost"] = options.problem.death_cost;
+  j["penalty"] = std::move(penalty);
+  Json global;
+  global["gains"] = gains_object(full(s.global.best_x));
+  global["x"] = s.global.best_x;
+  global["cost"] = s.global.best_f;
+  global["evaluation"] = evaluation_object(s.global_evaluation);
+  global["fevals"] = s.global.fevals;
+  global["wall_seconds"] = s.global.wall_seconds;
+  global["interrupted"] = s.global.interrupted;
+  Json history = Json::array();
+  for (const HistoryPoint& h : s.global.history) {
+    Json point;
+    point["iteration"] = h.iteration;
+    point["fevals"] = h.fevals;
+    point["best_cost"] = h.best_cost;
+    point["wall_seconds"] = h.wall_seconds;
+    history.push_back(std::move(point));
   }
-  j << "\n    ]\n  },\n";
+  global["history"] = std::move(history);
+  j["global"] = std::move(global);
   if (s.refined) {
     const RefineSummary& r = s.refinement;
-    j << "  \"refinement\": {\n"
-      << "    \"gains\": " << gains_object(full(r.x)) << ",\n"
-      << "    \"x\": " << array(r.x) << ",\n"
-      << "    \"cost_before\": " << number(r.cost_start) << ",\n"
-      << "    \"cost_after\": " << number(r.cost) << ",\n"
-      << "    \"itae_before\": " << number(r.itae_start) << ",\n"
-      << "    \"itae_after\": " << number(r.itae) << ",\n"
-      << "    \"improved\": " << (r.improved ? "true" : "false") << ",\n"
-      << "    \"simulations\": " << r.simulations << ",\n"
-      << "    \"wall_seconds\": " << number(r.wall_seconds) << ",\n"
-      << "    \"ceres\": " << quoted(r.brief_report) << "\n"
-      << "  },\n";
+    Json refinement;
+    refinement["gains"] = gains_object(full(r.x));
+    refinement["x"] = r.x;
+    refinement["cost_before"] = r.cost_start;
+    refinement["cost_after"] = r.cost;
+    refinement["itae_before"] = r.itae_start;
+    refinement["itae_after"] = r.itae;
+    refinement["improved"] = r.improved;
+    refinement["simulations"] = r.simulations;
+    refinement["wall_seconds"] = r.wall_seconds;
+    refinement["ceres"] = r.brief_report;
+    j["refinement"] = std::move(refinement);
   } else {
-    j << "  \"refinement\": null,\n";
+    j["refinement"] = nullptr;
   }
-  j << "  \"best\": {\n"
-    << "    \"gains\": " << gains_object(s.best_gains) << ",\n"
-    << "    \"evaluation\": " << evaluation_object(s.best_evaluation, "    ") << "\n"
-    << "  },\n"
-    << "  \"wall_seconds\": " << number(s.wall_seconds) << "\n"
-    << "}\n";
-  return j.str();
+  Json best;
+  best["gains"] = gains_object(s.best_gains);
+  best["evaluation"] = evaluation_object(s.best_evaluation);
+  j["best"] = std::move(best);
+  j["wall_seconds"] = s.wall_seconds;
+  return json::dump(j);
 }
 
 std::string history_csv(const TuneSummary& s) {
   std::ostringstream c;
   c << "iteration,fevals,best_cost,wall_seconds\n";
   for (const HistoryPoint& h : s.global.history) {
-    c << h.iteration << "," << h.fevals << "," << number(h.best_cost) << ","
-      << number(h.wall_seconds) << "\n";
+    c << h.iteration << "," << h.fevals << "," << json::shortest(h.best_cost) << ","
+      << json::shortest(h.wall_seconds) << "\n";
   }
   return c.str();
 }
@@ -165,48 +176,30 @@ extern "C" void on_sigint(int) {
 
 }  // namespace
 
-int run_tune(int argc, char** argv) {
-  return run_tune(argc, argv, std::cout, std::cerr);
-}
+namespace {
 
-int run_tune(int argc, char** argv, std::ostream& out, std::ostream& err) {
-  CLI::App app{"fopid tune: GWO (or a baseline) + Ceres tuning of the FOPID gains"};
-  app.name("fopid tune");
+// What `fopid tune` parses into.
+struct TuneCommand {
   std::filesystem::path scenario_path;
   std::filesystem::path out_dir = "out";
   std::string algorithm = "gwo";
   std::string penalty = "excess";
   TuneOptions options;
   bool no_refine = false;
-  app.add_option("scenario", scenario_path, "scenario YAML")->required();
-  app.add_option("--algorithm", algorithm, "gwo (default), sga, pso, de, cmaes")
-      ->check(CLI::IsMember({"gwo", "sga", "pso", "de", "cmaes"}));
-  app.add_option("--pop", options.global.population, "population size (default 30)")
-      ->check(CLI::Range(3u, 100000u));
-  app.add_option("--iters", options.global.generations, "iterations (default 100)");
-  app.add_option("--seed", options.global.seed, "random seed (default 1)");
-  app.add_option("--threads", options.global.threads, "threads, 0 = all cores (default)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_flag("--no-refine", no_refine, "skip the Ceres refinement");
-  app.add_flag("--iopid", options.problem.iopid, "integer-order PID: λ = μ = 1 fixed");
-  app.add_option("--penalty", penalty, "torque penalty: excess (default), time, death, none")
-      ->check(CLI::IsMember({"excess", "time", "death", "none"}));
-  app.add_option("--out", out_dir, "output folder (default: out)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e, out, err);
-    return code == 0 ? kExitOk : kExitUsage;
-  }
-  options.global.algorithm = *parse_algorithm(algorithm);
-  options.refine = !no_refine;
-  options.problem.penalty = *parse_penalty(penalty);  // checked by IsMember above
+};
+
+int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) {
+  TuneOptions& options = command.options;
+  const std::filesystem::path& out_dir = command.out_dir;
+  const std::string& algorithm = command.algorithm;
+  options.global.algorithm = *parse_algorithm(algorithm);  // checked by IsMember
+  options.refine = !command.no_refine;
+  options.problem.penalty = *parse_penalty(command.penalty);  // checked by IsMember
   std::shared_ptr<const Scenario> scenario;
   try {
-    scenario = std::make_shared<const Scenario>(load_scenario(scenario_path));
-  } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitUsage;
+    scenario = std::make_shared<const Scenario>(load_scenario(command.scenario_path));
+  } catch (...) {
+    return report_exception(err);
   }
   const bool tty = ::isatty(STDOUT_FILENO) == 1 && &out == &std::cout;
   const unsigned generations = options.global.generations;
@@ -254,10 +247,48 @@ int run_tune(int argc, char** argv, std::ostream& out, std::ostream& err) {
   }
   out << "best: kp " << g[0] << "  ki " << g[1] << "  kd " << g[2] << "  lambda " << g[3] << "  mu "
       << g[4] << "  ITAE " << summary.best_evaluation.itae << "\n"
-      << "saturated time [s] " << array(summary.best_evaluation.metrics.saturated_time) << "\n"
+      << "saturated time [s] " << list(summary.best_evaluation.metrics.saturated_time) << "\n"
       << "wrote " << (out_dir / "result.json").string() << " and "
       << (out_dir / "history.csv").string() << "\n";
   return kExitOk;
+}
+
+}  // namespace
+
+void add_tune_command(CLI::App& parent, CommandContext& context) {
+  const auto c = std::make_shared<TuneCommand>();
+  CLI::App* app = parent.add_subcommand(
+      "tune", "GWO (or a baseline) + Ceres tuning of the FOPID gains -> result.json");
+  app->add_option("scenario", c->scenario_path, "scenario YAML")->required();
+  app->add_option("--algorithm", c->algorithm, "gwo (default), sga, pso, de, cmaes")
+      ->check(CLI::IsMember({"gwo", "sga", "pso", "de", "cmaes"}));
+  app->add_option("--pop", c->options.global.population, "population size (default 30)")
+      ->check(CLI::Range(3u, 100000u));
+  app->add_option("--iters", c->options.global.generations, "iterations (default 100)");
+  app->add_option("--seed", c->options.global.seed, "random seed (default 1)");
+  app->add_option("--threads", c->options.global.threads, "threads, 0 = all cores (default)")
+      ->check(thread_count_check());
+  app->add_flag("--no-refine", c->no_refine, "skip the Ceres refinement");
+  app->add_flag("--iopid", c->options.problem.iopid, "integer-order PID: λ = μ = 1 fixed");
+  app->add_option("--penalty", c->penalty, "torque penalty: excess (default), time, death, none")
+      ->check(CLI::IsMember({"excess", "time", "death", "none"}));
+  app->add_option("--out", c->out_dir, "output folder (default: out)");
+  app->callback([c, &context] { context.code = run_tune_command(*c, *context.out, *context.err); });
+}
+
+int run_tune(int argc, char** argv) {
+  return run_tune(argc, argv, std::cout, std::cerr);
+}
+
+int run_tune(int argc, char** argv, std::ostream& out, std::ostream& err) {
+  CLI::App app{"fopid tune"};
+  app.name("fopid");
+  app.require_subcommand(1);
+  CommandContext context{.out = &out, .err = &err};
+  add_tune_command(app, context);
+  std::vector<const char*> args{"fopid"};
+  args.insert(args.end(), argv, argv + argc);  // argv[0] is "tune"
+  return run_app(app, context, static_cast<int>(args.size()), args.data());
 }
 
 }  // namespace fopid::tuner

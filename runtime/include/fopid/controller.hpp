@@ -23,6 +23,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fopid/dynamics.hpp"
@@ -43,8 +44,15 @@ struct Gains {
   int dof() const { return static_cast<int>(kp.size()); }
 };
 
+// The rule for gains a user gives (a scenario's `gains:` and `fopid simulate --gains`, so that
+// both refuse the same values with the same words): kp, ki, kd >= 0, λ ∈ (0, 1], μ ∈ (0, 2).
+// Returns why gain `name` ("kp", "ki", "kd", "lambda" or "mu") cannot be `value`, e.g.
+// "must be >= 0", or an empty string when it can. NaN is refused by every rule.
+std::string gain_rule_violation(std::string_view name, double value);
+
 // Throws std::invalid_argument naming the gain if sizes differ from dof, or a value is not
-// finite, or λ ∉ (0, 1], μ ∉ (0, 2).
+// finite, or λ ∉ (0, 1], μ ∉ (0, 2) (gain_rule_violation's words). Negative kp, ki, kd pass:
+// the simulator runs them (to a divergence), only user input refuses them.
 void validate(const Gains& gains, int dof);
 
 // How the fractional operators are realised.

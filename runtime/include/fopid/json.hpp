@@ -1,43 +1,36 @@
-// Minimal JSON text writers shared by the `fopid` subcommands (summary.json, result.json,
-// the paper's results.json): numbers with a fixed number of significant digits (non-finite
-// values become null), escaped strings, arrays, and an object builder that keeps keys in
-// insertion order with two-space indentation.
+// The JSON of the files the `fopid` subcommands write (summary.json, result.json, the paper's
+// results.json), through nlohmann::ordered_json: keys stay in insertion order, two-space
+// indentation, doubles printed as the shortest text that reads back to the same bits, NaN and
+// ±inf written as null (JSON has neither). Also the same shortest round-trip text of a double
+// for the CSV files that are data.
 //
 // Usage
-//   fopid::json::Object(0).num("itae", 1.5).str("name", "paper").raw("q", json::array(v)).text()
-//   -> "{\n  \"itae\": 1.5,\n  \"name\": \"paper\",\n  \"q\": [...]\n}"
+//   fopid::json::Json j;
+//   j["itae"] = 1.5;
+//   j["q"] = fopid::json::array(q);                          // JointVector -> [..]
+//   rdyn::write_file_atomically(path, fopid::json::dump(j));  // "{\n  \"itae\": 1.5, ...}\n"
+//   csv << fopid::json::shortest(x);                          // "0.1", "1e-07", "nan", "-inf"
+//
+// Targets that include this header link nlohmann_json::nlohmann_json themselves.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
-#include <vector>
 
 #include "fopid/dynamics.hpp"
 
 namespace fopid::json {
 
-// %.{digits}g, or "null" when not finite (JSON has no NaN or infinity).
-std::string number(double v, int digits = 12);
-// "text" with ", \ and control characters escaped.
-std::string quoted(const std::string& text);
+using Json = nlohmann::ordered_json;
 
-std::string array(const JointVector& v);
-std::string array(const std::vector<double>& v);
-std::string array(const std::vector<bool>& v);
-std::string array(const std::vector<std::string>& v);
+Json array(const JointVector& v);
 
-class Object {
- public:
-  explicit Object(int indent = 0) : indent_(indent) {}
-  Object& raw(const std::string& key, const std::string& value);  // value is JSON text
-  Object& num(const std::string& key, double v) { return raw(key, number(v)); }
-  Object& str(const std::string& key, const std::string& v) { return raw(key, quoted(v)); }
-  Object& boolean(const std::string& key, bool v) { return raw(key, v ? "true" : "false"); }
-  std::string text() const;
-  int indent() const { return indent_; }
+// The file text: two-space indentation and a final newline. Strings that are not valid UTF-8
+// (a scenario name, say) get U+FFFD instead of making the write fail.
+std::string dump(const Json& j);
 
- private:
-  int indent_;
-  std::vector<std::string> items_;
-};
+// Shortest decimal text that parses back to exactly `v` (std::to_chars); "nan", "inf", "-inf"
+// when not finite, which strtod and Python's float() read back.
+std::string shortest(double v);
 
 }  // namespace fopid::json

@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "fopid/cli.hpp"
 #include "fopid/tuner/global.hpp"
 
 namespace fopid::paper {
@@ -103,7 +104,11 @@ void RunPaper(const PaperOptions& options, PaperSummary* summary);
 // <dir of the executable>/../share/fopid/plot_paper.py (the build copies it there).
 std::filesystem::path default_plot_script();
 
-// `fopid paper ...` (argv[0] is "paper"): what main() calls. Exit codes as fopid/cli.hpp.
+// Registers `paper` on the `fopid` app (options as in README.md); `context` must outlive the
+// app's parse. Exit codes as fopid/cli.hpp.
+void add_paper_command(CLI::App& app, CommandContext& context);
+
+// `fopid paper ...` alone (argv[0] is "paper"): an app with just that subcommand (for tests).
 int run_paper(int argc, char** argv, std::ostream& out, std::ostream& err);
 
 }  // namespace fopid::paper

@@ -8,6 +8,7 @@
 //   writes DIR/result.json and DIR/history.csv (atomically); progress on stdout when it is a
 //   terminal. Ctrl-C stops at the next iteration boundary; the best found so far is refined
 //   (unless --no-refine) and written. Exit codes as fopid/cli.hpp (0, 1, 2; 130 never).
+//   add_tune_command registers it on the `fopid` app (paper/tools/fopid_main.cpp).
 //
 // Usage (library)
 //   fopid::tuner::TuneOptions o;           // defaults: GWO, 30 × 100, seed 1, refine
@@ -26,6 +27,7 @@
 #include <memory>
 #include <string>
 
+#include "fopid/cli.hpp"
 #include "fopid/scenario.hpp"
 #include "fopid/tuner/global.hpp"
 #include "fopid/tuner/problem.hpp"
@@ -60,7 +62,10 @@ void Tune(const TuneOptions& options, std::shared_ptr<const Scenario> scenario,
 std::string result_json(const TuneOptions& options, const TuneSummary& summary);
 std::string history_csv(const TuneSummary& summary);
 
-// `fopid tune ...` (argv[0] is "tune"); what main() calls for that subcommand.
+// Registers `tune` on `app` (options as above); `context` must outlive the app's parse.
+void add_tune_command(CLI::App& app, CommandContext& context);
+
+// `fopid tune ...` alone (argv[0] is "tune"): an app with just that subcommand (for tests).
 int run_tune(int argc, char** argv);
 int run_tune(int argc, char** argv, std::ostream& out, std::ostream& err);
 
