@@ -175,15 +175,4 @@ void add_paper_command(CLI::App& parent, CommandContext& context) {
   });
 }
 
-int run_paper(int argc, char** argv, std::ostream& out, std::ostream& err) {
-  CLI::App app{"fopid paper"};
-  app.name("fopid");
-  app.require_subcommand(1);
-  CommandContext context{.out = &out, .err = &err};
-  add_paper_command(app, context);
-  std::vector<const char*> args{"fopid"};
-  args.insert(args.end(), argv, argv + argc);  // argv[0] is "paper"
-  return run_app(app, context, static_cast<int>(args.size()), args.data());
-}
-
 }  // namespace fopid::paper

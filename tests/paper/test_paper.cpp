@@ -155,7 +155,7 @@ TEST_F(PaperQuick, ResultsHaveNoNonFiniteNumbers) {
   scalars(results(), "", all);
   EXPECT_GT(all.size(), 200u);
   for (const auto& [path, value] : all) {
-    EXPECT_NE(value, "null") << path;  // json::number writes null for NaN and ±inf
+    EXPECT_NE(value, "null") << path;  // NaN and ±inf are written as null
     EXPECT_EQ(value.find("nan"), std::string::npos) << path;
   }
   const std::string report = read(*dir_ / "report.md");

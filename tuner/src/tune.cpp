@@ -276,10 +276,6 @@ void add_tune_command(CLI::App& parent, CommandContext& context) {
   app->callback([c, &context] { context.code = run_tune_command(*c, *context.out, *context.err); });
 }
 
-int run_tune(int argc, char** argv) {
-  return run_tune(argc, argv, std::cout, std::cerr);
-}
-
 int run_tune(int argc, char** argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"fopid tune"};
   app.name("fopid");

@@ -108,7 +108,4 @@ std::filesystem::path default_plot_script();
 // app's parse. Exit codes as fopid/cli.hpp.
 void add_paper_command(CLI::App& app, CommandContext& context);
 
-// `fopid paper ...` alone (argv[0] is "paper"): an app with just that subcommand (for tests).
-int run_paper(int argc, char** argv, std::ostream& out, std::ostream& err);
-
 }  // namespace fopid::paper

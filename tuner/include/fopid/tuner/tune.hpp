@@ -16,7 +16,7 @@
 //   fopid::tuner::Tune(o, scenario, &s);    // scenario: shared_ptr<const fopid::Scenario>
 //   rdyn::write_file_atomically(dir / "result.json", fopid::tuner::result_json(o, s));
 //
-// The only global state is the SIGINT flag inside run_tune (a std::atomic<bool> set by the
+// The only global state is the SIGINT flag of `fopid tune` (a std::atomic<bool> set by the
 // signal handler, which is installed for the duration of the run and then restored).
 #pragma once
 
@@ -66,7 +66,6 @@ std::string history_csv(const TuneSummary& summary);
 void add_tune_command(CLI::App& app, CommandContext& context);
 
 // `fopid tune ...` alone (argv[0] is "tune"): an app with just that subcommand (for tests).
-int run_tune(int argc, char** argv);
 int run_tune(int argc, char** argv, std::ostream& out, std::ostream& err);
 
 }  // namespace fopid::tuner
