@@ -12,4 +12,5 @@ add_library(fopid_tuner
   src/refine.cpp
   src/tune.cpp)
 fopid_public_library(fopid_tuner tuner)
-target_link_libraries(fopid_tuner PUBLIC fopid_app Pagmo::pagmo PRIVATE Ceres::ceres CLI11::CLI11)
+target_link_libraries(fopid_tuner PUBLIC fopid_app Pagmo::pagmo
+                      PRIVATE Ceres::ceres CLI11::CLI11 nlohmann_json::nlohmann_json)

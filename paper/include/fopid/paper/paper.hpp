@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "fopid/cli.hpp"
 #include "fopid/tuner/global.hpp"
 
 namespace fopid::paper {
@@ -103,7 +104,8 @@ void RunPaper(const PaperOptions& options, PaperSummary* summary);
 // <dir of the executable>/../share/fopid/plot_paper.py (the build copies it there).
 std::filesystem::path default_plot_script();
 
-// `fopid paper ...` (argv[0] is "paper"): what main() calls. Exit codes as fopid/cli.hpp.
-int run_paper(int argc, char** argv, std::ostream& out, std::ostream& err);
+// Registers `paper` on the `fopid` app (options as in README.md); `context` must outlive the
+// app's parse. Exit codes as fopid/cli.hpp.
+void add_paper_command(CLI::App& app, CommandContext& context);
 
 }  // namespace fopid::paper
