@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "rdyn/algorithm/coriolis.hpp"
 #include "rdyn/algorithm/crba.hpp"
 #include "rdyn/algorithm/rnea.hpp"
 #include "rdyn/io.hpp"
@@ -24,6 +25,15 @@ void RobotDynamics::friction(const JointVector& qd, double velocity_scale, Joint
                                              : (qd(i) > 0.0 ? 1.0 : (qd(i) < 0.0 ? -1.0 : 0.0));
     f(i) = m.damping(i) * qd(i) + m.coulomb(i) * sign;
   }
+}
+
+void RobotDynamics::gravity(const JointVector& q, JointVector& g) const {
+  JointMatrix M;
+  mass_and_bias(q, JointVector::Zero(dof()), M, g);
+}
+
+void RobotDynamics::coriolis_matrix(const JointVector&, const JointVector&, JointMatrix&) const {
+  throw std::logic_error(info().source + ": this dynamics implementation has no Coriolis matrix");
 }
 
 namespace {
@@ -66,6 +76,14 @@ class TemplatedDynamics final : public RobotDynamics {
                         JointVector& tau) const override {
     tau = rdyn::rnea(model_, rdyn::VectorX<double>(q), rdyn::VectorX<double>(qd),
                      rdyn::VectorX<double>(qdd));
+  }
+
+  void gravity(const JointVector& q, JointVector& g) const override {
+    g = rdyn::gravity_torque(model_, rdyn::VectorX<double>(q));
+  }
+
+  void coriolis_matrix(const JointVector& q, const JointVector& qd, JointMatrix& C) const override {
+    C = rdyn::coriolis_matrix(model_, rdyn::VectorX<double>(q), rdyn::VectorX<double>(qd));
   }
 
  private:

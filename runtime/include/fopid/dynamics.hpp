@@ -3,7 +3,7 @@
 //
 // What it is for
 //   `RobotDynamics` is an immutable interface (dof, names, limits, M and C q̇ + G in one call,
-//   friction, inverse dynamics). Two implementations:
+//   G and C separately, friction, inverse dynamics). Two implementations:
 //     * GeneratedDynamics<Robot>: wraps a urdf2dyn header (straight-line closed form; fastest).
 //       Every URDF in the repository's models/ is generated and compiled in at build time
 //       (runtime/simulator.cmake) and registered under its file stem and SHA-256.
@@ -68,6 +68,16 @@ class RobotDynamics {
   virtual void inverse_dynamics(const JointVector& q, const JointVector& qd, const JointVector& qdd,
                                 JointVector& tau) const = 0;
 
+  // G(q), N·m (the bias at q̇ = 0). Not on the simulator's hot path (it uses mass_and_bias).
+  // The default evaluates mass_and_bias at q̇ = 0, so implementations outside this library
+  // (e.g. the KDL one of the benchmarks) need not provide it.
+  virtual void gravity(const JointVector& q, JointVector& g) const;
+
+  // C(q, q̇) (n×n, N·m·s/rad), the Christoffel-symbol one: Ṁ − 2C is skew-symmetric and
+  // C q̇ = bias − G. Not on the simulator's hot path. The default throws std::logic_error
+  // (C cannot be recovered from the bias alone); both implementations here provide it.
+  virtual void coriolis_matrix(const JointVector& q, const JointVector& qd, JointMatrix& C) const;
+
   // F(q̇) = damping q̇ + coulomb sign(q̇), N·m; velocity_scale > 0 (rad/s) smooths sign to
   // tanh(q̇ / velocity_scale).
   void friction(const JointVector& qd, double velocity_scale, JointVector& f) const;
@@ -116,6 +126,21 @@ class GeneratedDynamics final : public RobotDynamics {
     Robot::inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data());
   }
 
+  void gravity(const JointVector& q, JointVector& g) const override {
+    g.resize(Robot::kDof);
+    Robot::gravity(q.data(), g.data());
+  }
+
+  void coriolis_matrix(const JointVector& q, const JointVector& qd, JointMatrix& C) const override {
+    // The generated code writes row-major; C is not symmetric, so transpose into Eigen's order.
+    double row_major[Robot::kDof * Robot::kDof];
+    Robot::coriolis_matrix(q.data(), qd.data(), row_major);
+    C.resize(Robot::kDof, Robot::kDof);
+    for (int i = 0; i < Robot::kDof; ++i) {
+      for (int j = 0; j < Robot::kDof; ++j) C(i, j) = row_major[i * Robot::kDof + j];
+    }
+  }
+
  private:
   DynamicsInfo info_;
 };
@@ -137,6 +162,10 @@ class GeneratedDynamics final : public RobotDynamics {
     static void inverse_dynamics(const double* q, const double* qd, const double* qdd,          \
                                  double* tau) {                                                 \
       ns::inverse_dynamics(q, qd, qdd, tau);                                                    \
+    }                                                                                           \
+    static void gravity(const double* q, double* g) { ns::gravity(q, g); }                      \
+    static void coriolis_matrix(const double* q, const double* qd, double* C) {                 \
+      ns::coriolis_matrix(q, qd, C);                                                            \
     }                                                                                           \
   }
 
