@@ -1,0 +1,103 @@
+"""fopid.tune: a short deterministic run, argument checks, progress and Ctrl-C."""
+
+import os
+import subprocess
+import sys
+import textwrap
+
+import numpy as np
+import pytest
+
+import fopid
+from conftest import QUICK
+
+SHORT = dict(algorithm="gwo", pop=6, iters=2, seed=3, threads=1)
+
+
+@pytest.fixture(scope="module")
+def short():
+    return fopid.tune(str(QUICK), **SHORT)
+
+
+def test_short_tune(short):
+    assert set(short["gains"]) == {"kp", "ki", "kd", "lambda", "mu"}
+    assert np.isfinite(short["cost"]) and short["cost"] > 0
+    assert short["cost"] == short["evaluation"]["cost"]
+    assert short["cost"] <= short["global"]["cost"] + 1e-12
+    h = short["history"]
+    np.testing.assert_array_equal(h["iteration"], [0, 1, 2])
+    assert np.all(np.diff(h["best_cost"]) <= 0)  # the best so far never gets worse
+    assert short["refinement"] is not None and not short["interrupted"]
+    assert short["population"] == 6 and short["generations"] == 2 and short["threads"] == 1
+    # The best gains reproduce the reported ITAE in a plain simulation.
+    g = short["gains"]
+    run = fopid.simulate(str(QUICK), [g["kp"], g["ki"], g["kd"], g["lambda"], g["mu"]])
+    assert run["itae"] == pytest.approx(short["itae"], rel=1e-9)
+
+
+def test_deterministic(short):
+    again = fopid.tune(str(QUICK), **SHORT)
+    assert again["gains"] == short["gains"]
+    assert again["cost"] == short["cost"]
+    np.testing.assert_array_equal(again["history"]["best_cost"], short["history"]["best_cost"])
+    other = fopid.tune(str(QUICK), **dict(SHORT, seed=4), refine=False)
+    assert other["refinement"] is None
+    assert other["global"]["gains"] != short["global"]["gains"]
+
+
+def test_iopid_and_baseline():
+    r = fopid.tune(str(QUICK), algorithm="pso", pop=6, iters=1, threads=1, refine=False,
+                   iopid=True)
+    assert r["gains"]["lambda"] == 1.0 and r["gains"]["mu"] == 1.0
+    assert r["algorithm"] == "pso" and r["iopid"] is True
+
+
+def test_bad_arguments():
+    for kwargs, match in [
+        (dict(algorithm="abc"), "algorithm"),
+        (dict(pop=2), "pop"),
+        (dict(iters=-1), "iters"),
+        (dict(seed=-1), "seed"),
+        (dict(threads=-2), "threads"),
+        (dict(penalty="x"), "penalty"),
+        (dict(progress=3), "progress"),
+    ]:
+        with pytest.raises(ValueError, match=match):
+            fopid.tune(str(QUICK), **kwargs)
+
+
+def test_progress_and_its_errors():
+    seen = []
+    fopid.tune(str(QUICK), pop=6, iters=2, threads=1, refine=False,
+               progress=lambda i, f, c: seen.append((i, f, c)))
+    assert [s[0] for s in seen] == [0, 1, 2]
+
+    def fail(i, f, c):
+        if i == 1:
+            raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        fopid.tune(str(QUICK), pop=6, iters=1000, threads=1, refine=False, progress=fail)
+
+
+def test_ctrl_c_stops_cleanly():
+    # SIGINT to the interpreter in the middle of a long run: KeyboardInterrupt within a few
+    # iterations, not after the 1000 asked for.
+    script = textwrap.dedent(f"""
+        import os, signal, time
+        import fopid
+        def progress(i, f, c):
+            if i == 1:
+                os.kill(os.getpid(), signal.SIGINT)
+        start = time.time()
+        try:
+            fopid.tune({str(QUICK)!r}, pop=6, iters=1000, threads=1, progress=progress)
+        except KeyboardInterrupt:
+            print("interrupted after", round(time.time() - start, 1), "s")
+        else:
+            print("not interrupted")
+        """)
+    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                       timeout=120, env=os.environ)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("interrupted after"), r.stdout
