@@ -14,10 +14,10 @@ endif()
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 find_package(yaml-cpp REQUIRED)
-include(GNUInstallDirs)
 
-set(FOPID_PYTHON_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages
-    CACHE STRING "Where `install` puts the fopid Python package (relative to the prefix)")
+# Debian's folder for packages of any python3 (no multiarch part, whatever CMAKE_INSTALL_LIBDIR).
+set(FOPID_PYTHON_INSTALL_DIR lib/python3/dist-packages CACHE STRING
+    "Where `install` puts the fopid Python package (relative to the prefix)")
 
 set(fopid_python_package_dir ${PROJECT_BINARY_DIR}/python/fopid)
 
@@ -51,7 +51,7 @@ if(FOPID_BUILD_TESTS)
   # FOPID_EXECUTABLE.
   add_test(NAME python_module
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(python_module PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;FOPID_EXECUTABLE=$<TARGET_FILE:fopid>;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 900)

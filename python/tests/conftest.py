@@ -3,8 +3,13 @@
 import os
 import pathlib
 import shutil
+import tempfile
 
 import pytest
+from hypothesis.configuration import set_hypothesis_home_dir
+
+# Hypothesis caches (unicode tables) outside the source tree, not in ./.hypothesis.
+set_hypothesis_home_dir(os.path.join(tempfile.gettempdir(), "fopid-python-tests-hypothesis"))
 
 REPO = pathlib.Path(__file__).resolve().parents[2]
 MODELS = REPO / "models"

@@ -34,7 +34,7 @@ METHODS = {
 }
 
 
-@settings(max_examples=400, deadline=None)
+@settings(max_examples=400, deadline=None, database=None)  # no .hypothesis/ folder
 @given(method=st.sampled_from(sorted(METHODS)), data=st.data())
 def test_methods_refuse_or_return_finite(method, data):
     args = [data.draw(arrays) for _ in range(METHODS[method])]

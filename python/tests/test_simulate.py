@@ -165,3 +165,14 @@ def test_check(fopid_executable):
     assert "feasible: NO" in r.stdout
     quick = fopid.check(QUICK)
     assert quick["joint_names"] == ["joint_1", "joint_2"]
+
+
+def test_threads(quick):
+    # The GIL is released during the run: concurrent calls from Python threads, same results.
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(4) as pool:
+        runs = list(pool.map(lambda _: fopid.simulate(str(QUICK)), range(4)))
+        checks = list(pool.map(lambda _: fopid.check(quick_dict()), range(4)))
+    assert all(r["itae"] == quick["itae"] for r in runs)
+    assert all(c["feasible"] == quick["feasibility"]["feasible"] for c in checks)

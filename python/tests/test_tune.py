@@ -1,6 +1,7 @@
 """fopid.tune: a short deterministic run, argument checks, progress and Ctrl-C."""
 
 import os
+import signal
 import subprocess
 import sys
 import textwrap
@@ -81,23 +82,30 @@ def test_progress_and_its_errors():
 
 
 def test_ctrl_c_stops_cleanly():
-    # SIGINT to the interpreter in the middle of a long run: KeyboardInterrupt within a few
-    # iterations, not after the 1000 asked for.
+    # SIGINT from outside in the middle of a long run (as Ctrl-C in a terminal): the run stops
+    # at the next iteration boundary and KeyboardInterrupt reaches the caller, long before the
+    # 1000 iterations asked for.
     script = textwrap.dedent(f"""
-        import os, signal, time
+        import sys, time
         import fopid
         def progress(i, f, c):
             if i == 1:
-                os.kill(os.getpid(), signal.SIGINT)
+                print("running", flush=True)
         start = time.time()
         try:
             fopid.tune({str(QUICK)!r}, pop=6, iters=1000, threads=1, progress=progress)
         except KeyboardInterrupt:
-            print("interrupted after", round(time.time() - start, 1), "s")
+            print("interrupted after", round(time.time() - start, 1), "s", flush=True)
         else:
-            print("not interrupted")
+            print("not interrupted", flush=True)
         """)
-    r = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                       timeout=120, env=os.environ)
-    assert r.returncode == 0, r.stderr
-    assert r.stdout.startswith("interrupted after"), r.stdout
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, env=os.environ)
+    try:
+        assert p.stdout.readline().strip() == "running"
+        p.send_signal(signal.SIGINT)
+        out, err = p.communicate(timeout=60)
+    finally:
+        p.kill()
+    assert p.returncode == 0, err
+    assert out.startswith("interrupted after"), out
