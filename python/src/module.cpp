@@ -244,9 +244,14 @@ std::string float_text(double v) {
   return s;
 }
 
+// "scenario" or "scenario.trajectory.q_fin[1]", for messages.
+std::string label(const std::string& where) {
+  return where.empty() ? "scenario" : "scenario." + where;
+}
+
 void emit(YAML::Emitter& out, const py::handle& obj, const std::string& where, int depth) {
   // Nesting this deep is a cycle (a dict containing itself) or a mistake, never a scenario.
-  if (depth > 64) throw py::value_error("scenario: " + where + ": nested too deeply");
+  if (depth > 64) throw py::value_error(label(where) + ": nested too deeply");
   if (obj.is_none()) {
     out << YAML::Null;
   } else if (py::isinstance<py::bool_>(obj) ||
@@ -258,7 +263,7 @@ void emit(YAML::Emitter& out, const py::handle& obj, const std::string& where, i
     out << YAML::BeginMap;
     for (const auto& item : obj.cast<py::dict>()) {
       if (!py::isinstance<py::str>(item.first)) {
-        throw py::value_error("scenario: " + where + ": keys must be strings, got " +
+        throw py::value_error(label(where) + ": keys must be strings, got " +
                               std::string(py::repr(item.first)));
       }
       const std::string key = item.first.cast<std::string>();
@@ -282,7 +287,7 @@ void emit(YAML::Emitter& out, const py::handle& obj, const std::string& where, i
     }
     out << YAML::EndSeq;
   } else {
-    throw py::value_error("scenario: " + where + ": cannot be written as YAML (" +
+    throw py::value_error(label(where) + ": cannot be written as YAML (" +
                           std::string(py::str(obj.get_type().attr("__name__"))) + ")");
   }
 }

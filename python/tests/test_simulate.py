@@ -176,3 +176,22 @@ def test_threads(quick):
         checks = list(pool.map(lambda _: fopid.check(quick_dict()), range(4)))
     assert all(r["itae"] == quick["itae"] for r in runs)
     assert all(c["feasible"] == quick["feasibility"]["feasible"] for c in checks)
+
+
+@pytest.mark.parametrize("name", ["paper.yaml", "paper_friction.yaml", "paper_nominal.yaml",
+                                  "tune_quick.yaml"])
+def test_every_scenario_as_dict(name):
+    # Nested maps in lists (disturbances, noise), per-joint vectors, booleans: the dict written
+    # out as YAML loads to the same scenario as the file.
+    yaml = pytest.importorskip("yaml")
+    path = SCENARIOS / name
+    d = yaml.safe_load(path.read_text())
+    d["model"] = str(SCENARIOS.parent / "models" / d["model"])
+    from_file = fopid.check(path)
+    from_dict = fopid.check(d)
+    for key, value in from_file.items():
+        np.testing.assert_array_equal(from_dict[key], value, err_msg=key)
+    if name == "paper.yaml":  # disturbances and noise in the loop, 10 s
+        a, b = fopid.simulate(path), fopid.simulate(d)
+        assert a["itae"] == b["itae"] and a["scenario"]["noise"] == b["scenario"]["noise"]
+        np.testing.assert_array_equal(a["q_measured"], b["q_measured"])

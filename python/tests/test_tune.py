@@ -41,6 +41,9 @@ def test_deterministic(short):
     assert again["gains"] == short["gains"]
     assert again["cost"] == short["cost"]
     np.testing.assert_array_equal(again["history"]["best_cost"], short["history"]["best_cost"])
+    # Any thread count gives the same result (docs/tuner.md, "Determinism").
+    two = fopid.tune(str(QUICK), **dict(SHORT, threads=2))
+    assert two["gains"] == short["gains"] and two["cost"] == short["cost"]
     other = fopid.tune(str(QUICK), **dict(SHORT, seed=4), refine=False)
     assert other["refinement"] is None
     assert other["global"]["gains"] != short["global"]["gains"]
