@@ -313,19 +313,20 @@ ScenarioInput scenario_input(const py::handle& scenario) {
 }
 
 // Without the GIL.
-fopid::Scenario load(const ScenarioInput& in) {
+fopid::Scenario load(const ScenarioInput& in, bool templated) {
   const std::lock_guard<std::mutex> guard(load_mutex());
-  const fopid::LoadOptions options;  // silent: notes stay in Scenario::notes
+  fopid::LoadOptions options;  // silent: notes stay in Scenario::notes
+  options.dynamics.allow_generated = !templated;
   if (in.path) return fopid::load_scenario(*in.path, options);
   // Relative model paths of a dict resolve against the working directory (then models/).
   return fopid::parse_scenario(in.text, "<scenario dict>", std::filesystem::current_path(),
                                options);
 }
 
-fopid::Scenario load_with_gil(const py::handle& scenario) {
+fopid::Scenario load_with_gil(const py::handle& scenario, bool templated) {
   const ScenarioInput in = scenario_input(scenario);
   py::gil_scoped_release release;
-  return load(in);
+  return load(in, templated);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -411,9 +412,9 @@ void add_metrics(py::dict& d, const fopid::Metrics& m) {
 }
 
 py::dict simulate(const py::handle& scenario, const py::handle& gains_obj,
-                  const std::optional<int>& decimation) {
+                  const std::optional<int>& decimation, bool templated) {
   if (decimation && *decimation < 1) throw py::value_error("decimation: must be >= 1");
-  const fopid::Scenario sc = load_with_gil(scenario);
+  const fopid::Scenario sc = load_with_gil(scenario, templated);
   const fopid::Gains gains = gains_from(gains_obj, sc);
   fopid::SimulationResult result;
   fopid::FeasibilityReport feasibility;
@@ -456,8 +457,8 @@ py::dict simulate(const py::handle& scenario, const py::handle& gains_obj,
   return d;
 }
 
-py::dict check(const py::handle& scenario) {
-  const fopid::Scenario sc = load_with_gil(scenario);
+py::dict check(const py::handle& scenario, bool templated) {
+  const fopid::Scenario sc = load_with_gil(scenario, templated);
   fopid::FeasibilityReport f;
   {
     py::gil_scoped_release release;
@@ -550,7 +551,7 @@ class PendingError {
 
 py::dict tune(const py::handle& scenario, const std::string& algorithm, long long pop,
               long long iters, long long seed, long long threads, bool refine, bool iopid,
-              const std::string& penalty, const py::object& progress) {
+              const std::string& penalty, const py::object& progress, bool templated) {
   namespace t = fopid::tuner;
   t::TuneOptions options;
   const std::optional<t::Algorithm> a = t::parse_algorithm(algorithm);
@@ -580,7 +581,7 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
   options.problem.penalty = *p;
   options.refine = refine;
 
-  auto sc = std::make_shared<const fopid::Scenario>(load_with_gil(scenario));
+  auto sc = std::make_shared<const fopid::Scenario>(load_with_gil(scenario, templated));
   std::atomic<bool> stop{false};
   PendingError pending;
   options.global.progress = [&](const t::HistoryPoint& h) {
@@ -731,17 +732,19 @@ PYBIND11_MODULE(_fopid, m) {
       });
 
   m.def("simulate", &simulate, py::arg("scenario"), py::arg("gains") = py::none(), py::kw_only(),
-        py::arg("decimation") = py::none(),
+        py::arg("decimation") = py::none(), py::arg("templated") = false,
         "Closed-loop run of a scenario (YAML path or dict). gains: None (the scenario's), a "
         "dict of kp/ki/kd/lambda/mu (scalars or per joint; missing ones from the scenario) or "
         "5 numbers. Returns the logged time series (t, q, qd, q_desired, error, tau_commanded, "
-        "tau_applied, q_measured; (samples, dof)) and the metrics under summary.json's keys.");
-  m.def("check", &check, py::arg("scenario"),
+        "tau_applied, q_measured; (samples, dof)) and the metrics under summary.json's keys. "
+        "templated=True uses the templated dynamics even for a compiled-in model (--templated).");
+  m.def("check", &check, py::arg("scenario"), py::kw_only(), py::arg("templated") = false,
         "Feasibility of the scenario's reference under the torque limits (fopid check).");
   m.def("tune", &tune, py::arg("scenario"), py::arg("algorithm") = "gwo", py::arg("pop") = 30,
         py::arg("iters") = 100, py::arg("seed") = 1, py::arg("threads") = 0,
         py::arg("refine") = true, py::arg("iopid") = false, py::kw_only(),
         py::arg("penalty") = "excess", py::arg("progress") = py::none(),
+        py::arg("templated") = false,
         "Global search (GWO or a pagmo baseline) then Ceres refinement of the FOPID gains "
         "(fopid tune). progress(iteration, fevals, best_cost) is called after every iteration. "
         "Ctrl-C stops at the next iteration boundary and raises KeyboardInterrupt.");

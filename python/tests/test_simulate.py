@@ -195,3 +195,14 @@ def test_every_scenario_as_dict(name):
         a, b = fopid.simulate(path), fopid.simulate(d)
         assert a["itae"] == b["itae"] and a["scenario"]["noise"] == b["scenario"]["noise"]
         np.testing.assert_array_equal(a["q_measured"], b["q_measured"])
+
+
+def test_templated_dynamics(quick):
+    # As `fopid simulate --templated`: the same run on the templated algorithms (to rounding).
+    run = fopid.simulate(str(QUICK), templated=True)
+    assert run["scenario"]["model_dynamics"] == "templated"
+    assert quick["scenario"]["model_dynamics"] == "generated"
+    assert run["itae"] == pytest.approx(quick["itae"], rel=1e-9)
+    report = fopid.check(str(QUICK), templated=True)
+    np.testing.assert_allclose(report["peak_torque_required"],
+                               quick["feasibility"]["peak_torque_required"], rtol=1e-9)
