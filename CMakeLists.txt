@@ -25,6 +25,7 @@ option(FOPID_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(FOPID_BUILD_TUNER "Build the tuner and the study (pagmo, Ceres); OFF leaves codegen, the core and the application layer" ON)
 option(FOPID_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test.sh --sanitize)" OFF)
 option(FOPID_TSAN "Build everything with ThreadSanitizer (scripts/test.sh --tsan)" OFF)
+option(FOPID_BUILD_PYTHON "Build the Python module fopid (pybind11; docs/python.md)" ON)
 option(FOPID_FUZZ "Build the libFuzzer harnesses of fuzz/ under ASan + UBSan; clang only (scripts/fuzz.sh)" OFF)
 
 if((FOPID_SANITIZE AND FOPID_TSAN) OR (FOPID_SANITIZE AND FOPID_FUZZ) OR (FOPID_TSAN AND FOPID_FUZZ))
@@ -69,6 +70,13 @@ if(FOPID_FUZZ)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
+# The Python module is a shared object loaded by an uninstrumented interpreter: it cannot carry
+# the sanitizer runtimes, so those builds leave it out.
+if(FOPID_BUILD_PYTHON AND (FOPID_SANITIZE OR FOPID_TSAN OR FOPID_FUZZ))
+  message(STATUS "FOPID_BUILD_PYTHON: off in sanitizer and fuzzing builds")
+  set(FOPID_BUILD_PYTHON OFF)
+endif()
+
 # A library of the installed package: namespaced alias fopid::<export_name>, its include/ folder
 # as the public include path (build and install), C++20 for users, the project's warnings, and
 # its headers installed.
@@ -105,6 +113,9 @@ add_subdirectory(cmake)
 if(FOPID_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(FOPID_BUILD_PYTHON AND FOPID_BUILD_TUNER)
+  add_subdirectory(python)
 endif()
 if(FOPID_BUILD_BENCHMARKS AND NOT FOPID_SANITIZE AND NOT FOPID_TSAN AND NOT FOPID_FUZZ)
   add_subdirectory(bench)
