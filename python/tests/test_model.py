@@ -46,15 +46,25 @@ def check_properties(robot):
         close(S, -S.T, 1e-6)
 
 
+def compiled_in(urdf):
+    return urdf.stem in fopid.compiled_models
+
+
 @pytest.mark.parametrize("urdf", [FANUC, ARM7, PLANAR])
 @pytest.mark.parametrize("templated", [False, True])
 def test_properties(urdf, templated):
     robot = fopid.Model(str(urdf), templated=templated)
-    assert robot.implementation == ("templated" if templated else "generated")
+    generated = compiled_in(urdf) and not templated
+    assert robot.implementation == ("generated" if generated else "templated")
     check_properties(robot)
 
 
-@pytest.mark.parametrize("urdf", [FANUC, ARM7])
+def test_the_default_models_are_compiled_in():
+    # FOPID_COMPILED_MODELS' default: the models the shipped scenarios use.
+    assert compiled_in(FANUC) and compiled_in(PLANAR)
+
+
+@pytest.mark.parametrize("urdf", [FANUC, PLANAR])
 def test_generated_matches_templated(urdf):
     gen = fopid.Model(urdf)
     tem = fopid.Model(urdf, templated=True)

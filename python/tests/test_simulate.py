@@ -161,7 +161,8 @@ def test_check(fopid_executable):
     np.testing.assert_allclose(report["margin"],
                                report["torque_limit"] - report["peak_torque_required"])
     r = subprocess.run([fopid_executable, "check", str(SCENARIOS / "paper.yaml")],
-                       capture_output=True, text=True, check=True)
+                       capture_output=True, text=True)
+    assert r.returncode == 3  # infeasible (README: exit codes)
     assert "feasible: NO" in r.stdout
     quick = fopid.check(QUICK)
     assert quick["joint_names"] == ["joint_1", "joint_2"]
