@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""High-precision oracles for the fractional operators (runtime/include/fopid/fractional.hpp).
+"""High-precision oracles for the fractional operators (core/include/fopid/fractional.hpp).
 
 Writes two CSV tables under tests/data/oracles/ (relative to the repository root):
 
