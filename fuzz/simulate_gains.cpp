@@ -18,6 +18,7 @@
 #include <cstring>
 #include <iostream>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "fopid/scenario.hpp"
@@ -74,10 +75,11 @@ int simulate_gains(const std::uint8_t* data, std::size_t size) {
   Bytes in(data, size);
   const std::uint8_t flags = in.byte();
   const bool raw = flags & 1;
-  const Method methods[] = {Method::kSoe, Method::kDirect, Method::kGrunwaldLetnikov,
-                            Method::kOustaloup, Method::kRefinedOustaloup};
+  // Every registered method (fractional.hpp); the byte picks one, so a new method is fuzzed
+  // as soon as it is registered.
+  const std::span<const MethodDescription> methods = registered_methods();
   Scenario sc = base;
-  sc.operators.method = methods[((flags >> 1) & 7) % 5];
+  sc.operators.method = methods[((flags >> 1) & 7) % methods.size()].method;
   sc.operators.derivative_input =
       (flags & 16) ? DerivativeInput::kSignal : DerivativeInput::kVelocity;
   sc.operators.definition =

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <new>
 #include <set>
 #include <string_view>
 #include <system_error>
@@ -865,14 +866,24 @@ Chain extract_chain(const Context& ctx, const ChainOptions& options) {
   return chain;
 }
 
-}  // namespace
-
-Chain load_chain(const std::filesystem::path& path, const ChainOptions& options) {
-  return parse_chain(read_urdf_file(path), path.string(), options);
+// The API boundary (urdf_chain.hpp: every refusal is a ModelError): anything else std,
+// tinyxml or urdfdom throw while reading `source` is converted, naming the file. Only bad_alloc
+// passes: it is no property of the input.
+template <class Load>
+Chain converted(const std::string& source, const Load& load) {
+  try {
+    return load();
+  } catch (const ModelError&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    refuse(source, "file", e.what());
+  }
 }
 
-Chain parse_chain(const std::string& urdf_xml, const std::string& source_name,
-                  const ChainOptions& options) {
+Chain parse_unchecked(const std::string& urdf_xml, const std::string& source_name,
+                      const ChainOptions& options) {
   const std::string robot_name = check_xml(urdf_xml, source_name);
   const urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(urdf_xml, source_name, robot_name);
   const std::string robot_element = "robot '" + model->getName() + "'";
@@ -880,6 +891,18 @@ Chain parse_chain(const std::string& urdf_xml, const std::string& source_name,
   Chain chain = extract_chain(ctx, options);
   check_mass_matrix_regular(chain);
   return chain;
+}
+
+}  // namespace
+
+Chain load_chain(const std::filesystem::path& path, const ChainOptions& options) {
+  const std::string source = path.string();
+  return converted(source, [&] { return parse_unchecked(read_urdf_file(path), source, options); });
+}
+
+Chain parse_chain(const std::string& urdf_xml, const std::string& source_name,
+                  const ChainOptions& options) {
+  return converted(source_name, [&] { return parse_unchecked(urdf_xml, source_name, options); });
 }
 
 }  // namespace rdyn

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <iostream>
 #include <stdexcept>
+#include <system_error>
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -57,7 +58,8 @@ void RunPaper(const PaperOptions& options, PaperSummary* summary) {
   if (study.options.command_line.empty()) study.options.command_line = "fopid paper";
   const std::filesystem::path script =
       options.plot_script.empty() ? default_plot_script() : options.plot_script;
-  if (options.plots && !std::filesystem::exists(script)) {
+  std::error_code ec;  // a name the file system refuses (too long, ...) is "not found" too
+  if (options.plots && !std::filesystem::exists(script, ec)) {
     throw std::invalid_argument("plotting script not found: " + script.string() +
                                 " (give --plot-script, or --no-plots)");
   }

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
+#include <system_error>
 
 #include <ceres/version.h>
 #include <pagmo/config.hpp>
@@ -733,7 +735,15 @@ std::string report_markdown(const Study& s) {
 void write_outputs(const Study& s) {
   namespace fs = std::filesystem;
   const fs::path& dir = s.options.out_dir;
-  for (const char* sub : {"data", "scenarios", "figures"}) fs::create_directories(dir / sub);
+  // error_code overload: a folder that cannot be made is a runtime_error naming it, not a
+  // filesystem_error out of the library.
+  const auto make_folder = [](const fs::path& folder) {
+    std::error_code ec;
+    fs::create_directories(folder, ec);
+    if (ec)
+      throw std::runtime_error(folder.string() + ": cannot create the folder: " + ec.message());
+  };
+  for (const char* sub : {"data", "scenarios", "figures"}) make_folder(dir / sub);
   // One set: nothing is renamed into place until every file is written, and report.md comes
   // last, so a failure or a kill leaves the previous run's files as they were.
   std::vector<rdyn::FileContent> files;
@@ -746,7 +756,7 @@ void write_outputs(const Study& s) {
         {{&t.fopid_options, &t.fopid_tune}, {&t.iopid_options, &t.iopid_tune}}};
     for (std::size_t k = 0; k < tunes.size(); ++k) {
       const fs::path sub = dir / "tuning" / (t.key + (k == 0 ? "-fopid" : "-iopid"));
-      fs::create_directories(sub);
+      make_folder(sub);
       files.push_back({sub / "result.json", tuner::result_json(*tunes[k].first, *tunes[k].second)});
       files.push_back({sub / "history.csv", tuner::history_csv(*tunes[k].second)});
     }

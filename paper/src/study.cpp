@@ -7,6 +7,7 @@
 #include <functional>
 #include <memory>
 #include <sstream>
+#include <system_error>
 
 #include <yaml-cpp/yaml.h>
 
@@ -45,7 +46,9 @@ Variant make_variant(const Variant& base, const YAML::Node& base_yaml, const std
   YAML::Node node = YAML::Clone(base_yaml);
   edit(node);
   node["name"] = base.scenario.name + "-" + key;
-  node["model"] = std::filesystem::absolute(base.scenario.model_path).lexically_normal().string();
+  std::error_code ec;  // absolute() throws only if the working directory is gone: keep relative
+  const std::filesystem::path model = std::filesystem::absolute(base.scenario.model_path, ec);
+  node["model"] = (ec ? base.scenario.model_path : model).lexically_normal().string();
   YAML::Emitter emitter;
   emitter.SetDoublePrecision(17);
   emitter << node;

@@ -1,8 +1,10 @@
 // FOPID law (eq. (11)) and computed torque (eq. (12)).
 #include "fopid/controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace fopid {
 
@@ -131,8 +133,41 @@ void step_term(std::optional<SoeQuadratureBatch>& batch, std::vector<FractionalO
 
 }  // namespace
 
+namespace {
+
+// The bank must hold, per joint, an I^λ_i and a D^μ_i operator: a bank built for other gains
+// would run the wrong fractional orders of eq. (11) without any other sign.
+const Gains& checked(const Gains& gains, const OperatorBank& bank) {
+  validate(gains, gains.dof());
+  const std::size_t n = static_cast<std::size_t>(gains.dof());
+  if (bank.integrals().size() != n || bank.derivatives().size() != n) {
+    throw std::invalid_argument("operator bank: built for " +
+                                std::to_string(bank.integrals().size()) +
+                                " joints, the gains have " + std::to_string(n));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double lambda = gains.lambda(static_cast<Eigen::Index>(i));
+    const double mu = gains.mu(static_cast<Eigen::Index>(i));
+    if (bank.integrals()[i].spec().order != lambda) {
+      throw std::invalid_argument("operator bank: joint " + std::to_string(i + 1) +
+                                  " integral order " +
+                                  std::to_string(bank.integrals()[i].spec().order) +
+                                  " differs from lambda " + std::to_string(lambda));
+    }
+    if (bank.derivatives()[i].spec().order != mu) {
+      throw std::invalid_argument("operator bank: joint " + std::to_string(i + 1) +
+                                  " derivative order " +
+                                  std::to_string(bank.derivatives()[i].spec().order) +
+                                  " differs from mu " + std::to_string(mu));
+    }
+  }
+  return gains;
+}
+
+}  // namespace
+
 FopidLaw::FopidLaw(const Gains& gains, const OperatorBank& bank)
-    : gains_(gains),
+    : gains_(checked(gains, bank)),
       velocity_input_(bank.options().derivative_input == DerivativeInput::kVelocity) {
   const int n = gains.dof();
   if (const SoeQuadrature* soe = shared_soe(bank.integrals())) {
@@ -164,17 +199,35 @@ void FopidLaw::step(const ReferenceSample& reference, const JointVector& q_measu
   }
 }
 
-void computed_torque(const RobotDynamics& model, const JointVector& q, const JointVector& qd,
-                     const JointVector& v, double friction_scale, JointVector& tau) {
-  JointMatrix M;
-  JointVector b;
-  model.mass_and_bias(q, qd, M, b);
-  tau.noalias() = M * v;
-  tau += b;
+namespace {
+
+// tau = M v + b with M, v, b seen as compile-time N-sized (6: Eigen unrolls the product) or
+// runtime-sized; the simulator's results depend on this exact evaluation order.
+template <int N>
+void multiply_add(const JointMatrix& M, const JointVector& v, const JointVector& b,
+                  JointVector& tau) {
+  tau.resize(v.size());
+  const Eigen::Map<const Eigen::Matrix<double, N, N>> m(M.data(), M.rows(), M.cols());
+  Eigen::Map<Eigen::Matrix<double, N, 1>> t(tau.data(), tau.size());
+  t.noalias() = m * Eigen::Map<const Eigen::Matrix<double, N, 1>>(v.data(), v.size());
+  t += Eigen::Map<const Eigen::Matrix<double, N, 1>>(b.data(), b.size());
+}
+
+}  // namespace
+
+void computed_torque(const RobotDynamics& model, const JointVector& armature, const JointVector& q,
+                     const JointVector& qd, const JointVector& v, double friction_scale,
+                     ModelTerms& terms, JointVector& tau) {
+  model.mass_and_bias(q, qd, terms.mass, terms.bias);
+  terms.mass.diagonal() += armature;  // reflected rotor inertia: M̂ + diag(armature), eq. (12)
+  if (v.size() == 6) {
+    multiply_add<6>(terms.mass, v, terms.bias, tau);
+  } else {
+    multiply_add<Eigen::Dynamic>(terms.mass, v, terms.bias, tau);
+  }
   if (friction_scale >= 0.0) {
-    JointVector f;
-    model.friction(qd, friction_scale, f);
-    tau += f;
+    model.friction(qd, friction_scale, terms.friction);
+    tau += terms.friction;
   }
 }
 

@@ -1,7 +1,9 @@
 // Factory, validation and input conditioning of FractionalOperator (fractional.hpp).
 #include "fopid/fractional.hpp"
 
+#include <array>
 #include <cmath>
+#include <iterator>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -9,6 +11,113 @@
 
 namespace fopid {
 namespace {
+
+using Core = std::variant<Identity, TrapezoidIntegrator, BackwardDifference, SoeQuadrature,
+                          DirectQuadrature, GrunwaldLetnikov, IirCascade>;
+
+// ---------------------------------------------------------------------------------------------
+// The method registry: every fractional-operator method is one row of kMethods (see "Adding a
+// method" in fractional.hpp). parse_method, to_string, method_names, registered_methods,
+// validate and make_operator are all derived from it.
+
+// Per method, the cores of the non-integer operators the FOPID law of eq. (11) needs:
+//   integral(s, λ)     I^λ on the raw input, λ ∈ (0,1);
+//   derivative(s, ν)   Caputo D^ν, ν ∈ (0,1) (orders in (1,2) and RL are built on top of it);
+//   signal(s, μ)       optional: D^μ of any μ ∈ (0,2) on the raw signal, in one core, fed
+//                      u − u_0 (and − v_0 t for μ > 1) for Caputo; replaces the composition.
+// quadrature: a product quadrature (exact for x_0 != 0 as Caputo; the RL derivative adds the
+// x_0 t^-μ/Γ(1-μ) term), else a filter fed u − u_0 for Caputo. uses_band: OperatorSpec::band
+// is the method's parameter and is validated.
+struct MethodEntry {
+  MethodDescription about;
+  bool quadrature;
+  bool uses_band;
+  Core (*integral)(const OperatorSpec& s, double lambda);
+  Core (*derivative)(const OperatorSpec& s, double nu);
+  Core (*signal)(const OperatorSpec& s, double mu);
+};
+
+std::size_t expected_steps(const OperatorSpec& spec);
+
+ProductRule trapezoid(const OperatorSpec& s, double lambda) {
+  return {lambda, LocalRule::kProductTrapezoid, s.step};
+}
+ProductRule l1(const OperatorSpec& s, double nu) {
+  return {1.0 - nu, LocalRule::kL1, s.step};
+}
+
+constexpr MethodEntry kMethods[] = {
+    {{Method::kSoe, "soe", "product quadrature, history as a sum of exponentials, O(modes)"},
+     true,
+     false,
+     [](const OperatorSpec& s, double lambda) -> Core {
+       return SoeQuadrature(trapezoid(s, lambda),
+                            SoeKernel::build(lambda, s.step, s.horizon, s.epsilon));
+     },
+     [](const OperatorSpec& s, double nu) -> Core {
+       return SoeQuadrature(l1(s, nu), SoeKernel::build(1.0 - nu, s.step, s.horizon, s.epsilon));
+     },
+     nullptr},
+    {{Method::kDirect, "direct", "the same product quadrature, exact full-memory history, O(n)"},
+     true,
+     false,
+     [](const OperatorSpec& s, double lambda) -> Core {
+       return DirectQuadrature(trapezoid(s, lambda), expected_steps(s));
+     },
+     [](const OperatorSpec& s, double nu) -> Core {
+       return DirectQuadrature(l1(s, nu), expected_steps(s));
+     },
+     nullptr},
+    {{Method::kGrunwaldLetnikov, "gl", "Grünwald–Letnikov, full memory, O(n)"},
+     false,
+     false,
+     [](const OperatorSpec& s, double lambda) -> Core {
+       return GrunwaldLetnikov(-lambda, s.step, expected_steps(s));
+     },
+     [](const OperatorSpec& s, double nu) -> Core {
+       return GrunwaldLetnikov(nu, s.step, expected_steps(s));
+     },
+     [](const OperatorSpec& s, double mu) -> Core {  // GL handles any order on the raw signal
+       return GrunwaldLetnikov(mu, s.step, expected_steps(s));
+     }},
+    {{Method::kOustaloup, "oustaloup", "Oustaloup filter (FOMCON defaults), Tustin, IIR"},
+     false,
+     true,
+     [](const OperatorSpec& s, double lambda) -> Core {
+       return IirCascade::oustaloup(-lambda, s.step, s.band);
+     },
+     [](const OperatorSpec& s, double nu) -> Core {
+       return IirCascade::oustaloup(nu, s.step, s.band);
+     },
+     nullptr},
+    {{Method::kRefinedOustaloup, "refined-oustaloup",
+      "refined Oustaloup (Xue et al. 2006, FOMCON new_fod), Tustin, IIR"},
+     false,
+     true,
+     [](const OperatorSpec& s, double lambda) -> Core {
+       return IirCascade::refined_oustaloup_integral(lambda, s.step, s.band);
+     },
+     [](const OperatorSpec& s, double nu) -> Core {
+       return IirCascade::refined_oustaloup(nu, s.step, s.band);
+     },
+     nullptr},
+};
+
+// Row i is enumerator i, so entry() is an index and every enumerator has a row.
+constexpr bool rows_in_enum_order() {
+  for (std::size_t i = 0; i < std::size(kMethods); ++i) {
+    if (static_cast<std::size_t>(kMethods[i].about.method) != i) return false;
+    if (kMethods[i].integral == nullptr || kMethods[i].derivative == nullptr) return false;
+  }
+  return true;
+}
+static_assert(rows_in_enum_order(), "kMethods: one row per Method enumerator, in enum order");
+
+const MethodEntry& entry(Method method) {
+  const auto i = static_cast<std::size_t>(method);
+  if (i >= std::size(kMethods)) throw std::invalid_argument("method: invalid enumerator");
+  return kMethods[i];
+}
 
 void require(bool ok, const char* name, const std::string& what) {
   if (!ok) throw std::invalid_argument(std::string(name) + ": " + what);
@@ -20,30 +129,34 @@ std::size_t expected_steps(const OperatorSpec& spec) {
 
 }  // namespace
 
+std::span<const MethodDescription> registered_methods() {
+  static const auto all = [] {
+    std::array<MethodDescription, std::size(kMethods)> a{};
+    for (std::size_t i = 0; i < a.size(); ++i) a[i] = kMethods[i].about;
+    return a;
+  }();
+  return all;
+}
+
+std::string method_names(std::string_view separator) {
+  std::string list;
+  for (const MethodEntry& m : kMethods) {
+    if (!list.empty()) list += separator;
+    list += m.about.name;
+  }
+  return list;
+}
+
 Method parse_method(std::string_view name) {
-  if (name == "soe") return Method::kSoe;
-  if (name == "direct") return Method::kDirect;
-  if (name == "gl") return Method::kGrunwaldLetnikov;
-  if (name == "oustaloup") return Method::kOustaloup;
-  if (name == "refined-oustaloup") return Method::kRefinedOustaloup;
-  throw std::invalid_argument("method: unknown name '" + std::string(name) +
-                              "' (expected soe, direct, gl, oustaloup, refined-oustaloup)");
+  for (const MethodEntry& m : kMethods) {
+    if (m.about.name == name) return m.about.method;
+  }
+  throw std::invalid_argument("method: unknown name '" + std::string(name) + "' (expected " +
+                              method_names() + ")");
 }
 
 std::string_view to_string(Method method) {
-  switch (method) {
-    case Method::kSoe:
-      return "soe";
-    case Method::kDirect:
-      return "direct";
-    case Method::kGrunwaldLetnikov:
-      return "gl";
-    case Method::kOustaloup:
-      return "oustaloup";
-    case Method::kRefinedOustaloup:
-      return "refined-oustaloup";
-  }
-  throw std::invalid_argument("method: invalid enumerator");
+  return entry(method).about.name;
 }
 
 void validate(const OperatorSpec& spec) {
@@ -58,8 +171,7 @@ void validate(const OperatorSpec& spec) {
           "must be finite and >= step");
   require(std::isfinite(spec.epsilon) && spec.epsilon >= 1e-15 && spec.epsilon <= 1e-2, "epsilon",
           "must be in [1e-15, 1e-2]");
-  (void)to_string(spec.method);
-  if (spec.method == Method::kOustaloup || spec.method == Method::kRefinedOustaloup) {
+  if (entry(spec.method).uses_band) {
     const OustaloupBand& b = spec.band;
     require(std::isfinite(b.low) && b.low > 0.0, "band.low", "must be finite and > 0");
     require(std::isfinite(b.high) && b.high > b.low, "band.high", "must be finite and > band.low");
@@ -78,91 +190,42 @@ void validate(const OperatorSpec& spec) {
 FractionalOperator::FractionalOperator(OperatorSpec spec, Core core, Conditioning conditioning)
     : spec_(std::move(spec)), core_(std::move(core)), cond_(conditioning) {}
 
-namespace {
-
-using Core = std::variant<Identity, TrapezoidIntegrator, BackwardDifference, SoeQuadrature,
-                          DirectQuadrature, GrunwaldLetnikov, IirCascade>;
-
-// I^λ on the raw input, λ ∈ (0,1].
-Core integral_core(const OperatorSpec& s, double lambda) {
-  if (lambda == 1.0) return TrapezoidIntegrator(s.step);
-  const ProductRule rule{lambda, LocalRule::kProductTrapezoid, s.step};
-  switch (s.method) {
-    case Method::kSoe:
-      return SoeQuadrature(rule, SoeKernel::build(lambda, s.step, s.horizon, s.epsilon));
-    case Method::kDirect:
-      return DirectQuadrature(rule, expected_steps(s));
-    case Method::kGrunwaldLetnikov:
-      return GrunwaldLetnikov(-lambda, s.step, expected_steps(s));
-    case Method::kOustaloup:
-      return IirCascade::oustaloup(-lambda, s.step, s.band);
-    case Method::kRefinedOustaloup:
-      return IirCascade::refined_oustaloup_integral(lambda, s.step, s.band);
-  }
-  throw std::invalid_argument("method: invalid enumerator");
-}
-
-// Caputo D^ν for ν ∈ (0,1) (L1 for the quadratures, s^ν for the filters, GL of order ν).
-Core derivative_core(const OperatorSpec& s, double nu) {
-  const ProductRule rule{1.0 - nu, LocalRule::kL1, s.step};
-  switch (s.method) {
-    case Method::kSoe:
-      return SoeQuadrature(rule, SoeKernel::build(1.0 - nu, s.step, s.horizon, s.epsilon));
-    case Method::kDirect:
-      return DirectQuadrature(rule, expected_steps(s));
-    case Method::kGrunwaldLetnikov:
-      return GrunwaldLetnikov(nu, s.step, expected_steps(s));
-    case Method::kOustaloup:
-      return IirCascade::oustaloup(nu, s.step, s.band);
-    case Method::kRefinedOustaloup:
-      return IirCascade::refined_oustaloup(nu, s.step, s.band);
-  }
-  throw std::invalid_argument("method: invalid enumerator");
-}
-
-bool is_quadrature(Method m) {
-  return m == Method::kSoe || m == Method::kDirect;
-}
-
-}  // namespace
-
 FractionalOperator make_operator(const OperatorSpec& spec) {
   validate(spec);
+  const MethodEntry& m = entry(spec.method);
   FractionalOperator::Conditioning cond;
   cond.h = spec.step;
   const double q = spec.order;
   const bool caputo = spec.definition == Definition::kCaputo;
-  if (spec.kind == OperatorKind::kIntegral) return {spec, integral_core(spec, q), cond};
+  // I^λ on the raw input; λ = 1 is exactly the integer PID's trapezoidal integral.
+  auto integral = [&](double lambda) -> Core {
+    if (lambda == 1.0) return TrapezoidIntegrator(spec.step);
+    return m.integral(spec, lambda);
+  };
+  if (spec.kind == OperatorKind::kIntegral) return {spec, integral(q), cond};
 
   if (spec.input == DerivativeInput::kVelocity) {  // D^μ e = D^(μ-1) ė, Caputo
     if (q == 1.0) return {spec, Identity{}, cond};
-    if (q < 1.0) return {spec, integral_core(spec, 1.0 - q), cond};
-    cond.subtract_initial = !is_quadrature(spec.method);
-    return {spec, derivative_core(spec, q - 1.0), cond};
+    if (q < 1.0) return {spec, integral(1.0 - q), cond};
+    cond.subtract_initial = !m.quadrature;
+    return {spec, m.derivative(spec, q - 1.0), cond};
   }
 
   if (q == 1.0) return {spec, BackwardDifference(spec.step), cond};
-  if (spec.method == Method::kGrunwaldLetnikov) {  // GL handles any order on the raw signal
+  if (m.signal != nullptr) {  // one core for any order on the raw signal
     cond.subtract_initial = caputo;
     cond.subtract_slope = caputo && q > 1.0;
-    return {spec, GrunwaldLetnikov(q, spec.step, expected_steps(spec)), cond};
+    return {spec, m.signal(spec, q), cond};
   }
-  if (q < 1.0) {
-    if (is_quadrature(spec.method)) {
-      cond.rl_order = caputo ? 0.0 : q;
-    } else {
-      cond.subtract_initial = caputo;
-    }
-    return {spec, derivative_core(spec, q), cond};
-  }
-  // μ ∈ (1,2) from the signal: backward-difference velocity, then D^(μ-1).
-  cond.difference = true;
-  if (is_quadrature(spec.method)) {
+  if (m.quadrature) {
     cond.rl_order = caputo ? 0.0 : q;
   } else {
     cond.subtract_initial = caputo;
   }
-  return {spec, derivative_core(spec, q - 1.0), cond};
+  if (q < 1.0) return {spec, m.derivative(spec, q), cond};
+  // μ ∈ (1,2) from the signal: backward-difference velocity, then D^(μ-1).
+  cond.difference = true;
+  return {spec, m.derivative(spec, q - 1.0), cond};
 }
 
 FractionalOperator make_velocity_derivative(double mu, Method method, double step, double horizon,

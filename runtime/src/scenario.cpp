@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <new>
 #include <set>
 #include <sstream>
+#include <system_error>
 #include <utility>
 
 #include "rdyn/io.hpp"
@@ -122,12 +124,24 @@ struct Reader {
   }
 };
 
+// Whether `path` is a regular file. Errors other than "not found" (a name longer than NAME_MAX,
+// a folder that cannot be searched) become a ScenarioError at `node`: the throwing
+// std::filesystem::is_regular_file let filesystem_error out of parse_scenario for a `model:` of
+// 300 characters (ENAMETOOLONG; tests/fuzz_regression).
+bool is_file(const Reader& r, const YAML::Node& node, const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found) return false;
+  if (ec) r.fail(node, "model", "cannot be checked: " + ec.message());
+  return std::filesystem::is_regular_file(status);
+}
+
 std::filesystem::path resolve_model(const Reader& r, const YAML::Node& node,
                                     const std::filesystem::path& base_dir,
                                     const LoadOptions& options) {
   const std::filesystem::path name = r.text(node, "model");
   if (name.is_absolute()) {
-    if (!std::filesystem::is_regular_file(name)) r.fail(node, "model", "no such file");
+    if (!is_file(r, node, name)) r.fail(node, "model", "no such file");
     return name;
   }
   std::vector<std::filesystem::path> candidates = {base_dir / name};
@@ -139,7 +153,7 @@ std::filesystem::path resolve_model(const Reader& r, const YAML::Node& node,
     if (!built_in.empty()) candidates.push_back(built_in / name);
   }
   for (const auto& c : candidates) {
-    if (std::filesystem::is_regular_file(c)) return c.lexically_normal();
+    if (is_file(r, node, c)) return c.lexically_normal();
   }
   r.fail(node, "model",
          "'" + name.string() + "' not found next to the scenario nor in the models folder");
@@ -203,8 +217,7 @@ void read_operator(const Reader& r, const YAML::Node& node, OperatorOptions& o,
     try {
       o.method = parse_method(r.text(m, "operator.method"));
     } catch (const std::invalid_argument&) {
-      r.fail(m, "operator.method",
-             "unknown method '" + m.Scalar() + "' (soe, direct, gl, oustaloup, refined-oustaloup)");
+      r.fail(m, "operator.method", "unknown method '" + m.Scalar() + "' (" + method_names() + ")");
     }
   }
   if (const YAML::Node d = node["definition"]) {
@@ -348,13 +361,33 @@ void validate(const Scenario& sc) {
   if (!sc.model || !sc.plant) fail("no model");
   const int n = sc.dof();
   if (sc.plant->dof() != n || sc.reference.dof() != n) fail("model and plant sizes differ");
-  if (!(sc.control_period > 0.0) || !(sc.integration_step > 0.0) || !(sc.horizon > 0.0)) {
-    fail("step sizes and horizon must be > 0");
+  if (!(sc.control_period > 0.0) || !(sc.integration_step > 0.0) || !(sc.horizon > 0.0) ||
+      !std::isfinite(sc.control_period) || !std::isfinite(sc.integration_step) ||
+      !std::isfinite(sc.horizon)) {
+    fail("step sizes and horizon must be finite and > 0");
+  }
+  // The same conditions as check_step_sizes, for scenarios built in code: RK4 substeps must
+  // tile the zero-order-hold interval, and the step count must fit the loop's counter.
+  const double ratio = sc.control_period / sc.integration_step;
+  if (sc.integration_step > sc.control_period * (1.0 + 1e-12) ||
+      std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+    fail("integration_step must divide control_period");
+  }
+  if (sc.horizon < sc.control_period || sc.horizon / sc.control_period > 1e8) {
+    fail("horizon must be between one control period and 1e8 control steps");
+  }
+  if (sc.operators.control_period != sc.control_period) {
+    fail(
+        "operator step differs from control_period (the fractional operators of eq. (11) "
+        "would run at the wrong rate)");
   }
   if (sc.initial_offset.size() != n || sc.initial_velocity.size() != n || sc.armature.size() != n ||
       sc.effort_limit.size() != n) {
     fail("vector sizes differ from the model's dof");
   }
+  if (!sc.initial_offset.allFinite()) fail("initial_offset is not finite");
+  if (!sc.initial_velocity.allFinite()) fail("initial_velocity is not finite");
+  if (!sc.armature.allFinite()) fail("armature is not finite");
   if (!(sc.effort_limit.array() > 0.0).all()) fail("limits.effort must be > 0");
   if ((sc.armature.array() < 0.0).any()) fail("armature must be >= 0");
   if (!(sc.divergence.error_bound > 0.0) || !std::isfinite(sc.divergence.penalty)) {
@@ -363,8 +396,10 @@ void validate(const Scenario& sc) {
   if (sc.output_decimation < 1) fail("output.decimation must be >= 1");
 }
 
-Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
-                        const std::filesystem::path& base_dir, const LoadOptions& options) {
+namespace {
+
+Scenario parse_unchecked(const std::string& yaml, const std::string& source_name,
+                         const std::filesystem::path& base_dir, const LoadOptions& options) {
   const Reader r{source_name};
   YAML::Node root;
   try {
@@ -498,6 +533,30 @@ Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
   }
   validate(sc);
   return sc;
+}
+
+}  // namespace
+
+// The API boundary: whatever yaml-cpp, std or the model loaders throw leaves as ScenarioError
+// (the contract of scenario.hpp), with the position when yaml-cpp knows it. Only bad_alloc
+// passes: it is no property of the input a caller could correct.
+Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
+                        const std::filesystem::path& base_dir, const LoadOptions& options) {
+  try {
+    return parse_unchecked(yaml, source_name, base_dir, options);
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const YAML::Exception& e) {
+    std::ostringstream s;
+    s << source_name;
+    if (!e.mark.is_null()) s << ":" << e.mark.line + 1 << ":" << e.mark.column + 1;
+    s << ": " << e.msg;
+    throw ScenarioError(s.str());
+  } catch (const std::exception& e) {
+    throw ScenarioError(source_name + ": " + e.what());
+  }
 }
 
 Scenario load_scenario(const std::filesystem::path& path, const LoadOptions& options,

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <type_traits>
 
 namespace fopid {
@@ -82,16 +83,6 @@ class SpdSolver {
  private:
   std::conditional_t<N == Eigen::Dynamic, Eigen::LLT<JointMatrix>, char> llt_{};
 };
-
-// tau = M v + b.
-template <int N>
-void multiply_add(const JointMatrix& M, const JointVector& v, const JointVector& b,
-                  JointVector& tau) {
-  tau.resize(v.size());
-  const Eigen::Map<const Eigen::Matrix<double, N, N>> m(M.data(), M.rows(), M.cols());
-  view<N>(tau).noalias() = m * view<N>(v);
-  view<N>(tau) += view<N>(b);
-}
 
 // The plant of eq. (1) with RK4; state (q, q̇). N = the number of joints when known at compile
 // time (6), else Eigen::Dynamic.
@@ -186,9 +177,8 @@ SimulationResult run(const Scenario& sc, const Gains& gains, const SimulationOpt
   sc.reference.evaluate(0.0, ref);
   JointVector q = ref.position + sc.initial_offset;
   JointVector qd = sc.initial_velocity;
-  JointVector e, qm, v, tau_cmd, tau, tau_d(n), tau_total, friction_hat, qdd0;
-  JointMatrix M_hat;
-  JointVector b_hat;
+  JointVector e, qm, v, tau_cmd, tau, tau_d(n), tau_total, qdd0;
+  ModelTerms model_terms;  // M̂ (armature included), b̂ at the measurement
 
   MetricsAccumulator metrics(settling_band(sc.reference), sc.effort_limit, h);
   SimulationResult result;
@@ -213,13 +203,7 @@ SimulationResult run(const Scenario& sc, const Gains& gains, const SimulationOpt
     qm = q;
     noise.add(k, qm);
     law.step(ref, qm, qd, v);
-    sc.model->mass_and_bias(qm, qd, M_hat, b_hat);
-    M_hat.diagonal() += sc.armature;
-    multiply_add<N>(M_hat, v, b_hat, tau_cmd);
-    if (friction_scale >= 0.0) {
-      sc.model->friction(qd, friction_scale, friction_hat);
-      tau_cmd += friction_hat;
-    }
+    computed_torque(*sc.model, sc.armature, qm, qd, v, friction_scale, model_terms, tau_cmd);
     saturate(tau_cmd, sc.effort_limit, tau);
     disturbance_torque(sc.disturbances, k, h, tau_d);
 
@@ -241,7 +225,7 @@ SimulationResult run(const Scenario& sc, const Gains& gains, const SimulationOpt
     for (int s = 0; s < substeps && ok; ++s) {
       const JointVector* first = nullptr;
       if (reuse && s == 0) {
-        ok = plant.acceleration_from(M_hat, b_hat, qd, tau_total, qdd0);
+        ok = plant.acceleration_from(model_terms.mass, model_terms.bias, qd, tau_total, qdd0);
         first = &qdd0;
       }
       ok = ok && plant.rk4(q, qd, tau_total, dt, first);
@@ -262,7 +246,12 @@ SimulationResult run(const Scenario& sc, const Gains& gains, const SimulationOpt
 
 SimulationResult simulate(const Scenario& sc, const Gains& gains,
                           const SimulationOptions& options) {
+  // The boundary of the core: checked once per run (O(dof)), so the loop below trusts sizes,
+  // finiteness and ranges. A bank that does not fit the gains is rebuilt here, and FopidLaw
+  // refuses one that slipped through.
+  validate(sc);
   validate(gains, sc.dof());
+  if (options.decimation < 0) throw std::invalid_argument("decimation: must be >= 0");
   std::optional<OperatorBank> own_bank;
   const OperatorBank* bank = options.operators;
   if (bank == nullptr || !bank->matches(gains, sc.operators)) {

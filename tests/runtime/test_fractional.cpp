@@ -10,6 +10,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -518,6 +519,34 @@ TEST(FractionalOperatorApi, MethodNames) {
     EXPECT_EQ(to_string(parse_method(name)), name);
   }
   EXPECT_THROW(parse_method("fft"), std::invalid_argument);
+}
+
+// The registry is the one list: names, order and enumerators agree, and the refusal of an
+// unknown name lists what is registered.
+TEST(FractionalOperatorApi, RegistryIsTheListOfMethods) {
+  const std::span<const MethodDescription> all = registered_methods();
+  ASSERT_EQ(all.size(), 5u);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(static_cast<std::size_t>(all[i].method), i) << all[i].name;
+    EXPECT_EQ(parse_method(all[i].name), all[i].method) << all[i].name;
+    EXPECT_EQ(to_string(all[i].method), all[i].name);
+    EXPECT_FALSE(all[i].description.empty()) << all[i].name;
+  }
+  EXPECT_EQ(method_names(), "soe, direct, gl, oustaloup, refined-oustaloup");
+  EXPECT_EQ(method_names("|"), "soe|direct|gl|oustaloup|refined-oustaloup");
+  try {
+    (void)parse_method("Soe");
+    ADD_FAILURE() << "case-insensitive match";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "method: unknown name 'Soe' (expected soe, direct, gl, oustaloup, "
+                 "refined-oustaloup)");
+  }
+  EXPECT_THROW((void)to_string(static_cast<Method>(all.size())), std::invalid_argument);
+  EXPECT_THROW((void)make_operator({.kind = OperatorKind::kIntegral,
+                                    .order = 0.5,
+                                    .method = static_cast<Method>(all.size())}),
+               std::invalid_argument);
 }
 
 void expect_rejected(const OperatorSpec& spec, const std::string& parameter) {

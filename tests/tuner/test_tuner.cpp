@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <numbers>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -348,4 +349,34 @@ TEST(Names, PenaltyAndAlgorithmRoundTrip) {
     EXPECT_EQ(parse_algorithm(to_string(a)), a) << to_string(a);
   }
   EXPECT_FALSE(parse_algorithm("ga").has_value());
+}
+
+// The optimiser registry is the one list: names, order, enumerators and the population minimum
+// SolveGlobal enforces come from it.
+TEST(Names, AlgorithmRegistryIsTheListOfOptimisers) {
+  const std::span<const AlgorithmInfo> all = registered_algorithms();
+  ASSERT_EQ(all.size(), 5u);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(static_cast<std::size_t>(all[i].algorithm), i) << all[i].name;
+    EXPECT_EQ(parse_algorithm(std::string(all[i].name)), all[i].algorithm);
+    EXPECT_EQ(&algorithm_info(all[i].algorithm), &all[i]);
+    EXPECT_NE(all[i].make, nullptr);
+  }
+  EXPECT_EQ(algorithm_names(), "gwo, sga, pso, de, cmaes");
+  EXPECT_TRUE(algorithm_info(Algorithm::kGwo).batch && algorithm_info(Algorithm::kGwo).whole_run);
+  EXPECT_TRUE(algorithm_info(Algorithm::kPso).batch);
+  EXPECT_FALSE(algorithm_info(Algorithm::kSga).batch);
+  EXPECT_EQ(to_string(static_cast<Algorithm>(all.size())), "?");
+  EXPECT_THROW((void)algorithm_info(static_cast<Algorithm>(all.size())), std::invalid_argument);
+
+  GlobalOptions o;
+  o.algorithm = Algorithm::kDe;
+  o.population = 4;
+  GlobalSummary s;
+  try {
+    SolveGlobal(o, pagmo::problem{pagmo::rosenbrock{2}}, &s);
+    ADD_FAILURE() << "de ran with 4 individuals";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "SolveGlobal: de needs a population of at least 5");
+  }
 }

@@ -9,6 +9,8 @@
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -179,8 +181,10 @@ int run_tune(int argc, char** argv, std::ostream& out, std::ostream& err) {
   TuneOptions options;
   bool no_refine = false;
   app.add_option("scenario", scenario_path, "scenario YAML")->required();
-  app.add_option("--algorithm", algorithm, "gwo (default), sga, pso, de, cmaes")
-      ->check(CLI::IsMember({"gwo", "sga", "pso", "de", "cmaes"}));
+  std::vector<std::string> algorithms;  // the registry's names (global.hpp)
+  for (const AlgorithmInfo& a : registered_algorithms()) algorithms.emplace_back(a.name);
+  app.add_option("--algorithm", algorithm, "optimiser: " + algorithm_names() + " (default gwo)")
+      ->check(CLI::IsMember(algorithms));
   app.add_option("--pop", options.global.population, "population size (default 30)")
       ->check(CLI::Range(3u, 100000u));
   app.add_option("--iters", options.global.generations, "iterations (default 100)");

@@ -7,7 +7,9 @@
 //   `FopidLaw` is the outer loop (eq. (11)): per joint an I^λ operator on e and a D^μ operator,
 //   by default computed from the measured velocity error ė (D^μ e = I^(1−μ) ė for μ < 1, ė for
 //   μ = 1, Caputo by construction; see docs/fractional.md), advanced once per control step.
-//   `computed_torque` closes eq. (12) with the model. λ = μ = 1 is exactly the integer PID
+//   `computed_torque` closes eq. (12) with the model, the armature (reflected rotor inertia) on
+//   M̂'s diagonal; it is the one implementation of eq. (12), the simulator's hot loop calls it.
+//   λ = μ = 1 is exactly the integer PID
 //   (trapezoidal integral, D e = ė). When all joints share one λ (one μ) and the operators are
 //   plain soe quadratures, the six joints' operators of a term run as one SoeQuadratureBatch.
 //
@@ -15,7 +17,8 @@
 //   const fopid::OperatorBank bank = fopid::OperatorBank::build(gains, options);  // ~1 ms/order
 //   fopid::FopidLaw law(gains, bank);            // cheap: copies the prototypes
 //   law.step(ref_sample, q_meas, qd_meas, v);     // v = q̈_d + kp e + ki I^λ e + kd D^μ e
-//   fopid::computed_torque(*model, q_meas, qd_meas, v, friction_scale, tau);
+//   fopid::ModelTerms terms;                     // scratch, reused every step (no allocation)
+//   fopid::computed_torque(*model, armature, q_meas, qd_meas, v, friction_scale, terms, tau);
 //
 // The bank is immutable and can be shared between threads and runs; a FopidLaw holds the
 // operators' state of one run. Gains are per joint (Gains::uniform for the paper's scalars).
@@ -77,6 +80,9 @@ class OperatorBank {
 // Eq. (11) with its state (the operators' memory).
 class FopidLaw {
  public:
+  // Throws std::invalid_argument if the gains are invalid (validate(gains, gains.dof())) or the
+  // bank was not built for them: one I^λ and one D^μ operator per joint, of orders λ_i and μ_i
+  // (a bank built for other gains would silently run other operators).
   FopidLaw(const Gains& gains, const OperatorBank& bank);
 
   // One control step at the next sample time: returns v = q̈_d + kp e + ki I^λ e + kd D^μ e
@@ -92,10 +98,23 @@ class FopidLaw {
   std::optional<SoeQuadratureBatch> integral_batch_, derivative_batch_;
 };
 
-// τ = M̂(q) v + Ĉ(q, q̇) q̇ + Ĝ(q) + F̂(q̇) (eq. (12)) with `model`; friction_scale < 0 leaves
-// F̂ out, 0 uses the exact sign, > 0 the tanh smoothing (rad/s).
-void computed_torque(const RobotDynamics& model, const JointVector& q, const JointVector& qd,
-                     const JointVector& v, double friction_scale, JointVector& tau);
+// The controller model's terms at the measured state, as left by computed_torque: M̂ with the
+// armature on its diagonal and b̂ = Ĉ q̇ + Ĝ (F̂ not included). The caller owns them so the hot
+// loop does not allocate (fixed-capacity storage) and can reuse M̂, b̂ (the simulator's plant
+// does when it is the controller's model at the same state).
+struct ModelTerms {
+  JointMatrix mass;      // M̂(q) + diag(armature)
+  JointVector bias;      // Ĉ(q, q̇) q̇ + Ĝ(q)
+  JointVector friction;  // F̂(q̇), when friction_scale >= 0
+};
+
+// Eq. (12): τ = (M̂(q) + diag(armature)) v + Ĉ(q, q̇) q̇ + Ĝ(q) + F̂(q̇) with `model`;
+// friction_scale < 0 leaves F̂ out, 0 uses the exact sign, > 0 the tanh smoothing (rad/s).
+// armature, q, qd, v have model.dof() entries (not checked here: this is the per-step path;
+// simulate() validates once per run). Unrolled for 6 joints, the study's arm.
+void computed_torque(const RobotDynamics& model, const JointVector& armature, const JointVector& q,
+                     const JointVector& qd, const JointVector& v, double friction_scale,
+                     ModelTerms& terms, JointVector& tau);
 
 // τ = clamp(τ_cmd, −limit, limit) per joint (eq. (23)); a limit <= 0 or inf means none.
 // NaN commands become 0 (the run is then flagged diverged by the simulator).

@@ -22,6 +22,18 @@
 //           1e-3..1e3 rad/s, N = 5) discretised by Tustin and run as an IIR cascade.
 //   Integer orders (λ = 1, μ = 1) bypass the method and give exactly an integer PID's operators:
 //   the trapezoidal integral and the backward difference (x_n - x_{n-1})/h.
+//   The methods are a registry (kMethods in fractional.cpp): parse_method, to_string,
+//   method_names, registered_methods, validate and make_operator are derived from it, so the
+//   scenario loader, the CLI messages and the fuzzers know a method as soon as it is registered.
+//
+// Adding a method
+//   1. an enumerator at the end of `Method` below;
+//   2. one row of kMethods in fractional.cpp: {{enumerator, "name", "one-line description"},
+//      quadrature?, uses_band?, I^λ core factory, Caputo D^ν core factory (ν ∈ (0,1)),
+//      optional any-order signal-derivative factory or nullptr}; the core type must be one of
+//      FractionalOperator::Core. A static_assert checks the rows follow the enum.
+//   Everything else (names in YAML `operator.method`, error messages, docs' list from
+//   registered_methods) follows; add the method's accuracy tests to tests/runtime.
 //
 // Where the velocity ė is measured (the simulator knows it), use make_velocity_derivative: it
 // returns D^μ e computed from ė with no numerical differentiation, Caputo by construction:
@@ -38,6 +50,7 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -50,6 +63,7 @@ namespace fopid {
 
 enum class OperatorKind { kIntegral, kDerivative };
 
+// One enumerator per row of the registry (fractional.cpp, kMethods), in the same order.
 enum class Method { kSoe, kDirect, kGrunwaldLetnikov, kOustaloup, kRefinedOustaloup };
 
 // Which fractional derivative is meant when x(0) != 0 (integrals are unaffected). For μ ∈ (0,1)
@@ -60,9 +74,21 @@ enum class Definition { kCaputo, kRiemannLiouville };
 // (then the operator returns D^μ e from ė, Caputo by construction; see make_velocity_derivative).
 enum class DerivativeInput { kSignal, kVelocity };
 
-// "soe", "direct", "gl", "oustaloup", "refined-oustaloup" (case-sensitive); throws
-// std::invalid_argument("method: ...") otherwise.
+// A registered method: its enumerator, its name (YAML `operator.method`) and what it is.
+struct MethodDescription {
+  Method method = Method::kSoe;
+  std::string_view name;
+  std::string_view description;
+};
+
+// Every registered method, in registration (= enum) order.
+std::span<const MethodDescription> registered_methods();
+// The registered names joined by `separator`: "soe, direct, gl, oustaloup, refined-oustaloup".
+std::string method_names(std::string_view separator = ", ");
+// A registered name (case-sensitive); throws std::invalid_argument("method: unknown name 'x'
+// (expected <method_names()>)") otherwise.
 Method parse_method(std::string_view name);
+// The registered name; throws std::invalid_argument for a value that is no enumerator.
 std::string_view to_string(Method method);
 
 struct OperatorSpec {

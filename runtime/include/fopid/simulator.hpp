@@ -51,7 +51,10 @@ struct SimulationResult {
   long steps = 0;           // control steps simulated
 };
 
-// Throws std::invalid_argument for gains of the wrong size or out of range.
+// Validates its inputs once per call: ScenarioError from validate(scenario) (sizes, finite
+// initial state, step sizes, operator step); std::invalid_argument (naming the gain) for gains
+// of the wrong size, not finite or out of range (validate(gains, dof)), and for a negative
+// decimation. A bank that does not match the gains is not used (rebuilt).
 SimulationResult simulate(const Scenario& scenario, const Gains& gains,
                           const SimulationOptions& options = {});
 

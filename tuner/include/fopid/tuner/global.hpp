@@ -12,6 +12,15 @@
 // GWO and pso_gen evaluate every generation in parallel (ParallelBfe); sga, de and cmaes have
 // no batch interface in pagmo 2.18 and evaluate serially inside evolve().
 //
+// The optimisers are a registry (kAlgorithms in global.cpp): one row per optimiser with its
+// name, description, whether it evaluates in batch, its minimum population and a factory
+// returning the type-erased pagmo::algorithm. parse_algorithm, to_string, algorithm_names (the
+// CLI's --algorithm choices and help), registered_algorithms and SolveGlobal derive from it.
+// Adding an optimiser: an enumerator at the end of `Algorithm` and one row of kAlgorithms (a
+// static_assert checks the rows follow the enum). Its factory gets the options and an
+// AlgorithmContext (the batch evaluator, and a reporter for optimisers that run every generation
+// in one evolve() call, whole_run = true, like GWO whose a decays over the whole run).
+//
 // Usage
 //   fopid::tuner::GlobalOptions o;  o.population = 30;  o.generations = 100;
 //   fopid::tuner::GlobalSummary s;
@@ -22,18 +31,23 @@
 #include <atomic>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include <pagmo/algorithm.hpp>
+#include <pagmo/bfe.hpp>
 #include <pagmo/problem.hpp>
 #include <pagmo/types.hpp>
 
 namespace fopid::tuner {
 
+// One enumerator per row of the registry (global.cpp, kAlgorithms), in the same order.
 enum class Algorithm { kGwo, kSga, kPso, kDe, kCmaes };
 
 std::string to_string(Algorithm algorithm);
-// "gwo", "sga", "pso", "de", "cmaes"; nullopt otherwise.
+// A registered name ("gwo", "sga", "pso", "de", "cmaes"); nullopt otherwise.
 std::optional<Algorithm> parse_algorithm(const std::string& name);
 
 struct HistoryPoint {
@@ -63,6 +77,33 @@ struct GlobalSummary {
   bool interrupted = false;
 };
 
+// What SolveGlobal hands an optimiser's factory besides the options.
+struct AlgorithmContext {
+  const pagmo::bfe* bfe = nullptr;  // the batch evaluator of the population (ParallelBfe)
+  // For whole_run optimisers: call after evaluating generation `iteration` (1 .. generations)
+  // with the problem's evaluation count and the best cost so far.
+  std::function<void(unsigned iteration, unsigned long long fevals, double best_cost)> report;
+};
+
+// A registered optimiser.
+struct AlgorithmInfo {
+  Algorithm algorithm = Algorithm::kGwo;
+  std::string_view name;         // --algorithm value, result.json "algorithm"
+  std::string_view description;  // one line for the help
+  bool batch = false;            // evaluates a generation in one parallel batch
+  bool whole_run = false;        // one evolve() runs every generation (reports via context)
+  unsigned min_population = 3;
+  pagmo::algorithm (*make)(const GlobalOptions& options, const AlgorithmContext& context) = nullptr;
+};
+
+// Every registered optimiser, in registration (= enum) order.
+std::span<const AlgorithmInfo> registered_algorithms();
+const AlgorithmInfo& algorithm_info(Algorithm algorithm);
+// The registered names joined by `separator`: "gwo, sga, pso, de, cmaes".
+std::string algorithm_names(std::string_view separator = ", ");
+
+// Throws std::invalid_argument for a null summary or a population below the optimiser's
+// minimum.
 void SolveGlobal(const GlobalOptions& options, const pagmo::problem& problem,
                  GlobalSummary* summary);
 
