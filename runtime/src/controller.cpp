@@ -199,38 +199,6 @@ void FopidLaw::step(const ReferenceSample& reference, const JointVector& q_measu
   }
 }
 
-namespace {
-
-// tau = M v + b with M, v, b seen as compile-time N-sized (6: Eigen unrolls the product) or
-// runtime-sized; the simulator's results depend on this exact evaluation order.
-template <int N>
-void multiply_add(const JointMatrix& M, const JointVector& v, const JointVector& b,
-                  JointVector& tau) {
-  tau.resize(v.size());
-  const Eigen::Map<const Eigen::Matrix<double, N, N>> m(M.data(), M.rows(), M.cols());
-  Eigen::Map<Eigen::Matrix<double, N, 1>> t(tau.data(), tau.size());
-  t.noalias() = m * Eigen::Map<const Eigen::Matrix<double, N, 1>>(v.data(), v.size());
-  t += Eigen::Map<const Eigen::Matrix<double, N, 1>>(b.data(), b.size());
-}
-
-}  // namespace
-
-void computed_torque(const RobotDynamics& model, const JointVector& armature, const JointVector& q,
-                     const JointVector& qd, const JointVector& v, double friction_scale,
-                     ModelTerms& terms, JointVector& tau) {
-  model.mass_and_bias(q, qd, terms.mass, terms.bias);
-  terms.mass.diagonal() += armature;  // reflected rotor inertia: M̂ + diag(armature), eq. (12)
-  if (v.size() == 6) {
-    multiply_add<6>(terms.mass, v, terms.bias, tau);
-  } else {
-    multiply_add<Eigen::Dynamic>(terms.mass, v, terms.bias, tau);
-  }
-  if (friction_scale >= 0.0) {
-    model.friction(qd, friction_scale, terms.friction);
-    tau += terms.friction;
-  }
-}
-
 void saturate(const JointVector& tau_commanded, const JointVector& limit, JointVector& tau) {
   tau.resize(tau_commanded.size());
   for (int i = 0; i < tau.size(); ++i) {

@@ -203,7 +203,7 @@ SimulationResult run(const Scenario& sc, const Gains& gains, const SimulationOpt
     qm = q;
     noise.add(k, qm);
     law.step(ref, qm, qd, v);
-    computed_torque(*sc.model, sc.armature, qm, qd, v, friction_scale, model_terms, tau_cmd);
+    computed_torque<N>(*sc.model, sc.armature, qm, qd, v, friction_scale, model_terms, tau_cmd);
     saturate(tau_cmd, sc.effort_limit, tau);
     disturbance_torque(sc.disturbances, k, h, tau_d);
 

@@ -112,6 +112,11 @@ struct ModelTerms {
 // friction_scale < 0 leaves F̂ out, 0 uses the exact sign, > 0 the tanh smoothing (rad/s).
 // armature, q, qd, v have model.dof() entries (not checked here: this is the per-step path;
 // simulate() validates once per run). Unrolled for 6 joints, the study's arm.
+// N: the number of joints when the caller knows it at compile time (the simulator's run<6>),
+// else Eigen::Dynamic, where 6 joints still take the unrolled path, chosen at run time; both
+// evaluate exactly the same operations. Inline (defined below) so that the simulator's loop
+// compiles it in place, as when the loop had its own copy of eq. (12).
+template <int N = Eigen::Dynamic>
 void computed_torque(const RobotDynamics& model, const JointVector& armature, const JointVector& q,
                      const JointVector& qd, const JointVector& v, double friction_scale,
                      ModelTerms& terms, JointVector& tau);
@@ -119,5 +124,40 @@ void computed_torque(const RobotDynamics& model, const JointVector& armature, co
 // τ = clamp(τ_cmd, −limit, limit) per joint (eq. (23)); a limit <= 0 or inf means none.
 // NaN commands become 0 (the run is then flagged diverged by the simulator).
 void saturate(const JointVector& tau_commanded, const JointVector& limit, JointVector& tau);
+
+namespace detail {
+
+// tau = M v + b with M, v, b seen as compile-time N-sized (6: Eigen unrolls the product) or
+// runtime-sized; the simulator's results depend on this exact evaluation order.
+template <int N>
+inline void multiply_add(const JointMatrix& M, const JointVector& v, const JointVector& b,
+                         JointVector& tau) {
+  tau.resize(v.size());
+  const Eigen::Map<const Eigen::Matrix<double, N, N>> m(M.data(), M.rows(), M.cols());
+  Eigen::Map<Eigen::Matrix<double, N, 1>> t(tau.data(), tau.size());
+  t.noalias() = m * Eigen::Map<const Eigen::Matrix<double, N, 1>>(v.data(), v.size());
+  t += Eigen::Map<const Eigen::Matrix<double, N, 1>>(b.data(), b.size());
+}
+
+}  // namespace detail
+
+template <int N>
+inline void computed_torque(const RobotDynamics& model, const JointVector& armature,
+                            const JointVector& q, const JointVector& qd, const JointVector& v,
+                            double friction_scale, ModelTerms& terms, JointVector& tau) {
+  model.mass_and_bias(q, qd, terms.mass, terms.bias);
+  terms.mass.diagonal() += armature;  // reflected rotor inertia: M̂ + diag(armature), eq. (12)
+  if constexpr (N != Eigen::Dynamic) {
+    detail::multiply_add<N>(terms.mass, v, terms.bias, tau);
+  } else if (v.size() == 6) {
+    detail::multiply_add<6>(terms.mass, v, terms.bias, tau);
+  } else {
+    detail::multiply_add<Eigen::Dynamic>(terms.mass, v, terms.bias, tau);
+  }
+  if (friction_scale >= 0.0) {
+    model.friction(qd, friction_scale, terms.friction);
+    tau += terms.friction;
+  }
+}
 
 }  // namespace fopid
