@@ -31,9 +31,11 @@
 //   2. one row of kMethods in fractional.cpp: {{enumerator, "name", "one-line description"},
 //      quadrature?, uses_band?, I^λ core factory, Caputo D^ν core factory (ν ∈ (0,1)),
 //      optional any-order signal-derivative factory or nullptr}; the core type must be one of
-//      FractionalOperator::Core. A static_assert checks the rows follow the enum.
-//   Everything else (names in YAML `operator.method`, error messages, docs' list from
-//   registered_methods) follows; add the method's accuracy tests to tests/runtime.
+//      FractionalOperator::Core (a new core class is added to that variant and to Core in
+//      fractional.cpp). A static_assert checks the rows follow the enum.
+//   The YAML key `operator.method`, parse_method/to_string, the error messages and the fuzzers
+//   follow from the row; what remains by hand is a row in docs/fractional.md's method table
+//   and the method's accuracy tests in tests/runtime.
 //
 // Where the velocity ė is measured (the simulator knows it), use make_velocity_derivative: it
 // returns D^μ e computed from ė with no numerical differentiation, Caputo by construction:
