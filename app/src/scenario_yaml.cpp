@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <new>
 #include <set>
 #include <sstream>
+#include <system_error>
 #include <utility>
 
 #include "rdyn/io.hpp"
@@ -118,12 +120,24 @@ struct Reader {
   }
 };
 
+// Whether `path` is a regular file. Errors other than "not found" (a name longer than NAME_MAX,
+// a folder that cannot be searched) become a ScenarioError at `node`: the throwing
+// std::filesystem::is_regular_file let filesystem_error out of parse_scenario for a `model:` of
+// 300 characters (ENAMETOOLONG; tests/fuzz_regression).
+bool is_file(const Reader& r, const YAML::Node& node, const std::filesystem::path& path) {
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found) return false;
+  if (ec) r.fail(node, "model", "cannot be checked: " + ec.message());
+  return std::filesystem::is_regular_file(status);
+}
+
 std::filesystem::path resolve_model(const Reader& r, const YAML::Node& node,
                                     const std::filesystem::path& base_dir,
                                     const LoadOptions& options) {
   const std::filesystem::path name = r.text(node, "model");
   if (name.is_absolute()) {
-    if (!std::filesystem::is_regular_file(name)) r.fail(node, "model", "no such file");
+    if (!is_file(r, node, name)) r.fail(node, "model", "no such file");
     return name;
   }
   std::vector<std::filesystem::path> candidates = {base_dir / name};
@@ -135,7 +149,7 @@ std::filesystem::path resolve_model(const Reader& r, const YAML::Node& node,
     if (!shipped.empty()) candidates.push_back(shipped / "models" / name);
   }
   for (const auto& c : candidates) {
-    if (std::filesystem::is_regular_file(c)) return c.lexically_normal();
+    if (is_file(r, node, c)) return c.lexically_normal();
   }
   r.fail(node, "model",
          "'" + name.string() + "' not found next to the scenario nor in the models folder");
@@ -196,8 +210,7 @@ void read_operator(const Reader& r, const YAML::Node& node, OperatorOptions& o,
     try {
       o.method = parse_method(r.text(m, "operator.method"));
     } catch (const std::invalid_argument&) {
-      r.fail(m, "operator.method",
-             "unknown method '" + m.Scalar() + "' (soe, direct, gl, oustaloup, refined-oustaloup)");
+      r.fail(m, "operator.method", "unknown method '" + m.Scalar() + "' (" + method_names() + ")");
     }
   }
   if (const YAML::Node d = node["definition"]) {
@@ -336,8 +349,10 @@ void check_step_sizes(const Reader& r, const YAML::Node& root, const Scenario& s
 
 }  // namespace
 
-Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
-                        const std::filesystem::path& base_dir, const LoadOptions& options) {
+namespace {
+
+Scenario parse_unchecked(const std::string& yaml, const std::string& source_name,
+                         const std::filesystem::path& base_dir, const LoadOptions& options) {
   const Reader r{source_name};
   YAML::Node root;
   try {
@@ -471,6 +486,30 @@ Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
   }
   validate(sc);
   return sc;
+}
+
+}  // namespace
+
+// The API boundary: whatever yaml-cpp, std or the model loaders throw leaves as ScenarioError
+// (the contract of scenario.hpp), with the position when yaml-cpp knows it. Only bad_alloc
+// passes: it is no property of the input a caller could correct.
+Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
+                        const std::filesystem::path& base_dir, const LoadOptions& options) {
+  try {
+    return parse_unchecked(yaml, source_name, base_dir, options);
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const YAML::Exception& e) {
+    std::ostringstream s;
+    s << source_name;
+    if (!e.mark.is_null()) s << ":" << e.mark.line + 1 << ":" << e.mark.column + 1;
+    s << ": " << e.msg;
+    throw ScenarioError(s.str());
+  } catch (const std::exception& e) {
+    throw ScenarioError(source_name + ": " + e.what());
+  }
 }
 
 Scenario load_scenario(const std::filesystem::path& path, const LoadOptions& options,

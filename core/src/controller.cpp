@@ -1,8 +1,10 @@
 // FOPID law (eq. (11)) and computed torque (eq. (12)).
 #include "fopid/controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace fopid {
 
@@ -137,8 +139,41 @@ void step_term(std::optional<SoeQuadratureBatch>& batch, std::vector<FractionalO
 
 }  // namespace
 
+namespace {
+
+// The bank must hold, per joint, an I^λ_i and a D^μ_i operator: a bank built for other gains
+// would run the wrong fractional orders of eq. (11) without any other sign.
+const Gains& checked(const Gains& gains, const OperatorBank& bank) {
+  validate(gains, gains.dof());
+  const std::size_t n = static_cast<std::size_t>(gains.dof());
+  if (bank.integrals().size() != n || bank.derivatives().size() != n) {
+    throw std::invalid_argument("operator bank: built for " +
+                                std::to_string(bank.integrals().size()) +
+                                " joints, the gains have " + std::to_string(n));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double lambda = gains.lambda(static_cast<Eigen::Index>(i));
+    const double mu = gains.mu(static_cast<Eigen::Index>(i));
+    if (bank.integrals()[i].spec().order != lambda) {
+      throw std::invalid_argument("operator bank: joint " + std::to_string(i + 1) +
+                                  " integral order " +
+                                  std::to_string(bank.integrals()[i].spec().order) +
+                                  " differs from lambda " + std::to_string(lambda));
+    }
+    if (bank.derivatives()[i].spec().order != mu) {
+      throw std::invalid_argument("operator bank: joint " + std::to_string(i + 1) +
+                                  " derivative order " +
+                                  std::to_string(bank.derivatives()[i].spec().order) +
+                                  " differs from mu " + std::to_string(mu));
+    }
+  }
+  return gains;
+}
+
+}  // namespace
+
 FopidLaw::FopidLaw(const Gains& gains, const OperatorBank& bank)
-    : gains_(gains),
+    : gains_(checked(gains, bank)),
       velocity_input_(bank.options().derivative_input == DerivativeInput::kVelocity) {
   const int n = gains.dof();
   if (const SoeQuadrature* soe = shared_soe(bank.integrals())) {
@@ -167,20 +202,6 @@ void FopidLaw::step(const ReferenceSample& reference, const JointVector& q_measu
   for (int i = 0; i < n; ++i) {
     v(i) = reference.acceleration(i) + gains_.kp(i) * e[i] + gains_.ki(i) * integral[i] +
            gains_.kd(i) * derivative[i];  // eq. (11), u = −(v − q̈_d)
-  }
-}
-
-void computed_torque(const RobotDynamics& model, const JointVector& q, const JointVector& qd,
-                     const JointVector& v, double friction_scale, JointVector& tau) {
-  JointMatrix M;
-  JointVector b;
-  model.mass_and_bias(q, qd, M, b);
-  tau.noalias() = M * v;
-  tau += b;
-  if (friction_scale >= 0.0) {
-    JointVector f;
-    model.friction(qd, friction_scale, f);
-    tau += f;
   }
 }
 

@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <unistd.h>
@@ -260,8 +261,10 @@ void add_tune_command(CLI::App& parent, CommandContext& context) {
   CLI::App* app = parent.add_subcommand(
       "tune", "GWO (or a baseline) + Ceres tuning of the FOPID gains -> result.json");
   app->add_option("scenario", c->scenario_path, "scenario YAML")->required();
-  app->add_option("--algorithm", c->algorithm, "gwo (default), sga, pso, de, cmaes")
-      ->check(CLI::IsMember({"gwo", "sga", "pso", "de", "cmaes"}));
+  std::vector<std::string> algorithms;  // the registry's names (global.hpp)
+  for (const AlgorithmInfo& a : registered_algorithms()) algorithms.emplace_back(a.name);
+  app->add_option("--algorithm", c->algorithm, "optimiser: " + algorithm_names() + " (default gwo)")
+      ->check(CLI::IsMember(algorithms));
   app->add_option("--pop", c->options.global.population, "population size (default 30)")
       ->check(CLI::Range(3u, 100000u));
   app->add_option("--iters", c->options.global.generations, "iterations (default 100)");

@@ -7,7 +7,9 @@
 //   `FopidLaw` is the outer loop (eq. (11)): per joint an I^λ operator on e and a D^μ operator,
 //   by default computed from the measured velocity error ė (D^μ e = I^(1−μ) ė for μ < 1, ė for
 //   μ = 1, Caputo by construction; see docs/fractional.md), advanced once per control step.
-//   `computed_torque` closes eq. (12) with the model. λ = μ = 1 is exactly the integer PID
+//   `computed_torque` closes eq. (12) with the model, the armature (reflected rotor inertia) on
+//   M̂'s diagonal; it is the one implementation of eq. (12), the simulator's hot loop calls it.
+//   λ = μ = 1 is exactly the integer PID
 //   (trapezoidal integral, D e = ė). When all joints share one λ (one μ) and the operators are
 //   plain soe quadratures, the six joints' operators of a term run as one SoeQuadratureBatch.
 //
@@ -15,7 +17,8 @@
 //   const fopid::OperatorBank bank = fopid::OperatorBank::build(gains, options);  // ~1 ms/order
 //   fopid::FopidLaw law(gains, bank);            // cheap: copies the prototypes
 //   law.step(ref_sample, q_meas, qd_meas, v);     // v = q̈_d + kp e + ki I^λ e + kd D^μ e
-//   fopid::computed_torque(*model, q_meas, qd_meas, v, friction_scale, tau);
+//   fopid::ModelTerms terms;                     // scratch, reused every step (no allocation)
+//   fopid::computed_torque(*model, armature, q_meas, qd_meas, v, friction_scale, terms, tau);
 //
 // The bank is immutable and can be shared between threads and runs; a FopidLaw holds the
 // operators' state of one run. Gains are per joint (Gains::uniform for the paper's scalars).
@@ -85,6 +88,9 @@ class OperatorBank {
 // Eq. (11) with its state (the operators' memory).
 class FopidLaw {
  public:
+  // Throws std::invalid_argument if the gains are invalid (validate(gains, gains.dof())) or the
+  // bank was not built for them: one I^λ and one D^μ operator per joint, of orders λ_i and μ_i
+  // (a bank built for other gains would silently run other operators).
   FopidLaw(const Gains& gains, const OperatorBank& bank);
 
   // One control step at the next sample time: returns v = q̈_d + kp e + ki I^λ e + kd D^μ e
@@ -100,13 +106,66 @@ class FopidLaw {
   std::optional<SoeQuadratureBatch> integral_batch_, derivative_batch_;
 };
 
-// τ = M̂(q) v + Ĉ(q, q̇) q̇ + Ĝ(q) + F̂(q̇) (eq. (12)) with `model`; friction_scale < 0 leaves
-// F̂ out, 0 uses the exact sign, > 0 the tanh smoothing (rad/s).
-void computed_torque(const RobotDynamics& model, const JointVector& q, const JointVector& qd,
-                     const JointVector& v, double friction_scale, JointVector& tau);
+// The controller model's terms at the measured state, as left by computed_torque: M̂ with the
+// armature on its diagonal and b̂ = Ĉ q̇ + Ĝ (F̂ not included). The caller owns them so the hot
+// loop does not allocate (fixed-capacity storage) and can reuse M̂, b̂ (the simulator's plant
+// does when it is the controller's model at the same state).
+struct ModelTerms {
+  JointMatrix mass;      // M̂(q) + diag(armature)
+  JointVector bias;      // Ĉ(q, q̇) q̇ + Ĝ(q)
+  JointVector friction;  // F̂(q̇), when friction_scale >= 0
+};
+
+// Eq. (12): τ = (M̂(q) + diag(armature)) v + Ĉ(q, q̇) q̇ + Ĝ(q) + F̂(q̇) with `model`;
+// friction_scale < 0 leaves F̂ out, 0 uses the exact sign, > 0 the tanh smoothing (rad/s).
+// armature, q, qd, v have model.dof() entries (not checked here: this is the per-step path;
+// simulate() validates once per run). Unrolled for 6 joints, the study's arm.
+// N: the number of joints when the caller knows it at compile time (the simulator's run<6>),
+// else Eigen::Dynamic, where 6 joints still take the unrolled path, chosen at run time; both
+// evaluate exactly the same operations. Inline (defined below) so that the simulator's loop
+// compiles it in place, as when the loop had its own copy of eq. (12).
+template <int N = Eigen::Dynamic>
+void computed_torque(const RobotDynamics& model, const JointVector& armature, const JointVector& q,
+                     const JointVector& qd, const JointVector& v, double friction_scale,
+                     ModelTerms& terms, JointVector& tau);
 
 // τ = clamp(τ_cmd, −limit, limit) per joint (eq. (23)); a limit <= 0 or inf means none.
 // NaN commands become 0 (the run is then flagged diverged by the simulator).
 void saturate(const JointVector& tau_commanded, const JointVector& limit, JointVector& tau);
+
+namespace detail {
+
+// tau = M v + b with M, v, b seen as compile-time N-sized (6: Eigen unrolls the product) or
+// runtime-sized; the simulator's results depend on this exact evaluation order.
+template <int N>
+inline void multiply_add(const JointMatrix& M, const JointVector& v, const JointVector& b,
+                         JointVector& tau) {
+  tau.resize(v.size());
+  const Eigen::Map<const Eigen::Matrix<double, N, N>> m(M.data(), M.rows(), M.cols());
+  Eigen::Map<Eigen::Matrix<double, N, 1>> t(tau.data(), tau.size());
+  t.noalias() = m * Eigen::Map<const Eigen::Matrix<double, N, 1>>(v.data(), v.size());
+  t += Eigen::Map<const Eigen::Matrix<double, N, 1>>(b.data(), b.size());
+}
+
+}  // namespace detail
+
+template <int N>
+inline void computed_torque(const RobotDynamics& model, const JointVector& armature,
+                            const JointVector& q, const JointVector& qd, const JointVector& v,
+                            double friction_scale, ModelTerms& terms, JointVector& tau) {
+  model.mass_and_bias(q, qd, terms.mass, terms.bias);
+  terms.mass.diagonal() += armature;  // reflected rotor inertia: M̂ + diag(armature), eq. (12)
+  if constexpr (N != Eigen::Dynamic) {
+    detail::multiply_add<N>(terms.mass, v, terms.bias, tau);
+  } else if (v.size() == 6) {
+    detail::multiply_add<6>(terms.mass, v, terms.bias, tau);
+  } else {
+    detail::multiply_add<Eigen::Dynamic>(terms.mass, v, terms.bias, tau);
+  }
+  if (friction_scale >= 0.0) {
+    model.friction(qd, friction_scale, terms.friction);
+    tau += terms.friction;
+  }
+}
 
 }  // namespace fopid
