@@ -77,8 +77,9 @@ add_library(fopid_app
   ${fopid_registry}
   ${fopid_model_objects})
 fopid_public_library(fopid_app app)
-target_link_libraries(fopid_app PUBLIC fopid_core
-                      PRIVATE yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json)
+# fopid/json.hpp (public) is written in nlohmann::ordered_json.
+target_link_libraries(fopid_app PUBLIC fopid_core nlohmann_json::nlohmann_json
+                      PRIVATE yaml-cpp CLI11::CLI11)
 
 # The models and scenarios go to share/fopid/ (next to bin/ in the build tree too), where the
 # loader looks for a scenario's `model:` when it is not next to the scenario.

@@ -258,15 +258,7 @@ std::string robustness_csv(const Study& s) {
 
 using json::Json;
 
-Json gains_json(const std::array<double, 5>& g) {
-  Json j;
-  j["kp"] = g[0];
-  j["ki"] = g[1];
-  j["kd"] = g[2];
-  j["lambda"] = g[3];
-  j["mu"] = g[4];
-  return j;
-}
+using tuner::gains_json;
 
 Json metrics_json(const CaseRun& r, const JointVector& limit) {
   const Metrics& m = r.result.metrics;

@@ -52,11 +52,9 @@ void Tune(const TuneOptions& options, std::shared_ptr<const Scenario> scenario,
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-namespace {
-
 using json::Json;
 
-Json gains_object(const std::array<double, 5>& g) {
+Json gains_json(const std::array<double, 5>& g) {
   Json j;
   j["kp"] = g[0];
   j["ki"] = g[1];
@@ -65,6 +63,8 @@ Json gains_object(const std::array<double, 5>& g) {
   j["mu"] = g[4];
   return j;
 }
+
+namespace {
 
 Json evaluation_object(const Evaluation& e) {
   Json j;
@@ -113,7 +113,7 @@ std::string result_json(const TuneOptions& options, const TuneSummary& s) {
   penalty["death_cost"] = options.problem.death_cost;
   j["penalty"] = std::move(penalty);
   Json global;
-  global["gains"] = gains_object(full(s.global.best_x));
+  global["gains"] = gains_json(full(s.global.best_x));
   global["x"] = s.global.best_x;
   global["cost"] = s.global.best_f;
   global["evaluation"] = evaluation_object(s.global_evaluation);
@@ -134,7 +134,7 @@ std::string result_json(const TuneOptions& options, const TuneSummary& s) {
   if (s.refined) {
     const RefineSummary& r = s.refinement;
     Json refinement;
-    refinement["gains"] = gains_object(full(r.x));
+    refinement["gains"] = gains_json(full(r.x));
     refinement["x"] = r.x;
     refinement["cost_before"] = r.cost_start;
     refinement["cost_after"] = r.cost;
@@ -149,7 +149,7 @@ std::string result_json(const TuneOptions& options, const TuneSummary& s) {
     j["refinement"] = nullptr;
   }
   Json best;
-  best["gains"] = gains_object(s.best_gains);
+  best["gains"] = gains_json(s.best_gains);
   best["evaluation"] = evaluation_object(s.best_evaluation);
   j["best"] = std::move(best);
   j["wall_seconds"] = s.wall_seconds;

@@ -20,6 +20,7 @@
 // signal handler, which is installed for the duration of the run and then restored).
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <filesystem>
 #include <functional>
@@ -28,6 +29,7 @@
 #include <string>
 
 #include "fopid/cli.hpp"
+#include "fopid/json.hpp"
 #include "fopid/scenario.hpp"
 #include "fopid/tuner/global.hpp"
 #include "fopid/tuner/problem.hpp"
@@ -57,6 +59,10 @@ struct TuneSummary {
 
 void Tune(const TuneOptions& options, std::shared_ptr<const Scenario> scenario,
           TuneSummary* summary);
+
+// {"kp", "ki", "kd", "lambda", "mu"} of (kp, ki, kd, λ, μ): the gains object of result.json,
+// also used by the paper's results.json.
+json::Json gains_json(const std::array<double, 5>& gains);
 
 // The files of `fopid tune`.
 std::string result_json(const TuneOptions& options, const TuneSummary& summary);
