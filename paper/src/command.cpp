@@ -46,10 +46,8 @@ int run_plotter(const std::filesystem::path& python, const std::filesystem::path
 }  // namespace
 
 std::filesystem::path default_plot_script() {
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) return "plot_paper.py";
-  return (exe.parent_path() / ".." / "share" / "fopid" / "plot_paper.py").lexically_normal();
+  const std::filesystem::path shipped = data_dir();  // fopid/models.hpp: share/fopid
+  return shipped.empty() ? std::filesystem::path("plot_paper.py") : shipped / "plot_paper.py";
 }
 
 void RunPaper(const PaperOptions& options, PaperSummary* summary) {

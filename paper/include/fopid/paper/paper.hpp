@@ -101,7 +101,8 @@ struct PaperSummary {
 void RunPaper(const PaperOptions& options, PaperSummary* summary);
 
 // Where the plotting script is looked for when PaperOptions::plot_script is empty:
-// <dir of the executable>/../share/fopid/plot_paper.py (the build copies it there).
+// data_dir() / "plot_paper.py" (share/fopid next to bin/, where the build and the install put
+// it; FOPID_DATA_DIR overrides).
 std::filesystem::path default_plot_script();
 
 // Registers `paper` on the `fopid` app (options as in README.md); `context` must outlive the
