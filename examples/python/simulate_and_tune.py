@@ -21,7 +21,7 @@ def main(scenario):
     print(f"scenario's gains: ITAE {before['itae']:.6g}, cost {before['cost']:.6g}, "
           f"{before['t'].size} samples of {before['q'].shape[1]} joints")
 
-    result = fopid.tune(scenario, algorithm="gwo", pop=8, iters=4, seed=1, threads=1)
+    result = fopid.tune(scenario, algorithm="gwo", pop=12, iters=10, seed=1, threads=1)
     gains = result["gains"]
     print("tuned gains:", {k: round(v, 4) for k, v in gains.items()})
 
