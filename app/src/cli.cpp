@@ -4,9 +4,11 @@
 #include <CLI/CLI.hpp>
 #include <charconv>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <iomanip>
 #include <memory>
+#include <new>
 #include <ostream>
 #include <sstream>
 
@@ -251,6 +253,9 @@ int report_exception(std::ostream& err) {
   } catch (const std::invalid_argument& e) {
     err << "error: " << e.what() << "\n";
     return kExitUsage;
+  } catch (const std::bad_alloc&) {
+    err << "error: out of memory (std::bad_alloc)\n";
+    return kExitFailure;
   } catch (const std::exception& e) {
     err << "error: " << e.what() << "\n";
     return kExitFailure;
@@ -343,6 +348,10 @@ int run_app(CLI::App& app, CommandContext& context, int argc, const char* const*
   context.command_line = "fopid";
   for (int i = 1; i < argc; ++i) context.command_line += std::string(" ") + argv[i];
   context.code = kExitOk;
+  // A file-size limit (ulimit -f) would otherwise kill the process with SIGXFSZ in the middle
+  // of a write, leaving a temporary behind; ignored, write() fails with EFBIG and the write
+  // reports the file and removes its temporary (rdyn::write_files_atomically).
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

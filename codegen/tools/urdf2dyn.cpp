@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cmath>
+#include <csignal>
 #include <cstddef>
 #include <exception>
 #include <filesystem>
@@ -128,6 +129,9 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitBadInput;
   }
+  // As in fopid: under a file-size limit the write fails with EFBIG instead of SIGXFSZ killing
+  // the process with a temporary left behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     return run(args);
   } catch (const rdyn::ModelError& e) {

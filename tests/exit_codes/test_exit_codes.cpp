@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -144,6 +145,26 @@ std::string feasible_quick(const fs::path& dir) {
   return path.string();
 }
 
+// `args` run through /bin/sh with `ulimit <limit>` applied to that child only. The shell's
+// SIGXFSZ disposition is left at its default: the tools must ignore it themselves.
+std::vector<std::string> limited(const std::string& limit, const std::vector<std::string>& args) {
+  std::vector<std::string> command = {"/bin/sh", "-c", "ulimit " + limit + " && exec \"$@\"", "sh"};
+  command.insert(command.end(), args.begin(), args.end());
+  return command;
+}
+
+// File-size limit for the full-disk tests: 2 blocks (1 KiB for dash, 2 KiB for bash), below
+// every output written here (planar_2r.hpp ~10 kB, trajectory.csv ~40 kB, result.json ~2.3 kB)
+// and above the few lines of log the child writes to its stderr (the limit applies to it too).
+const std::string kFileLimit = "-f 2";
+
+// The contents of every file in `dir`, by name.
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const std::string& name : entries(dir)) files[name] = read_text(dir / name);
+  return files;
+}
+
 // ---- urdf2dyn ----
 
 TEST_F(ExitCodes, Urdf2dynSuccessIsZero) {
@@ -187,6 +208,20 @@ TEST_F(ExitCodes, Urdf2dynUnwritableOutputIsOneAndLeavesNoTemporary) {
   EXPECT_EQ(run({kUrdf2dyn, kModel, "--out", out.string()}, dir_ / "log"), 1);
   EXPECT_EQ(entries(out), std::set<std::string>{"planar_2r.hpp"});  // no .planar_2r.hpp.tmp.*
   EXPECT_EQ(entries(dir_), (std::set<std::string>{"file", "log", "out"}));
+}
+
+TEST_F(ExitCodes, Urdf2dynFullDiskIsOneNamesTheFileAndKeepsThePreviousHeader) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(run({kUrdf2dyn, kModel, "--out", out.string()}, dir_ / "log"), 0)
+      << read_text(dir_ / "log");
+  const auto previous = snapshot(out);
+  // The same header again: a writer that truncated in place would leave a shorter file.
+  EXPECT_EQ(run(limited(kFileLimit, {kUrdf2dyn, kModel, "--out", out.string()}), dir_ / "log"), 1)
+      << read_text(dir_ / "log");
+  const std::string log = read_text(dir_ / "log");
+  EXPECT_NE(log.find((out / "planar_2r.hpp").string()), std::string::npos) << log;
+  EXPECT_NE(log.find("File too large"), std::string::npos) << log;
+  EXPECT_EQ(snapshot(out), previous);  // no .planar_2r.hpp.tmp.*, the old header intact
 }
 
 // ---- fopid simulate / check ----
@@ -241,6 +276,62 @@ TEST_F(ExitCodes, FopidSimulateUnwritableOutputIsOneAndLeavesNoTemporary) {
   EXPECT_EQ(entries(dir_), (std::set<std::string>{"file", "log", "out"}));
 }
 
+TEST_F(ExitCodes, FopidSimulateFullDiskIsOneNamesTheFileAndKeepsThePreviousOutput) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(run({kFopid, "simulate", kQuick, "--out", out.string()}, dir_ / "log"), 0)
+      << read_text(dir_ / "log");
+  const auto previous = snapshot(out);
+  ASSERT_EQ(previous.size(), 2u);
+  // Other gains, so that the new files differ from the previous ones.
+  EXPECT_EQ(run(limited(kFileLimit, {kFopid, "simulate", kQuick, "--gains", "100,50,150,0.2,0.9",
+                                     "--out", out.string()}),
+                dir_ / "log"),
+            1)
+      << read_text(dir_ / "log");
+  const std::string log = read_text(dir_ / "log");
+  EXPECT_NE(log.find("error: " + (out / "trajectory.csv").string()), std::string::npos) << log;
+  EXPECT_NE(log.find("File too large"), std::string::npos) << log;
+  EXPECT_EQ(snapshot(out), previous);  // both files as they were, no temporaries
+  EXPECT_EQ(entries(dir_), (std::set<std::string>{"log", "out"}));
+}
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;  // the sanitizers reserve terabytes of address space
+#else
+constexpr bool kSanitized = false;
+#endif
+
+TEST_F(ExitCodes, FopidSimulateOutOfMemoryIsOneWithAClearErrorAndKeepsThePreviousOutput) {
+  if (kSanitized) GTEST_SKIP() << "ulimit -v does not work under ASan/TSan";
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(run({kFopid, "simulate", kQuick, "--out", out.string()}, dir_ / "log"), 0)
+      << read_text(dir_ / "log");
+  const auto previous = snapshot(out);
+  // tune_quick.yaml runs in less than 100 MB of address space. Over 400 s, every control step
+  // recorded, the trajectory needs ~500 MB: under a 200 MB limit the allocation fails.
+  std::string yaml = read_text(kQuick);
+  const std::size_t at = yaml.find("horizon: 2.0");
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, 12, "horizon: 400.0");
+  std::ofstream(dir_ / "long.yaml") << yaml;
+  const auto started = Clock::now();
+  EXPECT_EQ(run(limited("-v 200000", {kFopid, "simulate", (dir_ / "long.yaml").string(),
+                                      "--every-step", "--out", out.string()}),
+                dir_ / "log"),
+            1)
+      << read_text(dir_ / "log");
+  EXPECT_LT(Clock::now() - started, std::chrono::seconds(30));
+  const std::string log = read_text(dir_ / "log");
+  EXPECT_NE(log.find("error: out of memory"), std::string::npos) << log;
+  EXPECT_EQ(snapshot(out), previous);
+  // The same run under the limit with a short horizon succeeds: the limit is not too small
+  // for the program itself.
+  EXPECT_EQ(
+      run(limited("-v 200000", {kFopid, "simulate", kQuick, "--out", out.string()}), dir_ / "log"),
+      0)
+      << read_text(dir_ / "log");
+}
+
 TEST_F(ExitCodes, FopidHelpListsEverySubcommand) {
   ASSERT_EQ(run({kFopid, "--help"}, dir_ / "log"), 0);
   const std::string help = read_text(dir_ / "log");
@@ -283,17 +374,29 @@ std::vector<std::string> lines(const std::string& text) {
 }
 
 TEST_F(ExitCodes, NegativeThreadsIsTwoWithOneShortLine) {
-  const std::vector<std::vector<std::string>> commands = {
-      {kFopid, "tune", kQuick, "--threads", "-1", "--out", (dir_ / "o").string()},
-      {kFopid, "paper", "--quick", "--threads", "-3", "--out", (dir_ / "o").string()}};
-  for (const auto& command : commands) {
-    EXPECT_EQ(run(command, dir_ / "log"), 2) << command[1];
-    const std::vector<std::string> out = lines(read_text(dir_ / "log"));
-    ASSERT_FALSE(out.empty()) << command[1];
-    EXPECT_EQ(out[0], "--threads: must be 0 (all cores) or a positive count") << command[1];
-    for (const std::string& line : out) EXPECT_LT(line.size(), 80u) << line;
-    EXPECT_LE(out.size(), 2u) << read_text(dir_ / "log");  // and CLI11's "Run with --help"
+  // Every subcommand whose --help offers --threads is tried; today tune and paper.
+  const std::vector<std::vector<std::string>> with_threads = {
+      {kFopid, "check", kQuick},
+      {kFopid, "simulate", kQuick, "--out", (dir_ / "o").string()},
+      {kFopid, "tune", kQuick, "--out", (dir_ / "o").string()},
+      {kFopid, "paper", "--quick", "--out", (dir_ / "o").string()}};
+  std::set<std::string> tried;
+  for (std::vector<std::string> command : with_threads) {
+    ASSERT_EQ(run({kFopid, command[1], "--help"}, dir_ / "log"), 0) << command[1];
+    if (read_text(dir_ / "log").find("--threads") == std::string::npos) continue;
+    tried.insert(command[1]);
+    for (const char* bad : {"-1", "-3"}) {
+      command.insert(command.end(), {"--threads", bad});
+      EXPECT_EQ(run(command, dir_ / "log"), 2) << command[1];
+      const std::vector<std::string> out = lines(read_text(dir_ / "log"));
+      ASSERT_FALSE(out.empty()) << command[1];
+      EXPECT_EQ(out[0], "--threads: must be 0 (all cores) or a positive count") << command[1];
+      for (const std::string& line : out) EXPECT_LT(line.size(), 80u) << line;
+      EXPECT_LE(out.size(), 2u) << read_text(dir_ / "log");  // and CLI11's "Run with --help"
+      command.resize(command.size() - 2);
+    }
   }
+  EXPECT_TRUE(tried.count("tune") && tried.count("paper"));
   EXPECT_FALSE(fs::exists(dir_ / "o"));
   // 0 is all cores and still accepted.
   EXPECT_EQ(run({kFopid, "tune", kQuick, "--pop", "4", "--iters", "1", "--threads", "0",
@@ -364,6 +467,18 @@ TEST_F(ExitCodes, FopidTuneSuccessIsZeroAndUnwritableOutputIsOne) {
   fs::create_directories(blocked / "result.json" / "inside");
   EXPECT_EQ(run(quick_tune(blocked, "2"), dir_ / "log"), 1);
   EXPECT_EQ(entries(blocked), std::set<std::string>{"result.json"});  // no temporaries
+}
+
+TEST_F(ExitCodes, FopidTuneFullDiskIsOneNamesTheFileAndKeepsThePreviousResult) {
+  const fs::path out = dir_ / "out";
+  ASSERT_EQ(run(quick_tune(out, "1"), dir_ / "log"), 0) << read_text(dir_ / "log");
+  const auto previous = snapshot(out);
+  EXPECT_EQ(run(limited(kFileLimit, quick_tune(out, "2")), dir_ / "log"), 1)
+      << read_text(dir_ / "log");
+  const std::string log = read_text(dir_ / "log");
+  EXPECT_NE(log.find((out / "result.json").string()), std::string::npos) << log;
+  EXPECT_NE(log.find("File too large"), std::string::npos) << log;
+  EXPECT_EQ(snapshot(out), previous);
 }
 
 // Waits until the tuner has run for `delay` (so SIGINT lands inside the optimisation, after the
