@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package the project needs to build, test, benchmark and plot.
+# Installs every Debian 12 package the project needs to build, test, fuzz, benchmark and plot.
 # Idempotent: packages already present are skipped by apt-get. Run as root (or via sudo).
 set -euo pipefail
 
@@ -15,6 +15,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev libkdl-parser-dev
   # plots and high-precision oracles (system Python)
   python3 python3-numpy python3-matplotlib python3-mpmath
+  # fuzzing: clang and libFuzzer + the sanitizer runtimes (scripts/fuzz.sh, the fuzz stage of
+  # .ci/run)
+  clang libclang-rt-14-dev
 )
 
 missing=()
