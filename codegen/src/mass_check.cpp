@@ -49,7 +49,7 @@ void check_mass_matrix_regular(const Chain& chain) {
       if (!(pivot > kSingularPivotTolerance * scale)) {
         throw ModelError(chain.source + ": joint '" + chain.joints[k].name +
                          "': the mass matrix is singular: moving this joint moves no inertia "
-                         "(massless or degenerate links beyond it)");
+                         "(massless links beyond it, or point masses or thin bodies on its axis)");
       }
       m(k, k) = std::sqrt(pivot);
       for (int i = k + 1; i < m.rows(); ++i) {

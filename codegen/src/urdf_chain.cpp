@@ -22,6 +22,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <string_view>
 #include <system_error>
@@ -91,12 +92,53 @@ std::string trim(const std::string& text) {
   return text.substr(first, last - first + 1);
 }
 
+// The per-link and per-joint problems of a URDF, so that one run reports them all: real files
+// often have several, and fixing them one refusal at a time is slow. Structural refusals (which
+// make the rest meaningless) still throw at once, with what was collected so far.
+class Problems {
+ public:
+  explicit Problems(std::string source) : source_(std::move(source)) {}
+
+  void add(const std::string& element, const std::string& reason) {
+    const std::string item = element + ": " + reason;
+    if (std::find(items_.begin(), items_.end(), item) == items_.end()) items_.push_back(item);
+  }
+  [[noreturn]] void fatal(const std::string& element, const std::string& reason) {
+    add(element, reason);
+    throw_all();
+  }
+  void throw_if_any() const {
+    if (!items_.empty()) throw_all();
+  }
+
+ private:
+  // More than this many are summarised: a message must stay readable.
+  static constexpr std::size_t kMaxProblems = 50;
+
+  [[noreturn]] void throw_all() const {
+    if (items_.size() == 1) throw ModelError(source_ + ": " + items_.front());
+    std::string message = source_ + ": " + std::to_string(items_.size()) + " problems: ";
+    for (std::size_t i = 0; i < items_.size() && i < kMaxProblems; ++i) {
+      message += (i > 0 ? "; " : "") + items_[i];
+    }
+    if (items_.size() > kMaxProblems) {
+      message += "; and " + std::to_string(items_.size() - kMaxProblems) + " more";
+    }
+    throw ModelError(message);
+  }
+
+  std::string source_;
+  std::vector<std::string> items_;
+};
+
 // ---------------------------------------------------------------------------------------------
 // Capturing urdfdom's reasons
 
 // urdfdom reports why it refuses a file only through console_bridge, then returns null. While
-// one of these is alive, error messages are collected here (so they reach the ModelError) and
-// lower-level messages are forwarded to the previous handler unchanged.
+// one of these is alive, error messages are collected here (so they reach the ModelError),
+// warnings too (so they reach Chain::warnings, each once, and callers that parse a file several
+// times do not print them several times), and lower-level messages are forwarded to the
+// previous handler unchanged.
 //
 // console_bridge has one process-wide handler, so this swap is not thread-safe: see the header.
 // console_bridge calls log() with its internal mutex held, so log() must not call back into
@@ -129,17 +171,24 @@ class ConsoleCapture final : public console_bridge::OutputHandler {
            int line) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) {
       errors_.push_back(trim(text));
+    } else if (level == console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      const std::string warning = trim(text);
+      if (std::find(warnings_.begin(), warnings_.end(), warning) == warnings_.end()) {
+        warnings_.push_back(warning);
+      }
     } else if (previous_handler_ != nullptr && level >= previous_level_) {
       previous_handler_->log(text, level, filename, line);
     }
   }
 
   const std::vector<std::string>& errors() const { return errors_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   console_bridge::OutputHandler* const previous_handler_;
   const console_bridge::LogLevel previous_level_;
   std::vector<std::string> errors_;
+  std::vector<std::string> warnings_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -376,7 +425,8 @@ std::string check_xml(const std::string& xml, const std::string& source) {
 }
 
 urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, const std::string& source,
-                                                 const std::string& robot_name) {
+                                                 const std::string& robot_name,
+                                                 std::vector<std::string>& warnings) {
   const std::string element = robot_name.empty() ? "robot" : "robot '" + robot_name + "'";
   std::vector<std::string> errors;
   urdf::ModelInterfaceSharedPtr model;
@@ -388,6 +438,7 @@ urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, const s
       errors.push_back(e.what());
     }
     errors.insert(errors.begin(), capture.errors().begin(), capture.errors().end());
+    for (const std::string& w : capture.warnings()) warnings.push_back("urdfdom: " + w);
   }
   if (model == nullptr || model->getRoot() == nullptr) {
     refuse(source, element,
@@ -395,6 +446,22 @@ urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, const s
   }
   return model;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Everything the chain extraction needs: the model and options (read-only), and where problems,
+// notes and warnings go.
+struct Context {
+  const urdf::ModelInterface& model;
+  const std::string& source;
+  const std::string& robot_element;
+  const ChainOptions& options;
+  Problems& problems;
+  std::vector<std::string>& notes;
+  std::vector<std::string>& warnings;
+
+  LinkConstSharedPtr link(const std::string& name) const { return model.getLink(name); }
+  JointConstSharedPtr joint(const std::string& name) const { return model.getJoint(name); }
+};
 
 // ---------------------------------------------------------------------------------------------
 // Numbers and frames
@@ -444,49 +511,75 @@ std::string moments(const Eigen::Vector3d& l) {
   return "principal moments " + num(l(0)) + ", " + num(l(1)) + ", " + num(l(2));
 }
 
-// Refuses inertia tensors no rigid body can have. Eigenvalues do not depend on the frame, so
-// this runs on the tensor as the URDF gives it.
-void check_physical_inertia(const Eigen::Matrix3d& inertia, const std::string& source,
+// Checks that the tensor is one a rigid body can have (see the header comment for the
+// tolerances). Eigenvalues do not depend on the frame, so this runs on the tensor as the URDF
+// gives it. Returns false (with a problem recorded) when the tensor must not be used.
+bool check_physical_inertia(const Context& ctx, const Eigen::Matrix3d& inertia, double mass,
                             const std::string& element) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(inertia, Eigen::EigenvaluesOnly);
   const Eigen::Vector3d l = solver.eigenvalues();  // ascending
   if (solver.info() != Eigen::Success || !finite(l)) {
-    refuse(source, element, "inertia tensor has no finite principal moments");
+    ctx.problems.add(element, "inertia tensor has no finite principal moments");
+    return false;
   }
-  if (!(l(0) > kInertiaPositiveTolerance * l(2))) {
-    refuse(source, element, "inertia about the COM is not positive definite (" + moments(l) + ")");
+  const double scale = l.cwiseAbs().sum();
+  // A point mass has the tensor 0, and rounding leaves entries like ±1e-20: relative to the
+  // tensor's own scale those are large, relative to the mass spread over a micrometre they are
+  // nothing.
+  const double floor = kInertiaPositiveTolerance * mass * 1.0;  // mass · (1 m)²
+  if (l(0) < -std::max(kInertiaSemidefiniteTolerance * scale, floor)) {
+    ctx.problems.add(element, "inertia about the COM has a negative principal moment (" +
+                                  moments(l) + "); no rigid body has that");
+    return false;
   }
   // The largest moment is the only one that can exceed the sum of the other two.
-  if (l(2) > l(0) + l(1) + kInertiaTriangleTolerance * l.sum()) {
-    refuse(source, element,
-           "inertia violates the triangle inequality (" + moments(l) +
-               "; the largest exceeds the sum of the other two)");
+  if (l(2) > l(0) + l(1) + std::max(kInertiaTriangleTolerance * scale, floor)) {
+    const std::string what = "inertia violates the triangle inequality (" + moments(l) +
+                             "; the largest exceeds the sum of the other two)";
+    if (!ctx.options.allow_nonphysical_inertia) {
+      ctx.problems.add(element,
+                       what + "; if the tensor is meant, pass --allow-nonphysical-inertia");
+      return false;
+    }
+    ctx.warnings.push_back(element + ": " + what + "; used as given (--allow-nonphysical-inertia)");
   }
+  return true;
 }
 
-// The link's inertia in the frame of the body it is rigidly attached to at `link_in_body`.
-Inertia link_inertia_in_body(const urdf::Link& link, const Pose& link_in_body,
-                             const std::string& source) {
+// The link's inertia in the frame of the body it is rigidly attached to at `link_in_body`. A
+// link whose numbers are refused contributes nothing (the problem is recorded and thrown later).
+Inertia link_inertia_in_body(const Context& ctx, const urdf::Link& link, const Pose& link_in_body) {
   if (link.inertial == nullptr) return {};
   const urdf::Inertial& in = *link.inertial;
   const std::string element = link_element(link.name);
-  if (!std::isfinite(in.mass)) refuse(source, element, "mass is not finite");
-  if (in.mass < 0.0) refuse(source, element, "mass is negative (" + num(in.mass) + " kg)");
+  if (!std::isfinite(in.mass)) {
+    ctx.problems.add(element, "mass is not finite");
+    return {};
+  }
+  if (in.mass < 0.0) {
+    ctx.problems.add(element, "mass is negative (" + num(in.mass) + " kg)");
+    return {};
+  }
 
   Eigen::Matrix3d local;
   local << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
-  if (!local.allFinite()) refuse(source, element, "inertia tensor is not finite");
+  if (!local.allFinite()) {
+    ctx.problems.add(element, "inertia tensor is not finite");
+    return {};
+  }
   if (in.mass == 0.0) {
     if ((local.array() != 0.0).any()) {
-      refuse(source, element, "massless link has a non-zero inertia tensor");
+      ctx.warnings.push_back(element +
+                             ": massless link has a non-zero inertia tensor; the tensor is "
+                             "ignored (without mass there is no body to have that inertia)");
     }
     return {};  // contributes nothing; its <origin> is irrelevant
   }
-  check_physical_inertia(local, source, element);
+  if (!check_physical_inertia(ctx, local, in.mass, element)) return {};
 
   // <inertial><origin rpy> means the tensor is given in a frame rotated by rpy.
   const Pose inertial =
-      compose(link_in_body, to_pose(in.origin, source, element, "inertial origin"));
+      compose(link_in_body, to_pose(in.origin, ctx.source, element, "inertial origin"));
   Inertia out;
   out.mass = in.mass;
   out.com = inertial.translation;
@@ -540,15 +633,6 @@ std::string type_name(const urdf::Joint& joint) {
   }
 }
 
-// Everything the chain extraction needs, read-only.
-struct Context {
-  const urdf::ModelInterface& model;
-  const std::string& source;
-  const std::string& robot_element;
-
-  LinkConstSharedPtr link(const std::string& name) const { return model.getLink(name); }
-};
-
 LinkConstSharedPtr find_link(const Context& ctx, const std::string& name, const std::string& role) {
   LinkConstSharedPtr link = ctx.link(name);
   if (link == nullptr) refuse(ctx.source, link_element(name), role + " link not found");
@@ -574,9 +658,14 @@ std::vector<JointConstSharedPtr> path_between(const Context& ctx, const std::str
   return path;
 }
 
-// The leaves below `root` whose paths have the most movable joints, sorted by name, and whether
-// those paths all have the same movable joints. In a tree the movable joints on a path are
-// fixed by the last of them, so comparing that one joint is enough (and keeps this linear).
+// A joint that --lock names counts as fixed when choosing the tip and walking the chain.
+bool is_free(const Context& ctx, const urdf::Joint& joint) {
+  return is_movable(joint) && ctx.options.locks.count(joint.name) == 0;
+}
+
+// The leaves below `root` whose paths have the most free movable joints, sorted by name, and
+// whether those paths all have the same ones. In a tree the movable joints on a path are fixed
+// by the last of them, so comparing that one joint is enough (and keeps this linear).
 struct DeepestLeaves {
   std::vector<std::string> names;
   bool same_movable_joints = true;
@@ -585,7 +674,7 @@ struct DeepestLeaves {
 DeepestLeaves deepest_leaves(const Context& ctx, const std::string& root) {
   struct Visit {
     LinkConstSharedPtr link;
-    int movable;                      // movable joints from root to here
+    int movable;                      // free movable joints from root to here
     const urdf::Joint* last_movable;  // the last of them, null if none
   };
   std::vector<Visit> stack{{ctx.link(root), 0, nullptr}};
@@ -607,7 +696,7 @@ DeepestLeaves deepest_leaves(const Context& ctx, const std::string& root) {
     }
     for (const auto& joint : visit.link->child_joints) {
       if (LinkConstSharedPtr child = ctx.link(joint->child_link_name)) {
-        const bool movable = is_movable(*joint);
+        const bool movable = is_free(ctx, *joint);
         stack.push_back(
             {child, visit.movable + (movable ? 1 : 0), movable ? joint.get() : visit.last_movable});
       }
@@ -620,22 +709,116 @@ DeepestLeaves deepest_leaves(const Context& ctx, const std::string& root) {
 // Without an explicit tip, the single leaf; several leaves are one candidate when they differ
 // only by fixed joints (e.g. flange and tool0 on the last link), and then the first by name is
 // taken — the bodies are the same either way.
-std::string default_tip(const Context& ctx, const std::string& root,
-                        std::vector<std::string>& notes) {
+std::string default_tip(const Context& ctx, const std::string& root) {
   const DeepestLeaves leaves = deepest_leaves(ctx, root);
   if (!leaves.same_movable_joints) {
     refuse(ctx.source, ctx.robot_element,
            "several candidate tips below root link '" + root + "' (" + join(leaves.names, ", ") +
-               "); pass the tip link to use (ChainOptions::tip)");
+               "); pass the tip link to use with --tip (movable joints beyond it, e.g. gripper "
+               "fingers, are then locked), or lock the joints that differ with --lock");
   }
   if (leaves.names.size() > 1) {
-    notes.push_back(link_element(leaves.names.front()) + ": chosen as tip among leaves that " +
-                    "differ only by fixed joints (" + join(leaves.names, ", ") + ")");
+    ctx.notes.push_back(link_element(leaves.names.front()) + ": chosen as tip among leaves that " +
+                        "differ only by fixed joints (" + join(leaves.names, ", ") + ")");
   }
   return leaves.names.front();
 }
 
-void check_path_joint(const Context& ctx, const urdf::Joint& joint) {
+// ---------------------------------------------------------------------------------------------
+// Locks
+
+// Every --lock must name a joint that can be locked, at a value it can take.
+void check_locks(const Context& ctx) {
+  for (const auto& [name, value] : ctx.options.locks) {
+    const std::string element = joint_element(name);
+    const JointConstSharedPtr joint = ctx.joint(name);
+    if (joint == nullptr) {
+      ctx.problems.add(element, "--lock names no joint of this URDF");
+      continue;
+    }
+    if (!std::isfinite(value)) {
+      ctx.problems.add(element, "--lock value is not finite");
+      continue;
+    }
+    switch (joint->type) {
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::PRISMATIC:
+        // Limits that are themselves refused (lower > upper, ...) are reported as such.
+        if (joint->limits != nullptr && std::isfinite(joint->limits->lower) &&
+            std::isfinite(joint->limits->upper) && joint->limits->lower <= joint->limits->upper &&
+            (value < joint->limits->lower || value > joint->limits->upper)) {
+          ctx.problems.add(element,
+                           "--lock value " + num(value) + " is outside the joint's limits " +
+                               num(joint->limits->lower) + " .. " + num(joint->limits->upper));
+        }
+        break;
+      case urdf::Joint::CONTINUOUS:
+        break;
+      case urdf::Joint::FIXED:
+        ctx.problems.add(element,
+                         "--lock: the joint is fixed already (only movable joints can "
+                         "be locked)");
+        break;
+      default:
+        ctx.problems.add(element, "--lock: a " + type_name(*joint) +
+                                      " joint has several coordinates; only revolute, continuous "
+                                      "and prismatic joints can be locked at one value");
+    }
+  }
+}
+
+// Where a joint that is not a degree of freedom is held, and why (for the note).
+struct LockValue {
+  double value = 0.0;
+  std::string why;
+};
+
+// The value a joint is locked at: its --lock value; for a mimic joint whose mimicked joint is
+// locked or off the chain, multiplier · (that joint's value) + offset, through mimics of mimics;
+// nullopt when it follows a free joint of the chain (or mimics form a cycle or name no joint).
+// `on_path` holds the names of the joints from root to tip.
+std::optional<LockValue> locked_value(const Context& ctx, const urdf::Joint& joint,
+                                      const std::set<std::string>& on_path) {
+  if (const auto lock = ctx.options.locks.find(joint.name); lock != ctx.options.locks.end()) {
+    return LockValue{lock->second, "--lock"};
+  }
+  // q = multiplier · q_base + offset, composed along the mimic links.
+  double multiplier = 1.0;
+  double offset = 0.0;
+  const urdf::Joint* current = &joint;
+  for (std::size_t step = 0; current->mimic != nullptr && step <= ctx.model.joints_.size();
+       ++step) {
+    const urdf::JointMimic& mimic = *current->mimic;
+    offset += multiplier * mimic.offset;
+    multiplier *= mimic.multiplier;
+    const JointConstSharedPtr base = ctx.joint(mimic.joint_name);
+    if (base == nullptr) return std::nullopt;
+    const std::string because = "mimic: " + num(multiplier) + " · q('" + base->name + "') + " +
+                                num(offset) + ", with '" + base->name + "' ";
+    if (const auto lock = ctx.options.locks.find(base->name); lock != ctx.options.locks.end()) {
+      return LockValue{multiplier * lock->second + offset,
+                       because + "locked by --lock at " + num(lock->second)};
+    }
+    if (on_path.count(base->name) != 0 && is_movable(*base) && base->mimic == nullptr) {
+      return std::nullopt;  // follows a degree of freedom of the chain
+    }
+    if (base->mimic == nullptr) {
+      return LockValue{offset, because + "off the chain, locked at 0"};
+    }
+    current = base.get();
+  }
+  return std::nullopt;
+}
+
+// The pose of a locked joint's child in its parent link's frame: the origin moved by the value.
+// A lock at 0 is the origin exactly (no axis needed, no rounding).
+Pose locked_transform(const Context& ctx, const urdf::Joint& joint, double value);
+
+// ---------------------------------------------------------------------------------------------
+// Path joints
+
+void check_path_joint(const Context& ctx, const urdf::Joint& joint,
+                      const std::set<std::string>& on_path) {
   const std::string element = joint_element(joint.name);
   switch (joint.type) {
     case urdf::Joint::REVOLUTE:
@@ -644,22 +827,30 @@ void check_path_joint(const Context& ctx, const urdf::Joint& joint) {
     case urdf::Joint::FIXED:
       break;
     default:
-      refuse(ctx.source, element,
-             type_name(joint) + " joint on the chain is not supported (only revolute, " +
-                 "continuous, prismatic and fixed)");
+      ctx.problems.fatal(element, type_name(joint) +
+                                      " joint on the chain is not supported (only revolute, "
+                                      "continuous, prismatic and fixed)");
   }
-  if (joint.mimic != nullptr && is_movable(joint)) {
-    refuse(ctx.source, element,
-           "mimic joints are not supported yet (it mimics '" + joint.mimic->joint_name + "')");
+  // A mimic joint's motion is a function of another joint's, which a chain of independent
+  // joints cannot express; once the mimicked joint is locked, the mimic joint is determined.
+  if (joint.mimic != nullptr && is_movable(joint) && !locked_value(ctx, joint, on_path)) {
+    const std::string& base = joint.mimic->joint_name;
+    ctx.problems.add(element,
+                     "mimic joint on the chain (it mimics '" + base +
+                         "'): its motion is not independent, which a serial chain "
+                         "cannot model; lock it (--lock " +
+                         joint.name + "=VALUE), or lock '" + base + "' (--lock " + base +
+                         "=VALUE, which locks it too), or end the chain before it (--tip)");
   }
 }
 
 // ---------------------------------------------------------------------------------------------
-// Rigid groups: a chain body and everything attached to it through fixed joints
+// Rigid groups: a chain body and everything attached to it through fixed or locked joints
 
 struct AttachedLink {
   LinkConstSharedPtr link;
-  Pose in_body;  // the link's frame in the body's frame
+  Pose in_body;           // the link's frame in the body's frame
+  bool past_tip = false;  // the tip link or below it
 };
 
 struct RigidGroup {
@@ -673,34 +864,55 @@ struct RigidGroup {
   }
 };
 
-// Collects `base` and all links hanging on it through fixed joints. A movable joint that is not
-// the chain's next joint is a branch: on the fixed root it cannot affect the chain and is
-// ignored (with a note); on a moving body it would, so it is refused.
+// Collects `base` and all links hanging on it through fixed and locked joints, stopping at the
+// chain's free joints (`free_joints`). Locks of joints off the path are noted here; on the fixed
+// root they cannot affect the chain, so their subtrees are only collected, never lumped.
 RigidGroup collect_group(const Context& ctx, const std::string& base, bool moving,
-                         const std::set<std::string>& path_joints,
-                         std::vector<std::string>& notes) {
+                         const std::set<std::string>& on_path,
+                         const std::set<std::string>& free_joints, const std::string& tip) {
   RigidGroup group;
-  group.links.push_back({ctx.link(base), Pose{}});
+  group.links.push_back({ctx.link(base), Pose{}, base == tip});
   for (std::size_t next = 0; next < group.links.size(); ++next) {
     const AttachedLink current = group.links[next];  // copy: push_back below reallocates
     for (const auto& joint : current.link->child_joints) {
       const LinkConstSharedPtr child = ctx.link(joint->child_link_name);
-      if (child == nullptr) continue;  // urdfdom guarantees it exists
-      if (!is_movable(*joint)) {
-        const Pose origin = to_pose(joint->parent_to_joint_origin_transform, ctx.source,
-                                    joint_element(joint->name), "origin");
-        group.links.push_back({child, compose(current.in_body, origin)});
-      } else if (path_joints.count(joint->name) == 0) {
-        const std::string what = type_name(*joint) + " joint branches off the chain at " +
-                                 link_element(current.link->name);
-        if (moving) {
-          refuse(ctx.source, joint_element(joint->name),
-                 what + "; only branches on fixed joints can be lumped into a moving body " +
-                     "(choose root/tip so that the chain avoids it)");
+      if (child == nullptr) continue;                     // urdfdom guarantees it exists
+      if (free_joints.count(joint->name) != 0) continue;  // the next body of the chain
+      Pose origin = to_pose(joint->parent_to_joint_origin_transform, ctx.source,
+                            joint_element(joint->name), "origin");
+      if (is_movable(*joint)) {
+        const bool off_path = on_path.count(joint->name) == 0;
+        // Off the path every movable joint gets a value (0 when nothing else says); on the
+        // path, check_path_joint has made sure a non-free one has one.
+        const LockValue lock =
+            locked_value(ctx, *joint, on_path).value_or(LockValue{0.0, "off the chain, default"});
+        origin = locked_transform(ctx, *joint, lock.value);
+        const std::string element = joint_element(joint->name);
+        const std::string at = " locked at " + num(lock.value) + " (" + lock.why + ")";
+        if (!off_path) {
+          ctx.notes.push_back(element + ": on the chain," + at + "; link '" + child->name +
+                              "' is lumped into the body of link '" + base + "'");
+        } else if (!moving) {
+          ctx.notes.push_back(element + ": " + type_name(*joint) +
+                              " joint branches off the chain at " +
+                              link_element(current.link->name) +
+                              ", which is fixed to the root, so it cannot move the chain; ignored");
+        } else {
+          const std::string where =
+              current.past_tip
+                  ? " joint continues the chain past tip link '" + tip + "'"
+                  : " joint branches off the chain at " + link_element(current.link->name);
+          const bool by_default = lock.why.rfind("--lock", 0) != 0;
+          ctx.notes.push_back(element + ": " + type_name(*joint) + where + ";" + at +
+                              ", its links lumped into the body of link '" + base + "'" +
+                              (by_default
+                                   ? " (--lock " + joint->name + "=VALUE for another value" +
+                                         (current.past_tip ? ", or move --tip past it)" : ")")
+                                   : std::string()));
         }
-        notes.push_back(joint_element(joint->name) + ": " + what +
-                        ", which is fixed to the root, so it cannot move the chain; ignored");
       }
+      group.links.push_back(
+          {child, compose(current.in_body, origin), current.past_tip || child->name == tip});
     }
   }
   return group;
@@ -710,18 +922,17 @@ Inertia lump(const Context& ctx, const RigidGroup& group) {
   std::vector<Inertia> parts;
   parts.reserve(group.links.size());
   for (const AttachedLink& a : group.links) {
-    parts.push_back(link_inertia_in_body(*a.link, a.in_body, ctx.source));
+    parts.push_back(link_inertia_in_body(ctx, *a.link, a.in_body));
   }
   const Inertia body = combine(parts);
   const std::string element = link_element(group.links.front().link->name);
   if (!std::isfinite(body.mass) || !finite(body.com) || !body.inertia_com.allFinite()) {
-    refuse(ctx.source, element, "lumped inertia of the body is not finite (numbers too large)");
+    ctx.problems.fatal(element, "lumped inertia of the body is not finite (numbers too large)");
   }
   // The dynamics use the inertia about the body frame's origin, I + m (|c|² E − c cᵀ).
   if (!std::isfinite(body.mass * body.com.squaredNorm())) {
-    refuse(ctx.source, element,
-           "inertia about the body frame origin is not finite (COM " + vec(body.com) +
-               " too far away)");
+    ctx.problems.fatal(element, "inertia about the body frame origin is not finite (COM " +
+                                    vec(body.com) + " too far away)");
   }
   return body;
 }
@@ -729,52 +940,78 @@ Inertia lump(const Context& ctx, const RigidGroup& group) {
 // ---------------------------------------------------------------------------------------------
 // Joints
 
-Eigen::Vector3d unit_axis(const urdf::Joint& joint, const std::string& source,
-                          std::vector<std::string>& notes) {
+Eigen::Vector3d unit_axis(const Context& ctx, const urdf::Joint& joint) {
   const std::string element = joint_element(joint.name);
   const Eigen::Vector3d axis = to_eigen(joint.axis);
-  if (!finite(axis)) refuse(source, element, "axis is not finite: " + vec(axis));
+  if (!finite(axis)) {
+    ctx.problems.add(element, "axis is not finite: " + vec(axis));
+    return Eigen::Vector3d::UnitZ();
+  }
   const double norm = axis.stableNorm();  // stable: an axis like (0, 0, 1e200) is fine
-  if (!(norm > kZeroAxisNorm)) refuse(source, element, "axis is zero " + vec(axis));
+  if (!(norm > kZeroAxisNorm)) {
+    ctx.problems.add(element, "axis is zero " + vec(axis));
+    return Eigen::Vector3d::UnitZ();
+  }
   // Snapped like rotations: exact 0 and ±1 for the code generator.
   const Eigen::Vector3d unit = (axis / norm).unaryExpr(&snap);
   if (std::abs(norm - 1.0) > kUnitAxisTolerance) {
-    notes.push_back(element + ": axis " + vec(axis) + " normalised to " + vec(unit));
+    ctx.notes.push_back(element + ": axis " + vec(axis) + " normalised to " + vec(unit));
   }
   return unit;
 }
 
-void require_finite(double value, const std::string& what, const std::string& source,
+Pose locked_transform(const Context& ctx, const urdf::Joint& joint, double value) {
+  const Pose origin = to_pose(joint.parent_to_joint_origin_transform, ctx.source,
+                              joint_element(joint.name), "origin");
+  if (value == 0.0) return origin;
+  Pose motion;
+  const Eigen::Vector3d axis = unit_axis(ctx, joint);
+  if (joint.type == urdf::Joint::PRISMATIC) {
+    motion.translation = value * axis;
+  } else {
+    motion.rotation = snap_rotation(Eigen::AngleAxisd(value, axis).toRotationMatrix());
+  }
+  return compose(origin, motion);
+}
+
+bool require_finite(const Context& ctx, double value, const std::string& what,
                     const std::string& element) {
-  if (!std::isfinite(value)) refuse(source, element, what + " is not finite");
+  if (std::isfinite(value)) return true;
+  ctx.problems.add(element, what + " is not finite");
+  return false;
 }
 
-void require_non_negative(double value, const std::string& what, const std::string& source,
+void require_non_negative(const Context& ctx, double value, const std::string& what,
                           const std::string& element) {
-  require_finite(value, what, source, element);
-  if (value < 0.0) refuse(source, element, what + " is negative (" + num(value) + ")");
+  if (require_finite(ctx, value, what, element) && value < 0.0) {
+    ctx.problems.add(element, what + " is negative (" + num(value) + ")");
+  }
 }
 
-JointLimits limits_of(const urdf::Joint& joint, const std::string& source) {
+JointLimits limits_of(const Context& ctx, const urdf::Joint& joint) {
   const std::string element = joint_element(joint.name);
   JointLimits out;
   if (joint.limits == nullptr) return out;  // urdfdom requires them except for continuous
   const urdf::JointLimits& in = *joint.limits;
-  require_non_negative(in.velocity, "velocity limit", source, element);
-  require_non_negative(in.effort, "effort limit", source, element);
+  require_non_negative(ctx, in.velocity, "velocity limit", element);
+  require_non_negative(ctx, in.effort, "effort limit", element);
   out.velocity = in.velocity;
   out.effort = in.effort;
   if (joint.type == urdf::Joint::CONTINUOUS) return out;  // lower/upper mean nothing there
-  require_finite(in.lower, "lower limit", source, element);
-  require_finite(in.upper, "upper limit", source, element);
+  if (!require_finite(ctx, in.lower, "lower limit", element) ||
+      !require_finite(ctx, in.upper, "upper limit", element)) {
+    return out;
+  }
   if (in.lower > in.upper) {
-    refuse(source, element,
-           "lower limit " + num(in.lower) + " is above upper limit " + num(in.upper));
+    ctx.problems.add(element,
+                     "lower limit " + num(in.lower) + " is above upper limit " + num(in.upper));
+    return out;
   }
   // Consumers sample and scale within the range; an infinite width breaks them all.
   if (!std::isfinite(in.upper - in.lower)) {
-    refuse(source, element,
-           "limit range " + num(in.lower) + " .. " + num(in.upper) + " is too wide (not finite)");
+    ctx.problems.add(element, "limit range " + num(in.lower) + " .. " + num(in.upper) +
+                                  " is too wide (not finite)");
+    return out;
   }
   out.has_position_limits = true;
   out.lower = in.lower;
@@ -782,8 +1019,7 @@ JointLimits limits_of(const urdf::Joint& joint, const std::string& source) {
   return out;
 }
 
-Joint make_joint(const urdf::Joint& in, const Pose& origin, const std::string& source,
-                 std::vector<std::string>& notes) {
+Joint make_joint(const Context& ctx, const urdf::Joint& in, const Pose& origin) {
   const std::string element = joint_element(in.name);
   Joint out;
   out.name = in.name;
@@ -792,15 +1028,15 @@ Joint make_joint(const urdf::Joint& in, const Pose& origin, const std::string& s
   out.type = in.type == urdf::Joint::PRISMATIC    ? JointType::kPrismatic
              : in.type == urdf::Joint::CONTINUOUS ? JointType::kContinuous
                                                   : JointType::kRevolute;
-  out.axis = unit_axis(in, source, notes);
+  out.axis = unit_axis(ctx, in);
   if (!finite(origin.translation) || !origin.rotation.allFinite()) {
-    refuse(source, element, "origin is not finite after folding in fixed joints");
+    ctx.problems.fatal(element, "origin is not finite after folding in fixed joints");
   }
   out.origin = origin;
-  out.limits = limits_of(in, source);
+  out.limits = limits_of(ctx, in);
   if (in.dynamics != nullptr) {
-    require_non_negative(in.dynamics->damping, "damping", source, element);
-    require_non_negative(in.dynamics->friction, "friction", source, element);
+    require_non_negative(ctx, in.dynamics->damping, "damping", element);
+    require_non_negative(ctx, in.dynamics->friction, "friction", element);
     out.damping = in.dynamics->damping;
     out.friction = in.dynamics->friction;
   }
@@ -810,62 +1046,92 @@ Joint make_joint(const urdf::Joint& in, const Pose& origin, const std::string& s
 // ---------------------------------------------------------------------------------------------
 // Chain
 
-Chain extract_chain(const Context& ctx, const ChainOptions& options) {
-  Chain chain;
-  chain.source = ctx.source;
+void extract_chain(const Context& ctx, Chain& chain) {
+  const ChainOptions& options = ctx.options;
   chain.root_link = options.root.empty() ? ctx.model.getRoot()->name : options.root;
   find_link(ctx, chain.root_link, "root");
   if (options.tip.empty()) {
-    chain.tip_link = default_tip(ctx, chain.root_link, chain.notes);
+    chain.tip_link = default_tip(ctx, chain.root_link);
   } else {
     chain.tip_link = options.tip;
     find_link(ctx, chain.tip_link, "tip");
   }
+  check_locks(ctx);
 
   const std::vector<JointConstSharedPtr> path = path_between(ctx, chain.root_link, chain.tip_link);
-  std::vector<JointConstSharedPtr> movable;
-  std::set<std::string> path_joints;
+  std::set<std::string> on_path;
+  for (const JointConstSharedPtr& joint : path) on_path.insert(joint->name);
+  std::vector<JointConstSharedPtr> free;  // the chain's degrees of freedom
+  std::set<std::string> free_joints;
   for (const JointConstSharedPtr& joint : path) {
-    check_path_joint(ctx, *joint);
-    path_joints.insert(joint->name);
-    if (is_movable(*joint)) movable.push_back(joint);
+    check_path_joint(ctx, *joint, on_path);
+    if (is_free(ctx, *joint) && !(joint->mimic != nullptr && locked_value(ctx, *joint, on_path))) {
+      free.push_back(joint);
+      free_joints.insert(joint->name);
+    }
   }
-  if (movable.empty()) {
+  // Lock problems first: a bad --lock can be why no movable joint is left.
+  ctx.problems.throw_if_any();
+  if (free.empty()) {
     refuse(ctx.source, link_element(chain.tip_link),
-           "no movable joint between root link '" + chain.root_link + "' and this tip");
+           "no movable joint between root link '" + chain.root_link + "' and this tip" +
+               (options.locks.empty() ? "" : " that --lock leaves free"));
   }
-  if (movable.size() > static_cast<std::size_t>(kMaxChainDof)) {
+  if (free.size() > static_cast<std::size_t>(kMaxChainDof)) {
     refuse(ctx.source, link_element(chain.tip_link),
-           "chain has " + std::to_string(movable.size()) + " movable joints, more than the " +
+           "chain has " + std::to_string(free.size()) + " movable joints, more than the " +
                std::to_string(kMaxChainDof) + " supported");
   }
 
   // Links on the fixed root are collected only to place the first joint; their inertia does
   // not matter because they never move.
-  RigidGroup group = collect_group(ctx, chain.root_link, false, path_joints, chain.notes);
-  for (const JointConstSharedPtr& joint : movable) {
+  RigidGroup group =
+      collect_group(ctx, chain.root_link, false, on_path, free_joints, chain.tip_link);
+  for (const JointConstSharedPtr& joint : free) {
     const Pose* parent = group.pose_of(joint->parent_link_name);
     if (parent == nullptr) {  // cannot happen for a path from urdfdom's tree
-      refuse(ctx.source, joint_element(joint->name), "parent link is not on the chain");
+      ctx.problems.fatal(joint_element(joint->name), "parent link is not on the chain");
     }
     const Pose origin = compose(*parent, to_pose(joint->parent_to_joint_origin_transform,
                                                  ctx.source, joint_element(joint->name), "origin"));
-    chain.joints.push_back(make_joint(*joint, origin, ctx.source, chain.notes));
-    group = collect_group(ctx, joint->child_link_name, true, path_joints, chain.notes);
+    chain.joints.push_back(make_joint(ctx, *joint, origin));
+    group = collect_group(ctx, joint->child_link_name, true, on_path, free_joints, chain.tip_link);
     chain.bodies.push_back(lump(ctx, group));
   }
-  // The tip is on the path, so it is in the last body's group (fixed joints after the last
-  // movable one lead to it).
+  ctx.problems.throw_if_any();
+  // The tip is on the path, so it is in the last body's group (fixed and locked joints after
+  // the last free one lead to it).
   const Pose* tip = group.pose_of(chain.tip_link);
   if (tip == nullptr) refuse(ctx.source, link_element(chain.tip_link), "tip is not on the chain");
   if (!finite(tip->translation)) {
     refuse(ctx.source, link_element(chain.tip_link), "tip pose is not finite");
   }
   chain.tip_pose = *tip;
-  return chain;
 }
 
 }  // namespace
+
+void add_lock(ChainOptions& options, const std::string& name_equals_value) {
+  const std::string argument = "--lock '" + name_equals_value + "'";
+  // The last '=': joint names may contain '=', numbers never do.
+  const std::size_t equals = name_equals_value.rfind('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw ModelError(argument +
+                     ": expected NAME=VALUE (a joint name and the value, rad or m, "
+                     "to lock it at)");
+  }
+  const std::string name = name_equals_value.substr(0, equals);
+  const std::string text = trim(name_equals_value.substr(equals + 1));
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size() ||
+      !std::isfinite(value)) {
+    throw ModelError(argument + ": the value '" + text + "' is not a finite number");
+  }
+  if (!options.locks.emplace(name, value).second) {
+    throw ModelError(argument + ": joint '" + name + "' is locked twice");
+  }
+}
 
 Chain load_chain(const std::filesystem::path& path, const ChainOptions& options) {
   return parse_chain(read_urdf_file(path), path.string(), options);
@@ -874,10 +1140,15 @@ Chain load_chain(const std::filesystem::path& path, const ChainOptions& options)
 Chain parse_chain(const std::string& urdf_xml, const std::string& source_name,
                   const ChainOptions& options) {
   const std::string robot_name = check_xml(urdf_xml, source_name);
-  const urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(urdf_xml, source_name, robot_name);
+  Chain chain;
+  chain.source = source_name;
+  const urdf::ModelInterfaceSharedPtr model =
+      parse_with_urdfdom(urdf_xml, source_name, robot_name, chain.warnings);
   const std::string robot_element = "robot '" + model->getName() + "'";
-  const Context ctx{*model, source_name, robot_element};
-  Chain chain = extract_chain(ctx, options);
+  Problems problems(source_name);
+  const Context ctx{*model,   source_name, robot_element, options,
+                    problems, chain.notes, chain.warnings};
+  extract_chain(ctx, chain);
   check_mass_matrix_regular(chain);
   return chain;
 }

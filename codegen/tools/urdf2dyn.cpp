@@ -1,7 +1,7 @@
 // urdf2dyn: URDF in, closed-form dynamics header out.
 //
 //   urdf2dyn MODEL.urdf --out DIR [--name NAME] [--root LINK --tip LINK] [--gravity X,Y,Z]
-//            [--check] [--max-piece-ops N]
+//            [--lock JOINT=VALUE]... [--allow-nonphysical-inertia] [--check] [--max-piece-ops N]
 //
 // Writes DIR/NAME.hpp atomically (see rdyn/generator.hpp for what it contains). With --check
 // nothing is written; the exit code says whether DIR/NAME.hpp is up to date.
@@ -33,6 +33,8 @@ struct Arguments {
   std::string name;
   std::string root;
   std::string tip;
+  std::vector<std::string> locks;  // JOINT=VALUE, in the order given
+  bool allow_nonphysical_inertia = false;
   std::vector<double> gravity = {0.0, 0.0, -9.81};
   bool check = false;
   std::size_t max_piece_operations = rdyn::kMaxPieceOperations;
@@ -43,6 +45,8 @@ int run(const Arguments& args) {
   rdyn::ChainOptions chain_options;
   chain_options.root = args.root;
   chain_options.tip = args.tip;
+  for (const std::string& lock : args.locks) rdyn::add_lock(chain_options, lock);
+  chain_options.allow_nonphysical_inertia = args.allow_nonphysical_inertia;
   const rdyn::Chain chain = rdyn::load_chain(urdf_path, chain_options);
 
   rdyn::GeneratorOptions options;
@@ -65,6 +69,8 @@ int run(const Arguments& args) {
   std::ostringstream extra;
   if (!args.root.empty()) extra << "--root " << args.root << " ";
   if (!args.tip.empty()) extra << "--tip " << args.tip << " ";
+  for (const std::string& lock : args.locks) extra << "--lock " << lock << " ";
+  if (args.allow_nonphysical_inertia) extra << "--allow-nonphysical-inertia ";
   if (args.gravity != std::vector<double>{0.0, 0.0, -9.81}) {
     extra << "--gravity " << args.gravity[0] << "," << args.gravity[1] << "," << args.gravity[2]
           << " ";
@@ -80,6 +86,7 @@ int run(const Arguments& args) {
 
   const rdyn::GeneratedHeader header = rdyn::generate_header(chain, options);
   for (const std::string& note : chain.notes) std::cerr << "urdf2dyn: note: " << note << "\n";
+  for (const std::string& w : chain.warnings) std::cerr << "urdf2dyn: warning: " << w << "\n";
 
   const std::filesystem::path target = std::filesystem::path(args.out) / (options.name + ".hpp");
   if (args.check) {
@@ -113,6 +120,13 @@ int main(int argc, char** argv) {
   app.add_option("--name", args.name, "namespace and header name (default: the file's stem)");
   app.add_option("--root", args.root, "root link (default: the URDF's root)");
   app.add_option("--tip", args.tip, "tip link (default: the single leaf)");
+  app.add_option("--lock", args.locks,
+                 "lock joint JOINT at VALUE (rad or m), making it fixed; repeatable. Joints off "
+                 "the chain are locked at 0 unless given")
+      ->type_name("JOINT=VALUE")
+      ->allow_extra_args(false);
+  app.add_flag("--allow-nonphysical-inertia", args.allow_nonphysical_inertia,
+               "accept inertia tensors that violate the triangle inequality (with a warning)");
   app.add_option("--gravity", args.gravity, "gravity in the root frame, m/s^2")
       ->delimiter(',')
       ->expected(3);

@@ -63,7 +63,10 @@ struct Chain {
   std::vector<Joint> joints;    // movable joints, root to tip
   std::vector<Inertia> bodies;  // bodies[i] is moved by joints[i]; fixed children lumped in
   Pose tip_pose;  // pose of tip_link in the last body's frame (fixed joints after the last joint)
-  std::vector<std::string> notes;  // non-fatal remarks made while loading (e.g. axis normalised)
+  std::vector<std::string> notes;     // non-fatal remarks made while loading (e.g. axis normalised,
+                                      // a joint locked)
+  std::vector<std::string> warnings;  // input accepted that is probably wrong (a massless link
+                                      // with a tensor, urdfdom's warnings); for the user to see
 
   int dof() const { return static_cast<int>(joints.size()); }
 };
