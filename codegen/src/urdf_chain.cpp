@@ -438,11 +438,18 @@ urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, const s
       errors.push_back(e.what());
     }
     errors.insert(errors.begin(), capture.errors().begin(), capture.errors().end());
-    for (const std::string& w : capture.warnings()) warnings.push_back("urdfdom: " + w);
+    errors.insert(errors.end(), capture.warnings().begin(), capture.warnings().end());
   }
   if (model == nullptr || model->getRoot() == nullptr) {
     refuse(source, element,
            "rejected by urdfdom: " + (errors.empty() ? "no reason given" : join(errors, "; ")));
+  }
+  // urdfdom also logs errors on parts it then skips (a <visual> it cannot read) and accepts the
+  // model: for us those are warnings, like its own.
+  for (const std::string& e : errors) {
+    if (std::find(warnings.begin(), warnings.end(), "urdfdom: " + e) == warnings.end()) {
+      warnings.push_back("urdfdom: " + e);
+    }
   }
   return model;
 }

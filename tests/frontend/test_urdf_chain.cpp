@@ -12,11 +12,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "rdyn/algorithm/crba.hpp"
+#include "rdyn/model.hpp"
 #include "rdyn/urdf_chain.hpp"
 
 namespace {
@@ -152,15 +155,31 @@ const std::vector<BadCase> kBadCases = {
      "several candidate tips below root link 'base' (left, right); pass the tip link"},
     {"floating_joint.urdf", "joint 'j1'", "floating joint on the chain is not supported"},
     {"planar_joint.urdf", "joint 'j2'", "planar joint on the chain is not supported"},
-    {"mimic_joint.urdf", "joint 'j2'", "mimic joints are not supported yet (it mimics 'j1')"},
+    {"mimic_joint.urdf", "joint 'j2'",
+     "mimic joint on the chain (it mimics 'j1'): its motion is not independent, which a serial "
+     "chain cannot model; lock it (--lock j2=VALUE), or lock 'j1' (--lock j1=VALUE, which locks "
+     "it too), or end the chain before it (--tip)"},
+    {"mimic_joint.urdf",
+     "link 'l2'",
+     "no movable joint between root link 'base' and this tip that --lock leaves free",
+     {.locks = {{"j1", 0.5}}}},
     {"zero_axis.urdf", "joint 'j2'", "axis is zero"},
     {"negative_mass.urdf", "link 'l1'", "mass is negative (-1 kg)"},
-    {"not_positive_definite.urdf", "link 'l1'", "inertia about the COM is not positive definite"},
-    {"triangle_inequality.urdf", "link 'l1'", "inertia violates the triangle inequality"},
-    {"massless_with_inertia.urdf", "link 'l1'", "massless link has a non-zero inertia tensor"},
+    {"not_positive_definite.urdf", "link 'l1'",
+     "inertia about the COM has a negative principal moment (principal moments -0.5, 1, 2.4"},
+    // Not relaxed by the flag: a negative moment can make M(q) indefinite.
+    {"not_positive_definite.urdf",
+     "link 'l1'",
+     "negative principal moment",
+     {.allow_nonphysical_inertia = true}},
+    {"triangle_inequality.urdf", "link 'l1'",
+     "inertia violates the triangle inequality (principal moments 1, 1, 3; the largest exceeds "
+     "the sum of the other two); if the tensor is meant, pass --allow-nonphysical-inertia"},
     {"singular_mass_matrix.urdf", "joint 'j2'", "the mass matrix is singular"},
-    {"movable_branch.urdf", "joint 'j_side'",
-     "revolute joint branches off the chain at link 'l1'; only branches on fixed joints"},
+    {"point_mass_on_axis.urdf", "joint 'j1'",
+     "the mass matrix is singular: moving this joint moves no inertia (massless links beyond "
+     "it, or point masses or thin bodies on its axis)"},
+    {"several_problems.urdf", "link 'l1'", "4 problems: link 'l1': mass is negative (-1 kg); "},
     {"several_parents.urdf", "link 'l2'", "is the child of several joints"},
     {"cycle.urdf", "link 'b'", "lies on a cycle of joints (ja, jb); a URDF must be a tree"},
     {"cycle_unnamed_joint.urdf", "link 'l1'", "is the child of several joints ('j1' and '')"},
@@ -174,7 +193,8 @@ const std::vector<BadCase> kBadCases = {
 
 // Readable test names in failure output instead of a byte dump.
 void PrintTo(const BadCase& c, std::ostream* out) {
-  *out << c.file << " (root '" << c.options.root << "', tip '" << c.options.tip << "')";
+  *out << c.file << " (root '" << c.options.root << "', tip '" << c.options.tip << "', "
+       << c.options.locks.size() << " locks)";
 }
 
 class BadUrdf : public ::testing::TestWithParam<BadCase> {};
@@ -383,6 +403,7 @@ TEST(GoodUrdf, ExplicitRootAndTipPickASubChainOfATree) {
   EXPECT_EQ(chain.joints[0].origin.translation, Eigen::Vector3d(0, 0.2, 0.5));
   ASSERT_EQ(chain.bodies.size(), 2u);
   EXPECT_EQ(chain.bodies[0].mass, 1.0);  // torso (10 kg) is the fixed root: not a body
+  EXPECT_TRUE(contains_note(chain, "joint 'right_j1'", "fixed to the root"));
   EXPECT_TRUE(contains_note(chain, "joint 'right_j1'", "ignored"));
 }
 
@@ -501,6 +522,210 @@ TEST(GoodUrdf, LongFixedChainIsWalkedWithoutRecursion) {
   ASSERT_EQ(chain.dof(), 1);
   EXPECT_EQ(chain.root_link, "f0");
   EXPECT_EQ(chain.joints[0].origin.translation.z(), 0.5 * kLinks);  // exact: multiples of 0.5
+}
+
+// ---------------------------------------------------------------------------------------------
+// Real-URDF rules: point masses, placeholder tensors, locks, mimic joints, all problems at once.
+
+Eigen::MatrixXd mass_matrix(const rdyn::Chain& chain, const Eigen::VectorXd& q) {
+  return rdyn::crba(rdyn::make_model(chain), q);
+}
+
+// Configurations spread over ±1 rad, deterministic.
+std::vector<Eigen::VectorXd> probes(int dof) {
+  std::vector<Eigen::VectorXd> out;
+  for (int k = 0; k < 5; ++k) {
+    Eigen::VectorXd q(dof);
+    for (int i = 0; i < dof; ++i) q(i) = std::sin(1.7 * k + 0.9 * i + 0.3);
+    out.push_back(q);
+  }
+  return out;
+}
+
+bool contains_warning(const rdyn::Chain& chain, const std::string& a, const std::string& b) {
+  for (const std::string& w : chain.warnings) {
+    if (w.find(a) != std::string::npos && w.find(b) != std::string::npos) return true;
+  }
+  return false;
+}
+
+// One of several problems in a message "<source>: N problems: <element>: <reason>; ...".
+void expect_problem(const std::string& message, const fs::path& path, const std::string& element,
+                    const std::string& reason) {
+  EXPECT_EQ(message.rfind(path.string() + ": ", 0), 0u) << message;
+  EXPECT_NE(message.find(element + ": " + reason), std::string::npos)
+      << element << ": " << reason << " missing: " << message;
+}
+
+TEST(RealUrdf, PointMassesAreAcceptedAndGiveTheTextbookMassMatrix) {
+  const rdyn::Chain chain = load_good("point_mass.urdf");
+  ASSERT_EQ(chain.dof(), 2);
+  EXPECT_TRUE(chain.warnings.empty());
+  constexpr double m1 = 2, c1 = 0.4, m2 = 1.5, c2 = 0.3, l1 = 0.7;
+  for (const Eigen::VectorXd& q : probes(2)) {
+    const double c = std::cos(q(1));
+    Eigen::Matrix2d expected;
+    expected << m1 * c1 * c1 + m2 * (l1 * l1 + c2 * c2 + 2 * l1 * c2 * c),
+        m2 * (c2 * c2 + l1 * c2 * c), m2 * (c2 * c2 + l1 * c2 * c), m2 * c2 * c2;
+    // Measured error about 1e-16; the ±1e-20 of l2's tensor are far below.
+    EXPECT_NEAR((mass_matrix(chain, q) - expected).norm(), 0.0, 1e-14) << q.transpose();
+  }
+}
+
+TEST(RealUrdf, MasslessLinkWithATensorIsAWarningAndTheTensorIsIgnored) {
+  const rdyn::Chain chain = load_good("massless_with_tensor.urdf");
+  ASSERT_EQ(chain.dof(), 1);
+  EXPECT_TRUE(contains_warning(chain, "link 'l1'", "massless link has a non-zero inertia tensor"));
+  EXPECT_TRUE(contains_warning(chain, "link 'l1'", "ignored"));
+  // Only l1_mass: 1 kg at (0.2, 0, 0), 0.01 about its COM (l1's 0.5 would be 50 times more).
+  EXPECT_EQ(chain.bodies[0].mass, 1.0);
+  EXPECT_EQ(chain.bodies[0].com, Eigen::Vector3d(0.2, 0, 0));
+  EXPECT_EQ(chain.bodies[0].inertia_com, 0.01 * Eigen::Matrix3d::Identity());
+}
+
+TEST(RealUrdf, TriangleViolationIsUsedAsGivenWithTheFlag) {
+  const rdyn::Chain chain =
+      rdyn::load_chain(kBadDir / "triangle_inequality.urdf", {.allow_nonphysical_inertia = true});
+  EXPECT_TRUE(contains_warning(chain, "link 'l1'", "violates the triangle inequality"));
+  EXPECT_TRUE(contains_warning(chain, "link 'l1'", "used as given (--allow-nonphysical-inertia)"));
+  EXPECT_EQ(chain.bodies[0].inertia_com, Eigen::Vector3d(1, 1, 3).asDiagonal().toDenseMatrix());
+}
+
+TEST(RealUrdf, GripperFingersAreLockedAndLumpedLikeFixedJoints) {
+  const fs::path gripper = kGoodDir / "gripper.urdf";
+  // Two finger leaves with different movable joints: the tip must be given.
+  expect_refusal(refusal(gripper), gripper, "robot 'gripper'",
+                 "several candidate tips below root link 'base' (finger_left, finger_right); "
+                 "pass the tip link to use with --tip");
+
+  const rdyn::Chain at_zero = load_good("gripper.urdf", {.tip = "hand"});
+  EXPECT_EQ(joint_names(at_zero), (std::vector<std::string>{"j1", "j2"}));
+  EXPECT_TRUE(contains_note(at_zero, "joint 'finger_left_joint'",
+                            "prismatic joint continues the chain past tip link 'hand'; locked at "
+                            "0 (off the chain, default)"));
+  EXPECT_TRUE(contains_note(at_zero, "joint 'finger_right_joint'", "locked at 0 (mimic"));
+  EXPECT_DOUBLE_EQ(at_zero.bodies[1].mass, 2.0 + 0.5 + 0.2 + 0.2);
+
+  // Locking the left finger at 0.01 moves the right one (its mimic) too: the same as the
+  // fingers made fixed there.
+  const rdyn::Chain locked =
+      load_good("gripper.urdf", {.tip = "hand", .locks = {{"finger_left_joint", 0.01}}});
+  EXPECT_TRUE(contains_note(locked, "joint 'finger_right_joint'",
+                            "locked at 0.01 (mimic: 1 · q('finger_left_joint') + 0, with "
+                            "'finger_left_joint' locked by --lock at 0.01)"));
+  const rdyn::Chain fixed = load_good("gripper_fixed.urdf", {.tip = "hand"});
+  ASSERT_EQ(fixed.dof(), 2);
+  for (const Eigen::VectorXd& q : probes(2)) {
+    const Eigen::MatrixXd m = mass_matrix(locked, q);
+    // Measured difference about 1e-17 (rounding of two ways to the same frames).
+    EXPECT_NEAR((m - mass_matrix(fixed, q)).norm(), 0.0, 1e-14) << q.transpose();
+    // The fingers' position matters, so the comparison can tell 0 from 0.01.
+    EXPECT_GT((m - mass_matrix(at_zero, q)).norm(), 1e-6) << q.transpose();
+  }
+}
+
+TEST(RealUrdf, LockOnTheChainReducesTheDofLikeAFixedJoint) {
+  const rdyn::Chain locked = load_good("lock_on_chain.urdf", {.locks = {{"j2", 0.3}}});
+  EXPECT_EQ(joint_names(locked), (std::vector<std::string>{"j1", "j3"}));
+  EXPECT_TRUE(contains_note(locked, "joint 'j2'", "on the chain, locked at 0.3 (--lock)"));
+  const rdyn::Chain fixed = load_good("lock_on_chain_fixed.urdf");
+  ASSERT_EQ(fixed.dof(), 2);
+  EXPECT_NEAR((locked.joints[1].origin.rotation - fixed.joints[1].origin.rotation).norm(), 0.0,
+              1e-15);
+  EXPECT_NEAR((locked.joints[1].origin.translation - fixed.joints[1].origin.translation).norm(),
+              0.0, 1e-15);
+  for (const Eigen::VectorXd& q : probes(2)) {
+    EXPECT_NEAR((mass_matrix(locked, q) - mass_matrix(fixed, q)).norm(), 0.0, 1e-14)
+        << q.transpose();
+  }
+  // Unlocked, the chain keeps its three joints and locking changes M.
+  EXPECT_EQ(load_good("lock_on_chain.urdf").dof(), 3);
+}
+
+TEST(RealUrdf, ATipBeforeTheEndSaysTheJointContinuesTheChain) {
+  const rdyn::Chain chain = load_good("lock_on_chain.urdf", {.tip = "l2"});
+  EXPECT_EQ(joint_names(chain), (std::vector<std::string>{"j1", "j2"}));
+  EXPECT_TRUE(contains_note(chain, "joint 'j3'",
+                            "revolute joint continues the chain past tip link 'l2'; locked at 0"));
+  EXPECT_TRUE(contains_note(chain, "joint 'j3'", "or move --tip past it"));
+  for (const std::string& note : chain.notes) {
+    EXPECT_EQ(note.find("branches off"), std::string::npos) << note;
+  }
+}
+
+TEST(RealUrdf, MimicOnTheChainFollowsTheLockOfTheJointItMimics) {
+  const fs::path path = kGoodDir / "mimic_follows.urdf";
+  expect_refusal(refusal(path), path, "joint 'j2'", "mimic joint on the chain (it mimics 'j1')");
+  // q2 = 2 · 0.2 + 0.1 = 0.5: l2 sits at Rz(0.2) (0.5, 0, 0) + (0.5, 0, 0), turned by 0.7.
+  const rdyn::Chain chain = load_good("mimic_follows.urdf", {.locks = {{"j1", 0.2}}});
+  EXPECT_EQ(joint_names(chain), (std::vector<std::string>{"j0"}));
+  EXPECT_TRUE(contains_note(chain, "joint 'j2'", "locked at 0.5 (mimic: 2 · q('j1') + 0.1"));
+  const Eigen::Vector3d expected(0.5 + 0.5 * std::cos(0.2), 0.5 * std::sin(0.2), 0.0);
+  EXPECT_NEAR((chain.tip_pose.translation - expected).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((chain.tip_pose.rotation -
+               Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix())
+                  .norm(),
+              0.0, 1e-15);
+  // Locking the mimic joint itself works too.
+  EXPECT_EQ(joint_names(load_good("mimic_follows.urdf", {.locks = {{"j2", 0.0}}})),
+            (std::vector<std::string>{"j0", "j1"}));
+}
+
+TEST(RealUrdf, BadLocksAreRefusedNamingTheJointAndAllTogether) {
+  const fs::path path = kGoodDir / "gripper.urdf";
+  rdyn::ChainOptions options{
+      .tip = "hand",
+      .locks = {{"nope", 0.0}, {"finger_left_joint", 0.05}, {"j2", -2.5}, {"j_hand", 0.0}}};
+  const std::string message = refusal(path, options);
+  expect_problem(message, path, "joint 'nope'", "--lock names no joint of this URDF");
+  expect_problem(message, path, "joint 'finger_left_joint'",
+                 "--lock value 0.05 is outside the joint's limits 0 .. 0.04");
+  expect_problem(message, path, "joint 'j2'",
+                 "--lock value -2.5 is outside the joint's limits -2 .. 2");
+  expect_problem(message, path, "joint 'j_hand'", "--lock: the joint is fixed already");
+  EXPECT_NE(message.find(": 4 problems: "), std::string::npos) << message;
+  EXPECT_EQ(message.find("ChainOptions"), std::string::npos) << message;
+  // The limits themselves are accepted.
+  EXPECT_EQ(
+      load_good("gripper.urdf", {.tip = "hand", .locks = {{"finger_left_joint", 0.04}, {"j2", -2}}})
+          .dof(),
+      1);
+}
+
+TEST(RealUrdf, LockArgumentsAreParsed) {
+  rdyn::ChainOptions options;
+  rdyn::add_lock(options, "j1=0.25");
+  rdyn::add_lock(options, "a=b=-1e-3");  // the last '=' splits: names may contain '='
+  EXPECT_EQ(options.locks, (std::map<std::string, double>{{"j1", 0.25}, {"a=b", -1e-3}}));
+  for (const std::string bad : {"j1", "=1", "j2=", "j2=abc", "j2=1x", "j2=nan", "j2=inf", "j1=0"}) {
+    try {
+      rdyn::add_lock(options, bad);
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const rdyn::ModelError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("--lock '" + bad + "': ", 0), 0u) << e.what();
+    }
+  }
+  EXPECT_FALSE(options.is_default());
+  EXPECT_TRUE(rdyn::ChainOptions{}.is_default());
+}
+
+TEST(RealUrdf, EveryProblemOfAUrdfIsReportedInOneMessage) {
+  const fs::path path = kBadDir / "several_problems.urdf";
+  const std::string message = refusal(path);
+  EXPECT_NE(message.find(": 4 problems: "), std::string::npos) << message;
+  expect_problem(message, path, "link 'l1'", "mass is negative (-1 kg)");
+  expect_problem(message, path, "link 'l2'", "inertia violates the triangle inequality");
+  expect_problem(message, path, "joint 'j2'", "damping is negative (-0.5)");
+  expect_problem(message, path, "joint 'j3'", "lower limit 1 is above upper limit -1");
+}
+
+TEST(RealUrdf, UrdfdomWarningsAreCollectedOnce) {
+  const rdyn::Chain chain = load_good("urdfdom_warning.urdf");
+  ASSERT_FALSE(chain.warnings.empty());
+  EXPECT_TRUE(
+      contains_warning(chain, "urdfdom: ", "Mesh scale was specified, but could not be parsed"));
+  const std::set<std::string> distinct(chain.warnings.begin(), chain.warnings.end());
+  EXPECT_EQ(distinct.size(), chain.warnings.size());
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -86,9 +86,9 @@ class ModelError : public std::runtime_error {
 };
 
 struct ChainOptions {
-  std::string root;  // root link; empty = the URDF's root link
-  std::string tip;   // tip link; empty = the single leaf (leaves differing only by fixed joints
-                     // count as one)
+  std::string root = {};  // root link; empty = the URDF's root link
+  std::string tip = {};  // tip link; empty = the single leaf (leaves differing only by fixed joints
+                         // count as one)
   std::map<std::string, double> locks = {};  // joint name -> value it is fixed at (rad or m)
   bool allow_nonphysical_inertia = false;    // triangle-inequality violations only warn
 
