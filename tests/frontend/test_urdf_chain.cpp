@@ -567,8 +567,8 @@ TEST(RealUrdf, PointMassesAreAcceptedAndGiveTheTextbookMassMatrix) {
     Eigen::Matrix2d expected;
     expected << m1 * c1 * c1 + m2 * (l1 * l1 + c2 * c2 + 2 * l1 * c2 * c),
         m2 * (c2 * c2 + l1 * c2 * c), m2 * (c2 * c2 + l1 * c2 * c), m2 * c2 * c2;
-    // Measured error about 1e-16; the ±1e-20 of l2's tensor are far below.
-    EXPECT_NEAR((mass_matrix(chain, q) - expected).norm(), 0.0, 1e-14) << q.transpose();
+    // Measured error at most 4.4e-16; the ±1e-20 of l2's tensor are far below.
+    EXPECT_NEAR((mass_matrix(chain, q) - expected).norm(), 0.0, 2e-15) << q.transpose();
   }
 }
 
@@ -617,10 +617,10 @@ TEST(RealUrdf, GripperFingersAreLockedAndLumpedLikeFixedJoints) {
   ASSERT_EQ(fixed.dof(), 2);
   for (const Eigen::VectorXd& q : probes(2)) {
     const Eigen::MatrixXd m = mass_matrix(locked, q);
-    // Measured difference about 1e-17 (rounding of two ways to the same frames).
-    EXPECT_NEAR((m - mass_matrix(fixed, q)).norm(), 0.0, 1e-14) << q.transpose();
-    // The fingers' position matters, so the comparison can tell 0 from 0.01.
-    EXPECT_GT((m - mass_matrix(at_zero, q)).norm(), 1e-6) << q.transpose();
+    // Measured difference 0 (the finger offsets are exact in both); allow rounding.
+    EXPECT_NEAR((m - mass_matrix(fixed, q)).norm(), 0.0, 1e-15) << q.transpose();
+    // The fingers' position matters (2e-4 here), so the comparison can tell 0 from 0.01.
+    EXPECT_GT((m - mass_matrix(at_zero, q)).norm(), 2e-5) << q.transpose();
   }
 }
 
@@ -630,12 +630,13 @@ TEST(RealUrdf, LockOnTheChainReducesTheDofLikeAFixedJoint) {
   EXPECT_TRUE(contains_note(locked, "joint 'j2'", "on the chain, locked at 0.3 (--lock)"));
   const rdyn::Chain fixed = load_good("lock_on_chain_fixed.urdf");
   ASSERT_EQ(fixed.dof(), 2);
+  // Angle-axis against urdfdom's rpy: measured 1.6e-16 apart.
   EXPECT_NEAR((locked.joints[1].origin.rotation - fixed.joints[1].origin.rotation).norm(), 0.0,
-              1e-15);
+              5e-16);
   EXPECT_NEAR((locked.joints[1].origin.translation - fixed.joints[1].origin.translation).norm(),
               0.0, 1e-15);
   for (const Eigen::VectorXd& q : probes(2)) {
-    EXPECT_NEAR((mass_matrix(locked, q) - mass_matrix(fixed, q)).norm(), 0.0, 1e-14)
+    EXPECT_NEAR((mass_matrix(locked, q) - mass_matrix(fixed, q)).norm(), 0.0, 5e-16)  // 1.1e-16
         << q.transpose();
   }
   // Unlocked, the chain keeps its three joints and locking changes M.
