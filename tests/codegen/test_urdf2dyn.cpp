@@ -118,6 +118,88 @@ TEST(Urdf2dyn, BadUsageExitsTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir.path()));
 }
 
+const fs::path kGood = fs::path(FOPID_TEST_DATA_DIR) / "good_urdf";
+
+// --lock and --allow-nonphysical-inertia reach the front end, are recorded in the header's
+// regenerate command, and bad values are refused in the command's own words.
+TEST(Urdf2dyn, LockLocksJointsOnAndOffTheChain) {
+  TempDir dir;
+  const std::string out = " --out " + quote(dir.path().string());
+  const std::string gripper = quote((kGood / "gripper.urdf").string());
+  // Without --tip: two candidate tips, and the message says which option to use.
+  const Result ambiguous = run(gripper + out);
+  EXPECT_EQ(ambiguous.exit_code, 2);
+  EXPECT_NE(ambiguous.output.find("pass the tip link to use with --tip"), std::string::npos)
+      << ambiguous.output;
+  EXPECT_EQ(ambiguous.output.find("ChainOptions"), std::string::npos) << ambiguous.output;
+
+  const Result fingers = run(gripper + out + " --tip hand --lock finger_left_joint=0.02");
+  ASSERT_EQ(fingers.exit_code, 0) << fingers.output;
+  EXPECT_NE(fingers.output.find("(2 DoF,"), std::string::npos) << fingers.output;
+  EXPECT_NE(fingers.output.find("note: joint 'finger_right_joint'"), std::string::npos)
+      << fingers.output;
+  const std::string header = rdyn::read_file(dir.path() / "gripper.hpp");
+  EXPECT_NE(header.find("--tip hand --lock finger_left_joint"), std::string::npos);
+  EXPECT_EQ(run(gripper + out + " --tip hand --lock finger_left_joint=0.02 --check").exit_code, 0);
+  EXPECT_EQ(run(gripper + out + " --tip hand --check").exit_code, 1);  // another model
+
+  // On the chain, twice: one DoF left.
+  const Result reduced =
+      run(gripper + out + " --name reduced --tip hand --lock j2=0.5 --lock finger_left_joint=0");
+  ASSERT_EQ(reduced.exit_code, 0) << reduced.output;
+  EXPECT_NE(reduced.output.find("(1 DoF,"), std::string::npos) << reduced.output;
+}
+
+TEST(Urdf2dyn, BadLocksAreRefusedNamingTheJoint) {
+  TempDir dir;
+  const std::string out = " --out " + quote(dir.path().string());
+  const std::string gripper = quote((kGood / "gripper.urdf").string()) + " --tip hand";
+  const std::map<std::string, std::string> cases = {
+      {" --lock finger_left_joint", "--lock 'finger_left_joint': expected NAME=VALUE"},
+      {" --lock j2=fast", "--lock 'j2=fast': the value 'fast' is not a finite number"},
+      {" --lock j2=1 --lock j2=2", "--lock 'j2=2': joint 'j2' is locked twice"},
+      {" --lock no_such_joint=0", "joint 'no_such_joint': --lock names no joint of this URDF"},
+      {" --lock j2=3", "joint 'j2': --lock value 3 is outside the joint's limits -2 .. 2"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    const Result r = run(gripper + out + arguments);
+    EXPECT_EQ(r.exit_code, 2) << arguments << ": " << r.output;
+    EXPECT_NE(r.output.find(message), std::string::npos) << arguments << ": " << r.output;
+  }
+  EXPECT_FALSE(fs::exists(dir.path()));
+}
+
+TEST(Urdf2dyn, AllowNonphysicalInertiaTurnsTheRefusalIntoAWarning) {
+  TempDir dir;
+  const std::string out = " --out " + quote(dir.path().string());
+  const std::string urdf =
+      quote((fs::path(FOPID_TEST_DATA_DIR) / "bad_urdf" / "triangle_inequality.urdf").string());
+  const Result refused = run(urdf + out);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.output.find("pass --allow-nonphysical-inertia"), std::string::npos)
+      << refused.output;
+  const Result allowed = run(urdf + out + " --allow-nonphysical-inertia");
+  ASSERT_EQ(allowed.exit_code, 0) << allowed.output;
+  EXPECT_NE(allowed.output.find("warning: link 'l1': inertia violates the triangle inequality"),
+            std::string::npos)
+      << allowed.output;
+  EXPECT_NE(
+      rdyn::read_file(dir.path() / "triangle_inequality.hpp").find("--allow-nonphysical-inertia"),
+      std::string::npos);
+}
+
+// urdfdom's complaints about an accepted file are printed, each once.
+TEST(Urdf2dyn, UrdfdomWarningsArePrintedOnce) {
+  TempDir dir;
+  const Result r = run(quote((kGood / "urdfdom_warning.urdf").string()) + " --out " +
+                       quote(dir.path().string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string warning = "warning: urdfdom: Mesh scale was specified";
+  const std::size_t first = r.output.find(warning);
+  ASSERT_NE(first, std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find(warning, first + 1), std::string::npos) << r.output;
+}
+
 // Every file of the bad-input corpus: exit code 2, a message naming the file, nothing written.
 // Files that are valid URDF and only bad for a chosen root/tip get those options.
 TEST(Urdf2dyn, RefusesEveryBadUrdfOfTheCorpus) {
