@@ -1,4 +1,5 @@
 # add_robot_dynamics(<target> URDF <file> [NAME <name>] [ROOT <link>] [TIP <link>]
+#                    [LOCK <joint>=<value>...] [ALLOW_NONPHYSICAL_INERTIA]
 #                    [GRAVITY <x,y,z>] [MAX_PIECE_OPS <n>] [URDF2DYN <executable>])
 #
 # Generates <name>.hpp (closed-form M, C, G, friction; see codegen/README.md) from <file> at
@@ -8,12 +9,18 @@
 #   add_robot_dynamics(my_arm_dynamics URDF ${CMAKE_SOURCE_DIR}/my_arm.urdf)
 #   target_link_libraries(my_controller PRIVATE my_arm_dynamics)
 #
-# NAME defaults to the URDF's file stem made into an identifier. MAX_PIECE_OPS is urdf2dyn's
+# NAME defaults to the URDF's file stem made into an identifier. LOCK and
+# ALLOW_NONPHYSICAL_INERTIA are urdf2dyn's --lock (one per value; the joint is fixed at that
+# value, rad or m) and --allow-nonphysical-inertia (codegen/README.md). MAX_PIECE_OPS is urdf2dyn's
 # --max-piece-ops (functions above it are cut into pieces; tests use a low value to exercise
 # that on small models). URDF2DYN defaults to this project's urdf2dyn target in its own build,
 # and to the installed one (fopid::urdf2dyn) after find_package(fopid).
 function(add_robot_dynamics target)
-  cmake_parse_arguments(ARG "" "URDF;NAME;ROOT;TIP;GRAVITY;MAX_PIECE_OPS;URDF2DYN" "" ${ARGN})
+  cmake_parse_arguments(ARG "ALLOW_NONPHYSICAL_INERTIA"
+                        "URDF;NAME;ROOT;TIP;GRAVITY;MAX_PIECE_OPS;URDF2DYN" "LOCK" ${ARGN})
+  if(ARG_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "add_robot_dynamics(${target}): unknown arguments ${ARG_UNPARSED_ARGUMENTS}")
+  endif()
   if(NOT ARG_URDF)
     message(FATAL_ERROR "add_robot_dynamics(${target}): URDF is required")
   endif()
@@ -38,6 +45,12 @@ function(add_robot_dynamics target)
   endif()
   if(ARG_TIP)
     list(APPEND options --tip ${ARG_TIP})
+  endif()
+  foreach(lock IN LISTS ARG_LOCK)
+    list(APPEND options --lock ${lock})
+  endforeach()
+  if(ARG_ALLOW_NONPHYSICAL_INERTIA)
+    list(APPEND options --allow-nonphysical-inertia)
   endif()
   if(ARG_GRAVITY)
     list(APPEND options --gravity ${ARG_GRAVITY})

@@ -12,6 +12,15 @@ add_robot_dynamics(test_dyn_arm_7dof_split URDF ${PROJECT_SOURCE_DIR}/models/arm
 add_robot_dynamics(test_dyn_fanuc_split URDF ${PROJECT_SOURCE_DIR}/models/fanuc_m710ic70.urdf
                    NAME fanuc_m710ic70_split MAX_PIECE_OPS 100)
 list(APPEND generated_models test_dyn_arm_7dof_split test_dyn_fanuc_split)
+# add_robot_dynamics' LOCK and ALLOW_NONPHYSICAL_INERTIA reach urdf2dyn: the gripper with its
+# fingers locked at 0.01 (compared with the fingers made fixed there), and a tensor that violates
+# the triangle inequality, which the build would refuse without the flag.
+set(good_urdf ${PROJECT_SOURCE_DIR}/tests/data/good_urdf)
+add_robot_dynamics(test_dyn_gripper_locked URDF ${good_urdf}/gripper.urdf NAME gripper_locked
+                   TIP hand LOCK finger_left_joint=0.01)
+add_robot_dynamics(test_dyn_triangle URDF ${PROJECT_SOURCE_DIR}/tests/data/bad_urdf/triangle_inequality.urdf
+                   NAME triangle_allowed ALLOW_NONPHYSICAL_INERTIA)
+list(APPEND generated_models test_dyn_gripper_locked test_dyn_triangle)
 fopid_add_gtest(test_generated SOURCES test_generated.cpp
                 LIBS rdyn test_kdl Ceres::ceres ${generated_models})
 fopid_add_gtest(test_urdf2dyn SOURCES test_urdf2dyn.cpp LIBS rdyn)

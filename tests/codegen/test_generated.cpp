@@ -14,6 +14,7 @@
 #include "fanuc_m710ic70/fanuc_m710ic70.hpp"
 #include "fanuc_m710ic70_split/fanuc_m710ic70_split.hpp"
 #include "fixed_chain/fixed_chain.hpp"
+#include "gripper_locked/gripper_locked.hpp"
 #include "planar_2r/planar_2r.hpp"
 #include "prismatic_rpy/prismatic_rpy.hpp"
 #include "rdyn/algorithm/coriolis.hpp"
@@ -22,6 +23,7 @@
 #include "rdyn/algorithm/rnea.hpp"
 #include "rdyn/symbolic/expr.hpp"
 #include "rdyn/urdf_chain.hpp"
+#include "triangle_allowed/triangle_allowed.hpp"
 
 namespace {
 
@@ -290,6 +292,26 @@ TEST(SplitFunctions, RunOnTheSymbolicScalar) {
   const std::vector<double> values = graph.evaluate(b, at);
   for (int i = 0; i < n; ++i)
     EXPECT_NEAR(values[i], expected[i], 1e-12 * (1.0 + std::abs(expected[i])));
+}
+
+// Options of add_robot_dynamics (tests/codegen/CMakeLists.txt): LOCK gives the model of the
+// URDF with that joint fixed at the value, ALLOW_NONPHYSICAL_INERTIA the tensor as given.
+TEST(GeneratedOptions, LockAndAllowNonphysicalInertiaReachTheGenerator) {
+  const std::string good = std::string(FOPID_TEST_DATA_DIR) + "/good_urdf/";
+  const rdyn::Chain fixed = rdyn::load_chain(good + "gripper_fixed.urdf", {.tip = "hand"});
+  static_assert(gripper_locked::kDof == 2);
+  const rdyn::Model<double> model = rdyn::make_model(fixed);
+  for (int s = 0; s < 10; ++s) {
+    const VectorXd q = VectorXd::LinSpaced(2, -1.0 + 0.2 * s, 0.5 - 0.1 * s);
+    Eigen::Matrix<double, 2, 2, Eigen::RowMajor> m;
+    gripper_locked::mass_matrix(q.data(), m.data());
+    EXPECT_LT(rel_error(m, rdyn::crba(model, q)), 1e-12) << s;
+  }
+  // l1: 1 kg at the axis, izz = 3 (moments 1, 1, 3): M = 3 everywhere.
+  const double q = 0.4;
+  double m = 0.0;
+  triangle_allowed::mass_matrix(&q, &m);
+  EXPECT_NEAR(m, 3.0, 1e-15);
 }
 
 // Spong, Hutchinson & Vidyasagar, "Robot Modeling and Control" (2006), §7.4.2: planar elbow
