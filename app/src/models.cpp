@@ -14,14 +14,19 @@ namespace fopid {
 DynamicsPtr make_dynamics(const std::filesystem::path& urdf, const DynamicsOptions& options) {
   const std::string bytes = rdyn::read_file(urdf);
   const std::string stem = urdf.stem().string();
-  if (options.allow_generated) {
+  if (options.allow_generated && options.chain.is_default()) {
     const std::string sha = rdyn::sha256_hex(bytes);
     for (const CompiledModel& model : compiled_models()) {
       if (stem == model.stem && sha == model.sha256) return model.make(urdf.string());
     }
   }
-  const rdyn::Chain chain = rdyn::parse_chain(bytes, urdf.string());
-  if (options.notes != nullptr && options.allow_generated) {
+  const rdyn::Chain chain = rdyn::parse_chain(bytes, urdf.string(), options.chain);
+  if (options.notes != nullptr) {
+    for (const std::string& w : chain.warnings) {
+      *options.notes << "warning: " << urdf.string() << ": " << w << "\n";
+    }
+  }
+  if (options.notes != nullptr && options.allow_generated && options.chain.is_default()) {
     *options.notes << "note: " << urdf.string()
                    << " is not one of the models compiled in (stem and SHA-256); using the "
                       "templated algorithms. Generating it (add_robot_dynamics) is faster.\n";

@@ -118,6 +118,31 @@ struct Reader {
   }
 };
 
+// model_options: the chain selection of urdf2dyn (--root, --tip, --lock, ...).
+rdyn::ChainOptions read_model_options(const Reader& r, const YAML::Node& node) {
+  r.check_map(node, "model_options", {"root", "tip", "lock", "allow_nonphysical_inertia"});
+  rdyn::ChainOptions o;
+  if (node["root"]) o.root = r.text(node["root"], "model_options.root");
+  if (node["tip"]) o.tip = r.text(node["tip"], "model_options.tip");
+  if (const YAML::Node lock = node["lock"]) {
+    if (!lock.IsMap()) r.fail(lock, "model_options.lock", "expected a map {joint: value}");
+    for (const auto& item : lock) {
+      if (!item.first.IsScalar())
+        r.fail(item.first, "model_options.lock", "a joint name must be a plain string");
+      const std::string name = item.first.Scalar();
+      const std::string key = "model_options.lock." + name;
+      if (!o.locks.emplace(name, r.number(item.second, key)).second) {
+        r.fail(item.first, key, "duplicate key");
+      }
+    }
+  }
+  if (node["allow_nonphysical_inertia"]) {
+    o.allow_nonphysical_inertia =
+        r.boolean(node["allow_nonphysical_inertia"], "model_options.allow_nonphysical_inertia");
+  }
+  return o;
+}
+
 std::filesystem::path resolve_model(const Reader& r, const YAML::Node& node,
                                     const std::filesystem::path& base_dir,
                                     const LoadOptions& options) {
@@ -347,18 +372,28 @@ Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
     s << source_name << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": " << e.msg;
     throw ScenarioError(s.str());
   }
-  r.check_map(root, "",
-              {"name", "model", "trajectory", "initial_offset", "initial_velocity", "armature",
-               "horizon", "control_period", "integration_step", "limits", "gains", "operator",
-               "friction", "disturbances", "noise", "seed", "mismatch", "divergence", "output"});
+  r.check_map(root, "", {"name",           "model",
+                         "model_options",  "trajectory",
+                         "initial_offset", "initial_velocity",
+                         "armature",       "horizon",
+                         "control_period", "integration_step",
+                         "limits",         "gains",
+                         "operator",       "friction",
+                         "disturbances",   "noise",
+                         "seed",           "mismatch",
+                         "divergence",     "output"});
   Scenario sc;
   sc.name = root["name"] ? r.text(root["name"], "name")
                          : std::filesystem::path(source_name).stem().string();
   if (!root["model"]) r.fail(root, "model", "missing");
   sc.model_path = resolve_model(r, root["model"], base_dir, options);
+  DynamicsOptions dynamics = options.dynamics;
+  if (root["model_options"]) dynamics.chain = read_model_options(r, root["model_options"]);
   try {
-    sc.model = make_dynamics(sc.model_path, options.dynamics);
+    sc.model = make_dynamics(sc.model_path, dynamics);
   } catch (const std::exception& e) {
+    // The message names the element (a joint a lock names, a link); model_options' locks are
+    // urdf2dyn's --lock, and the message says so.
     r.fail(root["model"], "model", e.what());
   }
   sc.notes.push_back("model " + sc.model_path.filename().string() + ": " +
@@ -461,7 +496,7 @@ Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
     sc.mismatch = read_mismatch(r, m, n);
     if (sc.mismatch.any()) {
       try {
-        const rdyn::Chain chain = rdyn::load_chain(sc.model_path);
+        const rdyn::Chain chain = rdyn::load_chain(sc.model_path, dynamics.chain);
         sc.plant = make_templated_dynamics(apply_mismatch(chain, sc.mismatch));
       } catch (const std::exception& e) {
         r.fail(m, "mismatch", e.what());

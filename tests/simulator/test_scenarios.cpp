@@ -87,6 +87,31 @@ INSTANTIATE_TEST_SUITE_P(Corpus, BadScenario, testing::ValuesIn(corpus()),
                            return info.param;
                          });
 
+// model_options selects the chain like urdf2dyn's options; the compiled-in code is of the
+// default chain, so any other options get the templated algorithms.
+TEST(Scenarios, ModelOptionsSelectTheChain) {
+  const auto load = [](const std::string& options, int dof) {
+    std::string q = dof == 1 ? "[0.0]" : "[0.0, 0.0]";
+    const std::string yaml = "model: planar_2r.urdf\n" + options + "trajectory: {q_init: " + q +
+                             ", q_fin: " + q + ", duration: 1.0}\nhorizon: 2.0\n";
+    return parse_scenario(yaml, "inline.yaml", FOPID_SOURCE_DIR, corpus_options());
+  };
+  EXPECT_EQ(load("", 2).model->info().implementation, "generated");
+  EXPECT_EQ(load("model_options: {}\n", 2).model->info().implementation, "generated");
+  const Scenario locked = load("model_options: {lock: {joint_2: 0.5}}\n", 1);
+  EXPECT_EQ(locked.dof(), 1);
+  EXPECT_EQ(locked.model->info().implementation, "templated");
+  const Scenario tip = load("model_options: {tip: tool0, allow_nonphysical_inertia: true}\n", 2);
+  EXPECT_EQ(tip.model->info().implementation, "templated");
+  // The locked joint's mass is lumped: M of the 1-DoF model depends on the lock value.
+  JointMatrix m_half, m_zero;
+  JointVector b;
+  const JointVector q = JointVector::Zero(1);
+  locked.model->mass_and_bias(q, q, m_half, b);
+  load("model_options: {lock: {joint_2: 0}}\n", 1).model->mass_and_bias(q, q, m_zero, b);
+  EXPECT_GT(std::abs(m_half(0, 0) - m_zero(0, 0)), 1e-3);
+}
+
 TEST(Cli, ExitCodes) {
   const std::string paper = std::string(FOPID_SOURCE_DIR) + "/scenarios/paper.yaml";
   const auto run = [](std::vector<std::string> args) {

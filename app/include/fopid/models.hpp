@@ -18,6 +18,7 @@
 #include <string>
 
 #include "fopid/dynamics.hpp"
+#include "rdyn/urdf_chain.hpp"
 
 namespace fopid {
 
@@ -33,13 +34,16 @@ std::span<const CompiledModel> compiled_models();
 
 struct DynamicsOptions {
   bool allow_generated = true;    // false forces the templated path
-  std::ostream* notes = nullptr;  // where the "generated path is faster" note goes; null =
-                                  // silent (the fopid command passes std::cerr)
+  std::ostream* notes = nullptr;  // where the "generated path is faster" note and the URDF's
+                                  // warnings go; null = silent (the fopid command passes
+                                  // std::cerr)
+  rdyn::ChainOptions chain = {};  // root, tip, locks, ...: anything but the default selects a
+                                  // chain the compiled-in code is not of, so the templated path
 };
 
-// The compiled-in dynamics when the file's stem and SHA-256 match a registered model, else the
-// templated algorithms on the loaded chain. Throws rdyn::ModelError (bad URDF) or
-// std::runtime_error (unreadable file).
+// The compiled-in dynamics when the file's stem and SHA-256 match a registered model and
+// options.chain is the default, else the templated algorithms on the loaded chain. Throws
+// rdyn::ModelError (bad URDF) or std::runtime_error (unreadable file).
 DynamicsPtr make_dynamics(const std::filesystem::path& urdf, const DynamicsOptions& options = {});
 
 // The folder of the shipped data (models/, scenarios/, the plotting script): the environment
