@@ -24,6 +24,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -132,13 +133,39 @@ void require_finite(const Eigen::MatrixBase<Derived>& m, const char* what) {
 // ---------------------------------------------------------------------------------------------
 // Model
 
+// lock={name: value} as ChainOptions::locks (urdf2dyn's --lock); with the GIL.
+std::map<std::string, double> to_locks(const py::object& lock) {
+  std::map<std::string, double> out;
+  if (lock.is_none()) return out;
+  if (!py::isinstance<py::dict>(lock)) {
+    throw py::value_error("lock: expected a dict {joint name: value}, got " +
+                          std::string(py::str(lock.get_type().attr("__name__"))));
+  }
+  for (const auto& [key, value] : lock.cast<py::dict>()) {
+    if (!py::isinstance<py::str>(key)) throw py::value_error("lock: joint names must be str");
+    const std::string name = key.cast<std::string>();
+    double v = 0.0;
+    try {
+      v = value.cast<double>();
+    } catch (const py::cast_error&) {
+      throw py::value_error("lock['" + name + "']: expected a number");
+    }
+    if (!std::isfinite(v)) throw py::value_error("lock['" + name + "']: must be finite");
+    out.emplace(name, v);
+  }
+  return out;
+}
+
 class Model {
  public:
   Model(const std::filesystem::path& urdf, const std::optional<std::string>& root,
-        const std::optional<std::string>& tip, const py::object& lock, bool templated) {
-    if (!lock.is_none()) {
-      throw py::value_error("lock: joint locking is not available yet (pass None)");
-    }
+        const std::optional<std::string>& tip, const py::object& lock, bool templated,
+        bool allow_nonphysical_inertia) {
+    rdyn::ChainOptions chain_options;
+    chain_options.root = root.value_or("");
+    chain_options.tip = tip.value_or("");
+    chain_options.locks = to_locks(lock);
+    chain_options.allow_nonphysical_inertia = allow_nonphysical_inertia;
     py::gil_scoped_release release;
     const std::lock_guard<std::mutex> guard(load_mutex());
     // load_chain refuses a missing or non-regular file with a ModelError naming it (what
@@ -146,15 +173,15 @@ class Model {
     if (!std::filesystem::is_regular_file(urdf)) rdyn::load_chain(urdf);
     fopid::DynamicsOptions options;
     options.allow_generated = !templated;
-    if (!root && !tip) {
+    if (chain_options.is_default()) {
       dynamics_ = fopid::make_dynamics(urdf, options);
       return;
     }
-    const rdyn::Chain chain = rdyn::load_chain(urdf, {root.value_or(""), tip.value_or("")});
+    const rdyn::Chain chain = rdyn::load_chain(urdf, chain_options);
     // The compiled-in code is of the URDF's default chain (add_robot_dynamics without
-    // ROOT/TIP); a root/tip that selects that same chain can still use it.
+    // ROOT/TIP/LOCK); a root/tip that selects that same chain can still use it, a lock cannot.
     bool default_chain = false;
-    if (!templated) {
+    if (!templated && chain_options.locks.empty() && !allow_nonphysical_inertia) {
       try {
         const rdyn::Chain whole = rdyn::load_chain(urdf);
         default_chain = whole.root_link == chain.root_link && whole.tip_link == chain.tip_link;
@@ -682,13 +709,17 @@ PYBIND11_MODULE(_fopid, m) {
                     "Rigid-body dynamics of a serial chain of a URDF: M(q), C(q, q̇), G(q), "
                     "C q̇ + G, inverse dynamics (SI units, friction not included).")
       .def(py::init<const std::filesystem::path&, const std::optional<std::string>&,
-                    const std::optional<std::string>&, const py::object&, bool>(),
+                    const std::optional<std::string>&, const py::object&, bool, bool>(),
            py::arg("urdf"), py::arg("root") = py::none(), py::arg("tip") = py::none(),
            py::arg("lock") = py::none(), py::kw_only(), py::arg("templated") = false,
-           "Loads the chain root -> tip of `urdf` (defaults as urdf2dyn). Uses the compiled-in "
-           "generated code when the file is one of the models built in (file stem and SHA-256) "
-           "and the chain is its default one, else the templated algorithms; templated=True "
-           "forces the latter. `lock` (locking joints) is not available yet: only None.")
+           py::arg("allow_nonphysical_inertia") = false,
+           "Loads the chain root -> tip of `urdf` (defaults as urdf2dyn). `lock` = {joint name: "
+           "value} fixes joints at a value (rad or m), as urdf2dyn --lock: on the chain this "
+           "removes them (fewer DoF); movable joints off the chain are locked at 0 anyway. "
+           "allow_nonphysical_inertia=True accepts tensors that violate the triangle "
+           "inequality. Uses the compiled-in generated code when the file is one of the models "
+           "built in (file stem and SHA-256) and the chain is its default one (no lock), else "
+           "the templated algorithms; templated=True forces the latter.")
       .def_property_readonly("dof", &Model::dof, "number of joints")
       .def_property_readonly(
           "joint_names", [](const Model& self) { return self.info().joint_names; },

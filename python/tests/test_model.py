@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import fopid
-from conftest import ARM7, FANUC, PLANAR
+from conftest import ARM7, FANUC, PLANAR, REPO
 
 RNG = np.random.default_rng(20231)
 
@@ -116,18 +116,56 @@ def test_sub_chains():
     for q, _, _ in states(6):
         close(full.mass_matrix(q)[3:, 3:], wrist.mass_matrix(q[3:]))
     check_properties(wrist)
-    # Cutting the arm at link_3 would leave joint_4 hanging on a moving body: refused, with
-    # urdf2dyn's message.
-    with pytest.raises(ValueError, match="joint 'joint_4': revolute joint branches off"):
-        fopid.Model(FANUC, tip="link_3")
+    # Cutting the arm at link_3 locks joints 4..6 at 0 (the wrist is lumped into body 3): the
+    # full arm's upper-left block with the wrist at 0.
+    upper = fopid.Model(FANUC, tip="link_3")
+    assert upper.joint_names == ["joint_1", "joint_2", "joint_3"]
+    for q, _, _ in states(6):
+        q[3:] = 0.0
+        close(full.mass_matrix(q)[:3, :3], upper.mass_matrix(q[:3]))
     with pytest.raises(ValueError, match="no_such_link"):
         fopid.Model(FANUC, tip="no_such_link")
 
 
-def test_lock_not_available():
-    fopid.Model(FANUC, lock=None)
-    with pytest.raises(ValueError, match="joint locking is not available yet"):
+def test_lock():
+    full = fopid.Model(FANUC)
+    assert fopid.Model(FANUC, lock=None).implementation == "generated"
+    assert fopid.Model(FANUC, lock={}).implementation == "generated"
+    # joint_5 locked at 0.4: the arm without it, as if the URDF had it fixed there. M of the
+    # reduced arm is M of the full arm with q5 = 0.4, without joint 5's row and column (the
+    # rigid-body M of the remaining joints does not depend on whether joint 5 could move).
+    locked = fopid.Model(FANUC, lock={"joint_5": 0.4})
+    assert locked.implementation == "templated"
+    assert locked.joint_names == ["joint_1", "joint_2", "joint_3", "joint_4", "joint_6"]
+    keep = [0, 1, 2, 3, 5]
+    for q, qd, _ in states(6):
+        q[4] = 0.4
+        qd[4] = 0.0
+        close(full.mass_matrix(q)[np.ix_(keep, keep)], locked.mass_matrix(q[keep]))
+        close(full.gravity(q)[keep], locked.gravity(q[keep]))
+        close(full.bias(q, qd)[keep], locked.bias(q[keep], qd[keep]))
+    check_properties(locked)
+    # The lock value matters.
+    other = fopid.Model(FANUC, lock={"joint_5": -0.4})
+    assert np.max(np.abs(other.mass_matrix(np.zeros(5)) - locked.mass_matrix(np.zeros(5)))) > 1e-3
+    with pytest.raises(ValueError, match="joint 'joint_9': --lock names no joint of this URDF"):
+        fopid.Model(FANUC, lock={"joint_9": 0.0})
+    with pytest.raises(ValueError, match="joint 'joint_2': --lock value 3 is outside the joint's limits"):
+        fopid.Model(FANUC, lock={"joint_2": 3.0})
+    with pytest.raises(ValueError, match="lock: expected a dict"):
         fopid.Model(FANUC, lock=["joint_4"])
+    with pytest.raises(ValueError, match=r"lock\['joint_4'\]: expected a number"):
+        fopid.Model(FANUC, lock={"joint_4": "fast"})
+    with pytest.raises(ValueError, match=r"lock\['joint_4'\]: must be finite"):
+        fopid.Model(FANUC, lock={"joint_4": float("nan")})
+
+
+def test_allow_nonphysical_inertia():
+    triangle = REPO / "tests" / "data" / "bad_urdf" / "triangle_inequality.urdf"
+    with pytest.raises(ValueError, match="pass --allow-nonphysical-inertia"):
+        fopid.Model(triangle)
+    robot = fopid.Model(triangle, allow_nonphysical_inertia=True)
+    close(robot.mass_matrix([0.3]), np.array([[3.0]]))
 
 
 def test_bad_models(tmp_path):
