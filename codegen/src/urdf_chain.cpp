@@ -898,7 +898,8 @@ RigidGroup collect_group(const Context& ctx, const std::string& base, bool movin
         const std::string at = " locked at " + num(lock.value) + " (" + lock.why + ")";
         if (!off_path) {
           ctx.notes.push_back(element + ": on the chain," + at + "; link '" + child->name +
-                              "' is lumped into the body of link '" + base + "'");
+                              (moving ? "' is lumped into the body of link '" + base + "'"
+                                      : "' is fixed to the root"));
         } else if (!moving) {
           ctx.notes.push_back(element + ": " + type_name(*joint) +
                               " joint branches off the chain at " +

@@ -639,8 +639,13 @@ TEST(RealUrdf, LockOnTheChainReducesTheDofLikeAFixedJoint) {
     EXPECT_NEAR((mass_matrix(locked, q) - mass_matrix(fixed, q)).norm(), 0.0, 5e-16)  // 1.1e-16
         << q.transpose();
   }
-  // Unlocked, the chain keeps its three joints and locking changes M.
   EXPECT_EQ(load_good("lock_on_chain.urdf").dof(), 3);
+  // Locking the first joint puts the chain's start on the fixed root, l1 and its mass with it.
+  const rdyn::Chain first = load_good("lock_on_chain.urdf", {.locks = {{"j1", 0.7}}});
+  EXPECT_EQ(joint_names(first), (std::vector<std::string>{"j2", "j3"}));
+  EXPECT_TRUE(contains_note(first, "joint 'j1'", "link 'l1' is fixed to the root"));
+  EXPECT_DOUBLE_EQ(first.bodies[0].mass + first.bodies[1].mass, 3.0);
+  EXPECT_NEAR(first.joints[0].origin.rotation(1, 0), std::sin(0.7), 1e-15);
 }
 
 TEST(RealUrdf, ATipBeforeTheEndSaysTheJointContinuesTheChain) {
