@@ -810,7 +810,8 @@ std::optional<LockValue> locked_value(const Context& ctx, const urdf::Joint& joi
       return std::nullopt;  // follows a degree of freedom of the chain
     }
     if (base->mimic == nullptr) {
-      return LockValue{offset, because + "off the chain, locked at 0"};
+      return LockValue{offset, because + (is_movable(*base) ? "off the chain, locked at 0"
+                                                            : "a fixed joint, at 0")};
     }
     current = base.get();
   }
