@@ -18,8 +18,8 @@
 # Working corpora grow in build-fuzz/corpus/<harness>/; crashes, timeouts, OOMs and leaks land
 # in build-fuzz/artifacts/<harness>/; logs: build-fuzz/fuzz_<harness>.log (CI mode: ci-corpus/,
 # ci-artifacts/ (emptied at the start) and fuzz_ci_<harness>.log, so that it can run beside an
-# exploring run); one line of figures per harness (seconds,
-# executions, cov, ft, corpus size, artifacts) is printed and appended to build-fuzz/figures.txt. Add every finding to
+# exploring run); one line of figures per harness (seconds, executions, cov, ft, corpus size,
+# artifacts) is printed and appended to build-fuzz/figures.txt. Add every finding to
 # tests/data/fuzz_regression/<harness>/ (the normal test suite replays it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -96,7 +96,7 @@ for h in "${harnesses[@]}"; do
   done
   dict=()
   [ -f "fuzz/$h.dict" ] && dict=(-dict="fuzz/$h.dict")
-  echo "== $h: $seconds s, ${mode[0]} (corpus $corpus, seeds: ${seeds[*]:-none})"
+  echo "== $h: $seconds s, ${mode[0]} ${extra_flags[*]} (corpus $corpus, seeds: ${seeds[*]:-none})"
   # -timeout: an input taking longer than 10 s is a finding (one input should take well under
   # one second); -rss_limit_mb: 2 GB per process.
   status=0
