@@ -38,8 +38,8 @@ namespace fopid::compiled {
 namespace {
 FOPID_DEFINE_GENERATED_ROBOT(Robot, ::@ident@);
 }  // namespace
-DynamicsPtr make_@ident@(const std::string& source) {
-  return std::make_shared<GeneratedDynamics<Robot>>(source);
+DynamicsPtr make_@ident@(const std::string& source, const std::string& header_sha256) {
+  return std::make_shared<GeneratedDynamics<Robot>>(source, header_sha256);
 }
 }  // namespace fopid::compiled
 ")
@@ -48,7 +48,7 @@ DynamicsPtr make_@ident@(const std::string& source) {
   fopid_project_warnings(fopid_model_${ident})
   list(APPEND fopid_model_objects $<TARGET_OBJECTS:fopid_model_${ident}>)
   string(APPEND fopid_model_declarations
-         "DynamicsPtr make_${ident}(const std::string& source);\n")
+         "DynamicsPtr make_${ident}(const std::string& source, const std::string& header_sha256);\n")
   string(APPEND fopid_model_entries "    {\"${stem}\", \"${sha}\", &compiled::make_${ident}},\n")
 endforeach()
 
@@ -78,7 +78,7 @@ add_library(fopid_app
   ${fopid_model_objects})
 fopid_public_library(fopid_app app)
 target_link_libraries(fopid_app PUBLIC fopid_core
-                      PRIVATE yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json)
+                      PRIVATE rdyn_codegen yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # The models and scenarios go to share/fopid/ (next to bin/ in the build tree too), where the
 # loader looks for a scenario's `model:` when it is not next to the scenario.

@@ -15,6 +15,7 @@ target_link_libraries(test_kdl INTERFACE ${KDL_PARSER_LIBRARY} ${orocos_kdl_LIBR
 target_include_directories(test_kdl INTERFACE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
 
 set(FOPID_MODELS_DIR ${PROJECT_SOURCE_DIR}/models)
+set(FOPID_TEST_JIT_CACHE ${PROJECT_BINARY_DIR}/test_jit_cache)
 set(FOPID_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
 
 # fopid_add_gtest(NAME SOURCES src... [LIBS lib...])
@@ -26,7 +27,9 @@ function(fopid_add_gtest name)
     FOPID_MODELS_DIR="${FOPID_MODELS_DIR}" FOPID_TEST_DATA_DIR="${FOPID_TEST_DATA_DIR}"
     FOPID_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FOPID_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   fopid_project_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # The JIT cache of every test is in the build tree, never the user's home.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "FOPID_CACHE_DIR=${FOPID_TEST_JIT_CACHE}")
 endfunction()
 
 # Each component's tests live in a subfolder with its own CMakeLists.txt.

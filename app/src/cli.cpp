@@ -89,6 +89,7 @@ Json scenario_json(const Scenario& sc) {
   j["model"] = sc.model_path.filename().string();
   j["model_dynamics"] = sc.model->info().implementation;
   j["plant_dynamics"] = sc.plant->info().implementation;
+  j["dynamics"] = json::dynamics_record(*sc.model);
   j["joint_names"] = sc.model->info().joint_names;
   j["q_start"] = json::array(sc.reference.start());
   j["q_end"] = json::array(sc.reference.end());
@@ -133,9 +134,11 @@ void print_summary(std::ostream& out, const SimulationResult& r) {
   }
 }
 
-Scenario load_for_command(const std::filesystem::path& path, bool templated, std::ostream& err) {
+Scenario load_for_command(const std::filesystem::path& path, bool templated, JitMode jit,
+                          std::ostream& err) {
   LoadOptions options;
   options.dynamics.allow_generated = !templated;
+  options.dynamics.jit = jit;
   options.dynamics.notes = &err;
   return load_scenario(path, options);
 }
@@ -262,7 +265,7 @@ int report_exception(std::ostream& err) {
 
 int run_check(const CheckCommand& command, std::ostream& out, std::ostream& err) {
   try {
-    const Scenario sc = load_for_command(command.scenario, command.templated, err);
+    const Scenario sc = load_for_command(command.scenario, command.templated, command.jit, err);
     const FeasibilityReport feasibility = check_feasibility(sc);
     out << feasibility_table(sc, feasibility);
     return feasibility.feasible ? kExitOk : kExitInfeasible;
@@ -275,7 +278,7 @@ int run_simulate(const SimulateCommand& command, std::ostream& out, std::ostream
   Scenario sc;
   Gains gains;
   try {
-    sc = load_for_command(command.scenario, command.templated, err);
+    sc = load_for_command(command.scenario, command.templated, command.jit, err);
     gains = command.gains ? parse_gains(*command.gains, sc.dof()) : sc.gains;
   } catch (...) {
     return report_exception(err);
@@ -306,6 +309,29 @@ int run_simulate(const SimulateCommand& command, std::ostream& out, std::ostream
   }
 }
 
+std::string dynamics_record_line(const RobotDynamics& dynamics) {
+  const DynamicsInfo& info = dynamics.info();
+  std::string line = "Dynamics: " + info.code_source;
+  if (!info.header_sha256.empty()) line += " (generated header SHA-256 " + info.header_sha256 + ")";
+  return line;
+}
+
+void add_jit_options(CLI::App& command, JitMode& mode) {
+  const auto text = std::make_shared<std::string>();
+  command
+      .add_option_function<std::string>(
+          "--jit",
+          [&mode](const std::string& value) {
+            if (const std::optional<JitMode> m = parse_jit_mode(value)) mode = *m;
+          },
+          "auto (default): a model not compiled in is compiled at run time into the cache "
+          "(FOPID_CACHE_DIR), falling back to the templated algorithms with a warning; off; "
+          "force: fail (exit 1) if it cannot be compiled")
+      ->check(CLI::IsMember({"auto", "off", "force"}));
+  command.add_flag_callback(
+      "--no-jit", [&mode] { mode = JitMode::off; }, "same as --jit off");
+}
+
 void add_simulate_commands(CLI::App& app, CommandContext& context) {
   struct Options {
     SimulateCommand simulate;
@@ -324,6 +350,7 @@ void add_simulate_commands(CLI::App& app, CommandContext& context) {
   sim->add_flag("--every-step", o->every_step, "keep every control sample");
   sim->add_flag("--templated", o->simulate.templated,
                 "use the templated algorithms even if the model is compiled in");
+  add_jit_options(*sim, o->simulate.jit);
   sim->callback([o, &context] {
     SimulateCommand command = o->simulate;
     if (!o->gains.empty()) command.gains = o->gains;
@@ -335,6 +362,7 @@ void add_simulate_commands(CLI::App& app, CommandContext& context) {
   check->add_option("scenario", o->check.scenario, "scenario YAML")->required();
   check->add_flag("--templated", o->check.templated,
                   "use the templated algorithms even if the model is compiled in");
+  add_jit_options(*check, o->check.jit);
   check->callback(
       [o, &context] { context.code = run_check(o->check, *context.out, *context.err); });
 }

@@ -11,6 +11,14 @@ Json array(const JointVector& v) {
   return a;
 }
 
+Json dynamics_record(const RobotDynamics& dynamics) {
+  const DynamicsInfo& info = dynamics.info();
+  Json d;
+  d["source"] = info.code_source;
+  d["header_sha256"] = info.header_sha256.empty() ? Json(nullptr) : Json(info.header_sha256);
+  return d;
+}
+
 std::string dump(const Json& j) {
   return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }

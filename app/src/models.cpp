@@ -3,28 +3,117 @@
 #include "fopid/models.hpp"
 
 #include <cstdlib>
+#include <map>
+#include <mutex>
 #include <ostream>
 #include <system_error>
 
+#include "rdyn/generator.hpp"
 #include "rdyn/io.hpp"
+#include "rdyn/jit.hpp"
 #include "rdyn/urdf_chain.hpp"
 
 namespace fopid {
 
+std::optional<JitMode> parse_jit_mode(const std::string& text) {
+  if (text == "auto") return JitMode::automatic;
+  if (text == "off") return JitMode::off;
+  if (text == "force") return JitMode::force;
+  return std::nullopt;
+}
+
+namespace {
+
+// SHA-256 of the header add_robot_dynamics generated for a compiled-in model: generated again
+// with urdf2dyn's default options (deterministic, so the same bytes), once per model.
+std::string compiled_header_sha256(const std::string& bytes, const std::string& urdf_sha,
+                                   const std::filesystem::path& urdf) {
+  static std::mutex mutex;
+  static std::map<std::string, std::string> known;  // URDF SHA-256 -> header SHA-256
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (auto it = known.find(urdf_sha); it != known.end()) return it->second;
+  rdyn::GeneratorOptions options;
+  options.name = rdyn::sanitize_identifier(urdf.stem().string());
+  options.source_file_name = urdf.filename().string();
+  options.source_sha256 = urdf_sha;
+  const rdyn::Chain chain = rdyn::parse_chain(bytes, urdf.string());
+  const std::string sha = rdyn::sha256_hex(rdyn::generate_header(chain, options).text);
+  known.emplace(urdf_sha, sha);
+  return sha;
+}
+
+DynamicsPtr make_jit_dynamics(const rdyn::Chain& chain, const std::string& urdf_sha,
+                              const std::filesystem::path& urdf, const DynamicsOptions& options) {
+  rdyn::jit::Options jit_options;
+  jit_options.cache_dir = options.cache_dir;
+  jit_options.compiler = options.compiler;
+  jit_options.notes = options.notes;
+  const rdyn::jit::Library lib = rdyn::jit::load(chain, urdf_sha, jit_options);
+  DynamicsFunctionTable table;
+  table.dof = reinterpret_cast<rdyn::jit::IntFn>(lib.symbol(rdyn::jit::kDofSymbol))();
+  table.joint_names =
+      reinterpret_cast<rdyn::jit::NamesFn>(lib.symbol(rdyn::jit::kJointNamesSymbol))();
+  auto array = [&](const char* name) {
+    return reinterpret_cast<rdyn::jit::ArrayFn>(lib.symbol(name))();
+  };
+  table.position_lower = array(rdyn::jit::kPositionLowerSymbol);
+  table.position_upper = array(rdyn::jit::kPositionUpperSymbol);
+  table.velocity_limit = array(rdyn::jit::kVelocityLimitSymbol);
+  table.effort_limit = array(rdyn::jit::kEffortLimitSymbol);
+  table.damping = array(rdyn::jit::kDampingSymbol);
+  table.coulomb = array(rdyn::jit::kCoulombSymbol);
+  table.mass_matrix_and_bias =
+      reinterpret_cast<rdyn::jit::MassAndBiasFn>(lib.symbol(rdyn::jit::kMassAndBias));
+  table.inverse_dynamics =
+      reinterpret_cast<rdyn::jit::InverseDynamicsFn>(lib.symbol(rdyn::jit::kInverseDynamics));
+  table.gravity = reinterpret_cast<rdyn::jit::GravityFn>(lib.symbol(rdyn::jit::kGravity));
+  table.coriolis_matrix =
+      reinterpret_cast<rdyn::jit::CoriolisFn>(lib.symbol(rdyn::jit::kCoriolisMatrix));
+  if (table.dof != chain.dof()) {
+    throw rdyn::jit::Error(rdyn::jit::Error::Kind::load_failed,
+                           lib.path.string() + ": DoF " + std::to_string(table.dof) +
+                               " does not match the chain's " + std::to_string(chain.dof()));
+  }
+  return make_function_table_dynamics(table, urdf.string(), "jit", lib.header_sha256, lib.handle);
+}
+
+}  // namespace
+
 DynamicsPtr make_dynamics(const std::filesystem::path& urdf, const DynamicsOptions& options) {
   const std::string bytes = rdyn::read_file(urdf);
   const std::string stem = urdf.stem().string();
+  const std::string sha = rdyn::sha256_hex(bytes);
   if (options.allow_generated) {
-    const std::string sha = rdyn::sha256_hex(bytes);
     for (const CompiledModel& model : compiled_models()) {
-      if (stem == model.stem && sha == model.sha256) return model.make(urdf.string());
+      if (stem == model.stem && sha == model.sha256) {
+        return model.make(urdf.string(), compiled_header_sha256(bytes, sha, urdf));
+      }
     }
   }
   const rdyn::Chain chain = rdyn::parse_chain(bytes, urdf.string());
-  if (options.notes != nullptr && options.allow_generated) {
+  if (options.allow_generated && options.jit != JitMode::off && chain.dof() <= kMaxDof &&
+      chain.dof() <= rdyn::kMaxGeneratedDof) {
+    try {
+      return make_jit_dynamics(chain, sha, urdf, options);
+    } catch (const rdyn::jit::Error& e) {
+      if (options.jit == JitMode::force) {
+        throw JitFailure(urdf.string() + ": JIT compilation of the dynamics failed: " + e.what());
+      }
+      if (options.notes != nullptr) {
+        *options.notes << "warning: " << urdf.string() << ": JIT compilation of the dynamics "
+                       << "failed (" << e.what() << "); using the templated algorithms, which "
+                       << "are several times slower\n";
+      }
+    }
+  } else if (options.allow_generated && options.jit == JitMode::force) {
+    throw JitFailure(urdf.string() + ": JIT forced, but the chain has " +
+                     std::to_string(chain.dof()) + " joints (at most " + std::to_string(kMaxDof) +
+                     ")");
+  } else if (options.notes != nullptr && options.allow_generated) {
     *options.notes << "note: " << urdf.string()
-                   << " is not one of the models compiled in (stem and SHA-256); using the "
-                      "templated algorithms. Generating it (add_robot_dynamics) is faster.\n";
+                   << " is not one of the models compiled in (stem and SHA-256) and the JIT is "
+                      "off; using the templated algorithms. Generating it (add_robot_dynamics) "
+                      "is faster.\n";
   }
   return make_templated_dynamics(chain);
 }

@@ -43,6 +43,7 @@ class TemplatedDynamics final : public RobotDynamics {
     const int n = chain.dof();
     info_.source = chain.source;
     info_.implementation = "templated";
+    info_.code_source = "templated";
     for (JointVector* v : {&info_.position_lower, &info_.position_upper, &info_.velocity_limit,
                            &info_.effort_limit, &info_.damping, &info_.coulomb}) {
       v->resize(n);
@@ -89,6 +90,69 @@ class TemplatedDynamics final : public RobotDynamics {
   DynamicsInfo info_;
 };
 
+// Generated functions behind a table of pointers (the JIT's shared object).
+class FunctionTableDynamics final : public RobotDynamics {
+ public:
+  FunctionTableDynamics(const DynamicsFunctionTable& table, std::string source,
+                        std::string code_source, std::string header_sha256,
+                        std::shared_ptr<const void> keep_alive)
+      : table_(table), keep_alive_(std::move(keep_alive)) {
+    info_.source = std::move(source);
+    info_.implementation = "generated";
+    info_.code_source = std::move(code_source);
+    info_.header_sha256 = std::move(header_sha256);
+    const int n = table.dof;
+    for (JointVector* v : {&info_.position_lower, &info_.position_upper, &info_.velocity_limit,
+                           &info_.effort_limit, &info_.damping, &info_.coulomb}) {
+      v->resize(n);
+    }
+    for (int i = 0; i < n; ++i) {
+      info_.joint_names.emplace_back(table.joint_names[i]);
+      info_.position_lower(i) = table.position_lower[i];
+      info_.position_upper(i) = table.position_upper[i];
+      info_.velocity_limit(i) = table.velocity_limit[i];
+      info_.effort_limit(i) = table.effort_limit[i];
+      info_.damping(i) = table.damping[i];
+      info_.coulomb(i) = table.coulomb[i];
+    }
+  }
+
+  const DynamicsInfo& info() const override { return info_; }
+
+  void mass_and_bias(const JointVector& q, const JointVector& qd, JointMatrix& M,
+                     JointVector& b) const override {
+    M.resize(table_.dof, table_.dof);
+    b.resize(table_.dof);
+    table_.mass_matrix_and_bias(q.data(), qd.data(), M.data(), b.data());
+  }
+
+  void inverse_dynamics(const JointVector& q, const JointVector& qd, const JointVector& qdd,
+                        JointVector& tau) const override {
+    tau.resize(table_.dof);
+    table_.inverse_dynamics(q.data(), qd.data(), qdd.data(), tau.data());
+  }
+
+  void gravity(const JointVector& q, JointVector& g) const override {
+    g.resize(table_.dof);
+    table_.gravity(q.data(), g.data());
+  }
+
+  void coriolis_matrix(const JointVector& q, const JointVector& qd, JointMatrix& C) const override {
+    const int n = table_.dof;
+    double row_major[kMaxDof * kMaxDof];
+    table_.coriolis_matrix(q.data(), qd.data(), row_major);
+    C.resize(n, n);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) C(i, j) = row_major[i * n + j];
+    }
+  }
+
+ private:
+  DynamicsFunctionTable table_;
+  std::shared_ptr<const void> keep_alive_;
+  DynamicsInfo info_;
+};
+
 Eigen::Matrix3d point_inertia(const Eigen::Vector3d& r, double mass) {
   return mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
 }
@@ -102,6 +166,24 @@ DynamicsPtr make_templated_dynamics(const rdyn::Chain& chain) {
                            " (FOPID_MAX_DOF; configure the library with -DFOPID_MAX_DOF=N)");
   }
   return std::make_shared<TemplatedDynamics>(chain);
+}
+
+DynamicsPtr make_function_table_dynamics(const DynamicsFunctionTable& table, std::string source,
+                                         std::string code_source, std::string header_sha256,
+                                         std::shared_ptr<const void> keep_alive) {
+  if (table.dof < 1 || table.dof > kMaxDof) {
+    throw std::invalid_argument(source + ": " + std::to_string(table.dof) +
+                                " joints; the simulator handles 1 to " + std::to_string(kMaxDof));
+  }
+  const bool complete = table.joint_names != nullptr && table.position_lower != nullptr &&
+                        table.position_upper != nullptr && table.velocity_limit != nullptr &&
+                        table.effort_limit != nullptr && table.damping != nullptr &&
+                        table.coulomb != nullptr && table.mass_matrix_and_bias != nullptr &&
+                        table.inverse_dynamics != nullptr && table.gravity != nullptr &&
+                        table.coriolis_matrix != nullptr;
+  if (!complete) throw std::invalid_argument(source + ": incomplete dynamics function table");
+  return std::make_shared<FunctionTableDynamics>(table, std::move(source), std::move(code_source),
+                                                 std::move(header_sha256), std::move(keep_alive));
 }
 
 bool PlantMismatch::any() const {

@@ -381,6 +381,7 @@ std::string results_json(const Study& s) {
   root["command"] = s.options.command_line;
   root["versions"] = versions_text();
   root["scenario"] = s.base.scenario.source.filename().string();
+  root["dynamics"] = json::dynamics_record(*s.base.scenario.model);
   root["quick"] = s.options.quick;
   root["interrupted"] = s.interrupted;
   root["wall_seconds"] = s.wall_seconds;
@@ -592,6 +593,7 @@ std::string report_markdown(const Study& s) {
        "same way and the paper's Table 2 gains.\n\n"
     << "- Command: `" << s.options.command_line << "`\n"
     << "- Scenario: `" << base.source.filename().string() << "` (variants as run in `scenarios/`)\n"
+    << "- " << dynamics_record_line(*base.model) << "\n"
     << "- Budget"
     << (s.options.quick ? " (**--quick**: a reduced budget, for tests; the numbers "
                           "are not the study's)"

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <iostream>
 #include <memory>
 #include <sstream>
 
@@ -71,7 +72,9 @@ Variant read_base(const std::filesystem::path& path) {
   Variant base;
   base.key = "base";
   base.description = "the scenario as given";
-  base.scenario = load_scenario(path, {}, &base.yaml);
+  LoadOptions options;
+  options.dynamics.notes = &std::cerr;  // the JIT's one line, or its fallback warning
+  base.scenario = load_scenario(path, options, &base.yaml);
   return base;
 }
 

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -146,6 +147,7 @@ class Model {
     if (!std::filesystem::is_regular_file(urdf)) rdyn::load_chain(urdf);
     fopid::DynamicsOptions options;
     options.allow_generated = !templated;
+    options.notes = &std::cerr;  // the JIT's "compiling" line, or its fallback warning
     if (!root && !tip) {
       dynamics_ = fopid::make_dynamics(urdf, options);
       return;
@@ -695,7 +697,10 @@ PYBIND11_MODULE(_fopid, m) {
           "joint names, root to tip")
       .def_property_readonly(
           "implementation", [](const Model& self) { return self.info().implementation; },
-          "'generated' (compiled-in closed form) or 'templated'")
+          "'generated' (closed form, compiled in or JIT-compiled) or 'templated'")
+      .def_property_readonly(
+          "code_source", [](const Model& self) { return self.info().code_source; },
+          "'compiled-in', 'jit' (generated and compiled at run time, cached) or 'templated'")
       .def_property_readonly(
           "source", [](const Model& self) { return self.info().source; }, "the URDF path")
       .def_property_readonly(

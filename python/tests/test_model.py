@@ -54,8 +54,10 @@ def compiled_in(urdf):
 @pytest.mark.parametrize("templated", [False, True])
 def test_properties(urdf, templated):
     robot = fopid.Model(str(urdf), templated=templated)
-    generated = compiled_in(urdf) and not templated
-    assert robot.implementation == ("generated" if generated else "templated")
+    # A model not compiled in is JIT-compiled (into the test's FOPID_CACHE_DIR).
+    assert robot.implementation == ("templated" if templated else "generated")
+    expected = "templated" if templated else ("compiled-in" if compiled_in(urdf) else "jit")
+    assert robot.code_source == expected
     check_properties(robot)
 
 
@@ -79,12 +81,12 @@ def test_generated_matches_templated(urdf):
         close(gen.inverse_dynamics(q, qd, qdd), tem.inverse_dynamics(q, qd, qdd))
 
 
-def test_unregistered_file_uses_templated(tmp_path):
+def test_unregistered_file_is_jit_compiled(tmp_path):
     # Same bytes, another stem: not one of the compiled-in models.
     copy = tmp_path / "my_arm.urdf"
     shutil.copy(ARM7, copy)
     robot = fopid.Model(copy)
-    assert robot.implementation == "templated"
+    assert robot.implementation == "generated" and robot.code_source == "jit"
     reference = fopid.Model(ARM7)
     for q, qd, qdd in states(robot.dof):
         close(robot.inverse_dynamics(q, qd, qdd), reference.inverse_dynamics(q, qd, qdd))

@@ -11,4 +11,5 @@ if(FOPID_BUILD_PYTHON)
 endif()
 add_test(NAME examples.InstalledPrefix
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-examples.sh ${example_args})
-set_tests_properties(examples.InstalledPrefix PROPERTIES TIMEOUT 600)
+set_tests_properties(examples.InstalledPrefix PROPERTIES TIMEOUT 600
+                     ENVIRONMENT "FOPID_CACHE_DIR=${FOPID_TEST_JIT_CACHE}")

@@ -10,3 +10,5 @@ target_compile_definitions(test_paper PRIVATE
 fopid_project_warnings(test_paper)
 add_dependencies(test_paper fopid)
 add_test(NAME PaperCommand.QuickRunEndToEnd COMMAND test_paper)
+set_tests_properties(PaperCommand.QuickRunEndToEnd PROPERTIES
+                     ENVIRONMENT "FOPID_CACHE_DIR=${FOPID_TEST_JIT_CACHE}")

@@ -53,10 +53,10 @@ TEST(Registry, TheConfiguredModelsAreCompiledInWithTheirHash) {
     EXPECT_EQ(make_dynamics(urdf)->info().implementation, "generated") << urdf;
   }
   EXPECT_EQ(compiled_models().size(), stems.size());
-  // A model of models/ that is not in the list takes the templated path.
+  // A model of models/ that is not in the list takes the templated path with the JIT off.
   const fs::path other = fs::path(FOPID_MODELS_DIR) / "arm_7dof.urdf";
   if (std::find(stems.begin(), stems.end(), "arm_7dof") == stems.end()) {
-    EXPECT_EQ(make_dynamics(other)->info().implementation, "templated");
+    EXPECT_EQ(make_dynamics(other, {.jit = JitMode::off})->info().implementation, "templated");
   }
 }
 
@@ -66,7 +66,8 @@ TEST(Registry, ChangedFileFallsBackToTemplatedWithANote) {
   text += "\n<!-- changed -->\n";
   rdyn::write_file_atomically(dir / "planar_2r.urdf", text);
   std::ostringstream notes;
-  const DynamicsPtr d = make_dynamics(dir / "planar_2r.urdf", {.notes = &notes});
+  const DynamicsPtr d =
+      make_dynamics(dir / "planar_2r.urdf", {.notes = &notes, .jit = JitMode::off});
   EXPECT_EQ(d->info().implementation, "templated");
   EXPECT_NE(notes.str().find("faster"), std::string::npos);
 }

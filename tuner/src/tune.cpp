@@ -30,6 +30,8 @@ void Tune(const TuneOptions& options, std::shared_ptr<const Scenario> scenario,
   const auto start = std::chrono::steady_clock::now();
   const TuningProblem udp(scenario, options.problem);
   summary->scenario_name = scenario->name;
+  summary->dynamics_source = scenario->model->info().code_source;
+  summary->dynamics_header_sha256 = scenario->model->info().header_sha256;
   summary->problem_name = udp.get_name();
   const pagmo::problem problem{udp};
   SolveGlobal(options.global, problem, &summary->global);
@@ -98,6 +100,11 @@ std::string result_json(const TuneOptions& options, const TuneSummary& s) {
   Json j;
   j["scenario"] = s.scenario_name;
   j["problem"] = s.problem_name;
+  Json dynamics;
+  dynamics["source"] = s.dynamics_source;
+  dynamics["header_sha256"] =
+      s.dynamics_header_sha256.empty() ? Json(nullptr) : Json(s.dynamics_header_sha256);
+  j["dynamics"] = std::move(dynamics);
   j["algorithm"] = to_string(options.global.algorithm);
   j["population"] = options.global.population;
   j["generations"] = options.global.generations;
@@ -186,6 +193,7 @@ struct TuneCommand {
   std::string penalty = "excess";
   TuneOptions options;
   bool no_refine = false;
+  JitMode jit = JitMode::automatic;
 };
 
 int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) {
@@ -197,7 +205,10 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
   options.problem.penalty = *parse_penalty(command.penalty);  // checked by IsMember
   std::shared_ptr<const Scenario> scenario;
   try {
-    scenario = std::make_shared<const Scenario>(load_scenario(command.scenario_path));
+    LoadOptions load;
+    load.dynamics.jit = command.jit;
+    load.dynamics.notes = &err;
+    scenario = std::make_shared<const Scenario>(load_scenario(command.scenario_path, load));
   } catch (...) {
     return report_exception(err);
   }
@@ -273,6 +284,7 @@ void add_tune_command(CLI::App& parent, CommandContext& context) {
   app->add_option("--penalty", c->penalty, "torque penalty: excess (default), time, death, none")
       ->check(CLI::IsMember({"excess", "time", "death", "none"}));
   app->add_option("--out", c->out_dir, "output folder (default: out)");
+  add_jit_options(*app, c->jit);
   app->callback([c, &context] { context.code = run_tune_command(*c, *context.out, *context.err); });
 }
 

@@ -4,10 +4,10 @@
 // `fopid --help` lists them all; paper/tools/fopid_main.cpp puts them together.
 //
 //   fopid simulate SCENARIO.yaml [--gains kp,ki,kd,lambda,mu] [--out DIR] [--every-step]
-//                  [--decimate N] [--templated]
+//                  [--decimate N] [--templated] [--jit auto|off|force | --no-jit]
 //       writes DIR/trajectory.csv and DIR/summary.json (atomically), prints a short summary and
 //       a warning when the reference is infeasible under the torque limits.
-//   fopid check SCENARIO.yaml [--templated]
+//   fopid check SCENARIO.yaml [--templated] [--jit auto|off|force | --no-jit]
 //       prints per joint the peak torque the reference needs, when, the limit and the margin.
 //
 // Exit codes: 0 ok (a diverged run is a result, reported in summary.json, still 0);
@@ -48,12 +48,21 @@ struct SimulateCommand {
   std::filesystem::path out_dir = "out";
   int decimation = 0;      // 0 = scenario's (output.decimation)
   bool templated = false;  // force the templated dynamics
+  JitMode jit = JitMode::automatic;
 };
 
 struct CheckCommand {
   std::filesystem::path scenario{};
   bool templated = false;
+  JitMode jit = JitMode::automatic;
 };
+
+// Which code computed the dynamics (json::dynamics_record) as one line for reports: "Dynamics: jit
+// (generated header SHA-256 ...)".
+std::string dynamics_record_line(const RobotDynamics& dynamics);
+
+// --jit auto|off|force and --no-jit on `command`, stored in `mode`.
+void add_jit_options(CLI::App& command, JitMode& mode);
 
 int run_simulate(const SimulateCommand& command, std::ostream& out, std::ostream& err);
 int run_check(const CheckCommand& command, std::ostream& out, std::ostream& err);

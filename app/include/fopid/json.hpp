@@ -25,6 +25,10 @@ using Json = nlohmann::ordered_json;
 
 Json array(const JointVector& v);
 
+// {"source": "compiled-in" | "jit" | "templated", "header_sha256": hex or null}: which code
+// computed the dynamics, for every output file (summary.json, result.json, results.json).
+Json dynamics_record(const RobotDynamics& dynamics);
+
 // The file text: two-space indentation and a final newline. Strings that are not valid UTF-8
 // (a scenario name, say) get U+FFFD instead of making the write fail.
 std::string dump(const Json& j);

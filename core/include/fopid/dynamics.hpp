@@ -47,8 +47,13 @@ using JointMatrix =
 
 // Descriptive data of a model, SI units; limits of 0 mean "not given" (as in URDF).
 struct DynamicsInfo {
-  std::string source;                          // file or name it was built from, for messages
-  std::string implementation;                  // "generated" or "templated"
+  std::string source;          // file or name it was built from, for messages
+  std::string implementation;  // "generated" or "templated"
+  // Which code runs: "compiled-in" (a header compiled into the program), "jit" (a header
+  // generated and compiled at run time, rdyn/jit.hpp) or "templated". Empty for providers
+  // outside this library.
+  std::string code_source;
+  std::string header_sha256;                   // SHA-256 of the generated header; empty if none
   std::vector<std::string> joint_names;        // root to tip
   JointVector position_lower, position_upper;  // rad (m); ±inf for continuous joints
   JointVector velocity_limit;                  // rad/s (m/s)
@@ -96,9 +101,12 @@ class GeneratedDynamics final : public RobotDynamics {
  public:
   static_assert(Robot::kDof <= kMaxDof, "model has more joints than fopid::kMaxDof");
 
-  explicit GeneratedDynamics(std::string source) {
+  // `header_sha256`: SHA-256 of the generated header, for the record (DynamicsInfo).
+  explicit GeneratedDynamics(std::string source, std::string header_sha256 = {}) {
     info_.source = std::move(source);
+    info_.header_sha256 = std::move(header_sha256);
     info_.implementation = "generated";
+    info_.code_source = "compiled-in";
     const int n = Robot::kDof;
     for (JointVector* v : {&info_.position_lower, &info_.position_upper, &info_.velocity_limit,
                            &info_.effort_limit, &info_.damping, &info_.coulomb}) {
@@ -172,6 +180,32 @@ class GeneratedDynamics final : public RobotDynamics {
       ns::coriolis_matrix(q, qd, C);                                                            \
     }                                                                                           \
   }
+
+// Generated dynamics behind plain function pointers (e.g. from a shared object compiled at run
+// time, rdyn/jit.hpp): the same functions as a urdf2dyn header's for double, and its constants
+// (arrays of `dof` entries; matrices row-major). Every pointer must be non-null.
+struct DynamicsFunctionTable {
+  int dof = 0;
+  const char* const* joint_names = nullptr;
+  const double* position_lower = nullptr;
+  const double* position_upper = nullptr;
+  const double* velocity_limit = nullptr;
+  const double* effort_limit = nullptr;
+  const double* damping = nullptr;
+  const double* coulomb = nullptr;
+  void (*mass_matrix_and_bias)(const double* q, const double* qd, double* M, double* b) = nullptr;
+  void (*inverse_dynamics)(const double* q, const double* qd, const double* qdd,
+                           double* tau) = nullptr;
+  void (*gravity)(const double* q, double* g) = nullptr;
+  void (*coriolis_matrix)(const double* q, const double* qd, double* C) = nullptr;
+};
+
+// A RobotDynamics over `table` (implementation "generated"). `keep_alive` owns whatever the
+// pointers live in (a library handle) and is released with the object. Throws
+// std::invalid_argument for a null pointer, a dof outside 1..kMaxDof.
+DynamicsPtr make_function_table_dynamics(const DynamicsFunctionTable& table, std::string source,
+                                         std::string code_source, std::string header_sha256,
+                                         std::shared_ptr<const void> keep_alive);
 
 // The templated double algorithms on `chain` (gravity −9.81 m/s² along root z). Throws
 // rdyn::ModelError if the chain has more than kMaxDof joints.

@@ -44,6 +44,8 @@ struct TuneOptions {
 
 struct TuneSummary {
   std::string scenario_name;
+  std::string dynamics_source;         // the model's DynamicsInfo::code_source
+  std::string dynamics_header_sha256;  // and its header_sha256 (empty for templated)
   std::string problem_name;
   GlobalSummary global;
   Evaluation global_evaluation;  // J and metrics at global.best_x

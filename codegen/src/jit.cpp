@@ -1,0 +1,329 @@
+// Just-in-time compilation of generated dynamics (see rdyn/jit.hpp).
+#include "rdyn/jit.hpp"
+
+#include <dlfcn.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <ostream>
+#include <sstream>
+#include <system_error>
+
+#include "rdyn/generator.hpp"
+#include "rdyn/io.hpp"
+#include "rdyn/jit_config.hpp"  // generated at configure time: RDYN_JIT_RECORDED_COMPILER
+
+namespace rdyn::jit {
+
+namespace {
+
+std::string env(const char* name) {
+  const char* value = std::getenv(name);
+  return value != nullptr ? std::string(value) : std::string();
+}
+
+// A temporary file in `dir` from mkstemps; the name comes from fixed text only.
+struct Temporary {
+  std::string path;
+  int fd = -1;
+};
+
+Temporary make_temporary(const std::filesystem::path& dir, const std::string& suffix) {
+  std::string pattern = (dir / ".fopid-jit.tmp.XXXXXX").string() + suffix;
+  std::vector<char> name(pattern.begin(), pattern.end());
+  name.push_back('\0');
+  const int fd = ::mkstemps(name.data(), static_cast<int>(suffix.size()));
+  if (fd < 0) {
+    throw Error(Error::Kind::no_cache,
+                dir.string() + ": cannot create a file in the JIT cache: " + std::strerror(errno));
+  }
+  return {std::string(name.data()), fd};
+}
+
+void write_all(int fd, const std::string& content, const std::string& path) {
+  std::size_t written = 0;
+  while (written < content.size()) {
+    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw Error(Error::Kind::no_cache, path + ": write failed: " + std::strerror(errno));
+    }
+    written += static_cast<std::size_t>(n);
+  }
+}
+
+std::string trim(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ' || s.back() == '\r')) s.pop_back();
+  return s;
+}
+
+// dlopen + the ABI check; null handle (and `why`) on failure.
+std::shared_ptr<void> open_library(const std::string& path, std::string& why) {
+  void* raw = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (raw == nullptr) {
+    const char* e = ::dlerror();
+    why = e != nullptr ? e : "dlopen failed";
+    return nullptr;
+  }
+  std::shared_ptr<void> handle(raw, [](void* h) { ::dlclose(h); });
+  for (const char* name :
+       {kAbiVersionSymbol, kDofSymbol, kJointNamesSymbol, kPositionLowerSymbol,
+        kPositionUpperSymbol, kVelocityLimitSymbol, kEffortLimitSymbol, kDampingSymbol,
+        kCoulombSymbol, kMassAndBias, kInverseDynamics, kGravity, kCoriolisMatrix}) {
+    if (::dlsym(raw, name) == nullptr) {
+      why = std::string("symbol ") + name + " missing";
+      return nullptr;
+    }
+  }
+  const auto version = reinterpret_cast<IntFn>(::dlsym(raw, kAbiVersionSymbol));
+  if (version() != kAbiVersion) {
+    why = "ABI version " + std::to_string(version()) + ", expected " + std::to_string(kAbiVersion);
+    return nullptr;
+  }
+  return handle;
+}
+
+// Runs argv[0] with argv, stdout and stderr to `log_fd`; returns the wait status, or -1 with
+// errno set if it could not be started.
+int run_compiler(const std::vector<std::string>& args, int log_fd) {
+  std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    // Child: only async-signal-safe calls.
+    ::dup2(log_fd, STDOUT_FILENO);
+    ::dup2(log_fd, STDERR_FILENO);
+    const int devnull = ::open("/dev/null", O_RDONLY);
+    if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+    ::execv(argv[0], argv.data());
+    static const char kMessage[] = "fopid jit: execv of the compiler failed\n";
+    [[maybe_unused]] const ssize_t ignored = ::write(log_fd, kMessage, sizeof kMessage - 1);
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return status;
+}
+
+// Compiler identity for the key: canonical path, size and modification time.
+std::string compiler_identity(const std::string& compiler) {
+  struct stat st {};
+  if (::stat(compiler.c_str(), &st) != 0 || !S_ISREG(st.st_mode) ||
+      ::access(compiler.c_str(), X_OK) != 0) {
+    throw Error(Error::Kind::no_compiler, "C++ compiler '" + compiler +
+                                              "' not found or not executable (" +
+                                              std::strerror(errno == 0 ? ENOENT : errno) + ")");
+  }
+  std::error_code ec;
+  const std::filesystem::path canonical = std::filesystem::canonical(compiler, ec);
+  std::ostringstream id;
+  id << (ec ? compiler : canonical.string()) << " " << st.st_size << " " << st.st_mtime;
+  return id.str();
+}
+
+}  // namespace
+
+void* Library::symbol(const char* name) const {
+  return handle ? ::dlsym(handle.get(), name) : nullptr;
+}
+
+std::filesystem::path default_cache_dir() {
+  if (std::string d = env("FOPID_CACHE_DIR"); !d.empty()) return d;
+  if (std::string d = env("XDG_CACHE_HOME"); !d.empty()) return std::filesystem::path(d) / "fopid";
+  if (std::string d = env("HOME"); !d.empty()) {
+    return std::filesystem::path(d) / ".cache" / "fopid";
+  }
+  return {};
+}
+
+std::string recorded_compiler() {
+  return RDYN_JIT_RECORDED_COMPILER;
+}
+
+std::vector<std::string> compiler_flags() {
+  return {"-std=c++20", "-O2", "-fPIC", "-shared", "-fvisibility=hidden"};
+}
+
+std::string translation_unit(const std::string& header_text) {
+  std::string tu = header_text;
+  tu += R"(
+// C ABI of the fopid JIT (rdyn/jit.hpp), over the functions above for double.
+#define FOPID_JIT_EXPORT extern "C" __attribute__((visibility("default")))
+namespace m = ::fopid_jit_model;
+FOPID_JIT_EXPORT int fopid_jit_abi_version() { return 1; }
+FOPID_JIT_EXPORT int fopid_jit_dof() { return m::kDof; }
+FOPID_JIT_EXPORT const char* const* fopid_jit_joint_names() { return m::kJointNames; }
+FOPID_JIT_EXPORT const double* fopid_jit_position_lower() { return m::kPositionLower; }
+FOPID_JIT_EXPORT const double* fopid_jit_position_upper() { return m::kPositionUpper; }
+FOPID_JIT_EXPORT const double* fopid_jit_velocity_limit() { return m::kVelocityLimit; }
+FOPID_JIT_EXPORT const double* fopid_jit_effort_limit() { return m::kEffortLimit; }
+FOPID_JIT_EXPORT const double* fopid_jit_damping() { return m::kDamping; }
+FOPID_JIT_EXPORT const double* fopid_jit_coulomb() { return m::kCoulomb; }
+FOPID_JIT_EXPORT void fopid_jit_mass_matrix_and_bias(const double* q, const double* qd, double* M,
+                                                     double* b) {
+  m::mass_matrix_and_bias(q, qd, M, b);
+}
+FOPID_JIT_EXPORT void fopid_jit_inverse_dynamics(const double* q, const double* qd,
+                                                 const double* qdd, double* tau) {
+  m::inverse_dynamics(q, qd, qdd, tau);
+}
+FOPID_JIT_EXPORT void fopid_jit_gravity(const double* q, double* g) { m::gravity(q, g); }
+FOPID_JIT_EXPORT void fopid_jit_coriolis_matrix(const double* q, const double* qd, double* C) {
+  m::coriolis_matrix(q, qd, C);
+}
+)";
+  static_assert(kAbiVersion == 1, "update fopid_jit_abi_version in translation_unit()");
+  return tu;
+}
+
+std::string generate_jit_header(const Chain& chain, const std::string& urdf_sha256) {
+  GeneratorOptions options;
+  options.name = kNamespace;
+  options.source_file_name = "(fopid jit)";
+  options.source_sha256 = urdf_sha256;
+  return generate_header(chain, options).text;
+}
+
+Library load(const Chain& chain, const std::string& urdf_sha256, const Options& options) {
+  const std::string header = generate_jit_header(chain, urdf_sha256);
+  const std::string tu = translation_unit(header);
+
+  std::string compiler = options.compiler;
+  if (compiler.empty()) compiler = env("FOPID_JIT_COMPILER");
+  if (compiler.empty()) compiler = recorded_compiler();
+  const std::vector<std::string> flags = compiler_flags();
+  std::ostringstream key_text;
+  key_text << "fopid-jit abi " << kAbiVersion << "\ngenerator " << kGeneratorVersion
+           << "\ncompiler " << compiler_identity(compiler) << "\nflags";
+  for (const std::string& f : flags) key_text << " " << f;
+  key_text << "\n" << tu;
+  const std::string key = sha256_hex(key_text.str());
+
+  std::filesystem::path dir = options.cache_dir.empty() ? default_cache_dir() : options.cache_dir;
+  if (dir.empty()) {
+    throw Error(Error::Kind::no_cache,
+                "no JIT cache folder (set FOPID_CACHE_DIR, XDG_CACHE_HOME or HOME)");
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    throw Error(Error::Kind::no_cache,
+                dir.string() + ": cannot create the JIT cache folder: " + ec.message());
+  }
+  const std::filesystem::path so = dir / (key + ".so");
+  const std::filesystem::path marker = dir / (key + ".sha256");
+  const std::filesystem::path log = dir / (key + ".log");
+
+  Library lib;
+  lib.path = so;
+  lib.header_sha256 = sha256_hex(header);
+
+  // Cache hit: both files, checksum agrees, loads.
+  if (std::filesystem::exists(so, ec) && std::filesystem::exists(marker, ec)) {
+    std::string why;
+    try {
+      if (sha256_hex(read_file(so)) == trim(read_file(marker))) {
+        lib.handle = open_library(so.string(), why);
+      } else {
+        why = "checksum mismatch";
+      }
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+    if (lib.handle) {
+      lib.cached = true;
+      return lib;
+    }
+    if (options.notes != nullptr) {
+      *options.notes << "note: JIT cache entry " << so.string() << " is unusable (" << why
+                     << "); rebuilding it\n";
+    }
+  }
+
+  // Miss: compile to temporaries in the cache folder, load, rename into place.
+  Temporary src = make_temporary(dir, ".cpp");
+  Temporary out;
+  Temporary log_tmp;
+  auto cleanup = [&] {
+    for (Temporary* t : {&src, &out, &log_tmp}) {
+      if (t->fd >= 0) ::close(t->fd);
+      t->fd = -1;
+      if (!t->path.empty()) ::unlink(t->path.c_str());
+      t->path.clear();
+    }
+  };
+  try {
+    write_all(src.fd, tu, src.path);
+    ::close(src.fd);
+    src.fd = -1;
+    out = make_temporary(dir, ".so");
+    ::close(out.fd);
+    out.fd = -1;
+    log_tmp = make_temporary(dir, ".log");
+
+    if (options.notes != nullptr) {
+      *options.notes << "note: compiling the generated dynamics (" << chain.dof()
+                     << " DoF) into the JIT cache " << dir.string()
+                     << " (once per model and compiler)\n";
+      options.notes->flush();
+    }
+    std::vector<std::string> args{compiler};
+    args.insert(args.end(), flags.begin(), flags.end());
+    args.insert(args.end(), {"-o", out.path, src.path});
+    const int status = run_compiler(args, log_tmp.fd);
+    if (status < 0) {
+      throw Error(Error::Kind::no_compiler,
+                  "cannot run the C++ compiler '" + compiler + "': " + std::strerror(errno));
+    }
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      ::close(log_tmp.fd);
+      log_tmp.fd = -1;
+      const bool exec_failed = WIFEXITED(status) && WEXITSTATUS(status) == 127;
+      if (std::rename(log_tmp.path.c_str(), log.c_str()) == 0) log_tmp.path.clear();
+      cleanup();
+      if (exec_failed) {
+        throw Error(Error::Kind::no_compiler,
+                    "the C++ compiler '" + compiler + "' could not be run; see " + log.string(),
+                    log);
+      }
+      throw Error(Error::Kind::compile_failed,
+                  "the C++ compiler '" + compiler +
+                      "' failed on the generated dynamics; its "
+                      "output is in " +
+                      log.string(),
+                  log);
+    }
+    std::string why;
+    lib.handle = open_library(out.path, why);
+    if (!lib.handle) {
+      throw Error(Error::Kind::load_failed, "the JIT-compiled dynamics do not load: " + why);
+    }
+    const std::string so_sha = sha256_hex(read_file(out.path));
+    if (std::rename(out.path.c_str(), so.c_str()) != 0) {
+      throw Error(Error::Kind::no_cache,
+                  so.string() + ": rename into the JIT cache failed: " + std::strerror(errno));
+    }
+    out.path.clear();
+    write_file_atomically(marker, so_sha + "\n");
+  } catch (const Error&) {
+    cleanup();
+    throw;
+  } catch (const std::exception& e) {
+    cleanup();
+    throw Error(Error::Kind::no_cache, e.what());
+  }
+  cleanup();
+  return lib;
+}
+
+}  // namespace rdyn::jit

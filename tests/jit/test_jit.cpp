@@ -1,0 +1,275 @@
+// The JIT: a URDF that is not compiled in is generated, compiled into a cache and loaded.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "fopid/dynamics.hpp"
+#include "fopid/models.hpp"
+#include "rdyn/io.hpp"
+#include "rdyn/jit.hpp"
+#include "rdyn/urdf_chain.hpp"
+
+namespace fs = std::filesystem;
+using namespace fopid;
+
+namespace {
+
+const fs::path kArm7 = fs::path(FOPID_MODELS_DIR) / "arm_7dof.urdf";
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::path(testing::TempDir()) / ("fopid_jit_" + name);
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+double relative_error(const JointMatrix& a, const JointMatrix& b) {
+  return (a - b).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff());
+}
+
+// Worst relative difference over M, b, τ, G and C at random states.
+double worst_difference(const RobotDynamics& x, const RobotDynamics& y) {
+  const int n = x.dof();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  double worst = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    JointVector q(n), qd(n), qdd(n);
+    for (int i = 0; i < n; ++i) {
+      q(i) = u(rng);
+      qd(i) = u(rng);
+      qdd(i) = u(rng);
+    }
+    JointMatrix Mx, My, Cx, Cy;
+    JointVector bx, by, tx, ty, gx, gy;
+    x.mass_and_bias(q, qd, Mx, bx);
+    y.mass_and_bias(q, qd, My, by);
+    x.inverse_dynamics(q, qd, qdd, tx);
+    y.inverse_dynamics(q, qd, qdd, ty);
+    x.gravity(q, gx);
+    y.gravity(q, gy);
+    x.coriolis_matrix(q, qd, Cx);
+    y.coriolis_matrix(q, qd, Cy);
+    worst = std::max({worst, relative_error(Mx, My), relative_error(bx, by), relative_error(tx, ty),
+                      relative_error(gx, gy), relative_error(Cx, Cy)});
+  }
+  return worst;
+}
+
+// The one entry (.so) of a cache folder.
+fs::path only_library(const fs::path& cache) {
+  fs::path found;
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(cache)) {
+    if (e.path().extension() == ".so") {
+      found = e.path();
+      ++count;
+    }
+  }
+  EXPECT_EQ(count, 1) << cache;
+  return found;
+}
+
+}  // namespace
+
+TEST(Jit, NotCompiledInModelIsJitCompiledAndAgreesWithTemplated) {
+  const fs::path cache = scratch("agree");
+  std::ostringstream notes;
+  const DynamicsPtr jit = make_dynamics(kArm7, {.notes = &notes, .cache_dir = cache});
+  EXPECT_EQ(jit->info().code_source, "jit");
+  EXPECT_EQ(jit->info().implementation, "generated");
+  EXPECT_EQ(jit->info().header_sha256.size(), 64u);
+  EXPECT_NE(notes.str().find("compiling"), std::string::npos) << notes.str();
+  const DynamicsPtr tpl = make_templated_dynamics(rdyn::load_chain(kArm7));
+  EXPECT_EQ(tpl->info().code_source, "templated");
+  ASSERT_EQ(jit->dof(), tpl->dof());
+  EXPECT_EQ(jit->info().joint_names, tpl->info().joint_names);
+  EXPECT_EQ(jit->info().effort_limit, tpl->info().effort_limit);
+  EXPECT_EQ(jit->info().damping, tpl->info().damping);
+  EXPECT_EQ(jit->info().position_upper, tpl->info().position_upper);
+  EXPECT_LT(worst_difference(*jit, *tpl), 1e-12);
+  // The header is the one generate_jit_header gives.
+  const std::string urdf_sha = rdyn::sha256_hex(rdyn::read_file(kArm7));
+  EXPECT_EQ(jit->info().header_sha256,
+            rdyn::sha256_hex(rdyn::jit::generate_jit_header(rdyn::load_chain(kArm7), urdf_sha)));
+}
+
+TEST(Jit, CompiledInModelsRecordTheirHeader) {
+  const fs::path fanuc = fs::path(FOPID_MODELS_DIR) / "fanuc_m710ic70.urdf";
+  const DynamicsPtr d = make_dynamics(fanuc);
+  EXPECT_EQ(d->info().code_source, "compiled-in");
+  // The checked-in header is what add_robot_dynamics generates for the compiled-in model.
+  const fs::path header =
+      fs::path(FOPID_SOURCE_DIR) / "generated" / "fanuc_m710ic70" / "fanuc_m710ic70.hpp";
+  EXPECT_EQ(d->info().header_sha256, rdyn::sha256_hex(rdyn::read_file(header)));
+}
+
+TEST(Jit, SecondLoadIsACacheHit) {
+  const fs::path cache = scratch("hit");
+  std::ostringstream first;
+  make_dynamics(kArm7, {.notes = &first, .cache_dir = cache});
+  ASSERT_NE(first.str().find("compiling"), std::string::npos);
+  const fs::path so = only_library(cache);
+  const auto mtime = fs::last_write_time(so);
+  std::ostringstream second;
+  const DynamicsPtr d = make_dynamics(kArm7, {.notes = &second, .cache_dir = cache});
+  EXPECT_EQ(d->info().code_source, "jit");
+  EXPECT_EQ(second.str(), "");  // no compile, no note
+  EXPECT_EQ(fs::last_write_time(so), mtime);
+  const rdyn::Chain chain = rdyn::load_chain(kArm7);
+  const rdyn::jit::Library lib =
+      rdyn::jit::load(chain, rdyn::sha256_hex(rdyn::read_file(kArm7)), {.cache_dir = cache});
+  EXPECT_TRUE(lib.cached);
+  EXPECT_EQ(lib.path, so);
+  // Entries are named by the key only.
+  for (const auto& e : fs::directory_iterator(cache)) {
+    EXPECT_TRUE(
+        std::regex_match(e.path().filename().string(), std::regex("[0-9a-f]{64}\\.(so|sha256)")))
+        << e.path();
+  }
+}
+
+TEST(Jit, CorruptOrIncompleteEntryIsRebuilt) {
+  const fs::path cache = scratch("corrupt");
+  const DynamicsPtr tpl = make_templated_dynamics(rdyn::load_chain(kArm7));
+  { make_dynamics(kArm7, {.cache_dir = cache}); }  // built, then unloaded
+  const fs::path so = only_library(cache);
+  fs::resize_file(so, fs::file_size(so) / 2);
+  std::ostringstream notes;
+  DynamicsPtr d = make_dynamics(kArm7, {.notes = &notes, .cache_dir = cache});
+  EXPECT_EQ(d->info().code_source, "jit");
+  EXPECT_NE(notes.str().find("rebuilding"), std::string::npos) << notes.str();
+  EXPECT_NE(notes.str().find("compiling"), std::string::npos) << notes.str();
+  EXPECT_LT(worst_difference(*d, *tpl), 1e-12);
+  d.reset();
+  // Marker missing: rebuilt too.
+  fs::path marker = so;
+  marker.replace_extension(".sha256");
+  ASSERT_TRUE(fs::remove(marker));
+  std::ostringstream again;
+  d = make_dynamics(kArm7, {.notes = &again, .cache_dir = cache});
+  EXPECT_EQ(d->info().code_source, "jit");
+  EXPECT_NE(again.str().find("compiling"), std::string::npos) << again.str();
+  EXPECT_TRUE(fs::exists(marker));
+}
+
+TEST(Jit, UnwritableCacheFallsBackToTemplatedWithAWarning) {
+  const fs::path dir = scratch("unwritable");
+  rdyn::write_file_atomically(dir / "a_file", "x");  // the cache would have to be below a file
+  std::ostringstream notes;
+  const DynamicsPtr d = make_dynamics(kArm7, {.notes = &notes, .cache_dir = dir / "a_file" / "c"});
+  EXPECT_EQ(d->info().code_source, "templated");
+  EXPECT_NE(notes.str().find("warning"), std::string::npos) << notes.str();
+  EXPECT_NE(notes.str().find("a_file"), std::string::npos) << notes.str();
+  EXPECT_THROW(make_dynamics(kArm7, {.jit = JitMode::force, .cache_dir = dir / "a_file" / "c"}),
+               JitFailure);
+}
+
+TEST(Jit, NoCompilerFallsBackToTemplatedWithAWarning) {
+  const fs::path cache = scratch("nocompiler");
+  std::ostringstream notes;
+  const DynamicsOptions options{
+      .notes = &notes, .cache_dir = cache, .compiler = "/nonexistent/fopid-test/c++"};
+  const DynamicsPtr d = make_dynamics(kArm7, options);
+  EXPECT_EQ(d->info().code_source, "templated");
+  EXPECT_NE(notes.str().find("warning"), std::string::npos) << notes.str();
+  EXPECT_NE(notes.str().find("/nonexistent/fopid-test/c++"), std::string::npos) << notes.str();
+  DynamicsOptions forced = options;
+  forced.jit = JitMode::force;
+  EXPECT_THROW(make_dynamics(kArm7, forced), JitFailure);
+  // Through the environment too.
+  ASSERT_EQ(::setenv("FOPID_JIT_COMPILER", "/nonexistent/fopid-test/c++", 1), 0);
+  std::ostringstream env_notes;
+  const DynamicsPtr e = make_dynamics(kArm7, {.notes = &env_notes, .cache_dir = cache});
+  ::unsetenv("FOPID_JIT_COMPILER");
+  EXPECT_EQ(e->info().code_source, "templated");
+  EXPECT_NE(env_notes.str().find("warning"), std::string::npos);
+}
+
+TEST(Jit, CompilerFailureNamesItsLogAndFallsBack) {
+  const fs::path cache = scratch("compilefail");
+  std::ostringstream notes;
+  const DynamicsOptions options{.notes = &notes, .cache_dir = cache, .compiler = "/bin/false"};
+  const DynamicsPtr d = make_dynamics(kArm7, options);
+  EXPECT_EQ(d->info().code_source, "templated");
+  const std::string text = notes.str();
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(text, m, std::regex("(/[^ ]*[0-9a-f]{64}\\.log)"))) << text;
+  EXPECT_TRUE(fs::exists(m[1].str())) << m[1].str();
+  DynamicsOptions forced = options;
+  forced.jit = JitMode::force;
+  try {
+    make_dynamics(kArm7, forced);
+    ADD_FAILURE() << "no JitFailure";
+  } catch (const JitFailure& e) {
+    EXPECT_NE(std::string(e.what()).find(".log"), std::string::npos) << e.what();
+  }
+  // Nothing but the log is left (no temporaries, no entry).
+  for (const auto& e : fs::directory_iterator(cache)) {
+    EXPECT_EQ(e.path().extension(), ".log") << e.path();
+  }
+}
+
+TEST(Jit, HostileFileNameStaysOutOfTheCachePaths) {
+  const fs::path root = scratch("hostile");
+  const fs::path cache = root / "cache";
+  // Quotes, ';', spaces, '$(...)', '..' and a path of more than 300 characters.
+  const fs::path dir = root / "it's \"a\"; $(touch PWNED) dir";
+  fs::create_directories(dir);
+  std::string stem = "../x'; rm -rf ~; \"y\" ";
+  for (std::replace(stem.begin(), stem.end(), '/', '_'); stem.size() < 230;) stem += "z ";
+  const fs::path urdf = dir / ".." / dir.filename() / (stem + ".urdf");
+  ASSERT_GT(urdf.string().size(), 300u);
+  fs::copy_file(kArm7, urdf);
+  std::ostringstream notes;
+  const DynamicsPtr d = make_dynamics(urdf, {.notes = &notes, .cache_dir = cache});
+  EXPECT_EQ(d->info().code_source, "jit") << notes.str();
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (fs::equivalent(e.path().parent_path(), cache)) {
+      EXPECT_TRUE(
+          std::regex_match(e.path().filename().string(), std::regex("[0-9a-f]{64}\\.(so|sha256)")))
+          << e.path();
+    } else {
+      EXPECT_TRUE(e.path() == cache || fs::equivalent(e.path(), dir) ||
+                  fs::equivalent(e.path(), urdf))
+          << "unexpected " << e.path();
+    }
+  }
+  EXPECT_FALSE(fs::exists("PWNED"));
+}
+
+// Two `fopid simulate` on a fresh cache at the same moment: both compile or one reuses, both
+// succeed with the same results.
+TEST(Jit, TwoProcessesShareAFreshCache) {
+  const fs::path fopid = fs::path(FOPID_BIN_DIR) / "fopid";
+  if (!fs::exists(fopid)) GTEST_SKIP() << "no fopid executable (FOPID_BUILD_TUNER=OFF)";
+  const fs::path dir = scratch("two_processes");
+  fs::copy_file(fs::path(FOPID_MODELS_DIR) / "planar_2r.urdf", dir / "my_2r.urdf");
+  std::string yaml = rdyn::read_file(fs::path(FOPID_SOURCE_DIR) / "scenarios" / "tune_quick.yaml");
+  yaml = std::regex_replace(yaml, std::regex("model: planar_2r.urdf"), "model: my_2r.urdf");
+  rdyn::write_file_atomically(dir / "s.yaml", yaml);
+  ASSERT_EQ(::setenv("FOPID_CACHE_DIR", (dir / "cache").c_str(), 1), 0);
+  const std::string run = "'" + fopid.string() + "' simulate s.yaml --out ";
+  const std::string cmd = "cd '" + dir.string() + "' && (" + run +
+                          "o1 >log1 2>&1; echo $? >rc1) & (cd '" + dir.string() + "' && " + run +
+                          "o2 >log2 2>&1; echo $? >rc2) & wait";
+  const int status = std::system(cmd.c_str());
+  ::unsetenv("FOPID_CACHE_DIR");
+  ASSERT_EQ(status, 0);
+  EXPECT_EQ(rdyn::read_file(dir / "rc1"), "0\n") << rdyn::read_file(dir / "log1");
+  EXPECT_EQ(rdyn::read_file(dir / "rc2"), "0\n") << rdyn::read_file(dir / "log2");
+  const std::string s1 = rdyn::read_file(dir / "o1" / "summary.json");
+  EXPECT_EQ(s1, rdyn::read_file(dir / "o2" / "summary.json"));
+  EXPECT_EQ(rdyn::read_file(dir / "o1" / "trajectory.csv"),
+            rdyn::read_file(dir / "o2" / "trajectory.csv"));
+  EXPECT_NE(s1.find("\"source\": \"jit\""), std::string::npos) << s1;
+  only_library(dir / "cache");
+}
