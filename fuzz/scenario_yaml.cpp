@@ -31,8 +31,10 @@ int scenario_yaml(const std::uint8_t* data, std::size_t size) {
   static const std::filesystem::path base =
       std::filesystem::path(FOPID_FUZZ_SOURCE_DIR) / "scenarios";
   Scenario sc;
+  LoadOptions options;
+  options.dynamics.jit = JitMode::off;  // no compiler runs per input (and no cache writes)
   try {
-    sc = parse_scenario(yaml, "fuzz.yaml", base);
+    sc = parse_scenario(yaml, "fuzz.yaml", base, options);
   } catch (const ScenarioError& e) {
     if (std::string(e.what()).empty()) fail("ScenarioError without a message");
     return 0;  // a clear refusal

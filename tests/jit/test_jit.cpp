@@ -256,13 +256,19 @@ TEST(Jit, TwoProcessesShareAFreshCache) {
   std::string yaml = rdyn::read_file(fs::path(FOPID_SOURCE_DIR) / "scenarios" / "tune_quick.yaml");
   yaml = std::regex_replace(yaml, std::regex("model: planar_2r.urdf"), "model: my_2r.urdf");
   rdyn::write_file_atomically(dir / "s.yaml", yaml);
+  const char* previous = std::getenv("FOPID_CACHE_DIR");
+  const std::string saved = previous != nullptr ? previous : "";
   ASSERT_EQ(::setenv("FOPID_CACHE_DIR", (dir / "cache").c_str(), 1), 0);
   const std::string run = "'" + fopid.string() + "' simulate s.yaml --out ";
   const std::string cmd = "cd '" + dir.string() + "' && (" + run +
                           "o1 >log1 2>&1; echo $? >rc1) & (cd '" + dir.string() + "' && " + run +
                           "o2 >log2 2>&1; echo $? >rc2) & wait";
   const int status = std::system(cmd.c_str());
-  ::unsetenv("FOPID_CACHE_DIR");
+  if (previous != nullptr) {
+    ::setenv("FOPID_CACHE_DIR", saved.c_str(), 1);
+  } else {
+    ::unsetenv("FOPID_CACHE_DIR");
+  }
   ASSERT_EQ(status, 0);
   EXPECT_EQ(rdyn::read_file(dir / "rc1"), "0\n") << rdyn::read_file(dir / "log1");
   EXPECT_EQ(rdyn::read_file(dir / "rc2"), "0\n") << rdyn::read_file(dir / "log2");
