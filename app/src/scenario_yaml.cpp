@@ -358,6 +358,8 @@ Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
   sc.model_path = resolve_model(r, root["model"], base_dir, options);
   try {
     sc.model = make_dynamics(sc.model_path, options.dynamics);
+  } catch (const JitFailure&) {
+    throw;  // not bad input: the JIT was forced and cannot run here (exit 1)
   } catch (const std::exception& e) {
     r.fail(root["model"], "model", e.what());
   }

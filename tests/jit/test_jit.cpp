@@ -13,6 +13,7 @@
 
 #include "fopid/dynamics.hpp"
 #include "fopid/models.hpp"
+#include "fopid/scenario_yaml.hpp"
 #include "rdyn/io.hpp"
 #include "rdyn/jit.hpp"
 #include "rdyn/urdf_chain.hpp"
@@ -278,4 +279,19 @@ TEST(Jit, TwoProcessesShareAFreshCache) {
             rdyn::read_file(dir / "o2" / "trajectory.csv"));
   EXPECT_NE(s1.find("\"source\": \"jit\""), std::string::npos) << s1;
   only_library(dir / "cache");
+}
+
+// A forced JIT that cannot run is a runtime failure (JitFailure, exit 1), not a scenario error.
+TEST(Jit, ForcedFailureInAScenarioIsNotABadInput) {
+  const fs::path dir = scratch("forced_scenario");
+  fs::copy_file(fs::path(FOPID_MODELS_DIR) / "planar_2r.urdf", dir / "my_2r.urdf");
+  std::string yaml = rdyn::read_file(fs::path(FOPID_SOURCE_DIR) / "scenarios" / "tune_quick.yaml");
+  yaml = std::regex_replace(yaml, std::regex("model: planar_2r.urdf"), "model: my_2r.urdf");
+  LoadOptions options;
+  options.dynamics.jit = JitMode::force;
+  options.dynamics.cache_dir = dir / "cache";
+  options.dynamics.compiler = "/nonexistent/fopid-test/c++";
+  EXPECT_THROW(parse_scenario(yaml, "s.yaml", dir, options), JitFailure);
+  options.dynamics.jit = JitMode::automatic;
+  EXPECT_EQ(parse_scenario(yaml, "s.yaml", dir, options).model->info().code_source, "templated");
 }
