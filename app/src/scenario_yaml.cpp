@@ -406,6 +406,8 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
   if (root["model_options"]) dynamics.chain = read_model_options(r, root["model_options"]);
   try {
     sc.model = make_dynamics(sc.model_path, dynamics);
+  } catch (const JitFailure&) {
+    throw;  // not bad input: the JIT was forced and cannot run here (exit 1)
   } catch (const std::exception& e) {
     // The message names the element (a joint a lock names, a link); model_options' locks are
     // urdf2dyn's --lock, and the message says so.
@@ -534,6 +536,8 @@ Scenario parse_scenario(const std::string& yaml, const std::string& source_name,
     return parse_unchecked(yaml, source_name, base_dir, options);
   } catch (const ScenarioError&) {
     throw;
+  } catch (const JitFailure&) {
+    throw;  // the JIT was forced and cannot run here: no property of the input (exit 1)
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const YAML::Exception& e) {

@@ -23,6 +23,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -173,24 +174,11 @@ class Model {
     if (!std::filesystem::is_regular_file(urdf)) rdyn::load_chain(urdf);
     fopid::DynamicsOptions options;
     options.allow_generated = !templated;
-    if (chain_options.is_default()) {
-      dynamics_ = fopid::make_dynamics(urdf, options);
-      return;
-    }
-    const rdyn::Chain chain = rdyn::load_chain(urdf, chain_options);
-    // The compiled-in code is of the URDF's default chain (add_robot_dynamics without
-    // ROOT/TIP/LOCK); a root/tip that selects that same chain can still use it, a lock cannot.
-    bool default_chain = false;
-    if (!templated && chain_options.locks.empty() && !allow_nonphysical_inertia) {
-      try {
-        const rdyn::Chain whole = rdyn::load_chain(urdf);
-        default_chain = whole.root_link == chain.root_link && whole.tip_link == chain.tip_link;
-      } catch (const rdyn::ModelError&) {
-        default_chain = false;  // e.g. several candidate tips: no default chain exists
-      }
-    }
-    dynamics_ =
-        default_chain ? fopid::make_dynamics(urdf, options) : fopid::make_templated_dynamics(chain);
+    options.notes = &std::cerr;  // the JIT's "compiling" line, or its fallback warning
+    // A chain other than the URDF's default one (root, tip, locks) is not the compiled-in
+    // code's: make_dynamics then JIT-compiles it (or runs the templated algorithms).
+    options.chain = chain_options;
+    dynamics_ = fopid::make_dynamics(urdf, options);
   }
 
   int dof() const { return dynamics_->dof(); }
@@ -726,7 +714,10 @@ PYBIND11_MODULE(_fopid, m) {
           "joint names, root to tip")
       .def_property_readonly(
           "implementation", [](const Model& self) { return self.info().implementation; },
-          "'generated' (compiled-in closed form) or 'templated'")
+          "'generated' (closed form, compiled in or JIT-compiled) or 'templated'")
+      .def_property_readonly(
+          "code_source", [](const Model& self) { return self.info().code_source; },
+          "'compiled-in', 'jit' (generated and compiled at run time, cached) or 'templated'")
       .def_property_readonly(
           "source", [](const Model& self) { return self.info().source; }, "the URDF path")
       .def_property_readonly(

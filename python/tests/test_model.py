@@ -54,8 +54,10 @@ def compiled_in(urdf):
 @pytest.mark.parametrize("templated", [False, True])
 def test_properties(urdf, templated):
     robot = fopid.Model(str(urdf), templated=templated)
-    generated = compiled_in(urdf) and not templated
-    assert robot.implementation == ("generated" if generated else "templated")
+    # A model not compiled in is JIT-compiled (into the test's FOPID_CACHE_DIR).
+    assert robot.implementation == ("templated" if templated else "generated")
+    expected = "templated" if templated else ("compiled-in" if compiled_in(urdf) else "jit")
+    assert robot.code_source == expected
     check_properties(robot)
 
 
@@ -79,12 +81,12 @@ def test_generated_matches_templated(urdf):
         close(gen.inverse_dynamics(q, qd, qdd), tem.inverse_dynamics(q, qd, qdd))
 
 
-def test_unregistered_file_uses_templated(tmp_path):
+def test_unregistered_file_is_jit_compiled(tmp_path):
     # Same bytes, another stem: not one of the compiled-in models.
     copy = tmp_path / "my_arm.urdf"
     shutil.copy(ARM7, copy)
     robot = fopid.Model(copy)
-    assert robot.implementation == "templated"
+    assert robot.implementation == "generated" and robot.code_source == "jit"
     reference = fopid.Model(ARM7)
     for q, qd, qdd in states(robot.dof):
         close(robot.inverse_dynamics(q, qd, qdd), reference.inverse_dynamics(q, qd, qdd))
@@ -105,13 +107,17 @@ def test_fanuc_basics():
 
 def test_sub_chains():
     full = fopid.Model(FANUC)
-    # root/tip spelling out the default chain keeps the compiled-in code.
+    # Any chain other than the URDF's default one (root/tip given, locks) is not the compiled-in
+    # code's: it is JIT-compiled.
     same = fopid.Model(FANUC, root="base_link", tip="tool0")
-    assert same.implementation == "generated"
+    assert same.implementation == "generated" and same.code_source == "jit"
+    for q, qd, _ in states(6):
+        close(full.mass_matrix(q), same.mass_matrix(q))
+        close(full.bias(q, qd), same.bias(q, qd))
     # The wrist alone: its mass matrix is the full arm's lower-right block, whatever q1..q3
     # (that block depends only on bodies 4..6 and their joints, not on the wrist's base pose).
     wrist = fopid.Model(FANUC, root="link_3", tip="tool0")
-    assert wrist.implementation == "templated"
+    assert wrist.code_source == "jit"
     assert wrist.joint_names == ["joint_4", "joint_5", "joint_6"]
     for q, _, _ in states(6):
         close(full.mass_matrix(q)[3:, 3:], wrist.mass_matrix(q[3:]))
@@ -135,7 +141,7 @@ def test_lock():
     # reduced arm is M of the full arm with q5 = 0.4, without joint 5's row and column (the
     # rigid-body M of the remaining joints does not depend on whether joint 5 could move).
     locked = fopid.Model(FANUC, lock={"joint_5": 0.4})
-    assert locked.implementation == "templated"
+    assert locked.code_source == "jit"
     assert locked.joint_names == ["joint_1", "joint_2", "joint_3", "joint_4", "joint_6"]
     keep = [0, 1, 2, 3, 5]
     for q, qd, _ in states(6):

@@ -88,7 +88,7 @@ INSTANTIATE_TEST_SUITE_P(Corpus, BadScenario, testing::ValuesIn(corpus()),
                          });
 
 // model_options selects the chain like urdf2dyn's options; the compiled-in code is of the
-// default chain, so any other options get the templated algorithms.
+// default chain, so any other options get JIT-compiled code of their own chain.
 TEST(Scenarios, ModelOptionsSelectTheChain) {
   const auto load = [](const std::string& options, int dof) {
     std::string q = dof == 1 ? "[0.0]" : "[0.0, 0.0]";
@@ -100,9 +100,9 @@ TEST(Scenarios, ModelOptionsSelectTheChain) {
   EXPECT_EQ(load("model_options: {}\n", 2).model->info().implementation, "generated");
   const Scenario locked = load("model_options: {lock: {joint_2: 0.5}}\n", 1);
   EXPECT_EQ(locked.dof(), 1);
-  EXPECT_EQ(locked.model->info().implementation, "templated");
+  EXPECT_EQ(locked.model->info().code_source, "jit");  // not the compiled-in code's chain
   const Scenario tip = load("model_options: {tip: tool0, allow_nonphysical_inertia: true}\n", 2);
-  EXPECT_EQ(tip.model->info().implementation, "templated");
+  EXPECT_EQ(tip.model->info().code_source, "jit");
   // The locked joint's mass is lumped: M of the 1-DoF model depends on the lock value.
   JointMatrix m_half, m_zero;
   JointVector b;
