@@ -43,6 +43,10 @@ using urdf::LinkConstSharedPtr;
 // tinyxml parses nested elements recursively; a URDF is about five levels deep, so this is
 // generous while keeping any parser far from the end of a (even small, thread) stack.
 constexpr int kMaxXmlDepth = 256;
+
+// NUL bytes after the text handed to tinyxml (see check_xml): more than the 4 bytes of the
+// longest UTF-8 sequence.
+constexpr std::size_t kTinyxmlPadding = 16;
 // Axes shorter than this are treated as zero rather than normalised: their direction is noise.
 constexpr double kZeroAxisNorm = 1e-9;
 // An axis whose norm differs from 1 by more than this is normalised with a note.
@@ -405,8 +409,15 @@ std::string check_xml(const std::string& xml, const std::string& source) {
         "elements nested more than " + std::to_string(kMaxXmlDepth) + " levels deep, not a URDF");
   }
 
+  // tinyxml 2.6 steps over a UTF-8 lead byte by the length of its sequence without looking for
+  // the terminator, so a lead byte among the last bytes of the text made it read past the end
+  // of the buffer (a heap over-read the fuzzer found, tests/data/fuzz_regression/urdf_codegen).
+  // NUL padding longer than any UTF-8 sequence keeps every such step inside the buffer, where it
+  // stops at a NUL.
+  std::string padded = xml;
+  padded.append(kTinyxmlPadding, '\0');
   TiXmlDocument doc;
-  doc.Parse(xml.c_str());
+  doc.Parse(padded.c_str());
   if (doc.Error()) {
     refuse(source, "xml",
            std::string("not well-formed XML: ") + doc.ErrorDesc() + " (line " +
