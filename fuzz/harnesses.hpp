@@ -22,6 +22,11 @@ namespace fopid::fuzz {
 // URDF text -> rdyn::parse_chain -> rdyn::generate_header (twice); checks the header text.
 int urdf_codegen(const std::uint8_t* data, std::size_t size);
 
+// A line of chain options (lock NAME=VALUE; root NAME; tip NAME; allow), then URDF text ->
+// rdyn::parse_chain with those options -> rdyn::generate_header; checks locks, root, tip, the
+// header text, and that `allow` never changes an accepted chain.
+int urdf_options(const std::uint8_t* data, std::size_t size);
+
 // Scenario YAML text -> fopid::parse_scenario; must succeed or throw ScenarioError.
 int scenario_yaml(const std::uint8_t* data, std::size_t size);
 

@@ -3,7 +3,8 @@
 # for the given time, seeded from the models, scenarios, test corpora, fuzz/seeds/ and every
 # earlier finding (tests/data/fuzz_regression/<harness>/).
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]       explore: default 60 s each; harnesses:
-#                                                urdf_codegen, scenario_yaml, simulate_gains
+#                                                urdf_codegen, urdf_options, scenario_yaml,
+#                                                simulate_gains
 #                                                (default all, one after another)
 #   scripts/fuzz.sh 1800                         the fuzzing campaign: 30 minutes per harness
 #                                                (docs/robustness.md, "Fuzzing campaigns")
@@ -33,7 +34,7 @@ if [ $ci = 1 ]; then default_seconds=${FUZZ_SECONDS:-120}; else default_seconds=
 seconds=${1:-$default_seconds}
 shift || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(urdf_codegen scenario_yaml simulate_gains)
+[ ${#harnesses[@]} -gt 0 ] || harnesses=(urdf_codegen urdf_options scenario_yaml simulate_gains)
 jobs=${FUZZ_JOBS:-$(nproc)}
 read -r -a extra_flags <<<"${FUZZ_FLAGS:-}"
 
@@ -48,6 +49,7 @@ cmake --build "$dir" -j "$(nproc)" --target "${harnesses[@]/#/fuzz_}"
 seed_dirs() {
   case "$1" in
     urdf_codegen) echo models tests/data/good_urdf tests/data/bad_urdf tests/data/adversarial_urdf ;;
+    urdf_options) echo fuzz/seeds/urdf_options ;;
     scenario_yaml) echo scenarios tests/data/bad_scenarios ;;
     simulate_gains) echo fuzz/seeds/simulate_gains ;;
   esac
@@ -96,6 +98,7 @@ for h in "${harnesses[@]}"; do
   done
   dict=()
   [ -f "fuzz/$h.dict" ] && dict=(-dict="fuzz/$h.dict")
+  [ "$h" = urdf_options ] && dict=(-dict=fuzz/urdf_codegen.dict)
   echo "== $h: $seconds s, ${mode[0]} ${extra_flags[*]} (corpus $corpus, seeds: ${seeds[*]:-none})"
   # -timeout: an input taking longer than 10 s is a finding (one input should take well under
   # one second); -rss_limit_mb: 2 GB per process.

@@ -3,7 +3,9 @@
 # once crashed, hung or broke an invariant) and of each harness's seed folders. See
 # docs/robustness.md and scripts/fuzz.sh.
 add_library(fopid_fuzz_replay STATIC
+  ${PROJECT_SOURCE_DIR}/fuzz/header_checks.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/urdf_codegen.cpp
+  ${PROJECT_SOURCE_DIR}/fuzz/urdf_options.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/scenario_yaml.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/simulate_gains.cpp)
 target_include_directories(fopid_fuzz_replay PUBLIC ${PROJECT_SOURCE_DIR}/fuzz)

@@ -3,6 +3,7 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "fopid/dynamics.hpp"
 #include "fopid/models.hpp"
@@ -294,4 +296,55 @@ TEST(Jit, ForcedFailureInAScenarioIsNotABadInput) {
   EXPECT_THROW(parse_scenario(yaml, "s.yaml", dir, options), JitFailure);
   options.dynamics.jit = JitMode::automatic;
   EXPECT_EQ(parse_scenario(yaml, "s.yaml", dir, options).model->info().code_source, "templated");
+}
+
+// A URDF whose names are code (string, function and namespace closers, `std::system`): the
+// names reach neither the compiler's command line nor the cache's file names, and the model
+// compiles and agrees with the templated algorithms. The compiler is a wrapper script that
+// records its arguments and runs the recorded compiler.
+TEST(Jit, HostileNamesReachTheCompilerOnlyInsideAFile) {
+  const fs::path root = scratch("hostile_names");
+  const fs::path cache = root / "cache";
+  const fs::path argument_log = root / "arguments.txt";
+  const fs::path wrapper = root / "c++";
+  {
+    std::ofstream script(wrapper);
+    script << "#!/bin/sh\nprintf '%s\\n' \"$@\" > '" << argument_log.string() << "'\nexec '"
+           << rdyn::jit::recorded_compiler() << "' \"$@\"\n";
+  }
+  fs::permissions(wrapper, fs::perms::owner_all);
+  const fs::path urdf =
+      fs::path(FOPID_SOURCE_DIR) / "tests/data/adversarial_urdf/code_closers.urdf";
+  const rdyn::Chain chain = rdyn::load_chain(urdf);
+  std::ostringstream notes;
+  const DynamicsPtr d =
+      make_dynamics(urdf, {.notes = &notes, .cache_dir = cache, .compiler = wrapper.string()});
+  ASSERT_EQ(d->info().code_source, "jit") << notes.str();
+  EXPECT_LT(worst_difference(*d, *make_templated_dynamics(chain)), 1e-12);
+
+  std::ifstream log(argument_log);
+  std::vector<std::string> arguments;
+  for (std::string line; std::getline(log, line);) arguments.push_back(line);
+  ASSERT_FALSE(arguments.empty()) << "the wrapper did not run";
+  const std::vector<std::string> flags = rdyn::jit::compiler_flags();
+  for (const std::string& a : arguments) {
+    const bool flag = std::find(flags.begin(), flags.end(), a) != flags.end();
+    std::error_code error;  // (a flag has no parent folder)
+    const bool cache_file =
+        fs::equivalent(fs::path(a).parent_path(), cache, error) &&
+        std::regex_match(fs::path(a).filename().string(),
+                         std::regex("\\.fopid-jit\\.tmp\\.[A-Za-z0-9]{6}\\.(cpp|so)"));
+    EXPECT_TRUE(flag || cache_file || a == "-o") << "unexpected compiler argument: " << a;
+  }
+  std::vector<std::string> names = {chain.root_link, chain.tip_link};
+  for (const rdyn::Joint& j : chain.joints) names.insert(names.end(), {j.name, j.child_link});
+  for (const std::string& name : names) {
+    if (name.size() < 3) continue;  // ")" or ";" also occur in flags by chance
+    for (const std::string& a : arguments) EXPECT_EQ(a.find(name), std::string::npos) << a;
+  }
+  for (const auto& e : fs::directory_iterator(cache)) {
+    EXPECT_TRUE(
+        std::regex_match(e.path().filename().string(), std::regex("[0-9a-f]{64}\\.(so|sha256)")))
+        << e.path();
+  }
 }
