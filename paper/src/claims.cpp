@@ -9,14 +9,13 @@
 
 #include "comparison.hpp"
 #include "study.hpp"
+#include "verdicts.hpp"
 
 namespace fopid::paper {
 
 namespace {
 
-constexpr const char* kHolds = "holds";
-constexpr const char* kPartly = "partly";
-constexpr const char* kNot = "does not hold";
+using verdict::kNotTested;
 
 std::string num(double v, int digits = 3) {
   if (!std::isfinite(v)) return "∞";
@@ -52,9 +51,7 @@ Claim table2_claim(const Track& t) {
           "optimal",
           "J = ITAE + torque penalty: Table 2 " + num(jt, 4) + ", tuned FOPID " + num(jf, 4) +
               " (" + num(r) + "×)",
-          r <= 1.05  ? kHolds
-          : r <= 1.5 ? kPartly
-                     : kNot,
+          verdict::table2_optimal(r),
           "on our model and cost; holds if Table 2 is within 5 % of the tuned J, partly within "
           "50 %"};
 }
@@ -71,9 +68,7 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
 
   {  // C1: FOPID converges in about 2 s.
     const double m = max_settling(f);
-    const std::string v = all_settled(f) && m <= 3.0   ? kHolds
-                          : all_settled(f) && m <= 5.0 ? kPartly
-                                                       : kNot;
+    const std::string v = verdict::settling(all_settled(f), m);
     c.push_back({"4.1", "FOPID follows the reference after about 2 s (Fig. 5)", "≈ 2 s",
                  "tuned FOPID settles in " + num(m) + " s (slowest joint), Table 2 in " +
                      num(max_settling(t2)) + " s",
@@ -83,7 +78,7 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
   }
   {  // C2: IOPID needs about 6 s, three times the FOPID's time.
     const double ratio = max_settling(i) / std::max(max_settling(f), 1e-9);
-    const std::string v = ratio >= 2.0 ? kHolds : ratio > 1.2 ? kPartly : kNot;
+    const std::string v = verdict::settling_ratio(ratio);
     c.push_back({"4.1", "IOPID responds in about 6 s, three times slower than FOPID (Fig. 5)",
                  "≈ 6 s, 3×",
                  "tuned IOPID settles in " + num(max_settling(i)) + " s, " + num(ratio) +
@@ -96,14 +91,12 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
     c.push_back({"4.1", "FOPID has smaller joint errors than IOPID (Fig. 6)", "smaller",
                  "IAE " + num(f.iae) + " vs " + num(i.iae) + " rad·s; max |e| after 2 s " +
                      num(fe) + " vs " + num(ie) + " rad",
-                 wins == 2   ? kHolds
-                 : wins == 1 ? kPartly
-                             : kNot,
+                 verdict::wins(wins, 2),
                  "IAE and max |e| for t ≥ 2 s both smaller: holds; one of them: partly"});
   }
   {  // C4: the error vanishes in 2 s with FOPID, persists to ~9 s with IOPID.
     const double fe = nominal[kFopid].error_free_time, ie = nominal[kIopid].error_free_time;
-    const std::string v = fe <= 3.0 && ie >= 7.0 ? kHolds : fe < ie ? kPartly : kNot;
+    const std::string v = verdict::error_free(fe, ie);
     c.push_back(
         {"4.1",
          "the FOPID error disappears within 2 s; the IOPID's steady-state error lasts up "
@@ -117,9 +110,7 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
     const double it = relative_sum(nominal[kIopid].torque_variation, limit);
     c.push_back({"4.1", "FOPID's control torque is smoother than IOPID's (Fig. 7)", "smoother",
                  "total variation Σ_i Σ_k |Δτ_i| / L_i: " + num(ft) + " vs " + num(it),
-                 ft < 0.9 * it ? kHolds
-                 : ft < it     ? kPartly
-                               : kNot,
+                 verdict::smoother(ft / std::max(it, 1e-300)),
                  "holds below 0.9× the IOPID's, partly below 1×"});
   }
   {  // C6: less torque.
@@ -131,27 +122,20 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
     c.push_back({"4.1", "IOPID needs more torque than FOPID (Fig. 7)", "more for IOPID",
                  "peak |τ|/L " + num(fp) + " vs " + num(ip) + "; ∫|τ|dt / L summed " + num(fe) +
                      " vs " + num(ie) + " s",
-                 wins == 2   ? kHolds
-                 : wins == 1 ? kPartly
-                             : kNot,
-                 "FOPID lower on both: holds; on one: partly"});
+                 verdict::wins(wins, 2), "FOPID lower on both: holds; on one: partly"});
   }
   {  // C7: less energy.
     const double r = f.energy / std::max(i.energy, 1e-12);
     c.push_back({"4.1", "FOPID consumes less energy", "less",
                  "∫ Σ|τ_i q̇_i| dt: " + num(f.energy, 4) + " J vs " + num(i.energy, 4) + " J (" +
                      num(r) + "×)",
-                 r < 0.95    ? kHolds
-                 : r <= 1.05 ? kPartly
-                             : kNot,
+                 verdict::less_energy(r),
                  "holds below 0.95× the IOPID's energy, partly within ±5 %"});
   }
   {  // C8: the torque constraints are respected.
     const double sat = f.saturated_time.sum();
     const double applied = relative_max(f.peak_torque_applied, limit);
-    const std::string v = sat == 0.0                              ? kHolds
-                          : sat <= 0.05 * s.base.scenario.horizon ? kPartly
-                                                                  : kNot;
+    const std::string v = verdict::within_limits(sat, s.base.scenario.horizon);
     std::string feas;
     if (t.key != "paper") {
       feas = "on this task the reference is feasible (" + t.description + ")";
@@ -190,12 +174,10 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
          r.joints.empty()
              ? "no disturbance in the scenario"
              : "peak deviation " + peaks + "; back within 10 % of it after " + num(worst) + " s",
-         r.joints.empty()      ? kNot
-         : all && worst <= 2.0 ? kHolds
-         : all                 ? kPartly
-                               : kNot,
+         verdict::impulse_rejected(!r.joints.empty(), all, worst),
          "deviation Δe from the undisturbed run; holds if every disturbed joint is back "
-         "within 10 % of its peak deviation within 2 s, partly if before the end"});
+         "within 10 % of its peak deviation within 2 s, partly if before the end; not tested "
+         "without a disturbance"});
   }
   {  // C10: noise suppression.
     const NoiseResponse& r = t.noise_response[kFopid];
@@ -211,12 +193,9 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
     }
     c.push_back({"4.2.2", "FOPID suppresses the sensor noise on joint 1, 5–7 s (Fig. 11)",
                  "suppressed", r.joints.empty() ? "no noise in the scenario" : text,
-                 r.joints.empty() ? kNot
-                 : ratio < 0.5    ? kHolds
-                 : ratio < 1.0    ? kPartly
-                                  : kNot,
+                 verdict::noise_suppressed(!r.joints.empty(), ratio),
                  "ratio of the RMS true-position deviation (vs the noise-free run) to the noise σ: "
-                 "holds < 0.5, partly < 1"});
+                 "holds < 0.5, partly < 1; not tested without noise"});
   }
   if (t.key != "paper") {  // the optimiser comparison runs on the paper's task only
     c.push_back(table2_claim(t));
@@ -235,9 +214,7 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
                      num(ga.min_final, 4) + ", " + num(ga.max_final, 4) + "]; GWO better on " +
                      std::to_string(wins) + " of " + std::to_string(std::min(gwo.runs, ga.runs)) +
                      " seeds",
-                 median_lower && majority   ? kHolds
-                 : median_lower || majority ? kPartly
-                                            : kNot,
+                 verdict::lower_cost(median_lower, majority),
                  "same problem and evaluation budget; holds if the median is lower and GWO wins "
                  "on most seeds, partly if one of the two"});
     const double target = ga.median_final;
@@ -247,16 +224,16 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
                  "median wall time for the same evaluations: GWO " + num(gwo.median_wall) +
                      " s, GA " + num(ga.median_wall) + " s (" + num(ratio) +
                      "×); GWO reaches GA's median final J after " + num(gwo_t) + " s (median)",
-                 ratio <= 0.9 || gwo_t <= 0.5 * ga.median_wall ? kHolds
-                 : ratio <= 1.1                                ? kPartly
-                                                               : kNot,
-                 "holds if GWO's run is ≥ 10 % shorter or reaches GA's final J in half GA's time; "
-                 "partly if within ±10 % (the simulations dominate both)"});
+                 verdict::shorter_time(ratio),
+                 "judged on wall time alone (the time to GA's J is shown, not judged): holds if "
+                 "GWO's run is ≥ 10 % shorter, partly if within +10 %"});
   } else {
     c.push_back({"4.3", "GWO reaches a lower ITAE than GA (Fig. 12)", "lower",
-                 "not measured (the comparison did not run)", kNot, "needs the comparison runs"});
+                 "not measured (the comparison did not run)", kNotTested,
+                 "needs the comparison runs"});
     c.push_back({"4.3", "GWO has a shorter execution time than GA (Fig. 12)", "shorter",
-                 "not measured (the comparison did not run)", kNot, "needs the comparison runs"});
+                 "not measured (the comparison did not run)", kNotTested,
+                 "needs the comparison runs"});
   }
   c.push_back(table2_claim(t));
   return c;

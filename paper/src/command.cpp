@@ -18,6 +18,7 @@
 
 #include "fopid/cli.hpp"
 #include "study.hpp"
+#include "verdicts.hpp"
 
 extern char** environ;
 
@@ -131,14 +132,16 @@ int run_paper_command(PaperOptions options, bool seeds_given, bool no_plots,
   }
   std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
   if (code != kExitOk) return code;
-  int holds = 0, partly = 0, fails = 0;
+  int holds = 0, partly = 0, fails = 0, untested = 0;
   for (const Claim& c : summary.claims) {  // both tasks
-    holds += c.verdict == "holds";
-    partly += c.verdict == "partly";
-    fails += c.verdict == "does not hold";
+    holds += c.verdict == verdict::kHolds;
+    partly += c.verdict == verdict::kPartly;
+    fails += c.verdict == verdict::kNot;
+    untested += c.verdict == verdict::kNotTested;
   }
   out << (summary.interrupted ? "interrupted: stages stopped early, best so far written\n" : "")
-      << "claims: " << holds << " hold, " << partly << " partly, " << fails << " do not hold\n"
+      << "claims: " << holds << " hold, " << partly << " partly, " << fails << " do not hold"
+      << (untested > 0 ? ", " + std::to_string(untested) + " not tested" : std::string()) << "\n"
       << "wrote " << summary.report.string() << (summary.plotted ? " and figures/" : "") << " in "
       << summary.wall_seconds << " s\n";
   return kExitOk;

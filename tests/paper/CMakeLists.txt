@@ -12,3 +12,7 @@ add_dependencies(test_paper fopid)
 add_test(NAME PaperCommand.QuickRunEndToEnd COMMAND test_paper)
 set_tests_properties(PaperCommand.QuickRunEndToEnd PROPERTIES
                      ENVIRONMENT "FOPID_CACHE_DIR=${FOPID_TEST_JIT_CACHE}")
+
+# The verdict rules of the claims table at their boundaries (a unit test of paper/src/).
+fopid_add_gtest(test_verdicts SOURCES test_verdicts.cpp)
+target_include_directories(test_verdicts PRIVATE ${PROJECT_SOURCE_DIR}/paper/src)

@@ -187,7 +187,7 @@ TEST_F(PaperQuick, AppliedTorqueNeverExceedsTheLimits) {
 TEST_F(PaperQuick, EveryClaimHasAVerdictAndAppearsInTheReport) {
   ASSERT_EQ(exit_code(*run_), 0) << run_->output;
   const std::string report = read(*dir_ / "report.md");
-  const std::set<std::string> verdicts{"holds", "partly", "does not hold"};
+  const std::set<std::string> verdicts{"holds", "partly", "does not hold", "not tested"};
   int claims = 0;
   for (const auto& track : results()["tracks"]) {
     for (const auto& c : track.second["claims"]) {

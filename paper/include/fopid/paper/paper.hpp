@@ -81,7 +81,7 @@ struct Claim {
   std::string claim;           // what the paper says
   std::string paper;           // the paper's figure, e.g. "≈ 2 s"
   std::string measured;        // our number(s)
-  std::string verdict;         // "holds", "partly", "does not hold"
+  std::string verdict;         // "holds", "partly", "does not hold", "not tested"
   std::string rule;            // how the verdict follows from the numbers
   std::string task = "paper";  // or "feasible" (limits raised where the reference needs it)
 };
