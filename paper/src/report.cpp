@@ -574,6 +574,45 @@ void track_sections(std::ostream& r, const Study& s, const Track& tr) {
   }
 }
 
+// The paper's robot (models/fanuc_m710ic70.urdf): the prose about its provenance applies.
+bool is_paper_robot(const Scenario& sc) {
+  return sc.model_path.filename() == "fanuc_m710ic70.urdf";
+}
+
+// The cost as the tuner's options define it (tuner/problem.hpp).
+std::string cost_text(const tuner::ProblemOptions& p) {
+  const std::string w = sig(p.penalty_weight, 4);
+  switch (p.penalty) {
+    case tuner::Penalty::kExcess:
+      return "J = ITAE (eq. 22) + " + w +
+             " · Σ_i ∫ max(0, |τ_cmd,i| − L_i)/L_i dt (torque beyond the limit, docs/tuner.md)";
+    case tuner::Penalty::kSaturatedTime:
+      return "J = ITAE (eq. 22) + " + w + " · Σ_i (time with |τ_cmd,i| > L_i)";
+    case tuner::Penalty::kDeath:
+      return "J = ITAE (eq. 22), or " + sig(p.death_cost, 4) + " when any joint saturates";
+    case tuner::Penalty::kNone:
+      return "J = ITAE (eq. 22), no torque penalty";
+  }
+  return "J = ITAE (eq. 22)";
+}
+
+std::string operators_text(const OperatorOptions& o) {
+  std::string t = o.definition == Definition::kCaputo ? "Caputo" : "Riemann–Liouville";
+  t += o.derivative_input == DerivativeInput::kVelocity
+           ? ", D^μ e = I^(1−μ) ė from the measured velocity"
+           : ", D^μ e from the error signal";
+  t += ", method `" + std::string(to_string(o.method)) + "`";
+  if (o.method == Method::kSoe) t += " (sum-of-exponentials memory, ε = " + sig(o.epsilon, 3) + ")";
+  return t;
+}
+
+std::string friction_text(const FrictionOptions& f) {
+  if (!f.plant && !f.compensate) return "friction off (plant and controller)";
+  std::string t = f.plant ? "the plant has the model's friction" : "the plant has no friction";
+  t += f.compensate ? ", the controller compensates it" : ", the controller does not compensate it";
+  return t + " (sign smoothed over " + sig(f.velocity_scale, 3) + " rad/s)";
+}
+
 }  // namespace
 
 std::string report_markdown(const Study& s) {
@@ -609,10 +648,9 @@ std::string report_markdown(const Study& s) {
     << "- Tuning is done on the tracking task alone (no disturbance, no noise); the impulse "
        "and the noise are then applied to the tuned controllers one at a time, and their effect "
        "is measured as the difference from the undisturbed run with the same gains.\n"
-    << "- Cost: J = ITAE (eq. 22) + 10 · Σ_i ∫ max(0, |τ_cmd,i| − L_i)/L_i dt (torque beyond "
-       "the limit, docs/tuner.md); the plant always receives the clamped torque.\n"
-    << "- Fractional operators: Caputo, D^μ e = I^(1−μ) ė from the measured velocity, "
-       "sum-of-exponentials memory (ε = 1e-10), h = "
+    << "- Cost: " << cost_text(s.tracks.front().fopid_options.problem)
+    << "; the plant always receives the clamped torque.\n"
+    << "- Fractional operators: " << operators_text(base.operators) << ", h = "
     << sig(base.control_period * 1e3, 3) << " ms, RK4.\n"
     << "- The impulse: " << (base.disturbances.empty() ? std::string("none") : [&] {
          const TorqueDisturbance& d = base.disturbances.front();
@@ -632,8 +670,11 @@ std::string report_markdown(const Study& s) {
     << ".\n"
     << "- Settling time: the earliest time after which |e_i| stays within max(2 % of the joint's "
        "travel, 1e-3 rad) until the end.\n"
-    << "- Model: the ARTE inertial set of the M-710iC/50 on the M-710iC/70 geometry (the only "
-       "public set; models/README.md), friction off as in the paper's model.\n\n";
+    << "- Model: "
+    << (is_paper_robot(base) ? "the ARTE inertial set of the M-710iC/50 on the M-710iC/70 "
+                               "geometry (the only public set; models/README.md)"
+                             : "`" + base.model_path.filename().string() + "`")
+    << "; " << friction_text(base.friction) << ".\n\n";
 
   r << "## 1. Feasibility of the reference\n\n"
     << "Torque the reference needs, M q̈_d + C q̇_d + G (plant model), against the limits:\n\n";
@@ -720,9 +761,12 @@ std::string report_markdown(const Study& s) {
       << table({"section", "claim", "paper", "measured", "verdict", "rule"}, rows, true) << "\n";
   }
   r << "## Where this model and the paper differ\n\n"
-    << "- The inertial parameters are ARTE's set for the lighter M-710iC/50; the paper does not "
-       "publish its own. Gravity and inertia differ from the real /70, so torque levels, "
-       "feasibility and the best gains differ too.\n"
+    << (is_paper_robot(base)
+            ? "- The inertial parameters are ARTE's set for the lighter M-710iC/50; the paper "
+              "does not publish its own. Gravity and inertia differ from the real /70, so torque "
+              "levels, feasibility and the best gains differ too.\n"
+            : "- The robot is not the paper's FANUC M-710iC/70: torque levels, feasibility and "
+              "the best gains are this robot's, and the paper's figures are not a target.\n")
     << "- The paper does not give the initial offset, the impulse size and width, the noise "
        "level or the IOPID's gains; the choices above are ours, and the conclusions about the "
        "impulse and the noise depend on them.\n"

@@ -109,10 +109,12 @@ void make_robustness_variants(Study& s) {
   YAML::Node payload;
   payload["payload_mass"] = 35.0;
   payload["payload_com"] = std::vector<double>{0.0, 0.0, 0.1};
-  s.robustness_variants.push_back(make_variant(
-      nominal_variant, nominal, "payload",
-      "plant carries 35 kg (half the rated 70 kg) 0.1 m beyond the flange; controller unaware",
-      with("mismatch", payload)));
+  const bool paper_robot = s.base.scenario.model_path.filename() == "fanuc_m710ic70.urdf";
+  s.robustness_variants.push_back(make_variant(nominal_variant, nominal, "payload",
+                                               std::string("plant carries 35 kg") +
+                                                   (paper_robot ? " (half the rated 70 kg)" : "") +
+                                                   " 0.1 m beyond the flange; controller unaware",
+                                               with("mismatch", payload)));
   for (const double scale : {1.2, 0.8}) {
     YAML::Node m;
     m["link_mass_scale"] = std::vector<double>(s.base.scenario.dof(), scale);
