@@ -74,6 +74,7 @@ add_library(fopid_app
   src/scenario_yaml.cpp
   src/json.cpp
   src/cli.cpp
+  src/progress.cpp
   ${fopid_registry}
   ${fopid_model_objects})
 fopid_public_library(fopid_app app)

@@ -110,6 +110,7 @@ int run_paper_command(PaperOptions options, bool seeds_given, bool no_plots,
   options.command_line = command;
   const bool tty = ::isatty(STDOUT_FILENO) == 1 && &out == &std::cout;
   options.progress = [&out](const std::string& line) { out << line << "\n" << std::flush; };
+  if (!tty) options.progress_log = &err;  // a line per tenth of the long stages
   if (tty) {
     options.status = [&out](const std::string& line) {
       out << "\r  " << line << "\033[K" << std::flush;

@@ -8,11 +8,14 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <sstream>
 #include <system_error>
 
 #include <yaml-cpp/yaml.h>
 
+#include "fopid/progress.hpp"
 #include "fopid/tuner/parallel.hpp"
 #include "study.hpp"
 
@@ -186,6 +189,11 @@ tuner::TuneOptions tune_options(const Study& s, bool iopid, const std::string& l
            << h.best_cost << "  " << h.fevals << " evaluations  " << h.wall_seconds << " s";
       status(line.str());
     };
+  } else if (s.options.progress_log != nullptr) {
+    auto deciles = std::make_shared<DecileProgress>(*s.options.progress_log, label);
+    o.global.progress = [deciles, generations](const tuner::HistoryPoint& h) {
+      deciles->update(h.iteration, generations, h.wall_seconds, "best J " + sig(h.best_cost, 4));
+    };
   }
   o.problem.iopid = iopid;
   o.refine = true;
@@ -201,12 +209,12 @@ void tune(Study& s, Track& t) {
        << b.refine_iterations << " iterations)";
   const std::string task = " [" + t.key + " task]";
   say(s, "[2/6] tuning FOPID on the tracking task" + task + ": " + what.str());
-  t.fopid_options = tune_options(s, false, "FOPID");
+  t.fopid_options = tune_options(s, false, t.key + " task, FOPID tuning");
   tuner::Tune(t.fopid_options, nominal, &t.fopid_tune);
   say(s, "      FOPID: J " + sig(t.fopid_tune.best_evaluation.cost, 6) + " in " +
              sig(t.fopid_tune.wall_seconds, 3) + " s");
   say(s, "[2/6] tuning IOPID (λ = μ = 1)" + task + ": " + what.str());
-  t.iopid_options = tune_options(s, true, "IOPID");
+  t.iopid_options = tune_options(s, true, t.key + " task, IOPID tuning");
   tuner::Tune(t.iopid_options, nominal, &t.iopid_tune);
   say(s, "      IOPID: J " + sig(t.iopid_tune.best_evaluation.cost, 6) + " in " +
              sig(t.iopid_tune.wall_seconds, 3) + " s");
@@ -342,6 +350,11 @@ void compare_optimisers(Study& s) {
   for (const tuner::Algorithm a : s.options.comparison)
     for (unsigned seed = 1; seed <= b.compare_seeds; ++seed) s.comparison.push_back({a, seed, {}});
   std::atomic<std::size_t> done{0};
+  std::optional<DecileProgress> deciles;
+  if (!s.options.status && s.options.progress_log != nullptr)
+    deciles.emplace(*s.options.progress_log, "optimiser comparison, runs");
+  std::mutex deciles_mutex;
+  const auto start = std::chrono::steady_clock::now();
   tuner::parallel_for(s.comparison.size(), s.options.threads, [&](std::size_t i) {
     ComparisonRun& run = s.comparison[i];
     tuner::GlobalOptions o;
@@ -356,6 +369,11 @@ void compare_optimisers(Study& s) {
     if (s.options.status) {
       s.options.status("comparison: " + std::to_string(finished) + "/" +
                        std::to_string(s.comparison.size()) + " runs done");
+    } else if (deciles) {
+      const std::lock_guard<std::mutex> lock(deciles_mutex);
+      deciles->update(
+          finished, s.comparison.size(),
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
   });
   for (const ComparisonRun& r : s.comparison)

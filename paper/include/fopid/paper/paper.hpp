@@ -72,6 +72,9 @@ struct PaperOptions {
   std::function<void(const std::string&)> progress;   // one line per stage; may be empty
   // Called with in-stage progress (e.g. "iteration 12/100 best 3.2"); may be empty.
   std::function<void(const std::string&)> status;
+  // When the output is not a terminal (status empty): a line per tenth of each tuning run and
+  // of the optimiser comparison, with the time left (fopid/progress.hpp); null = none.
+  std::ostream* progress_log = nullptr;
   const std::atomic<bool>* stop = nullptr;  // SIGINT: stages end early, results still written
 };
 
