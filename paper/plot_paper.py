@@ -191,13 +191,13 @@ def optimiser_figure(out_dir, data_dir):
             med = [float(s["median_best_cost"][i]) for i in idx]
             lo = [float(s["min_best_cost"][i]) for i in idx]
             hi = [float(s["max_best_cost"][i]) for i in idx]
-            for ax, xkey in zip(axes, ("fevals", "median_wall_seconds")):
+            for ax, xkey in zip(axes, ("fevals", "median_cpu_seconds")):
                 x = [float(s[xkey][i]) for i in idx]
                 ax.plot(x, med, color=colour, lw=1.8,
                         label="%s (median of %d seeds)" % (algorithm.upper(), runs))
                 ax.fill_between(x, lo, hi, color=colour, alpha=0.15)
     axes[0].set_xlabel("fitness evaluations")
-    axes[1].set_xlabel("wall time [s] (one thread per run)")
+    axes[1].set_xlabel("CPU time [s] (one thread per run)")
     axes[0].set_ylabel("best J = ITAE + torque penalty")
     for ax in axes:
         ax.set_yscale("log")

@@ -219,13 +219,13 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
                  "on most seeds, partly if one of the two"});
     const double target = ga.median_final;
     const double gwo_t = median_time_to(s, tuner::Algorithm::kGwo, target);
-    const double ratio = gwo.median_wall / std::max(ga.median_wall, 1e-12);
+    const double ratio = gwo.median_cpu / std::max(ga.median_cpu, 1e-12);
     c.push_back({"4.3", "GWO has a shorter execution time than GA (Fig. 12)", "shorter",
-                 "median wall time for the same evaluations: GWO " + num(gwo.median_wall) +
-                     " s, GA " + num(ga.median_wall) + " s (" + num(ratio) +
+                 "median CPU time per run (one thread, own cache) for the same evaluations: GWO " +
+                     num(gwo.median_cpu) + " s, GA " + num(ga.median_cpu) + " s (" + num(ratio) +
                      "×); GWO reaches GA's median final J after " + num(gwo_t) + " s (median)",
                  verdict::shorter_time(ratio),
-                 "judged on wall time alone (the time to GA's J is shown, not judged): holds if "
+                 "judged on CPU time alone (the time to GA's J is shown, not judged): holds if "
                  "GWO's run is ≥ 10 % shorter, partly if within +10 %"});
   } else {
     c.push_back({"4.3", "GWO reaches a lower ITAE than GA (Fig. 12)", "lower",

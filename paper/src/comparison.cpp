@@ -17,18 +17,20 @@ double median(std::vector<double> v) {
 
 ComparisonStats comparison_stats(const Study& s, tuner::Algorithm algorithm) {
   ComparisonStats st;
-  std::vector<double> finals, walls;
+  std::vector<double> finals, walls, cpus;
   for (const ComparisonRun& r : s.comparison) {
     if (r.algorithm != algorithm) continue;
     if (st.runs++ == 0) st.fevals = r.summary.fevals;
     finals.push_back(r.summary.best_f);
     walls.push_back(r.summary.wall_seconds);
+    cpus.push_back(r.cpu_total);
   }
   if (st.runs == 0) return st;
   st.median_final = median(finals);
   st.min_final = *std::min_element(finals.begin(), finals.end());
   st.max_final = *std::max_element(finals.begin(), finals.end());
   st.median_wall = median(walls);
+  st.median_cpu = median(cpus);
   return st;
 }
 
@@ -44,20 +46,39 @@ int paired_wins(const Study& s, tuner::Algorithm a, tuner::Algorithm b) {
   return wins;
 }
 
-double median_time_to(const Study& s, tuner::Algorithm algorithm, double target) {
-  std::vector<double> times;
+namespace {
+
+// Median over the runs of `algorithm` of what `at(run, k)` gives at the first history point k
+// with best J <= target (∞ for a run that never got there).
+template <class At>
+double median_at_target(const Study& s, tuner::Algorithm algorithm, double target, At at) {
+  std::vector<double> values;
   for (const ComparisonRun& r : s.comparison) {
     if (r.algorithm != algorithm) continue;
-    double t = std::numeric_limits<double>::infinity();
-    for (const tuner::HistoryPoint& h : r.summary.history) {
-      if (h.best_cost <= target) {
-        t = h.wall_seconds;
+    double v = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < r.summary.history.size(); ++k) {
+      if (r.summary.history[k].best_cost <= target) {
+        v = at(r, k);
         break;
       }
     }
-    times.push_back(t);
+    values.push_back(v);
   }
-  return median(times);
+  return median(values);
+}
+
+}  // namespace
+
+double median_time_to(const Study& s, tuner::Algorithm algorithm, double target) {
+  return median_at_target(s, algorithm, target, [](const ComparisonRun& r, std::size_t k) {
+    return k < r.cpu_seconds.size() ? r.cpu_seconds[k] : r.cpu_total;
+  });
+}
+
+double median_evaluations_to(const Study& s, tuner::Algorithm algorithm, double target) {
+  return median_at_target(s, algorithm, target, [](const ComparisonRun& r, std::size_t k) {
+    return static_cast<double>(r.summary.history[k].fevals);
+  });
 }
 
 }  // namespace fopid::paper

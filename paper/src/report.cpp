@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <system_error>
@@ -201,28 +202,32 @@ std::string tuning_history_csv(const Study& s) {
 
 std::string comparison_runs_csv(const Study& s) {
   std::ostringstream c;
-  c << "algorithm,seed,iteration,fevals,best_cost,wall_seconds\n";
+  c << "algorithm,seed,iteration,fevals,best_cost,wall_seconds,cpu_seconds\n";
   for (const ComparisonRun& r : s.comparison)
-    for (const tuner::HistoryPoint& h : r.summary.history)
+    for (std::size_t k = 0; k < r.summary.history.size(); ++k) {
+      const tuner::HistoryPoint& h = r.summary.history[k];
       c << tuner::to_string(r.algorithm) << "," << r.seed << "," << h.iteration << "," << h.fevals
-        << "," << csv_number(h.best_cost) << "," << csv_number(h.wall_seconds) << "\n";
+        << "," << csv_number(h.best_cost) << "," << csv_number(h.wall_seconds) << ","
+        << csv_number(k < r.cpu_seconds.size() ? r.cpu_seconds[k] : r.cpu_total) << "\n";
+    }
   return c.str();
 }
 
 // Per algorithm and iteration: median, min and max over the seeds of the best J so far, and
-// the median evaluations and wall time.
+// the median evaluations, wall time and thread CPU time.
 std::string comparison_summary_csv(const Study& s) {
   std::ostringstream c;
   c << "algorithm,iteration,runs,fevals,median_best_cost,min_best_cost,max_best_cost,"
-       "median_wall_seconds\n";
+       "median_wall_seconds,median_cpu_seconds\n";
   for (const tuner::Algorithm a : s.options.comparison) {
     for (unsigned it = 0;; ++it) {
-      std::vector<double> cost, wall, fevals;
+      std::vector<double> cost, wall, cpu, fevals;
       for (const ComparisonRun& r : s.comparison) {
         if (r.algorithm != a || it >= r.summary.history.size()) continue;
         const tuner::HistoryPoint& h = r.summary.history[it];
         cost.push_back(h.best_cost);
         wall.push_back(h.wall_seconds);
+        cpu.push_back(it < r.cpu_seconds.size() ? r.cpu_seconds[it] : r.cpu_total);
         fevals.push_back(static_cast<double>(h.fevals));
       }
       if (cost.empty()) break;
@@ -230,7 +235,7 @@ std::string comparison_summary_csv(const Study& s) {
         << csv_number(median(fevals)) << "," << csv_number(median(cost)) << ","
         << csv_number(*std::min_element(cost.begin(), cost.end())) << ","
         << csv_number(*std::max_element(cost.begin(), cost.end())) << ","
-        << csv_number(median(wall)) << "\n";
+        << csv_number(median(wall)) << "," << csv_number(median(cpu)) << "\n";
     }
   }
   return c.str();
@@ -413,6 +418,7 @@ std::string results_json(const Study& s) {
     c["min_final_cost"] = st.min_final;
     c["max_final_cost"] = st.max_final;
     c["median_wall_seconds"] = st.median_wall;
+    c["median_cpu_seconds"] = st.median_cpu;
     comparison[tuner::to_string(a)] = std::move(c);
   }
   root["comparison"] = std::move(comparison);
@@ -704,22 +710,32 @@ std::string report_markdown(const Study& s) {
   const std::size_t next = s.tracks.size() + 2;
   r << "## " << next << ". GWO against GA and other optimisers (Fig. 12), on the paper's task\n\n";
   {
+    const ComparisonStats ga = comparison_stats(s, tuner::Algorithm::kSga);
+    const double target = ga.runs > 0 ? ga.median_final : std::numeric_limits<double>::quiet_NaN();
     std::vector<std::vector<std::string>> rows;
     for (const tuner::Algorithm a : s.options.comparison) {
       const ComparisonStats st = comparison_stats(s, a);
       if (st.runs == 0) continue;
+      const double evals = median_evaluations_to(s, a, target);
       rows.push_back({tuner::to_string(a), std::to_string(st.runs), std::to_string(st.fevals),
                       sig(st.median_final, 5), sig(st.min_final, 5), sig(st.max_final, 5),
-                      fixed(st.median_wall, 2)});
+                      fixed(st.median_cpu, 2), std::isfinite(evals) ? sig(evals, 5) : "never",
+                      std::isfinite(evals) ? fixed(median_time_to(s, a, target), 2) : "never"});
     }
     r << "The FOPID tuning problem, the same evaluation budget for every algorithm, seeds 1–"
-      << b.compare_seeds << ", one thread per run (runs in parallel):\n\n"
+      << b.compare_seeds
+      << ". Each run has one thread and its own copy of the problem (no operator cache shared "
+         "between runs) and is timed by its thread's CPU time, so that runs going side by side "
+         "do not share their time. Target: "
+      << (std::isfinite(target) ? "GA's median final J, " + sig(target, 5) : std::string("none"))
+      << " (median over seeds of the evaluations and CPU time at which a run first reached it; "
+         "\"never\" when at least half the runs did not):\n\n"
       << table({"algorithm", "seeds", "evaluations per run", "median final J", "best", "worst",
-                "median wall [s]"},
+                "median CPU [s]", "evaluations to target", "CPU to target [s]"},
                rows)
       << "\n"
       << figure("fig12_optimisers",
-                "Fig. 12: best J against evaluations and wall time, median and range over seeds");
+                "Fig. 12: best J against evaluations and CPU time, median and range over seeds");
   }
 
   r << "## " << next + 1 << ". Robustness beyond the paper\n\nThe gains tuned on the "

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <iostream>
 #include <memory>
@@ -39,6 +40,13 @@ std::string sig(double v, int digits) {
   char buffer[40];
   std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
   return buffer;
+}
+
+// CPU time of the calling thread, s.
+double thread_cpu_seconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 void say(const Study& s, const std::string& line) {
@@ -341,14 +349,14 @@ void compare_optimisers(Study& s) {
   std::ostringstream what;
   what << "[4/6] optimisers on the FOPID problem: " << s.options.comparison.size()
        << " algorithms × " << b.compare_seeds << " seeds, " << b.compare_population << " × ("
-       << b.compare_generations << " + 1) evaluations each, one thread per run";
+       << b.compare_generations
+       << " + 1) evaluations each, one thread, its own problem and CPU-time clock per run";
   say(s, what.str());
   const auto nominal = std::make_shared<const Scenario>(s.tracks[0].nominal.scenario);
-  const tuner::TuningProblem udp(nominal, s.tracks[0].fopid_options.problem);
-  const pagmo::problem problem{udp};
   s.comparison.clear();
   for (const tuner::Algorithm a : s.options.comparison)
-    for (unsigned seed = 1; seed <= b.compare_seeds; ++seed) s.comparison.push_back({a, seed, {}});
+    for (unsigned seed = 1; seed <= b.compare_seeds; ++seed)
+      s.comparison.push_back({a, seed, {}, {}, 0.0});
   std::atomic<std::size_t> done{0};
   std::optional<DecileProgress> deciles;
   if (!s.options.status && s.options.progress_log != nullptr)
@@ -357,6 +365,8 @@ void compare_optimisers(Study& s) {
   const auto start = std::chrono::steady_clock::now();
   tuner::parallel_for(s.comparison.size(), s.options.threads, [&](std::size_t i) {
     ComparisonRun& run = s.comparison[i];
+    // Its own problem: the operator-bank cache is not shared with the other runs.
+    const pagmo::problem problem{tuner::TuningProblem(nominal, s.tracks[0].fopid_options.problem)};
     tuner::GlobalOptions o;
     o.algorithm = run.algorithm;
     o.population = b.compare_population;
@@ -364,7 +374,14 @@ void compare_optimisers(Study& s) {
     o.seed = run.seed;
     o.threads = 1;
     o.stop = s.options.stop;
+    // One thread: every evaluation (and the progress call after each iteration) runs on this
+    // thread, so its CPU clock times the run alone.
+    const double cpu_start = thread_cpu_seconds();
+    o.progress = [&run, cpu_start](const tuner::HistoryPoint&) {
+      run.cpu_seconds.push_back(thread_cpu_seconds() - cpu_start);
+    };
     tuner::SolveGlobal(o, problem, &run.summary);
+    run.cpu_total = thread_cpu_seconds() - cpu_start;
     const std::size_t finished = ++done;
     if (s.options.status) {
       s.options.status("comparison: " + std::to_string(finished) + "/" +

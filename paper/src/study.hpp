@@ -56,10 +56,15 @@ struct NoiseResponse {
   double start = 0.0, end = 0.0;
 };
 
+// One optimiser run of Fig. 12, on one thread, with its own copy of the problem (its own
+// operator-bank cache), timed by its thread's CPU time so that runs side by side do not share
+// their time.
 struct ComparisonRun {
   tuner::Algorithm algorithm = tuner::Algorithm::kGwo;
   unsigned seed = 1;
   tuner::GlobalSummary summary;
+  std::vector<double> cpu_seconds;  // per summary.history point: thread CPU time since the start
+  double cpu_total = 0.0;           // s, the whole run
 };
 
 struct RobustnessRow {
