@@ -307,14 +307,44 @@ std::vector<TorqueDisturbance> read_disturbances(const Reader& r, const YAML::No
   return out;
 }
 
-std::vector<SensorNoise> read_noise(const Reader& r, const YAML::Node& node, int n,
-                                    double horizon) {
+// noise[].velocity, velocity_cutoff: how the entry's joints' velocity is measured (clean, or
+// the filtered backward difference of the noisy position; disturbance.hpp).
+void read_velocity_measurement(const Reader& r, const YAML::Node& d, const std::string& key,
+                               double control_period, SensorNoise& s) {
+  if (const YAML::Node v = d["velocity"]) {
+    const std::string mode = r.text(v, key + ".velocity");
+    if (mode == "clean") {
+      s.velocity = VelocityMeasurement::kClean;
+    } else if (mode == "differentiated") {
+      s.velocity = VelocityMeasurement::kDifferentiated;
+    } else {
+      r.fail(v, key + ".velocity", "expected clean or differentiated, got '" + mode + "'");
+    }
+  }
+  if (const YAML::Node c = d["velocity_cutoff"]) {
+    if (s.velocity != VelocityMeasurement::kDifferentiated) {
+      r.fail(c, key + ".velocity_cutoff", "only a differentiated velocity is filtered");
+    }
+    s.velocity_cutoff_hz = r.positive(c, key + ".velocity_cutoff");
+    const double nyquist = 0.5 / control_period;
+    if (s.velocity_cutoff_hz > nyquist * (1.0 + 1e-12)) {
+      std::ostringstream m;
+      m << "above the Nyquist frequency " << nyquist << " Hz (1 / (2 control_period)), got "
+        << c.Scalar();
+      r.fail(c, key + ".velocity_cutoff", m.str());
+    }
+  }
+}
+
+std::vector<SensorNoise> read_noise(const Reader& r, const YAML::Node& node, int n, double horizon,
+                                    double control_period) {
   if (!node.IsSequence()) r.fail(node, "noise", "expected a list");
   std::vector<SensorNoise> out;
   for (std::size_t i = 0; i < node.size(); ++i) {
     const YAML::Node d = node[i];
     const std::string key = "noise[" + std::to_string(i) + "]";
-    r.check_map(d, key, {"joints", "std", "start", "end", "cutoff_hz"});
+    r.check_map(d, key,
+                {"joints", "std", "start", "end", "cutoff_hz", "velocity", "velocity_cutoff"});
     if (!d["joints"] || !d["std"]) r.fail(d, key, "needs joints and std");
     SensorNoise s;
     const YAML::Node j = d["joints"];
@@ -334,9 +364,43 @@ std::vector<SensorNoise> read_noise(const Reader& r, const YAML::Node& node, int
     if (s.end > horizon * (1.0 + 1e-12)) r.fail(d["end"], key + ".end", "beyond the horizon");
     if (!(s.end > s.start)) r.fail(d, key, "end must be after start");
     s.cutoff_hz = d["cutoff_hz"] ? r.non_negative(d["cutoff_hz"], key + ".cutoff_hz") : 0.0;
+    read_velocity_measurement(r, d, key, control_period, s);
     out.push_back(s);
+    // One velocity filter per joint: two differentiated entries must agree on its cut-off.
+    const std::string why = velocity_measurement_violation(out, n, control_period);
+    if (!why.empty()) {
+      const std::size_t colon = why.find(": ");
+      r.fail(d["velocity_cutoff"] ? d["velocity_cutoff"] : d, why.substr(0, colon),
+             why.substr(colon + 2));
+    }
   }
   return out;
+}
+
+// anti_windup: {method, tracking_time} (controller.hpp; none, the paper's, by default).
+AntiWindup read_anti_windup(const Reader& r, const YAML::Node& node) {
+  r.check_map(node, "anti_windup", {"method", "tracking_time"});
+  AntiWindup a;
+  if (!node["method"]) r.fail(node, "anti_windup.method", "missing (" + anti_windup_names() + ")");
+  const YAML::Node m = node["method"];
+  try {
+    a.method = parse_anti_windup(r.text(m, "anti_windup.method"));
+  } catch (const std::invalid_argument&) {
+    r.fail(m, "anti_windup.method",
+           "unknown method '" + m.Scalar() + "' (" + anti_windup_names() + ")");
+  }
+  const auto& row = registered_anti_windup()[static_cast<std::size_t>(a.method)];
+  if (const YAML::Node t = node["tracking_time"]) {
+    if (!row.needs_tracking_time) {
+      r.fail(t, "anti_windup.tracking_time",
+             "only back-calculation has a tracking time (method is " + m.Scalar() + ")");
+    }
+    a.tracking_time = r.positive(t, "anti_windup.tracking_time");
+  } else if (row.needs_tracking_time) {
+    r.fail(node, "anti_windup.tracking_time",
+           "missing (" + m.Scalar() + " needs the tracking time T_t, s, > 0)");
+  }
+  return a;
 }
 
 PlantMismatch read_mismatch(const Reader& r, const YAML::Node& node, int n) {
@@ -396,7 +460,8 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
                          "operator",       "friction",
                          "disturbances",   "noise",
                          "seed",           "mismatch",
-                         "divergence",     "output"});
+                         "divergence",     "output",
+                         "anti_windup"});
   Scenario sc;
   sc.name = root["name"] ? r.text(root["name"], "name")
                          : std::filesystem::path(source_name).stem().string();
@@ -493,7 +558,8 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
   if (root["disturbances"]) {
     sc.disturbances = read_disturbances(r, root["disturbances"], n, sc.horizon);
   }
-  if (root["noise"]) sc.noise = read_noise(r, root["noise"], n, sc.horizon);
+  if (root["noise"]) sc.noise = read_noise(r, root["noise"], n, sc.horizon, sc.control_period);
+  if (root["anti_windup"]) sc.anti_windup = read_anti_windup(r, root["anti_windup"]);
   if (root["seed"]) sc.seed = static_cast<std::uint64_t>(r.integer(root["seed"], "seed", 0));
   if (const YAML::Node d = root["divergence"]) {
     r.check_map(d, "divergence", {"error_bound", "penalty"});

@@ -2,7 +2,9 @@
 #include "fopid/controller.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 
@@ -46,6 +48,95 @@ void validate(const Gains& gains, int dof) {
       }
     }
   }
+}
+
+namespace {
+
+// The anti-windup registry: one row per AntiWindupMethod, in enum order; a row says how the
+// method forms joint i's integrator input x_i from e_i and the previous step's clamp (see
+// controller.hpp). Adding a method: an enumerator, a row, a line in docs/simulator.md.
+struct AntiWindupRow {
+  AntiWindupDescription description;
+  // x_i from e_i, ki_i, τ_cmd,i − τ_i, Δv_i and 1 / (ki_i T_t^λ_i); null: x_i = e_i.
+  double (*input)(double e, double ki, double excess_torque, double excess_accel,
+                  double tracking_gain);
+};
+
+constexpr AntiWindupRow kAntiWindup[] = {
+    {{AntiWindupMethod::kNone, "none", "the integrator always integrates e (the paper)", false},
+     nullptr},
+    {{AntiWindupMethod::kConditional, "conditional",
+      "integrator input 0 while the previous step's clamp is active and ki e pushes further out",
+      false},
+     [](double e, double ki, double excess_torque, double, double) {
+       return ki * e * excess_torque > 0.0 ? 0.0 : e;
+     }},
+    {{AntiWindupMethod::kBackCalculation, "back-calculation",
+      "integrator input e + (tau - tau_cmd) / (M_ii ki T_t^lambda) (Astrom & Hagglund tracking)",
+      true},
+     [](double e, double, double, double excess_accel, double tracking_gain) {
+       return e + tracking_gain * excess_accel;
+     }},
+};
+constexpr bool rows_follow_enum() {
+  int i = 0;
+  for (const AntiWindupRow& row : kAntiWindup) {
+    if (static_cast<int>(row.description.method) != i++) return false;
+  }
+  return true;
+}
+static_assert(rows_follow_enum(), "kAntiWindup rows follow AntiWindupMethod");
+
+const AntiWindupRow* find_row(AntiWindupMethod method) {
+  for (const AntiWindupRow& row : kAntiWindup) {
+    if (row.description.method == method) return &row;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+std::span<const AntiWindupDescription> registered_anti_windup() {
+  static const auto descriptions = [] {
+    std::array<AntiWindupDescription, std::size(kAntiWindup)> d{};
+    for (std::size_t i = 0; i < d.size(); ++i) d[i] = kAntiWindup[i].description;
+    return d;
+  }();
+  return descriptions;
+}
+
+std::string anti_windup_names(std::string_view separator) {
+  std::string out;
+  for (const AntiWindupRow& row : kAntiWindup) {
+    if (!out.empty()) out += separator;
+    out += row.description.name;
+  }
+  return out;
+}
+
+AntiWindupMethod parse_anti_windup(std::string_view name) {
+  for (const AntiWindupRow& row : kAntiWindup) {
+    if (row.description.name == name) return row.description.method;
+  }
+  throw std::invalid_argument("anti_windup.method: unknown name '" + std::string(name) +
+                              "' (expected " + anti_windup_names() + ")");
+}
+
+std::string_view to_string(AntiWindupMethod method) {
+  const AntiWindupRow* row = find_row(method);
+  if (row == nullptr) throw std::invalid_argument("anti_windup.method: not a registered method");
+  return row->description.name;
+}
+
+std::string anti_windup_violation(const AntiWindup& a) {
+  const AntiWindupRow* row = find_row(a.method);
+  if (row == nullptr) return "anti_windup.method: not a registered method";
+  if (row->description.needs_tracking_time &&
+      !(a.tracking_time > 0.0 && std::isfinite(a.tracking_time))) {
+    return "anti_windup.tracking_time: must be > 0 and finite for " +
+           std::string(row->description.name) + ", got " + std::to_string(a.tracking_time);
+  }
+  return "";
 }
 
 namespace {
@@ -170,12 +261,31 @@ const Gains& checked(const Gains& gains, const OperatorBank& bank) {
   return gains;
 }
 
+const AntiWindup& checked(const AntiWindup& a) {
+  const std::string why = anti_windup_violation(a);
+  if (!why.empty()) throw std::invalid_argument(why);
+  return a;
+}
+
 }  // namespace
 
-FopidLaw::FopidLaw(const Gains& gains, const OperatorBank& bank)
+FopidLaw::FopidLaw(const Gains& gains, const OperatorBank& bank, const AntiWindup& anti_windup)
     : gains_(checked(gains, bank)),
-      velocity_input_(bank.options().derivative_input == DerivativeInput::kVelocity) {
+      velocity_input_(bank.options().derivative_input == DerivativeInput::kVelocity),
+      anti_windup_(checked(anti_windup)),
+      integrator_input_(find_row(anti_windup_.method)->input) {
   const int n = gains.dof();
+  if (anti_windup_.method == AntiWindupMethod::kBackCalculation) {
+    // ki I^λ (Δv / (ki T_t^λ)) = I^λ Δv / T_t^λ: s.t. near saturation the integral term relaxes
+    // like 1 / (1 + (s T_t)^λ), a (fractional) first-order lag of time constant T_t; for λ = 1
+    // exactly Åström & Hägglund's d/dt (ki I e) = ki e + Δv / T_t. Units: Δv rad/s², ki
+    // 1/s^(2+λ), T_t^λ s^λ, so the correction is in rad like e.
+    for (int i = 0; i < n; ++i) {
+      const double ki = gains.ki(i);
+      tracking_gain_[i] =
+          ki == 0.0 ? 0.0 : 1.0 / (ki * std::pow(anti_windup_.tracking_time, gains.lambda(i)));
+    }
+  }
   if (const SoeQuadrature* soe = shared_soe(bank.integrals())) {
     integral_batch_.emplace(*soe, n);
   } else {
@@ -191,17 +301,44 @@ FopidLaw::FopidLaw(const Gains& gains, const OperatorBank& bank)
 void FopidLaw::step(const ReferenceSample& reference, const JointVector& q_measured,
                     const JointVector& qd_measured, JointVector& v) {
   const int n = gains_.dof();
-  double e[kMaxDof], e_dot[kMaxDof], integral[kMaxDof], derivative[kMaxDof];
+  // Zeroed: with the anti-windup branch inlined, g++ 12 cannot see that the batch reads only
+  // the first n entries (-Wmaybe-uninitialized).
+  double e[kMaxDof] = {}, e_dot[kMaxDof] = {}, integral[kMaxDof], derivative[kMaxDof];
   for (int i = 0; i < n; ++i) {
     e[i] = reference.position(i) - q_measured(i);
     e_dot[i] = reference.velocity(i) - qd_measured(i);
   }
-  step_term(integral_batch_, integrals_, e, integral, n);                                  // I^λ e
+  if (integrator_input_ == nullptr) {
+    step_term(integral_batch_, integrals_, e, integral, n);  // I^λ e
+  } else {
+    double x[kMaxDof] = {};  // the integrator's input, from the previous step's clamp
+    for (int i = 0; i < n; ++i) {
+      x[i] = integrator_input_(e[i], gains_.ki(i), excess_torque_[i], excess_accel_[i],
+                               tracking_gain_[i]);
+    }
+    step_term(integral_batch_, integrals_, x, integral, n);  // I^λ x
+  }
   step_term(derivative_batch_, derivatives_, velocity_input_ ? e_dot : e, derivative, n);  // D^μ e
   v.resize(n);
   for (int i = 0; i < n; ++i) {
     v(i) = reference.acceleration(i) + gains_.kp(i) * e[i] + gains_.ki(i) * integral[i] +
            gains_.kd(i) * derivative[i];  // eq. (11), u = −(v − q̈_d)
+  }
+}
+
+void FopidLaw::saturation_feedback(const JointVector& tau_commanded, const JointVector& tau_applied,
+                                   const JointMatrix& model_mass) {
+  if (integrator_input_ == nullptr) return;
+  const int n = gains_.dof();
+  for (int i = 0; i < n; ++i) {
+    const double excess = tau_commanded(i) - tau_applied(i);
+    // Δv_i = Δτ_i / M̂_ii: the change of v_i alone that brings τ_cmd,i = Σ_j M̂_ij v_j + N̂_i to
+    // the limit (∂τ_cmd,i/∂v_i = M̂_ii > 0: M̂ is positive definite). Zero on joints within the
+    // limits, so back-calculation leaves them alone.
+    const double accel = -excess / model_mass(i, i);
+    const bool finite = std::isfinite(excess) && std::isfinite(accel);
+    excess_torque_[i] = finite ? excess : 0.0;
+    excess_accel_[i] = finite ? accel : 0.0;
   }
 }
 

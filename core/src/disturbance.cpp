@@ -1,8 +1,11 @@
 // Torque disturbances and reproducible sensor noise.
 #include "fopid/disturbance.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <sstream>
 
 namespace fopid {
 
@@ -87,6 +90,79 @@ void NoiseGenerator::add(long step, JointVector& q_measured) {
     }
     q_measured(c.joint) += c.std_dev * c.state;
   }
+}
+
+double velocity_cutoff(const SensorNoise& spec, double control_period) {
+  return spec.velocity_cutoff_hz > 0.0 ? spec.velocity_cutoff_hz : 0.1 / control_period;
+}
+
+std::string velocity_measurement_violation(const std::vector<SensorNoise>& specs, int dof,
+                                           double control_period) {
+  const double nyquist = 0.5 / control_period;
+  std::vector<double> cutoff(static_cast<std::size_t>(std::max(dof, 0)), 0.0);
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const SensorNoise& s = specs[i];
+    const std::string key = "noise[" + std::to_string(i) + "]";
+    if (s.velocity != VelocityMeasurement::kClean &&
+        s.velocity != VelocityMeasurement::kDifferentiated) {
+      return key + ".velocity: not a velocity measurement";
+    }
+    if (!(s.velocity_cutoff_hz >= 0.0) || !std::isfinite(s.velocity_cutoff_hz)) {
+      return key + ".velocity_cutoff: must be > 0 and finite";
+    }
+    if (s.velocity != VelocityMeasurement::kDifferentiated) continue;
+    const double f = velocity_cutoff(s, control_period);
+    if (f > nyquist * (1.0 + 1e-12)) {
+      std::ostringstream m;
+      m << key << ".velocity_cutoff: " << f << " Hz is above the Nyquist frequency " << nyquist
+        << " Hz of the control period";
+      return m.str();
+    }
+    for (int j : s.joints) {
+      if (j < 0 || j >= dof) continue;
+      double& c = cutoff[static_cast<std::size_t>(j)];
+      if (c != 0.0 && c != f) {
+        std::ostringstream m;
+        m << key << ".velocity_cutoff: joint " << j + 1
+          << " is differentiated by an earlier entry with another cut-off (" << c << " Hz)";
+        return m.str();
+      }
+      c = f;
+    }
+  }
+  return "";
+}
+
+VelocitySensor::VelocitySensor(const std::vector<SensorNoise>& specs, int dof,
+                               double control_period)
+    : h_(control_period) {
+  std::vector<bool> seen(static_cast<std::size_t>(std::max(dof, 0)), false);
+  for (const SensorNoise& spec : specs) {
+    if (spec.velocity != VelocityMeasurement::kDifferentiated) continue;
+    const double alpha = -std::expm1(-2.0 * std::numbers::pi *
+                                     velocity_cutoff(spec, control_period) * control_period);
+    for (int joint : spec.joints) {
+      if (joint < 0 || joint >= dof || seen[static_cast<std::size_t>(joint)]) continue;
+      seen[static_cast<std::size_t>(joint)] = true;
+      channels_.push_back({.joint = joint, .alpha = alpha});
+    }
+  }
+}
+
+void VelocitySensor::measure(const JointVector& q_measured, const JointVector& qd_true,
+                             JointVector& qd_measured) {
+  qd_measured = qd_true;
+  for (Channel& c : channels_) {
+    const double q = q_measured(c.joint);
+    if (!started_) {
+      c.state = qd_true(c.joint);  // settled before the run: y_0 = q̇(0)
+    } else {
+      c.state += c.alpha * ((q - c.previous) / h_ - c.state);  // d_k = Δq_m / h
+    }
+    c.previous = q;
+    qd_measured(c.joint) = c.state;
+  }
+  started_ = true;
 }
 
 }  // namespace fopid

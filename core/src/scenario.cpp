@@ -43,6 +43,11 @@ void validate(const Scenario& sc) {
     fail("divergence bound and penalty must be > 0 and finite");
   }
   if (sc.output_decimation < 1) fail("output.decimation must be >= 1");
+  if (const std::string why = anti_windup_violation(sc.anti_windup); !why.empty()) fail(why);
+  if (const std::string why = velocity_measurement_violation(sc.noise, n, sc.control_period);
+      !why.empty()) {
+    fail(why);
+  }
 }
 
 }  // namespace fopid

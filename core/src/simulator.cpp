@@ -161,8 +161,10 @@ template <int N>
 SimulationResult run(const Scenario& sc, const Gains& gains, const SimulationOptions& options,
                      const OperatorBank& bank) {
   const int n = sc.dof();
-  FopidLaw law(gains, bank);
+  FopidLaw law(gains, bank, sc.anti_windup);
   NoiseGenerator noise(sc.noise, n, sc.control_period, sc.seed);
+  VelocitySensor velocity_sensor(sc.noise, n, sc.control_period);
+  const bool anti_windup = law.anti_windup_active();
   Plant<N> plant(*sc.plant, sc.friction, sc.armature);
   const bool shared_model = sc.plant.get() == sc.model.get();
   const double friction_scale = sc.friction.compensate ? sc.friction.velocity_scale : -1.0;
@@ -177,7 +179,7 @@ SimulationResult run(const Scenario& sc, const Gains& gains, const SimulationOpt
   sc.reference.evaluate(0.0, ref);
   JointVector q = ref.position + sc.initial_offset;
   JointVector qd = sc.initial_velocity;
-  JointVector e, qm, v, tau_cmd, tau, tau_d(n), tau_total, qdd0;
+  JointVector e, qm, qdm, v, tau_cmd, tau, tau_d(n), tau_total, qdd0;
   ModelTerms model_terms;  // M̂ (armature included), b̂ at the measurement
 
   MetricsAccumulator metrics(settling_band(sc.reference), sc.effort_limit, h);
@@ -199,16 +201,25 @@ SimulationResult run(const Scenario& sc, const Gains& gains, const SimulationOpt
     if (diverged) break;
     metrics.add_error(t, e);
 
-    // Controller (eq. (12)) on the measurement.
+    // Controller (eq. (12)) on the measurement: q_m with noise; q̇_m = q̇ (clean) or the
+    // filtered difference of q_m (differentiated joints).
     qm = q;
     noise.add(k, qm);
-    law.step(ref, qm, qd, v);
-    computed_torque<N>(*sc.model, sc.armature, qm, qd, v, friction_scale, model_terms, tau_cmd);
+    const JointVector* qd_measured = &qd;
+    if (velocity_sensor.active()) {
+      velocity_sensor.measure(qm, qd, qdm);
+      qd_measured = &qdm;
+    }
+    law.step(ref, qm, *qd_measured, v);
+    computed_torque<N>(*sc.model, sc.armature, qm, *qd_measured, v, friction_scale, model_terms,
+                       tau_cmd);
     saturate(tau_cmd, sc.effort_limit, tau);
+    // Anti-windup: this step's clamp shapes the integrator's input of the next (one-step delay).
+    if (anti_windup) law.saturation_feedback(tau_cmd, tau, model_terms.mass);
     disturbance_torque(sc.disturbances, k, h, tau_d);
 
     if (options.record && k % decimation == 0) {
-      result.log.push_back({t, q, qd, ref.position, e, tau_cmd, tau, qm});
+      result.log.push_back({t, q, qd, ref.position, e, tau_cmd, tau, qm, *qd_measured});
     }
     if (k == last_step) break;
     metrics.add_step(tau_cmd, tau, qd);
@@ -220,7 +231,8 @@ SimulationResult run(const Scenario& sc, const Gains& gains, const SimulationOpt
 
     // Plant (eq. (1)), zero-order hold on τ + τ_d.
     tau_total = tau + tau_d;
-    const bool reuse = shared_model && qm == q;  // M̂, b̂ are the plant's at the true state
+    // M̂, b̂ are the plant's at the true state (b̂ = Ĉ(q_m, q̇_m) q̇_m + Ĝ needs q̇_m = q̇ too).
+    const bool reuse = shared_model && qm == q && (qd_measured == &qd || qdm == qd);
     bool ok = true;
     for (int s = 0; s < substeps && ok; ++s) {
       const JointVector* first = nullptr;

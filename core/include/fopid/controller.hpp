@@ -19,12 +19,29 @@
 //   law.step(ref_sample, q_meas, qd_meas, v);     // v = q̈_d + kp e + ki I^λ e + kd D^μ e
 //   fopid::ModelTerms terms;                     // scratch, reused every step (no allocation)
 //   fopid::computed_torque(*model, armature, q_meas, qd_meas, v, friction_scale, terms, tau);
+//   fopid::saturate(tau_cmd, limit, tau);                  // eq. (23)
+//   law.saturation_feedback(tau_cmd, tau, terms.mass);     // anti-windup: used by the next step
+//
+// Anti-windup (AntiWindup, off by default as in the paper) acts on the integrator's input, so
+// it works alike for I^λ (λ < 1) and the trapezoidal integral (λ = 1), per-joint operators or
+// a batch. The saturation of step k reaches the integrator at step k + 1 (one-step delay: the
+// integrator's output at step k is needed to compute τ_cmd,k, whose clamp is known only after).
+// With v_i the acceleration command, Δτ_i = τ_i − τ_cmd,i the clamp's correction and
+// Δv_i = Δτ_i / M̂_ii the change of v_i alone that makes joint i's command feasible, the input
+// of joint i's integrator at step k is
+//   none:             x_i = e_i
+//   conditional:      x_i = 0 if ki_i e_i (τ_cmd,i − τ_i) > 0 at the previous step's clamp
+//                     (saturated and the error drives the command further out), else e_i
+//   back-calculation: x_i = e_i + Δv_i / (ki_i T_t^λ_i)   (Åström & Hägglund's tracking; λ = 1:
+//                     d/dt (ki I e) = ki e + Δv / T_t), nothing added when ki_i = 0
+// Derivation and the choice of M̂_ii: docs/simulator.md, "Anti-windup".
 //
 // The bank is immutable and can be shared between threads and runs; a FopidLaw holds the
 // operators' state of one run. Gains are per joint (Gains::uniform for the paper's scalars).
 #pragma once
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -68,6 +85,34 @@ struct OperatorOptions {
   double epsilon = 1e-10;                                         // soe relative kernel accuracy
 };
 
+// Anti-windup of the integral term (see the header comment). The methods are a registry
+// (kAntiWindup in controller.cpp): parse_anti_windup, to_string, anti_windup_names follow it.
+enum class AntiWindupMethod { kNone, kConditional, kBackCalculation };
+
+struct AntiWindup {
+  AntiWindupMethod method = AntiWindupMethod::kNone;
+  double tracking_time = 0.0;  // s, T_t of back-calculation (> 0 there, unused otherwise)
+};
+
+struct AntiWindupDescription {
+  AntiWindupMethod method = AntiWindupMethod::kNone;
+  std::string_view name;  // YAML `anti_windup.method`
+  std::string_view description;
+  bool needs_tracking_time = false;
+};
+
+// Every registered method, in enum order.
+std::span<const AntiWindupDescription> registered_anti_windup();
+// "none, conditional, back-calculation" (joined by `separator`).
+std::string anti_windup_names(std::string_view separator = ", ");
+// A registered name; throws std::invalid_argument("anti_windup.method: unknown name 'x'
+// (expected none, conditional, back-calculation)") otherwise.
+AntiWindupMethod parse_anti_windup(std::string_view name);
+std::string_view to_string(AntiWindupMethod method);
+// Why `a` cannot run (e.g. "anti_windup.tracking_time: must be > 0 and finite for
+// back-calculation, got 0"), or an empty string.
+std::string anti_windup_violation(const AntiWindup& a);
+
 // One I^λ and one D^μ prototype per joint (operators of equal order are built once).
 class OperatorBank {
  public:
@@ -91,16 +136,34 @@ class FopidLaw {
   // Throws std::invalid_argument if the gains are invalid (validate(gains, gains.dof())) or the
   // bank was not built for them: one I^λ and one D^μ operator per joint, of orders λ_i and μ_i
   // (a bank built for other gains would silently run other operators).
-  FopidLaw(const Gains& gains, const OperatorBank& bank);
+  // Also throws std::invalid_argument (anti_windup_violation's words) for an anti-windup that
+  // cannot run.
+  FopidLaw(const Gains& gains, const OperatorBank& bank, const AntiWindup& anti_windup = {});
 
-  // One control step at the next sample time: returns v = q̈_d + kp e + ki I^λ e + kd D^μ e
-  // with e = q_d − q_measured, ė = q̇_d − q̇_measured.
+  // One control step at the next sample time: returns v = q̈_d + kp e + ki I^λ x + kd D^μ e
+  // with e = q_d − q_measured, ė = q̇_d − q̇_measured and x the integrator's input (x = e
+  // without anti-windup; else from the last saturation_feedback, see the header comment).
   void step(const ReferenceSample& reference, const JointVector& q_measured,
             const JointVector& qd_measured, JointVector& v);
+
+  // The clamp of the step just taken (eq. (23)): commanded and applied torque and the M̂
+  // (armature included) that mapped v to τ_cmd. Read by the next step() when anti-windup is on;
+  // a no-op otherwise. Non-finite corrections are ignored (the run is stopped anyway).
+  void saturation_feedback(const JointVector& tau_commanded, const JointVector& tau_applied,
+                           const JointMatrix& model_mass);
+
+  bool anti_windup_active() const { return anti_windup_.method != AntiWindupMethod::kNone; }
 
  private:
   Gains gains_;
   bool velocity_input_;
+  AntiWindup anti_windup_;
+  // The registry row's rule for the integrator input; null: x = e (none, the hot default).
+  double (*integrator_input_)(double, double, double, double, double) = nullptr;
+  // Per joint: 1 / (ki T_t^λ) (back-calculation; 0 when ki = 0), and the last step's clamp.
+  double tracking_gain_[kMaxDof] = {};
+  double excess_torque_[kMaxDof] = {};  // τ_cmd − τ (> 0: clamped from above)
+  double excess_accel_[kMaxDof] = {};   // Δv = (τ − τ_cmd) / M̂_ii
   // Per joint, or (one order for all joints, soe) a batch per term; the unused form is empty.
   std::vector<FractionalOperator> integrals_, derivatives_;
   std::optional<SoeQuadratureBatch> integral_batch_, derivative_batch_;

@@ -62,12 +62,13 @@ struct Scenario {
                                    // of M in both plant and controller model (default 0)
   Gains gains;                     // default gains (Table 2 for the paper)
   OperatorOptions operators;       // method, definition, step, horizon, ε
+  AntiWindup anti_windup;          // of the integral term; none (the paper) by default
   double horizon = 10.0;           // s, simulated time
   double control_period = 1e-3;    // s, controller rate and zero-order hold
   double integration_step = 1e-3;  // s, RK4 step; divides control_period
   FrictionOptions friction;
   std::vector<TorqueDisturbance> disturbances;
-  std::vector<SensorNoise> noise;
+  std::vector<SensorNoise> noise;  // position noise and how each joint's velocity is measured
   std::uint64_t seed = 1;
   PlantMismatch mismatch;
   DivergenceOptions divergence;

@@ -4,9 +4,12 @@
 //
 // Loop (control period h, RK4 step h_p dividing h; k = 0 .. N, t_k = k h, N = horizon / h):
 //   1. e = q_d(t_k) − q (true error → metrics; divergence check);
-//   2. measurement q_m = q + noise (positions only), q̇_m = q̇;
-//   3. v = q̈_d + kp e_m + ki I^λ e_m + kd D^μ e_m, τ_cmd = M̂(q_m) v + Ĉ q̇_m + Ĝ + F̂ (model);
-//   4. τ = clamp(τ_cmd, ±limit); τ_d = disturbances at t_k;
+//   2. measurement q_m = q + noise (positions only), q̇_m = q̇ or, for joints whose noise entry
+//      says `velocity: differentiated`, the filtered backward difference of q_m
+//      (VelocitySensor, disturbance.hpp);
+//   3. v = q̈_d + kp e_m + ki I^λ x + kd D^μ e_m, τ_cmd = M̂(q_m) v + Ĉ q̇_m + Ĝ + F̂ (model),
+//      x = e_m, or the anti-windup's integrator input from step k−1's clamp (controller.hpp);
+//   4. τ = clamp(τ_cmd, ±limit), fed back to the law for anti-windup; τ_d = disturbances at t_k;
 //   5. plant: h/h_p RK4 steps of M q̈ = τ + τ_d − C q̇ − G − F (plant model), τ and τ_d held
 //      (zero-order hold); q̈ from an LDLᵀ solve (6×6 written out; Eigen LLT otherwise), never M⁻¹.
 //   Armature (reflected rotor inertia, scenario key) is added to the diagonal of M in both.
@@ -42,7 +45,8 @@ struct SimulationOptions {
 struct LogRow {
   double t = 0.0;
   JointVector q, qd, q_desired, error, tau_commanded, tau_applied;
-  JointVector q_measured;  // q + sensor noise: the position the controller used
+  JointVector q_measured;   // q + sensor noise: the position the controller used
+  JointVector qd_measured;  // the velocity the controller used (q̇, or differentiated q_m)
 };
 
 struct SimulationResult {
