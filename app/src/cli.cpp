@@ -80,6 +80,9 @@ Json scenario_json(const Scenario& sc) {
     o["start"] = s.start;
     o["end"] = s.end;
     o["cutoff_hz"] = s.cutoff_hz;
+    const bool differentiated = s.velocity == VelocityMeasurement::kDifferentiated;
+    o["velocity"] = differentiated ? "differentiated" : "clean";
+    o["velocity_cutoff_hz"] = differentiated ? velocity_cutoff(s, sc.control_period) : 0.0;
     noise.push_back(std::move(o));
   }
   JointVector scale = JointVector::Ones(sc.dof());
@@ -113,6 +116,8 @@ Json scenario_json(const Scenario& sc) {
   j["friction_velocity_scale"] = sc.friction.velocity_scale;
   j["disturbances"] = std::move(disturbances);
   j["noise"] = std::move(noise);
+  j["anti_windup"] = {{"method", std::string(to_string(sc.anti_windup.method))},
+                      {"tracking_time", sc.anti_windup.tracking_time}};
   j["seed"] = sc.seed;
   j["payload_mass"] = sc.mismatch.payload_mass;
   j["payload_com"] = json::array(sc.mismatch.payload_com);

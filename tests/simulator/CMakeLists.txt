@@ -5,4 +5,5 @@ string(REPLACE ";" "," compiled_models "${FOPID_COMPILED_MODELS}")
 target_compile_definitions(test_simulator PRIVATE FOPID_COMPILED_MODELS="${compiled_models}")
 fopid_add_gtest(test_closed_loop SOURCES test_closed_loop.cpp LIBS fopid_app)
 fopid_add_gtest(test_scenarios SOURCES test_scenarios.cpp LIBS fopid_app nlohmann_json::nlohmann_json)
-fopid_add_gtest(test_windup_sensor SOURCES test_anti_windup.cpp test_velocity_sensor.cpp LIBS fopid_app)
+fopid_add_gtest(test_windup_sensor SOURCES test_anti_windup.cpp test_velocity_sensor.cpp
+                LIBS fopid_app nlohmann_json::nlohmann_json)

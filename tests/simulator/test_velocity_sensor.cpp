@@ -5,10 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include "fopid/cli.hpp"
 #include "fopid/simulator.hpp"
 #include "sim_test_util.hpp"
 
@@ -120,4 +122,19 @@ TEST(VelocitySensor, NoiseReachesTheDerivativeInput) {
   EXPECT_NEAR(std::sqrt(s2 / count) / predicted, 1.0, 0.08);
   // The torque's noise: measured 491 times that of the clean measurement (0.60 N·m rms).
   EXPECT_GT(std::sqrt(tau_diff / tau_clean), 150.0);
+}
+
+// summary.json says which measurement and anti-windup a run had (a study compares both).
+TEST(VelocitySensor, SummaryRecordsTheMeasurementAndTheAntiWindup) {
+  Scenario sc = test::scenario_from(sensor_yaml("differentiated", 0.0, "") +
+                                    "anti_windup: {method: back-calculation, tracking_time: "
+                                    "0.25}\n");
+  sc.horizon = 0.01;
+  const SimulationResult r = simulate(sc, sc.gains);
+  const nlohmann::json j =
+      nlohmann::json::parse(summary_json(sc, sc.gains, r, check_feasibility(sc)));
+  EXPECT_EQ(j["scenario"]["noise"][0]["velocity"], "differentiated");
+  EXPECT_EQ(j["scenario"]["noise"][0]["velocity_cutoff_hz"].get<double>(), 100.0);
+  EXPECT_EQ(j["scenario"]["anti_windup"]["method"], "back-calculation");
+  EXPECT_EQ(j["scenario"]["anti_windup"]["tracking_time"].get<double>(), 0.25);
 }
