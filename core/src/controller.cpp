@@ -276,10 +276,10 @@ FopidLaw::FopidLaw(const Gains& gains, const OperatorBank& bank, const AntiWindu
       integrator_input_(find_row(anti_windup_.method)->input) {
   const int n = gains.dof();
   if (anti_windup_.method == AntiWindupMethod::kBackCalculation) {
-    // ki I^λ (Δv / (ki T_t^λ)) = I^λ Δv / T_t^λ: s.t. near saturation the integral term relaxes
-    // like 1 / (1 + (s T_t)^λ), a (fractional) first-order lag of time constant T_t; for λ = 1
-    // exactly Åström & Hägglund's d/dt (ki I e) = ki e + Δv / T_t. Units: Δv rad/s², ki
-    // 1/s^(2+λ), T_t^λ s^λ, so the correction is in rad like e.
+    // ki I^λ (Δv / (ki T_t^λ)) = I^λ Δv / T_t^λ, so that while clamped the integral term
+    // relaxes like 1 / (1 + (s T_t)^λ), a (fractional) first-order lag of time constant T_t;
+    // for λ = 1 exactly Åström & Hägglund's d/dt (ki I e) = ki e + Δv / T_t. Units: Δv rad/s²,
+    // ki 1/s^(2+λ), T_t^λ s^λ, so the correction is in rad like e.
     for (int i = 0; i < n; ++i) {
       const double ki = gains.ki(i);
       tracking_gain_[i] =

@@ -108,7 +108,7 @@ std::string velocity_measurement_violation(const std::vector<SensorNoise>& specs
       return key + ".velocity: not a velocity measurement";
     }
     if (!(s.velocity_cutoff_hz >= 0.0) || !std::isfinite(s.velocity_cutoff_hz)) {
-      return key + ".velocity_cutoff: must be > 0 and finite";
+      return key + ".velocity_cutoff: must be > 0 (or 0 for the default 1 / (10 h)) and finite";
     }
     if (s.velocity != VelocityMeasurement::kDifferentiated) continue;
     const double f = velocity_cutoff(s, control_period);

@@ -138,3 +138,32 @@ TEST(VelocitySensor, SummaryRecordsTheMeasurementAndTheAntiWindup) {
   EXPECT_EQ(j["scenario"]["anti_windup"]["method"], "back-calculation");
   EXPECT_EQ(j["scenario"]["anti_windup"]["tracking_time"].get<double>(), 0.25);
 }
+
+// A scenario built in code gets the loader's rules from simulate(): cut-off in (0, Nyquist],
+// one cut-off per differentiated joint.
+TEST(VelocitySensor, SimulateRefusesABadCutoff) {
+  const Scenario good = test::scenario_from(sensor_yaml("differentiated", 0.0, "500"));
+  EXPECT_EQ(velocity_measurement_violation(good.noise, good.dof(), good.control_period), "");
+  const auto refusal = [](const Scenario& sc) -> std::string {
+    try {
+      (void)simulate(sc, sc.gains);
+    } catch (const ScenarioError& e) {
+      return e.what();
+    }
+    return "<accepted>";
+  };
+  Scenario sc = good;
+  sc.noise[0].velocity_cutoff_hz = 501.0;
+  EXPECT_NE(refusal(sc).find("noise[0].velocity_cutoff: 501 Hz is above the Nyquist frequency"),
+            std::string::npos)
+      << refusal(sc);
+  sc.noise[0].velocity_cutoff_hz = -1.0;
+  EXPECT_NE(refusal(sc).find("noise[0].velocity_cutoff: must be > 0"), std::string::npos);
+  sc = good;
+  sc.noise.push_back(sc.noise[0]);
+  sc.noise[1].velocity_cutoff_hz = 50.0;
+  EXPECT_NE(refusal(sc).find("noise[1].velocity_cutoff: joint 1 is differentiated by an earlier "
+                             "entry with another cut-off (500 Hz)"),
+            std::string::npos)
+      << refusal(sc);
+}
