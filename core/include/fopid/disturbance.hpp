@@ -1,5 +1,6 @@
-// External torque disturbances τ_d of eq. (1) and sensor noise on the position measurement
-// (Rezali et al. 2023, section 4.2: an impulse at t = 5 s; noise on joint 1 from 5 s to 7 s).
+// External torque disturbances τ_d of eq. (1), sensor noise on the position measurement
+// (Rezali et al. 2023, section 4.2: an impulse at t = 5 s; noise on joint 1 from 5 s to 7 s)
+// and the velocity measurement (clean, or differentiated from the noisy position).
 //
 // What it is for
 //   * TorqueDisturbance: a pulse (height per joint, width) or a step (height per joint from a
@@ -16,8 +17,8 @@
 //     (default, the paper's: q̇_m = q̇, the noise reaches the position only) or
 //     `differentiated`, as an encoder-based drive measures it: the filtered backward difference
 //     of the measured (noisy) position, for the whole run (the noise itself only in its window):
-//       d_k = (q_m[k] − q_m[k−1]) / h,   y_k = y_{k−1} + α (d_k − y_{k−1}),   α = 1 − e^(−2π f_c
-//       h),
+//       d_k = (q_m[k] − q_m[k−1]) / h,   y_k = y_{k−1} + α (d_k − y_{k−1}),
+//       α = 1 − e^(−2π f_c h),
 //     the exact (zero-order-hold) discretisation of the low-pass 1 / (1 + s / (2π f_c)) fed the
 //     mean velocity d_k of [t_{k−1}, t_k] (not Tustin; the same form as the noise filter), unit
 //     DC gain, started at y_0 = q̇(0) (the drive's estimate has settled before the run).
