@@ -671,8 +671,21 @@ std::string report_markdown(const Study& s) {
          for (const int j : ns.joints) t += cat(" ", joint_label(j), " σ = ", sig(ns.std_dev(j), 3), " rad");
          t += ", " + sig(ns.start, 3) + "–" + sig(ns.end, 3) + " s";
          if (ns.cutoff_hz > 0) t += ", band-limited to " + sig(ns.cutoff_hz, 3) + " Hz";
-         return t + ", on the measured positions (velocities are measured clean)";
+         return t + ", on the measured positions; " +
+                (ns.velocity == VelocityMeasurement::kClean
+                     ? std::string("velocities are measured clean")
+                     : "velocities differentiated from the noisy positions, filtered at " +
+                           sig(velocity_cutoff(ns, base.control_period), 3) + " Hz");
        }())
+    << ".\n"
+    << "- Anti-windup: "
+    << (base.anti_windup.method == AntiWindupMethod::kNone
+            ? std::string("none, as in the paper (the integral keeps integrating while a torque "
+                          "is clamped)")
+            : std::string(to_string(base.anti_windup.method)) +
+                  (base.anti_windup.method == AntiWindupMethod::kBackCalculation
+                       ? ", tracking time " + sig(base.anti_windup.tracking_time, 3) + " s"
+                       : std::string()))
     << ".\n"
     << "- Settling time: the earliest time after which |e_i| stays within max(2 % of the joint's "
        "travel, 1e-3 rad) until the end.\n"
