@@ -1,5 +1,6 @@
 # rdyn: URDF front end, templated dynamics algorithms, symbolic expression graph, C++ emitter,
-# and the urdf2dyn tool. Depends on Eigen, urdfdom, OpenSSL (SHA-256) and CLI11 (tool only).
+# the verifier and the urdf2dyn tool. Depends on Eigen, urdfdom, OpenSSL (SHA-256), CLI11 (tool
+# only) and orocos-kdl + kdl_parser (the verifier's reference).
 find_package(OpenSSL REQUIRED)
 
 add_library(rdyn
@@ -29,7 +30,20 @@ file(CONFIGURE OUTPUT ${rdyn_jit_config_dir}/rdyn/jit_config.hpp CONTENT
 ")
 target_include_directories(rdyn_codegen PRIVATE ${rdyn_jit_config_dir})
 
+# urdf2dyn verify (rdyn/verify.hpp): the generated code against KDL's tree RNEA, the templated
+# algorithms and the properties of M and C. Debian's orocos-kdl config gives a plain library
+# name; its kdl_parser pkg-config file requires ROS packages Debian does not ship, so the library
+# and header are located directly.
+find_package(orocos_kdl REQUIRED)
+find_library(KDL_PARSER_LIBRARY kdl_parser REQUIRED)
+find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
+add_library(rdyn_verify src/verify.cpp)
+fopid_public_library(rdyn_verify verify)
+target_link_libraries(rdyn_verify PUBLIC rdyn_codegen PRIVATE urdfdom::urdfdom_model
+                      ${KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES})
+target_include_directories(rdyn_verify PRIVATE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+
 add_executable(urdf2dyn tools/urdf2dyn.cpp)
-target_link_libraries(urdf2dyn PRIVATE rdyn_codegen CLI11::CLI11)
+target_link_libraries(urdf2dyn PRIVATE rdyn_codegen rdyn_verify CLI11::CLI11)
 fopid_project_warnings(urdf2dyn)
 install(TARGETS urdf2dyn EXPORT fopidTargets)

@@ -154,12 +154,18 @@ std::vector<std::string> compiler_flags() {
   return {"-std=c++20", "-O2", "-fPIC", "-shared", "-fvisibility=hidden"};
 }
 
-std::string translation_unit(const std::string& header_text) {
+std::string translation_unit(const std::string& header_text, const std::string& header_namespace) {
+  // The namespace is spliced into code: only a plain identifier may pass.
+  if (!is_valid_identifier(header_namespace)) {
+    throw std::invalid_argument("JIT: the namespace of the header is not a valid identifier");
+  }
   std::string tu = header_text;
   tu += R"(
 // C ABI of the fopid JIT (rdyn/jit.hpp), over the functions above for double.
 #define FOPID_JIT_EXPORT extern "C" __attribute__((visibility("default")))
-namespace m = ::fopid_jit_model;
+namespace m = ::)" +
+        header_namespace +
+        R"(;
 FOPID_JIT_EXPORT int fopid_jit_abi_version() { return 1; }
 FOPID_JIT_EXPORT int fopid_jit_dof() { return m::kDof; }
 FOPID_JIT_EXPORT const char* const* fopid_jit_joint_names() { return m::kJointNames; }
@@ -196,8 +202,11 @@ std::string generate_jit_header(const Chain& chain, const std::string& urdf_sha2
 
 Library load(const Chain& chain, const std::string& urdf_sha256, const Options& options) {
   const std::string header = generate_jit_header(chain, urdf_sha256);
-  const std::string tu = translation_unit(header);
+  return load_translation_unit(translation_unit(header), sha256_hex(header), chain.dof(), options);
+}
 
+Library load_translation_unit(const std::string& tu, const std::string& header_sha256, int dof,
+                              const Options& options) {
   std::string compiler = options.compiler;
   if (compiler.empty()) compiler = env("FOPID_JIT_COMPILER");
   if (compiler.empty()) compiler = recorded_compiler();
@@ -226,7 +235,7 @@ Library load(const Chain& chain, const std::string& urdf_sha256, const Options& 
 
   Library lib;
   lib.path = so;
-  lib.header_sha256 = sha256_hex(header);
+  lib.header_sha256 = header_sha256;
 
   // Cache hit: both files, checksum agrees, loads.
   if (std::filesystem::exists(so, ec) && std::filesystem::exists(marker, ec)) {
@@ -272,7 +281,7 @@ Library load(const Chain& chain, const std::string& urdf_sha256, const Options& 
     log_tmp = make_temporary(dir, ".log");
 
     if (options.notes != nullptr) {
-      *options.notes << "note: compiling the generated dynamics (" << chain.dof()
+      *options.notes << "note: compiling the generated dynamics (" << dof
                      << " DoF) into the JIT cache " << dir.string()
                      << " (once per model and compiler)\n";
       options.notes->flush();

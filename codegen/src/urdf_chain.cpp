@@ -746,13 +746,33 @@ std::string default_tip(const Context& ctx, const std::string& root) {
 // ---------------------------------------------------------------------------------------------
 // Locks
 
-// Every --lock must name a joint that can be locked, at a value it can take.
-void check_locks(const Context& ctx) {
+// True when `link` is `root` or hangs below it. The walk up is bounded by the number of joints.
+bool is_at_or_below(const Context& ctx, const std::string& link, const std::string& root) {
+  LinkConstSharedPtr current = ctx.link(link);
+  for (std::size_t step = 0; current != nullptr && step <= ctx.model.joints_.size(); ++step) {
+    if (current->name == root) return true;
+    if (current->parent_joint == nullptr) return false;
+    current = ctx.link(current->parent_joint->parent_link_name);
+  }
+  return false;
+}
+
+// Every --lock must name a joint that can be locked, at a value it can take, and that the chain
+// below `root` contains (on the chain or hanging from it): a lock anywhere else would change
+// nothing and was most likely meant for another --root or another joint.
+void check_locks(const Context& ctx, const std::string& root) {
   for (const auto& [name, value] : ctx.options.locks) {
     const std::string element = joint_element(name);
     const JointConstSharedPtr joint = ctx.joint(name);
     if (joint == nullptr) {
       ctx.problems.add(element, "--lock names no joint of this URDF");
+      continue;
+    }
+    if (!is_at_or_below(ctx, joint->parent_link_name, root)) {
+      ctx.problems.add(element, "--lock: the joint is not below root link '" + root +
+                                    "' (it is above it or on another branch), so it is no "
+                                    "part of the chain and locking it would change nothing; "
+                                    "drop this --lock or choose another --root");
       continue;
     }
     if (!std::isfinite(value)) {
@@ -1077,7 +1097,7 @@ void extract_chain(const Context& ctx, Chain& chain) {
     chain.tip_link = options.tip;
     find_link(ctx, chain.tip_link, "tip");
   }
-  check_locks(ctx);
+  check_locks(ctx, chain.root_link);
 
   const std::vector<JointConstSharedPtr> path = path_between(ctx, chain.root_link, chain.tip_link);
   std::set<std::string> on_path;

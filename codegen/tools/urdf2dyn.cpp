@@ -3,15 +3,23 @@
 //   urdf2dyn MODEL.urdf --out DIR [--name NAME] [--root LINK --tip LINK] [--gravity X,Y,Z]
 //            [--lock JOINT=VALUE]... [--allow-nonphysical-inertia] [--check] [--max-piece-ops N]
 //
+//   urdf2dyn verify MODEL.urdf [--root LINK --tip LINK] [--lock JOINT=VALUE]...
+//            [--allow-nonphysical-inertia] [--states N] [--seed S] [--header FILE]
+//
 // Writes DIR/NAME.hpp atomically (see rdyn/generator.hpp for what it contains). With --check
 // nothing is written; the exit code says whether DIR/NAME.hpp is up to date.
-// Exit codes: 0 success (or up to date), 1 runtime failure or stale header (--check),
-// 2 bad usage or bad input (the message names the file, element and reason).
+// `verify` compiles the generated code (or --header FILE) as the JIT does and checks it against
+// KDL, the templated algorithms and the properties of M and C on N random states; it prints a
+// table of worst relative errors (rdyn/verify.hpp) and fails above 1e-9.
+// Exit codes: 0 success (or up to date, or verified), 1 runtime failure, stale header (--check),
+// verification failure or compiler failure (its log file named), 2 bad usage or bad input (the
+// message names the file, element and reason).
 #include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <csignal>
 #include <cstddef>
+#include <cstdint>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -22,6 +30,7 @@
 #include "rdyn/generator.hpp"
 #include "rdyn/io.hpp"
 #include "rdyn/urdf_chain.hpp"
+#include "rdyn/verify.hpp"
 
 namespace {
 
@@ -109,6 +118,38 @@ int run(const Arguments& args) {
   return 0;
 }
 
+struct VerifyArguments {
+  std::string urdf;
+  std::string root;
+  std::string tip;
+  std::vector<std::string> locks;
+  bool allow_nonphysical_inertia = false;
+  int states = 100;
+  std::uint64_t seed = 1;
+  std::string header;
+};
+
+int run_verify(const VerifyArguments& args) {
+  rdyn::verify::Options options;
+  options.chain.root = args.root;
+  options.chain.tip = args.tip;
+  for (const std::string& lock : args.locks) rdyn::add_lock(options.chain, lock);
+  options.chain.allow_nonphysical_inertia = args.allow_nonphysical_inertia;
+  if (args.states < 1) {
+    std::cerr << "urdf2dyn verify: --states must be at least 1\n";
+    return kExitBadInput;
+  }
+  options.states = args.states;
+  options.seed = args.seed;
+  options.header_file = args.header;
+  options.jit.notes = &std::cerr;
+  const rdyn::verify::Report report = rdyn::verify::run(args.urdf, options);
+  for (const std::string& note : report.notes) std::cerr << "urdf2dyn: note: " << note << "\n";
+  for (const std::string& w : report.warnings) std::cerr << "urdf2dyn: warning: " << w << "\n";
+  std::cout << rdyn::verify::format_table(report);
+  return report.passed() ? 0 : kExitRuntimeFailure;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -116,8 +157,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "urdf2dyn: closed-form M(q), C(q, qd), G(q) and friction of a URDF serial chain "
       "as flattened C++"};
-  app.add_option("urdf", args.urdf, "URDF file")->required();
-  app.add_option("--out", args.out, "output folder (created if missing)")->required();
+  // Not ->required(): `urdf2dyn verify ...` needs neither; checked below for generation.
+  app.add_option("urdf", args.urdf, "URDF file");
+  app.add_option("--out", args.out, "output folder (created if missing); required");
   app.add_option("--name", args.name, "namespace and header name (default: the file's stem)");
   app.add_option("--root", args.root, "root link (default: the URDF's root)");
   app.add_option("--tip", args.tip, "tip link (default: the single leaf)");
@@ -137,8 +179,30 @@ int main(int argc, char** argv) {
                  "need bounded memory (default " +
                      std::to_string(rdyn::kMaxPieceOperations) +
                      "; 0: never; lower values are for tests)");
+  VerifyArguments verify;
+  CLI::App* verify_app = app.add_subcommand(
+      "verify",
+      "check the generated code of MODEL.urdf against KDL, the templated algorithms and the "
+      "properties of M and C on random states; exit 1 above 1e-9");
+  verify_app->add_option("urdf", verify.urdf, "URDF file")->required();
+  verify_app->add_option("--root", verify.root, "root link (default: the URDF's root)");
+  verify_app->add_option("--tip", verify.tip, "tip link (default: the single leaf)");
+  verify_app->add_option("--lock", verify.locks, "lock joint JOINT at VALUE (rad or m); repeatable")
+      ->type_name("JOINT=VALUE")
+      ->allow_extra_args(false);
+  verify_app->add_flag("--allow-nonphysical-inertia", verify.allow_nonphysical_inertia,
+                       "accept inertia tensors that violate the triangle inequality");
+  verify_app->add_option("--states", verify.states, "random states checked (default 100)");
+  verify_app->add_option("--seed", verify.seed, "seed of the random states (default 1)");
+  verify_app->add_option("--header", verify.header,
+                         "check this header (written by urdf2dyn) instead of generating one");
+  app.require_subcommand(0, 1);
   try {
     app.parse(argc, argv);
+    if (!verify_app->parsed()) {
+      if (args.urdf.empty()) throw CLI::RequiredError("urdf");
+      if (args.out.empty()) throw CLI::RequiredError("--out");
+    }
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : kExitBadInput;
@@ -147,7 +211,11 @@ int main(int argc, char** argv) {
   // the process with a temporary left behind.
   std::signal(SIGXFSZ, SIG_IGN);
   try {
-    return run(args);
+    return verify_app->parsed() ? run_verify(verify) : run(args);
+  } catch (const rdyn::jit::Error& e) {
+    // A compiler failure names its log (e.what() says where).
+    std::cerr << "urdf2dyn: " << e.what() << "\n";
+    return kExitRuntimeFailure;
   } catch (const rdyn::ModelError& e) {
     std::cerr << "urdf2dyn: " << e.what() << "\n";
     return kExitBadInput;

@@ -111,9 +111,11 @@ std::string recorded_compiler();
 // The fixed flags, without the output and input file arguments.
 std::vector<std::string> compiler_flags();
 
-// The generated header text followed by the extern "C" wrappers (kNamespace must be its
-// namespace).
-std::string translation_unit(const std::string& header_text);
+// The generated header text followed by the extern "C" wrappers over the functions of
+// `header_namespace` (kNamespace for generate_jit_header; a header urdf2dyn wrote has its
+// --name). Throws std::invalid_argument if header_namespace is not a plain identifier.
+std::string translation_unit(const std::string& header_text,
+                             const std::string& header_namespace = kNamespace);
 
 // The generated header for `chain` as the JIT compiles it (namespace kNamespace; the header
 // comment names no file, only `urdf_sha256`).
@@ -122,5 +124,12 @@ std::string generate_jit_header(const Chain& chain, const std::string& urdf_sha2
 // Generates, compiles (on a cache miss) and loads. Throws Error; std::invalid_argument from the
 // generator (chain too long).
 Library load(const Chain& chain, const std::string& urdf_sha256, const Options& options = {});
+
+// What load() does after generating: compiles `tu` (from translation_unit(), to which more
+// exported functions may be appended, e.g. by urdf2dyn verify) into the same cache, keyed by
+// its text, and loads it; the kinds of Error are load()'s. `header_sha256` goes into
+// Library::header_sha256 and `dof` into the note printed while compiling.
+Library load_translation_unit(const std::string& tu, const std::string& header_sha256, int dof,
+                              const Options& options = {});
 
 }  // namespace rdyn::jit
