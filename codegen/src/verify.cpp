@@ -102,8 +102,10 @@ struct Accumulator {
     }
     scale = std::max(scale, reference.cwiseAbs().maxCoeff());
   }
-  double relative(double fallback_scale) const {
-    const double s = scale > 0.0 ? scale : fallback_scale;
+  // worst_abs / max(scale, floor); `floor` is 1e-3 of the robot's scale for the kind of quantity
+  // (rdyn/verify.hpp).
+  double relative(double floor) const {
+    const double s = std::max(scale, floor);
     if (worst_abs == 0.0) return 0.0;
     return s > 0.0 ? worst_abs / s : std::numeric_limits<double>::infinity();
   }
@@ -150,6 +152,10 @@ FOPID_JIT_EXPORT void fopid_verify_mass_matrix_derivative(const double* q, const
   }
 }
 )";
+// Denominators of the relative errors are at least this fraction of the robot's scale for the
+// kind of quantity (see rdyn/verify.hpp).
+constexpr double kScaleFloor = 1e-3;
+
 constexpr const char* kMassDerivativeSymbol = "fopid_verify_mass_matrix_derivative";
 using MassDerivativeFn = void (*)(const double* q, const double* qd, double* M, double* Mdot);
 
@@ -433,7 +439,8 @@ Report run(const std::filesystem::path& urdf, const Options& options) {
   double skew_scale = 0.0;
   double worst_ratio = std::numeric_limits<double>::infinity();
   int worst_ratio_state = -1;
-  double tau_scale = 0.0;
+  double tau_scale = 0.0;  // largest |τ| of KDL, N·m
+  double qd_scale = 0.0;   // largest |q̇|, rad/s
 
   std::vector<double> buf_m(n * n), buf_m2(n * n), buf_mdot(n * n), buf_c(n * n), buf_b(n),
       buf_g(n), buf_tau(n);
@@ -462,6 +469,7 @@ Report run(const std::filesystem::path& urdf, const Options& options) {
     vs_kdl[kBias].add(b, kdl_cqd + kdl_g, s);
     vs_kdl[kTau].add(tau, kdl_tau, s);
     tau_scale = std::max(tau_scale, kdl_tau.cwiseAbs().maxCoeff());
+    qd_scale = std::max(qd_scale, qd.cwiseAbs().maxCoeff());
 
     const MatrixXd t_c = coriolis_matrix(model, q, qd);
     vs_templated[kM].add(m, crba(model, q), s);
@@ -501,16 +509,21 @@ Report run(const std::filesystem::path& urdf, const Options& options) {
   const char* kProperty = "property";
   const std::string names_of[kRows] = {"M(q)", "C(q,qd)",         "C(q,qd)*qd",
                                        "G(q)", "C(q,qd)*qd+G(q)", "inverse dynamics"};
+  // Floors of the denominators: 1e-3 of the torques for torques, of max|M|·max|q̇| for C
+  // (its natural scale), none for M (positive definite, never ~0).
+  const double torque_floor = kScaleFloor * tau_scale;
+  const double c_floor = kScaleFloor * vs_kdl[kM].scale * qd_scale;
   for (int r = 0; r < kRows; ++r) {
-    const double fallback = r == kM || r == kC ? 0.0 : tau_scale;
-    if (r != kC) add_error(names_of[r], kKdl, vs_kdl[r], fallback);
-    add_error(names_of[r], kTemplated, vs_templated[r], fallback);
+    const double floor = r == kM ? 0.0 : r == kC ? c_floor : torque_floor;
+    if (r != kC) add_error(names_of[r], kKdl, vs_kdl[r], floor);
+    add_error(names_of[r], kTemplated, vs_templated[r], floor);
   }
   const double sym = symmetry.relative(0.0);
   add("M(q) symmetric", kProperty, sym, symmetry.worst_state, sym <= tol, "max|M - M^T| / max|M|");
   add("M(q) positive definite", kProperty, worst_ratio, worst_ratio_state, worst_ratio > 0.0,
       "min eigenvalue / max eigenvalue (> 0)");
-  const double sk = skew.worst_abs == 0.0 ? 0.0 : skew.worst_abs / skew_scale;
+  const double sk =
+      skew.worst_abs == 0.0 ? 0.0 : skew.worst_abs / std::max(skew_scale, 2.0 * c_floor);
   add("Mdot - 2C skew", kProperty, sk, skew.worst_state, sk <= tol,
       "max|N + N^T| / max(|Mdot|, |2C|), N = Mdot - 2C, Mdot exact (dual numbers)");
   return report;
@@ -526,18 +539,21 @@ std::string format_table(const Report& report) {
     return out.str();
   }
   out << std::left << std::setw(24) << "quantity" << std::setw(15) << "reference" << std::setw(18)
-      << "worst rel. error" << std::setw(7) << "state"
+      << "worst" << std::setw(7) << "state"
       << "result\n";
   for (const Check& c : report.checks) {
     char value[32];
     std::snprintf(value, sizeof value, "%.2e", c.value);
     out << std::left << std::setw(24) << c.quantity << std::setw(15) << c.reference << std::setw(18)
-        << value << std::setw(7) << c.worst_state << (c.passed ? "ok" : "FAIL");
+        << value << std::setw(7)
+        << (c.worst_state < 0 ? std::string("-") : std::to_string(c.worst_state))
+        << (c.passed ? "ok" : "FAIL");
     if (!c.note.empty()) out << "  (" << c.note << ")";
     out << "\n";
   }
-  out << "relative error: max over states of max|generated - reference| / max over states of "
-         "max|reference|\n";
+  out << "relative error: max over the states of max|generated - reference|, divided by max over "
+         "the states of max|reference| (at least 1e-3 of the torques, or of max|M| max|qd| for "
+         "C)\n";
   char tol[32];
   std::snprintf(tol, sizeof tol, "%.0e", report.tolerance);
   if (report.passed()) {

@@ -19,15 +19,20 @@
 //   instantiated on a dual number q + ε q̇ in the compiled translation unit: no step size, so
 //   the residual is rounding only).
 //
-// Relative error of a quantity X (table column "worst rel. error"): over all states s,
-//   max_s ‖X_s − R_s‖max / max_s ‖R_s‖max,
+// Relative error of a quantity X (table column "worst"): over all states s,
+//   max_s ‖X_s − R_s‖max / max(max_s ‖R_s‖max, floor),
 // the largest entry-wise difference from the reference R divided by the largest entry of R over
 // the states, i.e. relative to the quantity's scale on this robot (not per state, so states
-// where X happens to be ~0, e.g. C q̇ at small q̇, do not inflate it). A torque quantity that is
-// zero in every state (G of an arm moving in a horizontal plane) is scaled by the largest
-// inverse-dynamics torque instead. Symmetry: max_s ‖M − Mᵀ‖max / max_s ‖M‖max. Skew residual:
-// max_s ‖N + Nᵀ‖max / max_s max(‖Ṁ‖max, ‖2C‖max), N = Ṁ − 2C. Positive definiteness: the
-// smallest eigenvalue of M over the states, relative to the largest (must be > 0).
+// where X happens to be ~0, e.g. C q̇ at small q̇, do not inflate it). The floor is 1e-3 of the
+// robot's scale for that kind of quantity: of the largest inverse-dynamics torque (KDL) for the
+// torques G, C q̇, C q̇ + G and τ; of max‖M‖max · max|q̇| for C. So a quantity that is ~0 on
+// this robot (C q̇ of a chain with constant M, G of an arm moving in a horizontal plane) is
+// measured against the torques it adds to, not against the rounding noise of its reference;
+// any quantity above 1e-3 of that scale is measured against itself. M has no floor (positive
+// definite). Symmetry: max_s ‖M − Mᵀ‖max / max_s ‖M‖max. Skew residual:
+// max_s ‖N + Nᵀ‖max / max(max_s ‖Ṁ‖max, max_s ‖2C‖max, the floor of 2C), N = Ṁ − 2C.
+// Positive definiteness: the smallest eigenvalue of M over the states, relative to the largest
+// in the same state (must be > 0).
 //
 // Lock values for KDL: --lock values; a mimic joint whose mimicked joint is locked or off the
 // chain follows it (multiplier · value + offset); every other movable joint off the chain 0
