@@ -2,7 +2,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# References used by tests and benchmarks only (never by the product).
+# KDL: the tests' reference is urdf2dyn verify's (rdyn_verify, tests/common/kdl_reference.hpp);
+# test_models also uses KDL directly.
 find_package(orocos_kdl REQUIRED)
 # Debian's kdl_parser ships a pkg-config file whose ROS requirements are not packaged, so the
 # library and header are located directly.
@@ -10,7 +11,7 @@ find_library(KDL_PARSER_LIBRARY kdl_parser REQUIRED)
 find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
 find_package(tinyxml2 REQUIRED)
 add_library(test_kdl INTERFACE)
-target_link_libraries(test_kdl INTERFACE ${KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES}
+target_link_libraries(test_kdl INTERFACE rdyn_verify ${KDL_PARSER_LIBRARY} ${orocos_kdl_LIBRARIES}
                       urdfdom::urdfdom_model tinyxml2::tinyxml2)
 target_include_directories(test_kdl INTERFACE ${KDL_PARSER_INCLUDE_DIR} ${orocos_kdl_INCLUDE_DIRS})
 
