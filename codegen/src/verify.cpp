@@ -385,7 +385,16 @@ Report run(const std::filesystem::path& urdf, const Options& options) {
   std::string header;
   std::string name = jit::kNamespace;
   if (options.header_file.empty()) {
-    header = jit::generate_jit_header(chain, sha256_hex(read_file(urdf)));
+    if (options.gravity == Eigen::Vector3d(0.0, 0.0, -9.81)) {
+      header = jit::generate_jit_header(chain, sha256_hex(read_file(urdf)));
+    } else {  // as urdf2dyn --gravity would write it
+      GeneratorOptions generator;
+      generator.name = jit::kNamespace;
+      generator.gravity = options.gravity;
+      generator.source_file_name = "(fopid jit)";
+      generator.source_sha256 = sha256_hex(read_file(urdf));
+      header = generate_header(chain, generator).text;
+    }
     report.header_source = "generated in-process";
   } else {
     const std::string file = options.header_file.string();

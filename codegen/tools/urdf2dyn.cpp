@@ -5,6 +5,7 @@
 //
 //   urdf2dyn verify MODEL.urdf [--root LINK --tip LINK] [--lock JOINT=VALUE]...
 //            [--allow-nonphysical-inertia] [--states N] [--seed S] [--header FILE]
+//            [--gravity X,Y,Z]
 //
 // Writes DIR/NAME.hpp atomically (see rdyn/generator.hpp for what it contains). With --check
 // nothing is written; the exit code says whether DIR/NAME.hpp is up to date.
@@ -127,6 +128,7 @@ struct VerifyArguments {
   int states = 100;
   std::uint64_t seed = 1;
   std::string header;
+  std::vector<double> gravity = {0.0, 0.0, -9.81};
 };
 
 int run_verify(const VerifyArguments& args) {
@@ -142,6 +144,13 @@ int run_verify(const VerifyArguments& args) {
   options.states = args.states;
   options.seed = args.seed;
   options.header_file = args.header;
+  for (const double g : args.gravity) {
+    if (!std::isfinite(g)) {
+      std::cerr << "urdf2dyn verify: --gravity must be three finite numbers\n";
+      return kExitBadInput;
+    }
+  }
+  options.gravity = {args.gravity[0], args.gravity[1], args.gravity[2]};
   options.jit.notes = &std::cerr;
   const rdyn::verify::Report report = rdyn::verify::run(args.urdf, options);
   for (const std::string& note : report.notes) std::cerr << "urdf2dyn: note: " << note << "\n";
@@ -196,6 +205,11 @@ int main(int argc, char** argv) {
   verify_app->add_option("--seed", verify.seed, "seed of the random states (default 1)");
   verify_app->add_option("--header", verify.header,
                          "check this header (written by urdf2dyn) instead of generating one");
+  verify_app
+      ->add_option("--gravity", verify.gravity,
+                   "gravity in the root frame, m/s^2, as given to urdf2dyn (default 0,0,-9.81)")
+      ->delimiter(',')
+      ->expected(3);
   app.require_subcommand(0, 1);
   try {
     app.parse(argc, argv);

@@ -88,6 +88,46 @@ TEST(Verify, PassesOnTheFanuc) {
   EXPECT_TRUE(contains(row(r.output, "Mdot - 2C skew", "property"), "ok")) << r.output;
 }
 
+// The library on the Fanuc: every error within a few times what was measured (worst 7.5e-16
+// over 100 states, 6.5e-16 over 10 000; docs/codegen.md), far below the 1e-9 the command uses.
+TEST(Verify, MeasuredErrorsOnTheFanuc) {
+  const rdyn::verify::Report report = rdyn::verify::run(kFanuc);
+  ASSERT_TRUE(report.passed()) << rdyn::verify::format_table(report);
+  ASSERT_EQ(report.checks.size(), 14u);
+  for (const rdyn::verify::Check& c : report.checks) {
+    if (c.quantity == "M(q) positive definite") {
+      EXPECT_GT(c.value, 1e-6) << c.quantity;  // measured 3.97e-6
+    } else {
+      EXPECT_LT(c.value, 3e-15) << c.quantity << " vs " << c.reference;
+    }
+  }
+  // A stricter tolerance than rounding fails: the threshold is applied.
+  rdyn::verify::Options strict;
+  strict.tolerance = 1e-17;
+  strict.states = 10;
+  EXPECT_FALSE(rdyn::verify::run(kFanuc, strict).passed());
+}
+
+// --gravity reaches both the generated header and the references; a header generated with
+// another gravity fails against them.
+TEST(Verify, Gravity) {
+  const TempDir dir;
+  EXPECT_EQ(run("verify " + quote(kFanuc) + " --gravity 0,-9.81,0 --states 10").exit_code, 0);
+  ASSERT_EQ(run(quote(kFanuc) + " --out " + quote(dir.path().string()) +
+                " --name sideways --gravity 0,-9.81,0")
+                .exit_code,
+            0);
+  const std::string header = quote((dir.path() / "sideways.hpp").string());
+  EXPECT_EQ(run("verify " + quote(kFanuc) + " --header " + header + " --gravity 0,-9.81,0 " +
+                "--states 10")
+                .exit_code,
+            0);
+  const Result wrong = run("verify " + quote(kFanuc) + " --header " + header + " --states 10");
+  EXPECT_EQ(wrong.exit_code, 1);
+  EXPECT_TRUE(contains(row(wrong.output, "G(q)", "KDL tree RNEA"), "FAIL")) << wrong.output;
+  EXPECT_EQ(run("verify " + quote(kFanuc) + " --gravity 0,0,nan").exit_code, 2);
+}
+
 // Fingers off the chain base..hand, one locked by --lock at 0.02 and the mimic one following it:
 // KDL holds both in the full tree, the generated code has them lumped into the hand.
 TEST(Verify, PassesWithLockedAndLumpedBranches) {

@@ -65,13 +65,15 @@ namespace rdyn::verify {
 inline constexpr double kDefaultTolerance = 1e-9;
 
 struct Options {
-  ChainOptions chain{};                      // --root, --tip, --lock, --allow-nonphysical-inertia
-  int states = 100;                          // random states checked
-  std::uint64_t seed = 1;                    // of the states
-  double tolerance = kDefaultTolerance;      // pass when every relative error is at most this
-  std::filesystem::path header_file{};       // empty: generate the header in-process
-  jit::Options jit{};                        // cache folder, compiler, notes while compiling
-  Eigen::Vector3d gravity{0.0, 0.0, -9.81};  // root frame, m/s²; the JIT's default
+  ChainOptions chain{};                  // --root, --tip, --lock, --allow-nonphysical-inertia
+  int states = 100;                      // random states checked
+  std::uint64_t seed = 1;                // of the states
+  double tolerance = kDefaultTolerance;  // pass when every relative error is at most this
+  std::filesystem::path header_file{};   // empty: generate the header in-process
+  jit::Options jit{};                    // cache folder, compiler, notes while compiling
+  // Root frame, m/s²: of the references, and of the header generated (the JIT's default; a
+  // --header file must have been written with the same --gravity).
+  Eigen::Vector3d gravity{0.0, 0.0, -9.81};
 };
 
 // One row of the table.
