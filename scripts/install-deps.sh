@@ -6,13 +6,13 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config clang-format
-  # product dependencies
+  # product dependencies (orocos-kdl + kdl_parser: the reference of urdf2dyn verify)
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libceres-dev libpagmo-dev
-  libcli11-dev libyaml-cpp-dev libssl-dev nlohmann-json3-dev
+  libcli11-dev libyaml-cpp-dev libssl-dev nlohmann-json3-dev liborocos-kdl-dev libkdl-parser-dev
   # the Python module (pybind11) and its tests
   pybind11-dev python3-pybind11 python3-dev python3-pytest python3-hypothesis
-  # tests and benchmarks (references only, never linked into the product)
-  libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev libkdl-parser-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev
   # plots and high-precision oracles (system Python)
   python3 python3-numpy python3-matplotlib python3-mpmath
   # fuzzing: clang and libFuzzer + the sanitizer runtimes (scripts/fuzz.sh, the fuzz stage of

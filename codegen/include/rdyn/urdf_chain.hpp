@@ -21,7 +21,8 @@
 // movable joints, and numbers that become non-finite while folding and lumping, including a
 // body's inertia about its frame origin (urdfdom itself refuses "nan" and "inf" in the text).
 // Locks (ChainOptions::locks, urdf2dyn --lock NAME=VALUE) naming no joint, a fixed, floating or
-// planar joint, or a value that is not finite or outside the joint's position limits.
+// planar joint, a joint not below the root link, or a value that is not finite or outside the
+// joint's position limits.
 //
 // One message for all: the per-link and per-joint problems (mass, inertia, limits, damping,
 // friction, axis, locks) of every link and joint the chain uses are collected and thrown as one
