@@ -197,6 +197,10 @@ struct KdlReference::Impl {
 
   VectorXd id(KDL::TreeIdSolver_RNE& solver, const VectorXd& q, const VectorXd& qd,
               const VectorXd& qdd) const {
+    if (q.size() != n || qd.size() != n || qdd.size() != n) {
+      throw std::invalid_argument("KdlReference: q, qd and qdd must have " + std::to_string(n) +
+                                  " entries");
+    }
     const unsigned nj = tree.getNrOfJoints();
     KDL::JntArray tq = held_q, tqd(nj), tqdd(nj), tau(nj);
     for (int i = 0; i < n; ++i) {

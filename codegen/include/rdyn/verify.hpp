@@ -45,6 +45,9 @@
 //
 // Errors: bad input (URDF, options, header file) throws rdyn::ModelError; a compiler failure
 // rdyn::jit::Error (its log_file names the log); KDL failing to load the URDF std::runtime_error.
+//
+// Thread safety: as rdyn::load_chain, not thread-safe (urdfdom's console_bridge level is
+// process-wide and is lowered while the URDF is parsed a second time for KDL).
 #pragma once
 
 #include <Eigen/Core>
@@ -123,6 +126,7 @@ class KdlReference {
   KdlReference(const KdlReference&) = delete;
   KdlReference& operator=(const KdlReference&) = delete;
 
+  // Vectors of length chain.dof() (std::invalid_argument otherwise), in chain order.
   Eigen::MatrixXd mass(const Eigen::VectorXd& q) const;
   Eigen::VectorXd coriolis_times_velocity(const Eigen::VectorXd& q,
                                           const Eigen::VectorXd& qd) const;
