@@ -140,6 +140,23 @@ TEST(Verify, PassesWithLockedAndLumpedBranches) {
   const Result on_chain =
       run("verify " + quote(kGood + "/lock_on_chain.urdf") + " --lock j2=0.3 --states 20");
   EXPECT_EQ(on_chain.exit_code, 0) << on_chain.output;
+  // A waist and an arm on a torso carrying a second arm, off the chain: locked at 0 by default,
+  // or elsewhere by --lock, lumped into the moving torso; and a --root below the URDF's root.
+  const std::string tree = quote(kGood + "/tree_subchain.urdf");
+  EXPECT_EQ(run("verify " + tree + " --tip left2 --states 20").exit_code, 0);
+  const std::string locks = " --tip left2 --lock right_j1=0.5 --lock right_j2=-0.7";
+  EXPECT_EQ(run("verify " + tree + locks + " --states 20").exit_code, 0);
+  EXPECT_EQ(run("verify " + tree + " --root torso --tip left2 --states 20").exit_code, 0);
+  // The lock value matters: the header for one value fails against the references for another.
+  const TempDir dir;
+  ASSERT_EQ(run(tree + locks + " --out " + quote(dir.path().string()) + " --name locked").exit_code,
+            0);
+  const Result other =
+      run("verify " + tree + " --tip left2 --lock right_j1=0.4 --lock " +
+          "right_j2=-0.7 --states 20 --header " + quote((dir.path() / "locked.hpp").string()));
+  EXPECT_EQ(other.exit_code, 1) << other.output;
+  // The arm's inertia about the vertical waist axis changes (its gravity torque cannot).
+  EXPECT_TRUE(contains(row(other.output, "M(q)", "KDL tree RNEA"), "FAIL")) << other.output;
 }
 
 // A header generated for the Fanuc with the mass of link_5 × 1.01 (5.705 kg -> 5.76205 kg) is
