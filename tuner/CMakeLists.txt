@@ -1,8 +1,10 @@
 # The gain tuner (library fopid_tuner, subcommand `fopid tune`): the tuning problem as a pagmo
 # problem, the GWO of Rezali et al. (2023) Table 1 as a pagmo algorithm, pagmo baselines,
-# deterministic parallel batch evaluation, and a Ceres refinement. See docs/tuner.md.
+# deterministic parallel batch evaluation, and a local refinement (NLopt BOBYQA, pagmo
+# compass_search or Ceres). See docs/tuner.md.
 find_package(Pagmo REQUIRED)
 find_package(Ceres REQUIRED)
+find_package(NLopt REQUIRED)
 
 add_library(fopid_tuner
   src/parallel.cpp
@@ -13,4 +15,4 @@ add_library(fopid_tuner
   src/tune.cpp)
 fopid_public_library(fopid_tuner tuner)
 target_link_libraries(fopid_tuner PUBLIC fopid_app Pagmo::pagmo
-                      PRIVATE Ceres::ceres CLI11::CLI11 nlohmann_json::nlohmann_json)
+                      PRIVATE Ceres::ceres NLopt::nlopt CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -358,6 +358,28 @@ PlantMismatch read_mismatch(const Reader& r, const YAML::Node& node, int n) {
   return m;
 }
 
+// tuning: {bounds: {kp: [lo, hi], ki: ..., kd: ..., lambda: ..., mu: ...}} — the search box of
+// `fopid tune` (the command line's --bounds overrides it per gain).
+TuningBounds read_tuning(const Reader& r, const YAML::Node& node) {
+  r.check_map(node, "tuning", {"bounds"});
+  TuningBounds t;
+  const YAML::Node b = node["bounds"];
+  if (!b) return t;
+  r.check_map(b, "tuning.bounds", {"kp", "ki", "kd", "lambda", "mu"});
+  for (std::size_t k = 0; k < TuningBounds::kNames.size(); ++k) {
+    const std::string name(TuningBounds::kNames[k]);
+    const YAML::Node v = b[name];
+    if (!v) continue;
+    const std::string key = "tuning.bounds." + name;
+    if (!v.IsSequence() || v.size() != 2) r.fail(v, key, "expected [lo, hi]");
+    const double lo = r.number(v[0], key + "[0]"), hi = r.number(v[1], key + "[1]");
+    const std::string why = tuning_bound_violation(name, lo, hi);
+    if (!why.empty()) r.fail(v, key, why + ", got [" + v[0].Scalar() + ", " + v[1].Scalar() + "]");
+    t.range[k] = std::make_pair(lo, hi);
+  }
+  return t;
+}
+
 void check_step_sizes(const Reader& r, const YAML::Node& root, const Scenario& sc) {
   const double ratio = sc.control_period / sc.integration_step;
   if (sc.integration_step > sc.control_period * (1.0 + 1e-12) ||
@@ -396,7 +418,8 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
                          "operator",       "friction",
                          "disturbances",   "noise",
                          "seed",           "mismatch",
-                         "divergence",     "output"});
+                         "divergence",     "output",
+                         "tuning"});
   Scenario sc;
   sc.name = root["name"] ? r.text(root["name"], "name")
                          : std::filesystem::path(source_name).stem().string();
@@ -507,6 +530,8 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
       sc.output_decimation = static_cast<int>(r.integer(o["decimation"], "output.decimation", 1));
     }
   }
+
+  if (const YAML::Node t = root["tuning"]) sc.tuning_bounds = read_tuning(r, t);
 
   sc.plant = sc.model;
   if (const YAML::Node m = root["mismatch"]) {

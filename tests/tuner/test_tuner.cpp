@@ -9,7 +9,9 @@
 #include <memory>
 #include <mutex>
 #include <numbers>
+#include <random>
 #include <span>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -380,4 +382,430 @@ TEST(Names, AlgorithmRegistryIsTheListOfOptimisers) {
   } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "SolveGlobal: de needs a population of at least 5");
   }
+}
+
+// ---- refinement methods, bounds, --start, --restarts ----
+
+namespace {
+
+// Runs `fopid tune ARGS` in-process; returns the exit code, stdout and stderr.
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+CliRun tune_cli(std::vector<std::string> args) {
+  args.insert(args.begin(), "tune");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  std::ostringstream o, e;
+  CliRun r;
+  r.code = run_tune(static_cast<int>(argv.size()), argv.data(), o, e);
+  r.out = o.str();
+  r.err = e.str();
+  return r;
+}
+
+std::string quick_path() {
+  return (fs::path(FOPID_SOURCE_DIR) / "scenarios" / "tune_quick.yaml").string();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+json::Json read_json(const fs::path& file) {
+  return json::Json::parse(rdyn::read_file(file));
+}
+
+std::shared_ptr<const Scenario> quick_with(const std::string& extra) {
+  std::string text = rdyn::read_file(fs::path(FOPID_SOURCE_DIR) / "scenarios" / "tune_quick.yaml");
+  text += extra;
+  return std::make_shared<const Scenario>(
+      parse_scenario(text, "quick_bounds.yaml", fs::path(FOPID_SOURCE_DIR) / "scenarios"));
+}
+
+// A refined optimum of tune_quick (measured, docs/tuner.md: GWO 30 × 40 seed 1 then BOBYQA).
+const pagmo::vector_double kQuickOptimum = {100.0, 50.0, 20.0, 0.5, 0.5};
+
+// The ±20 % starts of the comparison: every coordinate × (1 ± 0.2), signs from mt19937(seed).
+std::vector<pagmo::vector_double> perturbed_starts(const pagmo::vector_double& x, int count,
+                                                   unsigned seed) {
+  std::mt19937 rng(seed);
+  std::vector<pagmo::vector_double> starts;
+  for (int i = 0; i < count; ++i) {
+    pagmo::vector_double p = x;
+    for (double& v : p) v *= (rng() & 1u) ? 1.2 : 0.8;
+    starts.push_back(p);
+  }
+  return starts;
+}
+
+}  // namespace
+
+TEST(Refine, RegistryIsTheListOfMethods) {
+  const auto all = registered_refine_methods();
+  ASSERT_EQ(all.size(), 3u);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    EXPECT_EQ(static_cast<std::size_t>(all[i].method), i);
+    EXPECT_EQ(parse_refine_method(std::string(all[i].name)), all[i].method);
+    EXPECT_EQ(&refine_method_info(all[i].method), &all[i]);
+  }
+  EXPECT_EQ(refine_method_names(), "bobyqa, compass, ceres");
+  EXPECT_EQ(RefineOptions{}.method, RefineMethod::kBobyqa);
+  EXPECT_FALSE(parse_refine_method("nelder-mead").has_value());
+}
+
+// A start outside the box is projected into it, and every method returns a point inside.
+TEST(Refine, StartOutsideTheBoxComesBackInside) {
+  const TuningProblem udp(quick(), {});
+  const auto [lo, hi] = udp.get_bounds();
+  for (const RefineMethodInfo& m : registered_refine_methods()) {
+    RefineOptions ro;
+    ro.method = m.method;
+    ro.max_evaluations = 40;
+    ro.max_iterations = 2;
+    ro.threads = 2;
+    RefineSummary s;
+    const pagmo::vector_double x0{450.0, -20.0, 120.0, 1.5, 0.0};
+    Refine(ro, udp, x0, &s);
+    EXPECT_TRUE(s.start_projected) << m.name;
+    EXPECT_EQ(s.x_requested, x0);
+    EXPECT_EQ(s.x_start, (pagmo::vector_double{300.0, 0.0, 120.0, 1.0, 0.01})) << m.name;
+    for (std::size_t j = 0; j < 5; ++j) {
+      EXPECT_GE(s.x[j], lo[j]) << m.name << " " << j;
+      EXPECT_LE(s.x[j], hi[j]) << m.name << " " << j;
+    }
+    EXPECT_LE(s.cost, s.cost_start) << m.name;
+    EXPECT_DOUBLE_EQ(udp.evaluate(s.x).cost, s.cost) << m.name;
+    EXPECT_LE(s.simulations, m.method == RefineMethod::kCeres ? 200 : 40) << m.name;
+  }
+  RefineSummary s;
+  EXPECT_THROW(Refine({}, udp, {1, 2, 3, 0.5, std::nan("")}, &s), std::invalid_argument);
+  EXPECT_THROW(Refine({}, udp, {1, 2, 3}, &s), std::invalid_argument);
+}
+
+// The refinement comparison of docs/tuner.md:
+//   test_tuner --gtest_also_run_disabled_tests --gtest_filter='*RefineComparison*'
+// An optimum of tune_quick (GWO 30 × 40, seed 1, then every method from the global best; the
+// lowest J is J*), then N = 10 starts at ±20 % of it; per method the number of starts refined to
+// within 1 % of J*, the simulations and the wall time.
+TEST(Timing, DISABLED_RefineComparison) {
+  const TuningProblem udp(quick(), {});
+  using clock = std::chrono::steady_clock;
+  TuneOptions o;
+  o.global.population = 30;
+  o.global.generations = 40;
+  o.global.seed = 1;
+  o.global.threads = 1;
+  o.refine = false;
+  TuneSummary t;
+  Tune(o, quick(), &t);
+  std::printf("global best J %.8g at", t.global.best_f);
+  for (double v : t.global.best_x) std::printf(" %.10g", v);
+  std::printf("\n");
+  double best = t.global.best_f;
+  pagmo::vector_double best_x = t.global.best_x;
+  for (const RefineMethodInfo& m : registered_refine_methods()) {
+    RefineOptions ro;
+    ro.method = m.method;
+    ro.max_evaluations = 1000;
+    ro.max_iterations = 50;
+    ro.threads = 1;
+    RefineSummary s;
+    Refine(ro, udp, t.global.best_x, &s);
+    std::printf("from the global best, %s: J %.8g, %d simulations, %.2f s, %s\n",
+                std::string(m.name).c_str(), s.cost, s.simulations, s.wall_seconds,
+                s.brief_report.c_str());
+    if (s.cost < best) {
+      best = s.cost;
+      best_x = s.x;
+    }
+  }
+  std::printf("J* %.8g at", best);
+  for (double v : best_x) std::printf(" %.10g", v);
+  std::printf("\n");
+  const int n = 10;
+  const std::vector<pagmo::vector_double> starts = perturbed_starts(best_x, n, 20);
+  for (const RefineMethodInfo& m : registered_refine_methods()) {
+    for (const int budget : {150, 300}) {
+      if (m.method == RefineMethod::kCeres && budget == 300) continue;
+      int within = 0;
+      double sims = 0, seconds = 0, worst = 0;
+      std::string costs;
+      for (const pagmo::vector_double& x0 : starts) {
+        RefineOptions ro;
+        ro.method = m.method;
+        ro.max_evaluations = budget;
+        ro.threads = 1;
+        RefineSummary s;
+        const auto a = clock::now();
+        Refine(ro, udp, x0, &s);
+        seconds += std::chrono::duration<double>(clock::now() - a).count();
+        sims += s.simulations;
+        const double rel = s.cost / best - 1.0;
+        worst = std::max(worst, rel);
+        if (rel <= 0.01) ++within;
+        char buf[64];
+        std::snprintf(buf, sizeof buf, " %.3g%%", 100 * rel);
+        costs += buf;
+      }
+      std::printf(
+          "%s (budget %d): %d of %d within 1 %% of J*, mean %.0f simulations, mean %.2f s, worst "
+          "+%.3g %%; per start:%s\n",
+          std::string(m.name).c_str(), m.method == RefineMethod::kCeres ? 15 : budget, within, n,
+          sims / n, seconds / n, 100 * worst, costs.c_str());
+    }
+  }
+}
+
+// Multi-start: refine the best global result or every one (docs/tuner.md, --refine-restarts):
+//   test_tuner --gtest_also_run_disabled_tests --gtest_filter='*RestartRefineComparison*'
+TEST(Timing, DISABLED_RestartRefineComparison) {
+  for (const RestartRefine rr : {RestartRefine::kBest, RestartRefine::kAll}) {
+    for (const unsigned seed : {1u, 11u}) {
+      TuneOptions o;
+      o.global.population = 10;
+      o.global.generations = 10;
+      o.global.seed = seed;
+      o.global.threads = 1;
+      o.restarts = 5;
+      o.restart_refine = rr;
+      o.refinement.threads = 1;
+      TuneSummary t;
+      Tune(o, quick(), &t);
+      std::printf("%s, seeds %u..%u: global", rr == RestartRefine::kAll ? "all" : "best", seed,
+                  seed + 4);
+      for (const RestartRun& r : t.restarts) std::printf(" %.6g", r.cost);
+      std::printf("; refined");
+      for (const RestartRun& r : t.restarts) std::printf(" %.6g", r.refined ? r.refined_cost : 0);
+      std::printf("; final J %.8g, %.1f s\n", t.best_evaluation.cost, t.wall_seconds);
+    }
+  }
+}
+
+TEST(Bounds, FromTheScenario) {
+  const auto sc = quick_with("tuning:\n  bounds: {kp: [10, 50], mu: [0.2, 1.5]}\n");
+  ASSERT_TRUE(sc->tuning_bounds.range[0].has_value());
+  EXPECT_EQ(*sc->tuning_bounds.range[0], std::make_pair(10.0, 50.0));
+  EXPECT_FALSE(sc->tuning_bounds.range[1].has_value());
+  EXPECT_EQ(*sc->tuning_bounds.range[4], std::make_pair(0.2, 1.5));
+  // Errors name file:line:column and the key (tune_quick.yaml has 23 lines).
+  const std::pair<std::string, std::string> bad[] = {
+      {"tuning: {bounds: {kp: [50, 10]}}",
+       "quick_bounds.yaml:23:23: tuning.bounds.kp: lower bound "
+       "must be < upper bound, got [50, 10]"},
+      {"tuning: {bounds: {kp: [5, 5]}}", "tuning.bounds.kp: lower bound must be < upper bound"},
+      {"tuning: {bounds: {ki: [-1, 10]}}", "tuning.bounds.ki: must be >= 0"},
+      {"tuning: {bounds: {lambda: [0.1, 1.2]}}", "tuning.bounds.lambda: must lie in (0, 1]"},
+      {"tuning: {bounds: {lambda: [0, 0.5]}}", "tuning.bounds.lambda: must lie in (0, 1]"},
+      {"tuning: {bounds: {mu: [0.1, 2]}}", "tuning.bounds.mu: must lie in (0, 2)"},
+      {"tuning: {bounds: {mu: 1}}", "tuning.bounds.mu: expected [lo, hi]"},
+      {"tuning: {bounds: {kd: [1, x]}}", "tuning.bounds.kd[1]: not a number"},
+      {"tuning: {bounds: {kq: [1, 2]}}", "tuning.bounds.kq: unknown key"},
+      {"tuning: {box: 1}", "tuning.box: unknown key"},
+  };
+  for (const auto& [yaml, message] : bad) {
+    try {
+      quick_with(yaml + "\n");
+      ADD_FAILURE() << yaml;
+    } catch (const ScenarioError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Bounds, CommandLineOverridesTheScenario) {
+  const TuningBounds b = parse_bounds("kp=20:40,lambda=0.05:0.9");
+  EXPECT_EQ(*b.range[0], std::make_pair(20.0, 40.0));
+  EXPECT_EQ(*b.range[3], std::make_pair(0.05, 0.9));
+  EXPECT_FALSE(b.range[4].has_value());
+  TuneOptions o;
+  o.global.generations = 0;
+  o.refine = false;
+  o.bounds = b;
+  TuneSummary s;
+  Tune(o, quick_with("tuning: {bounds: {kp: [10, 50], mu: [0.2, 1.5]}}\n"), &s);
+  EXPECT_EQ(s.lower, (pagmo::vector_double{20, 0, 0, 0.05, 0.2}));
+  EXPECT_EQ(s.upper, (pagmo::vector_double{40, 300, 300, 0.9, 1.5}));
+  // --iters 0 without --start: the box centre.
+  EXPECT_FALSE(s.global_run);
+  const pagmo::vector_double centre{30, 150, 150, 0.475, 0.85};
+  for (std::size_t j = 0; j < 5; ++j) EXPECT_NEAR(s.best_x[j], centre[j], 1e-14) << j;
+  const std::pair<const char*, const char*> bad[] = {
+      {"kp=5:1", "--bounds: kp: lower bound must be < upper bound, got 5:1"},
+      {"mu=0.1:2", "--bounds: mu: must lie in (0, 2)"},
+      {"lambda=0:1", "--bounds: lambda: must lie in (0, 1]"},
+      {"kd=-1:3", "--bounds: kd: must be >= 0"},
+      {"kp=1", "--bounds: kp: expected kp=lo:hi"},
+      {"kp=1:nan", "--bounds: kp: expected kp=lo:hi"},
+      {"kp=1:2,kp=3:4", "--bounds: kp: given twice"},
+      {"gain=1:2", "--bounds: unknown gain 'gain'"},
+      {"", "--bounds: expected gain=lo:hi"},
+  };
+  for (const auto& [text, message] : bad) {
+    try {
+      parse_bounds(text);
+      ADD_FAILURE() << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Bounds, BadInputExitsWithTwoAndWritesNothing) {
+  const fs::path dir = fresh_dir("fopid_tuner_bounds_test");
+  const std::vector<std::vector<std::string>> bad = {
+      {"--bounds", "kp=5:1"},
+      {"--bounds", "mu=0.5:2.5"},
+      {"--bounds", "x=1:2"},
+      {"--penalty-weight", "0"},
+      {"--penalty-weight", "-1"},
+      {"--start", "1,2,nan,0.5,0.5"},
+      {"--start", "1,2,3"},
+      {"--start", "1,2,3,0.5,0.5,1"},
+      {"--start", "1,2,3,0.5,0.5", "--restarts", "2"},
+      {"--iters", "0", "--restarts", "2"},
+      {"--refine-method", "newton"},
+      {"--restarts", "0"}};
+  for (const auto& extra : bad) {
+    std::vector<std::string> args = {quick_path(), "--pop", "4", "--out", dir.string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const CliRun r = tune_cli(args);
+    EXPECT_EQ(r.code, 2) << extra[0] << " " << extra[1] << "\n" << r.err;
+    EXPECT_NE(r.err.find(extra[0] == "--iters" ? "--restarts" : extra[0]), std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(dir / "result.json")) << extra[0];
+  }
+}
+
+TEST(Start, Parsing) {
+  EXPECT_EQ(parse_start("1,2.5,3e1,0.5,0.75", 5), (pagmo::vector_double{1, 2.5, 30, 0.5, 0.75}));
+  EXPECT_EQ(parse_start("1,2,3", 3), (pagmo::vector_double{1, 2, 3}));
+  for (const auto& [text, dim] :
+       std::vector<std::pair<std::string, std::size_t>>{{"1,2,3,0.5", 5},
+                                                        {"1,2,3,0.5,0.5", 3},
+                                                        {"1,2,nan,0.5,0.5", 5},
+                                                        {"1,2,inf", 3},
+                                                        {"1,,3", 3},
+                                                        {"1,2,3,", 3},
+                                                        {"", 3},
+                                                        {"a,b,c", 3}}) {
+    try {
+      parse_start(text, dim);
+      ADD_FAILURE() << text;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("--start: ", 0), 0u) << e.what();
+    }
+  }
+}
+
+// A --start outside the box is projected with a note; the coordinates on a bound are reported.
+TEST(Start, OutsideTheBoxIsProjectedAndActiveBoundsReported) {
+  const fs::path dir = fresh_dir("fopid_tuner_start_test");
+  const CliRun r = tune_cli({quick_path(), "--iters", "0", "--start", "400,20,30,0.5,0.005",
+                             "--refine-evals", "30", "--threads", "2", "--out", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("note: --start 400,20,30,0.5,0.005 is outside the box; projected to "
+                       "300,20,30,0.5,0.01"),
+            std::string::npos)
+      << r.err;
+  const json::Json j = read_json(dir / "result.json");
+  EXPECT_TRUE(j["global"].is_null());
+  EXPECT_EQ(j["refinement"]["method"], "bobyqa");
+  EXPECT_TRUE(j["refinement"]["start_projected"].get<bool>());
+  EXPECT_EQ(j["refinement"]["start"][0].get<double>(), 300.0);
+  EXPECT_LE(j["refinement"]["simulations"].get<int>(), 30);
+  EXPECT_EQ(j["bounds"]["kp"][1].get<double>(), 300.0);
+  EXPECT_EQ(j["bounds"]["mu"][0].get<double>(), 0.01);
+  const json::Json& best = j["best"]["gains"];
+  EXPECT_LE(best["kp"].get<double>(), 300.0);
+  EXPECT_GE(best["mu"].get<double>(), 0.01);
+  EXPECT_LE(j["refinement"]["cost_after"].get<double>(),
+            j["refinement"]["cost_before"].get<double>());
+  // The active bounds of result.json are those of the function, at its tolerance.
+  pagmo::vector_double x;
+  for (const char* k : {"kp", "ki", "kd", "lambda", "mu"}) x.push_back(best[k].get<double>());
+  const auto active = active_bounds(x, {0, 0, 0, 0.01, 0.01}, {300, 300, 300, 1, 1});
+  ASSERT_EQ(j["active_bounds"].size(), active.size());
+  for (std::size_t i = 0; i < active.size(); ++i) {
+    EXPECT_EQ(j["active_bounds"][i]["name"], std::string(TuningBounds::kNames[active[i].first]));
+    EXPECT_EQ(j["active_bounds"][i]["bound"], active[i].second ? "upper" : "lower");
+  }
+  EXPECT_EQ(j["active_bound_tolerance"].get<double>(), kActiveBoundTolerance);
+  fs::remove_all(dir);
+
+  // --no-refine with --iters 0: the projected start itself, with kp on its upper bound.
+  const CliRun n = tune_cli({quick_path(), "--iters", "0", "--no-refine", "--start",
+                             "400,20,30,0.5,0.5", "--out", dir.string()});
+  ASSERT_EQ(n.code, 0) << n.err;
+  const json::Json k = read_json(dir / "result.json");
+  EXPECT_EQ(k["best"]["gains"]["kp"].get<double>(), 300.0);
+  ASSERT_EQ(k["active_bounds"].size(), 1u);
+  EXPECT_EQ(k["active_bounds"][0]["name"], "kp");
+  EXPECT_EQ(k["active_bounds"][0]["bound"], "upper");
+  fs::remove_all(dir);
+}
+
+TEST(Bounds, ActiveBoundsUseARelativeTolerance) {
+  const pagmo::vector_double lo{0, 0, 0, 0.01, 0.01}, hi{300, 300, 300, 1, 1};
+  // kp 0.29 is within 1e-3 · 300 of 0, ki 0.31 is not; λ 0.9992 within 1e-3 · 0.99 of 1.
+  const auto a = active_bounds({0.29, 0.31, 150, 0.9992, 0.5}, lo, hi);
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a[0], std::make_pair(std::size_t{0}, false));
+  EXPECT_EQ(a[1], std::make_pair(std::size_t{3}, true));
+  EXPECT_TRUE(active_bounds({150, 150, 150, 0.5, 0.5}, lo, hi).empty());
+}
+
+TEST(PenaltyWeight, IsUsedAndReported) {
+  const fs::path dir = fresh_dir("fopid_tuner_weight_test");
+  const CliRun r =
+      tune_cli({quick_path(), "--iters", "0", "--no-refine", "--start", "250,100,150,0.4,0.7",
+                "--penalty-weight", "100", "--out", dir.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json::Json j = read_json(dir / "result.json");
+  EXPECT_EQ(j["penalty"]["weight"].get<double>(), 100.0);
+  const json::Json& e = j["best"]["evaluation"];
+  EXPECT_GT(e["torque_excess_s"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(e["penalty"].get<double>(), 100.0 * e["torque_excess_s"].get<double>());
+  fs::remove_all(dir);
+}
+
+// The restarts (seeds seed .. seed + N − 1) and the final result do not depend on the thread
+// count, and result.json reports every run and the spread.
+TEST(Restarts, DeterministicForAnyThreadCountAndReported) {
+  std::vector<std::string> outs;
+  for (const char* threads : {"1", "2"}) {
+    const fs::path dir = fresh_dir(std::string("fopid_tuner_restarts_") + threads);
+    const CliRun r = tune_cli({quick_path(), "--pop", "4", "--iters", "2", "--seed", "5",
+                               "--restarts", "3", "--refine-restarts", "all", "--refine-evals",
+                               "15", "--threads", threads, "--out", dir.string()});
+    ASSERT_EQ(r.code, 0) << r.err;
+    json::Json j = read_json(dir / "result.json");
+    ASSERT_EQ(j["restarts"].size(), 3u);
+    std::vector<double> costs;
+    for (unsigned i = 0; i < 3; ++i) {
+      EXPECT_EQ(j["restarts"][i]["seed"].get<unsigned>(), 5 + i);
+      EXPECT_FALSE(j["restarts"][i]["refined_cost"].is_null());
+      EXPECT_LE(j["restarts"][i]["refined_cost"].get<double>(),
+                j["restarts"][i]["cost"].get<double>());
+      costs.push_back(j["restarts"][i]["cost"].get<double>());
+    }
+    std::sort(costs.begin(), costs.end());
+    EXPECT_EQ(j["restart_spread"]["global"]["best"].get<double>(), costs[0]);
+    EXPECT_EQ(j["restart_spread"]["global"]["median"].get<double>(), costs[1]);
+    EXPECT_EQ(j["restart_spread"]["global"]["worst"].get<double>(), costs[2]);
+    EXPECT_LE(j["best"]["evaluation"]["cost"].get<double>(),
+              j["restart_spread"]["refined"]["best"].get<double>());
+    // Everything but the timings and the thread count.
+    j["global"].erase("history");
+    j["global"].erase("wall_seconds");
+    j["refinement"].erase("wall_seconds");
+    j.erase("wall_seconds");
+    j.erase("threads");
+    outs.push_back(json::dump(j));
+    fs::remove_all(dir);
+  }
+  EXPECT_EQ(outs[0], outs[1]);
 }

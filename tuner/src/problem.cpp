@@ -66,8 +66,9 @@ TuningProblem::TuningProblem(std::shared_ptr<const Scenario> scenario, ProblemOp
     : scenario_(std::move(scenario)), options_(options) {
   if (!scenario_) throw std::invalid_argument("TuningProblem: no scenario");
   for (std::size_t k = 0; k < 5; ++k) {
-    if (!(options_.lower[k] <= options_.upper[k]) || !std::isfinite(options_.lower[k]) ||
-        !std::isfinite(options_.upper[k])) {
+    // lo < hi strictly: the refinement works in coordinates normalised by hi − lo.
+    if (!(options_.lower[k] < options_.upper[k]) || !std::isfinite(options_.lower[k]) ||
+        !std::isfinite(options_.upper[k]) || (k < 3 && options_.lower[k] < 0.0)) {
       throw std::invalid_argument("TuningProblem: bad bounds for parameter " + std::to_string(k));
     }
   }

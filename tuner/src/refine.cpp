@@ -2,37 +2,168 @@
 #include "fopid/tuner/refine.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <vector>
 
 #include <ceres/ceres.h>
+#include <nlopt.hpp>
+#include <pagmo/algorithms/compass_search.hpp>
+#include <pagmo/population.hpp>
+#include <pagmo/problem.hpp>
 
 #include "fopid/tuner/parallel.hpp"
 
 namespace fopid::tuner {
+
+RefineObjective::RefineObjective(const TuningProblem& problem) : problem_(problem) {
+  std::tie(lower_, upper_) = problem.get_bounds();
+}
+
+pagmo::vector_double RefineObjective::clamp(pagmo::vector_double x) const {
+  for (std::size_t j = 0; j < x.size() && j < lower_.size(); ++j) {
+    x[j] = std::clamp(x[j], lower_[j], upper_[j]);
+  }
+  return x;
+}
+
+Evaluation RefineObjective::evaluate(const pagmo::vector_double& x, SimulationResult* result) {
+  const pagmo::vector_double xc = clamp(x);
+  Evaluation e = problem_.evaluate(xc, nullptr, result);
+  const std::lock_guard<std::mutex> lock(mutex_);
+  ++simulations_;
+  // The best point: strictly lower J, or equal J at the lexicographically smaller x (so the
+  // order in which parallel evaluations finish cannot change the result).
+  if (best_x_.empty() || e.cost < best_.cost || (e.cost == best_.cost && xc < best_x_)) {
+    best_x_ = xc;
+    best_ = e;
+  }
+  return e;
+}
+
+int RefineObjective::simulations() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return simulations_;
+}
+
+pagmo::vector_double RefineObjective::best_x() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return best_x_;
+}
+
+Evaluation RefineObjective::best() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return best_;
+}
+
 namespace {
+
+// ---- bobyqa (NLopt) and compass (pagmo) in box-normalised coordinates ----
+
+pagmo::vector_double from_unit(const RefineObjective& o, const std::vector<double>& u) {
+  pagmo::vector_double x(u.size());
+  for (std::size_t j = 0; j < u.size(); ++j) {
+    x[j] = o.lower()[j] + std::clamp(u[j], 0.0, 1.0) * (o.upper()[j] - o.lower()[j]);
+  }
+  return x;
+}
+
+std::vector<double> to_unit(const RefineObjective& o, const pagmo::vector_double& x) {
+  std::vector<double> u(x.size());
+  for (std::size_t j = 0; j < x.size(); ++j) {
+    u[j] = std::clamp((x[j] - o.lower()[j]) / (o.upper()[j] - o.lower()[j]), 0.0, 1.0);
+  }
+  return u;
+}
+
+std::string run_bobyqa(const RefineOptions& options, const pagmo::vector_double& x0,
+                       RefineObjective& objective) {
+  const unsigned n = static_cast<unsigned>(x0.size());
+  nlopt::opt opt(nlopt::LN_BOBYQA, n);
+  opt.set_lower_bounds(std::vector<double>(n, 0.0));
+  opt.set_upper_bounds(std::vector<double>(n, 1.0));
+  // The start has been evaluated already (Refine): the budget counts it.
+  opt.set_maxeval(std::max(1, options.max_evaluations - 1));
+  opt.set_initial_step(options.initial_step);
+  opt.set_xtol_abs(options.step_tolerance);
+  struct Data {
+    RefineObjective* objective;
+  } data{&objective};
+  opt.set_min_objective(
+      [](unsigned, const double* u, double*, void* d) {
+        RefineObjective& o = *static_cast<Data*>(d)->objective;
+        return o(from_unit(o, std::vector<double>(u, u + o.lower().size())));
+      },
+      &data);
+  std::vector<double> u = to_unit(objective, x0);
+  double f = 0.0;
+  nlopt::result result = nlopt::FAILURE;
+  std::string why;
+  try {
+    result = opt.optimize(u, f);
+  } catch (const nlopt::roundoff_limited&) {
+    why = " (roundoff limited)";
+    result = nlopt::ROUNDOFF_LIMITED;
+  }
+  std::ostringstream s;
+  s << "NLopt BOBYQA: " << nlopt_result_to_string(static_cast<nlopt_result>(result)) << why
+    << " after " << opt.get_numevals() << " evaluations";
+  return s.str();
+}
+
+// A pagmo problem on the unit box whose fitness is the shared objective.
+struct UnitProblem {
+  RefineObjective* objective = nullptr;
+  pagmo::vector_double fitness(const pagmo::vector_double& u) const {
+    return {(*objective)(from_unit(*objective, u))};
+  }
+  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
+    const std::size_t n = objective->lower().size();
+    return {pagmo::vector_double(n, 0.0), pagmo::vector_double(n, 1.0)};
+  }
+};
+
+std::string run_compass(const RefineOptions& options, const pagmo::vector_double& x0,
+                        RefineObjective& objective) {
+  pagmo::problem problem{UnitProblem{&objective}};
+  pagmo::population pop{problem, 0u};
+  pop.push_back(to_unit(objective, x0));  // evaluates the start once more (counted)
+  const double stop = std::min(options.step_tolerance, 0.5 * options.initial_step);
+  // pagmo checks its budget between polls, so a poll (2n evaluations at most) may overrun it:
+  // the budget handed on leaves room for one.
+  const int n = static_cast<int>(x0.size());
+  const pagmo::compass_search cs(
+      static_cast<unsigned>(std::max(1, options.max_evaluations - 2 - 2 * n)),
+      std::min(1.0, options.initial_step), stop, 0.5);
+  pop = cs.evolve(pop);
+  std::ostringstream s;
+  s << "pagmo compass_search: " << (pop.get_problem().get_fevals() - 1)
+    << " evaluations after the start, best " << pop.champion_f()[0];
+  return s.str();
+}
+
+// ---- ceres ----
 
 // The residual vector of refine.hpp at x; false if the run diverged or is not finite.
 class Residuals {
  public:
-  Residuals(const TuningProblem& problem, double smoothing)
-      : problem_(problem), smoothing_(smoothing) {
-    const Scenario& sc = problem.scenario();
+  Residuals(RefineObjective& objective, double smoothing)
+      : objective_(objective), problem_(objective.problem()), smoothing_(smoothing) {
+    const Scenario& sc = problem_.scenario();
     dof_ = sc.dof();
     samples_ = static_cast<int>(std::llround(sc.horizon / sc.control_period)) + 1;
-    penalty_residuals_ = problem.options().penalty == Penalty::kExcess ? dof_ : 1;
+    penalty_residuals_ = problem_.options().penalty == Penalty::kExcess ? dof_ : 1;
   }
   int count() const { return samples_ * dof_ + penalty_residuals_; }
 
-  bool operator()(const double* x, double* r, std::atomic<int>& simulations) const {
+  bool operator()(const double* x, double* r) const {
     const pagmo::vector_double v(x, x + problem_.dimension());
     SimulationResult sim;
-    const Evaluation e = problem_.evaluate(v, nullptr, &sim);
-    ++simulations;
+    const Evaluation e = objective_.evaluate(v, &sim);
     if (e.diverged || !std::isfinite(e.cost)) return false;
     const double h = problem_.scenario().control_period;
     const double delta = smoothing_;
@@ -61,6 +192,7 @@ class Residuals {
   }
 
  private:
+  RefineObjective& objective_;
   const TuningProblem& problem_;
   double smoothing_;
   int dof_ = 0, samples_ = 0, penalty_residuals_ = 0;
@@ -70,12 +202,11 @@ class Residuals {
 class SimulationCost final : public ceres::CostFunction {
  public:
   SimulationCost(const Residuals& residuals, pagmo::vector_double lower, pagmo::vector_double upper,
-                 const RefineOptions& options, std::atomic<int>& simulations)
+                 const RefineOptions& options)
       : residuals_(residuals),
         lower_(std::move(lower)),
         upper_(std::move(upper)),
-        options_(options),
-        simulations_(simulations) {
+        options_(options) {
     set_num_residuals(residuals.count());
     mutable_parameter_block_sizes()->push_back(static_cast<int>(lower_.size()));
   }
@@ -96,7 +227,7 @@ class SimulationCost final : public ceres::CostFunction {
     }
     const double* x = xc.data();
     if (jacobians == nullptr || jacobians[0] == nullptr) {
-      return residuals_(x, residuals, simulations_);
+      return residuals_(x, residuals);
     }
     // Points: 0 = x, 2j+1 = x + h_j e_j, 2j+2 = x − h_j e_j.
     std::vector<std::vector<double>> points(1 + 2 * static_cast<std::size_t>(n),
@@ -116,7 +247,7 @@ class SimulationCost final : public ceres::CostFunction {
                                             std::vector<double>(static_cast<std::size_t>(m)));
     std::vector<char> ok(points.size(), 0);
     parallel_for(points.size(), options_.threads, [&](std::size_t p) {
-      ok[p] = residuals_(points[p].data(), values[p].data(), simulations_) ? 1 : 0;
+      ok[p] = residuals_(points[p].data(), values[p].data()) ? 1 : 0;
     });
     if (!ok[0]) return false;
     std::copy(values[0].begin(), values[0].end(), residuals);
@@ -127,11 +258,13 @@ class SimulationCost final : public ceres::CostFunction {
       const std::vector<double>& plus = (ok[jp] && a > 0.0) ? values[jp] : values[0];
       const std::vector<double>& minus = (ok[jm] && b > 0.0) ? values[jm] : values[0];
       const double span = ((ok[jp] && a > 0.0) ? a : 0.0) + ((ok[jm] && b > 0.0) ? b : 0.0);
+      // Outside the box the clamped residuals do not depend on x_j: a zero column (the
+      // one-sided slope at the clamped point would describe a coordinate that has no effect).
+      const bool flat = outside[static_cast<std::size_t>(j)] != 0 || span <= 0.0;
       for (int i = 0; i < m; ++i) {
         J[i * n + j] =
-            span > 0.0
-                ? (plus[static_cast<std::size_t>(i)] - minus[static_cast<std::size_t>(i)]) / span
-                : 0.0;
+            flat ? 0.0
+                 : (plus[static_cast<std::size_t>(i)] - minus[static_cast<std::size_t>(i)]) / span;
       }
     }
     return true;
@@ -141,32 +274,16 @@ class SimulationCost final : public ceres::CostFunction {
   const Residuals& residuals_;
   pagmo::vector_double lower_, upper_;
   RefineOptions options_;
-  std::atomic<int>& simulations_;
 };
 
-}  // namespace
-
-void Refine(const RefineOptions& options, const TuningProblem& problem,
-            const pagmo::vector_double& x0, RefineSummary* summary) {
-  if (summary == nullptr) throw std::invalid_argument("Refine: null summary");
-  if (x0.size() != problem.dimension()) throw std::invalid_argument("Refine: wrong dimension");
-  *summary = {};
-  const auto start = std::chrono::steady_clock::now();
-  auto [lower, upper] = problem.get_bounds();
+std::string run_ceres(const RefineOptions& options, const pagmo::vector_double& x0,
+                      RefineObjective& objective) {
   pagmo::vector_double x = x0;
-  for (std::size_t j = 0; j < x.size(); ++j) x[j] = std::clamp(x[j], lower[j], upper[j]);
-
-  std::atomic<int> simulations{0};
-  const Evaluation e0 = problem.evaluate(x0);
-  ++simulations;
-  summary->x_start = x0;
-  summary->cost_start = e0.cost;
-  summary->itae_start = e0.itae;
-
-  const Residuals residuals(problem, options.smoothing);
+  const Residuals residuals(objective, options.smoothing);
   ceres::Problem ceres_problem;
   ceres_problem.AddResidualBlock(
-      std::make_unique<SimulationCost>(residuals, lower, upper, options, simulations).release(),
+      std::make_unique<SimulationCost>(residuals, objective.lower(), objective.upper(), options)
+          .release(),
       nullptr, x.data());  // Ceres takes ownership
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
@@ -177,22 +294,87 @@ void Refine(const RefineOptions& options, const TuningProblem& problem,
   so.num_threads = 1;  // the cost function parallelises its own simulations
   ceres::Solver::Summary cs;
   ceres::Solve(so, &ceres_problem, &cs);
-  summary->brief_report = cs.BriefReport();
-  for (std::size_t j = 0; j < x.size(); ++j) x[j] = std::clamp(x[j], lower[j], upper[j]);
+  objective(x);  // Ceres' solution, projected, on the exact J
+  return cs.BriefReport();
+}
 
-  const Evaluation e1 = problem.evaluate(x);
-  ++simulations;
-  if (e1.cost < e0.cost) {
-    summary->x = x;
-    summary->cost = e1.cost;
-    summary->itae = e1.itae;
-    summary->improved = true;
-  } else {
-    summary->x = x0;
-    summary->cost = e0.cost;
-    summary->itae = e0.itae;
+// The registry (see refine.hpp).
+constexpr RefineMethodInfo kRefineMethods[] = {
+    {RefineMethod::kBobyqa, "bobyqa", "NLopt BOBYQA on the exact J, box bounds (default)",
+     run_bobyqa},
+    {RefineMethod::kCompass, "compass", "pagmo compass_search on the exact J, box bounds",
+     run_compass},
+    {RefineMethod::kCeres, "ceres", "Ceres Gauss-Newton on sqrt(w t |e|) residuals, projected",
+     run_ceres},
+};
+
+constexpr bool rows_in_enum_order() {
+  for (std::size_t i = 0; i < std::size(kRefineMethods); ++i) {
+    if (static_cast<std::size_t>(kRefineMethods[i].method) != i) return false;
+    if (kRefineMethods[i].run == nullptr) return false;
   }
-  summary->simulations = simulations.load();
+  return true;
+}
+static_assert(rows_in_enum_order(), "kRefineMethods: one row per RefineMethod, in order");
+
+}  // namespace
+
+std::span<const RefineMethodInfo> registered_refine_methods() {
+  return kRefineMethods;
+}
+
+const RefineMethodInfo& refine_method_info(RefineMethod method) {
+  const auto i = static_cast<std::size_t>(method);
+  if (i >= std::size(kRefineMethods)) throw std::invalid_argument("refine method: invalid");
+  return kRefineMethods[i];
+}
+
+std::string refine_method_names(std::string_view separator) {
+  std::string list;
+  for (const RefineMethodInfo& m : kRefineMethods) {
+    if (!list.empty()) list += separator;
+    list += m.name;
+  }
+  return list;
+}
+
+std::string to_string(RefineMethod method) {
+  const auto i = static_cast<std::size_t>(method);
+  return i < std::size(kRefineMethods) ? std::string(kRefineMethods[i].name) : "?";
+}
+
+std::optional<RefineMethod> parse_refine_method(const std::string& name) {
+  for (const RefineMethodInfo& m : kRefineMethods) {
+    if (m.name == name) return m.method;
+  }
+  return std::nullopt;
+}
+
+void Refine(const RefineOptions& options, const TuningProblem& problem,
+            const pagmo::vector_double& x0, RefineSummary* summary) {
+  if (summary == nullptr) throw std::invalid_argument("Refine: null summary");
+  if (x0.size() != problem.dimension()) throw std::invalid_argument("Refine: wrong dimension");
+  for (double v : x0) {
+    if (!std::isfinite(v)) throw std::invalid_argument("Refine: the start is not finite");
+  }
+  const RefineMethodInfo& info = refine_method_info(options.method);
+  *summary = {};
+  const auto start = std::chrono::steady_clock::now();
+  RefineObjective objective(problem);
+  summary->method = options.method;
+  summary->x_requested = x0;
+  summary->x_start = objective.clamp(x0);
+  summary->start_projected = summary->x_start != x0;
+  const Evaluation e0 = objective.evaluate(summary->x_start);
+  summary->cost_start = e0.cost;
+  summary->itae_start = e0.itae;
+  summary->brief_report = info.run(options, summary->x_start, objective);
+  const Evaluation best = objective.best();
+  summary->x = objective.best_x();
+  summary->cost = best.cost;
+  summary->itae = best.itae;
+  summary->improved = best.cost < e0.cost;
+  summary->simulations = objective.simulations();
   summary->wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }

@@ -1,13 +1,16 @@
 // See fopid/tuner/tune.hpp.
 #include "fopid/tuner/tune.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -24,30 +27,154 @@
 
 namespace fopid::tuner {
 
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The index of the lowest cost, the first on ties.
+template <class F>
+std::size_t argmin(std::size_t n, F cost) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    if (cost(i) < cost(best)) best = i;
+  }
+  return best;
+}
+
+std::string format_vector(const pagmo::vector_double& x) {
+  std::ostringstream s;
+  for (std::size_t k = 0; k < x.size(); ++k) s << (k ? "," : "") << x[k];
+  return s.str();
+}
+
+}  // namespace
+
+std::vector<std::pair<std::size_t, bool>> active_bounds(const pagmo::vector_double& x,
+                                                        const pagmo::vector_double& lower,
+                                                        const pagmo::vector_double& upper) {
+  std::vector<std::pair<std::size_t, bool>> active;
+  for (std::size_t j = 0; j < x.size() && j < lower.size() && j < upper.size(); ++j) {
+    const double tolerance = kActiveBoundTolerance * (upper[j] - lower[j]);
+    if (x[j] - lower[j] <= tolerance) {
+      active.emplace_back(j, false);
+    } else if (upper[j] - x[j] <= tolerance) {
+      active.emplace_back(j, true);
+    }
+  }
+  return active;
+}
+
 void Tune(const TuneOptions& options, std::shared_ptr<const Scenario> scenario,
           TuneSummary* summary) {
   if (summary == nullptr) throw std::invalid_argument("Tune: null summary");
+  if (!scenario) throw std::invalid_argument("Tune: no scenario");
+  if (options.restarts == 0) throw std::invalid_argument("--restarts: must be >= 1");
   *summary = {};
   const auto start = std::chrono::steady_clock::now();
-  const TuningProblem udp(scenario, options.problem);
+  // The box: the problem's, then the scenario's tuning.bounds, then the command line's.
+  ProblemOptions po = options.problem;
+  for (const TuningBounds* b : {&scenario->tuning_bounds, &options.bounds}) {
+    for (std::size_t k = 0; k < 5; ++k) {
+      if (b->range[k]) std::tie(po.lower[k], po.upper[k]) = *b->range[k];
+    }
+  }
+  const TuningProblem udp(scenario, po);
   summary->scenario_name = scenario->name;
   summary->dynamics_source = scenario->model->info().code_source;
   summary->dynamics_header_sha256 = scenario->model->info().header_sha256;
   summary->problem_name = udp.get_name();
-  const pagmo::problem problem{udp};
-  SolveGlobal(options.global, problem, &summary->global);
-  summary->global_evaluation = udp.evaluate(summary->global.best_x);
-  summary->best_x = summary->global.best_x;
-  summary->best_evaluation = summary->global_evaluation;
-  if (options.refine) {
-    RefineOptions r = options.refinement;
-    if (r.threads == 0) r.threads = options.global.threads;
-    Refine(r, udp, summary->global.best_x, &summary->refinement);
-    summary->refined = true;
-    if (summary->refinement.improved) {
-      summary->best_x = summary->refinement.x;
-      summary->best_evaluation = udp.evaluate(summary->best_x);
+  std::tie(summary->lower, summary->upper) = udp.get_bounds();
+  const std::size_t n = udp.dimension();
+  if (options.start && options.start->size() != n) {
+    throw std::invalid_argument("--start: expected " + std::to_string(n) + " values, got " +
+                                std::to_string(options.start->size()));
+  }
+
+  // Global stage: one run per seed, one after another (each parallel over its batches).
+  std::vector<GlobalSummary> runs;
+  if (options.global.generations > 0) {
+    summary->global_run = true;
+    const pagmo::problem problem{udp};
+    for (unsigned r = 0; r < options.restarts; ++r) {
+      GlobalOptions g = options.global;
+      g.seed = options.global.seed + r;
+      GlobalSummary gs;
+      SolveGlobal(g, problem, &gs);
+      RestartRun run;
+      run.seed = g.seed;
+      run.cost = gs.best_f;
+      run.x = gs.best_x;
+      summary->restarts.push_back(run);
+      runs.push_back(std::move(gs));
+      if (runs.back().interrupted) break;
     }
+  }
+  std::size_t winner =
+      argmin(runs.size(), [&](std::size_t i) { return runs[i].best_f; });  // 0 if none
+
+  RefineOptions ro = options.refinement;
+  if (ro.threads == 0) ro.threads = options.global.threads;
+  const bool interrupted = !runs.empty() && runs.back().interrupted;
+  if (options.refine) {
+    summary->refined = true;
+    pagmo::vector_double x0(n);
+    if (options.start) {
+      x0 = *options.start;
+    } else if (!runs.empty()) {
+      x0 = runs[winner].best_x;
+    } else {
+      for (std::size_t j = 0; j < n; ++j) x0[j] = 0.5 * (summary->lower[j] + summary->upper[j]);
+    }
+    if (!options.start && runs.size() > 1 && options.restart_refine == RestartRefine::kAll &&
+        !interrupted) {
+      std::vector<RefineSummary> refined(runs.size());
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        Refine(ro, udp, runs[i].best_x, &refined[i]);
+        summary->restarts[i].refined = true;
+        summary->restarts[i].refined_cost = refined[i].cost;
+        summary->restarts[i].refined_x = refined[i].x;
+      }
+      winner = argmin(refined.size(), [&](std::size_t i) { return refined[i].cost; });
+      summary->refinement = refined[winner];
+    } else {
+      Refine(ro, udp, x0, &summary->refinement);
+      if (!options.start && !runs.empty()) {
+        summary->restarts[winner].refined = true;
+        summary->restarts[winner].refined_cost = summary->refinement.cost;
+        summary->restarts[winner].refined_x = summary->refinement.x;
+      }
+    }
+    if (summary->refinement.start_projected && options.notes != nullptr) {
+      *options.notes << "note: --start " << format_vector(summary->refinement.x_requested)
+                     << " is outside the box; projected to "
+                     << format_vector(summary->refinement.x_start) << "\n";
+    }
+  }
+  summary->winner = winner;
+  if (!runs.empty()) {
+    summary->global = runs[winner];
+    summary->global_evaluation = udp.evaluate(summary->global.best_x);
+    summary->best_x = summary->global.best_x;
+    summary->best_evaluation = summary->global_evaluation;
+  }
+  if (summary->refined &&
+      (runs.empty() || summary->refinement.cost < summary->best_evaluation.cost)) {
+    summary->best_x = summary->refinement.x;
+    summary->best_evaluation = udp.evaluate(summary->best_x);
+  }
+  if (!summary->refined && runs.empty()) {  // neither stage: the start (or the box centre)
+    pagmo::vector_double x(n);
+    for (std::size_t j = 0; j < n; ++j) {
+      x[j] = options.start ? std::clamp((*options.start)[j], summary->lower[j], summary->upper[j])
+                           : 0.5 * (summary->lower[j] + summary->upper[j]);
+    }
+    summary->best_x = x;
+    summary->best_evaluation = udp.evaluate(x);
   }
   summary->best_gains = udp.full(summary->best_x);
   summary->wall_seconds =
@@ -119,28 +246,76 @@ std::string result_json(const TuneOptions& options, const TuneSummary& s) {
   penalty["weight"] = options.problem.penalty_weight;
   penalty["death_cost"] = options.problem.death_cost;
   j["penalty"] = std::move(penalty);
-  Json global;
-  global["gains"] = gains_json(full(s.global.best_x));
-  global["x"] = s.global.best_x;
-  global["cost"] = s.global.best_f;
-  global["evaluation"] = evaluation_object(s.global_evaluation);
-  global["fevals"] = s.global.fevals;
-  global["wall_seconds"] = s.global.wall_seconds;
-  global["interrupted"] = s.global.interrupted;
-  Json history = Json::array();
-  for (const HistoryPoint& h : s.global.history) {
-    Json point;
-    point["iteration"] = h.iteration;
-    point["fevals"] = h.fevals;
-    point["best_cost"] = h.best_cost;
-    point["wall_seconds"] = h.wall_seconds;
-    history.push_back(std::move(point));
+  Json bounds;
+  for (std::size_t k = 0; k < s.lower.size(); ++k) {
+    bounds[std::string(TuningBounds::kNames[k])] = Json::array({s.lower[k], s.upper[k]});
   }
-  global["history"] = std::move(history);
-  j["global"] = std::move(global);
+  j["bounds"] = std::move(bounds);
+  j["restart_count"] = options.restarts;
+  j["restart_refine"] = options.restart_refine == RestartRefine::kAll ? "all" : "best";
+  if (s.global_run) {
+    Json global;
+    global["seed"] = s.winner < s.restarts.size() ? s.restarts[s.winner].seed : options.global.seed;
+    global["gains"] = gains_json(full(s.global.best_x));
+    global["x"] = s.global.best_x;
+    global["cost"] = s.global.best_f;
+    global["evaluation"] = evaluation_object(s.global_evaluation);
+    global["fevals"] = s.global.fevals;
+    global["wall_seconds"] = s.global.wall_seconds;
+    global["interrupted"] = s.global.interrupted;
+    Json history = Json::array();
+    for (const HistoryPoint& h : s.global.history) {
+      Json point;
+      point["iteration"] = h.iteration;
+      point["fevals"] = h.fevals;
+      point["best_cost"] = h.best_cost;
+      point["wall_seconds"] = h.wall_seconds;
+      history.push_back(std::move(point));
+    }
+    global["history"] = std::move(history);
+    j["global"] = std::move(global);
+  } else {
+    j["global"] = nullptr;  // --iters 0
+  }
+  // Multi-start: every seed's global best (and its refinement where one was run) and the spread.
+  Json restarts = Json::array();
+  std::vector<double> global_costs, refined_costs;
+  for (const RestartRun& r : s.restarts) {
+    Json run;
+    run["seed"] = r.seed;
+    run["cost"] = r.cost;
+    run["gains"] = gains_json(full(r.x));
+    if (r.refined) {
+      run["refined_cost"] = r.refined_cost;
+      run["refined_gains"] = gains_json(full(r.refined_x));
+      refined_costs.push_back(r.refined_cost);
+    } else {
+      run["refined_cost"] = nullptr;
+    }
+    global_costs.push_back(r.cost);
+    restarts.push_back(std::move(run));
+  }
+  j["restarts"] = std::move(restarts);
+  auto spread = [](const std::vector<double>& v) {
+    if (v.empty()) return Json(nullptr);
+    Json o;
+    o["best"] = *std::min_element(v.begin(), v.end());
+    o["median"] = median(v);
+    o["worst"] = *std::max_element(v.begin(), v.end());
+    return o;
+  };
+  Json restart_spread;
+  restart_spread["global"] = spread(global_costs);
+  restart_spread["refined"] =
+      refined_costs.size() == global_costs.size() ? spread(refined_costs) : Json(nullptr);
+  j["restart_spread"] = std::move(restart_spread);
   if (s.refined) {
     const RefineSummary& r = s.refinement;
     Json refinement;
+    refinement["method"] = to_string(r.method);
+    refinement["start"] = r.x_start;
+    refinement["start_requested"] = r.x_requested;
+    refinement["start_projected"] = r.start_projected;
     refinement["gains"] = gains_json(full(r.x));
     refinement["x"] = r.x;
     refinement["cost_before"] = r.cost_start;
@@ -150,7 +325,7 @@ std::string result_json(const TuneOptions& options, const TuneSummary& s) {
     refinement["improved"] = r.improved;
     refinement["simulations"] = r.simulations;
     refinement["wall_seconds"] = r.wall_seconds;
-    refinement["ceres"] = r.brief_report;
+    refinement["report"] = r.brief_report;
     j["refinement"] = std::move(refinement);
   } else {
     j["refinement"] = nullptr;
@@ -159,6 +334,16 @@ std::string result_json(const TuneOptions& options, const TuneSummary& s) {
   best["gains"] = gains_json(s.best_gains);
   best["evaluation"] = evaluation_object(s.best_evaluation);
   j["best"] = std::move(best);
+  Json active = Json::array();
+  for (const auto& [k, upper] : active_bounds(s.best_x, s.lower, s.upper)) {
+    Json a;
+    a["name"] = std::string(TuningBounds::kNames[k]);
+    a["bound"] = upper ? "upper" : "lower";
+    a["value"] = upper ? s.upper[k] : s.lower[k];
+    active.push_back(std::move(a));
+  }
+  j["active_bounds"] = std::move(active);
+  j["active_bound_tolerance"] = kActiveBoundTolerance;
   j["wall_seconds"] = s.wall_seconds;
   return json::dump(j);
 }
@@ -171,6 +356,78 @@ std::string history_csv(const TuneSummary& s) {
       << json::shortest(h.wall_seconds) << "\n";
   }
   return c.str();
+}
+
+namespace {
+
+// A finite number from the whole of `item`; nullopt otherwise.
+std::optional<double> number(const std::string& item) {
+  char* end = nullptr;
+  const double v = std::strtod(item.c_str(), &end);
+  if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(v)) {
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> items;
+  std::string item;
+  std::stringstream s(text);
+  while (std::getline(s, item, separator)) items.push_back(item);
+  if (!text.empty() && text.back() == separator) items.emplace_back();
+  return items;
+}
+
+}  // namespace
+
+TuningBounds parse_bounds(const std::string& text) {
+  TuningBounds b;
+  if (text.empty()) throw std::invalid_argument("--bounds: expected gain=lo:hi,...");
+  for (const std::string& item : split(text, ',')) {
+    const std::size_t eq = item.find('=');
+    const std::string name = item.substr(0, eq);
+    std::size_t k = 0;
+    while (k < TuningBounds::kNames.size() && TuningBounds::kNames[k] != name) ++k;
+    if (k == TuningBounds::kNames.size()) {
+      throw std::invalid_argument("--bounds: unknown gain '" + name +
+                                  "' (kp, ki, kd, lambda, mu; form gain=lo:hi,...)");
+    }
+    if (b.range[k]) throw std::invalid_argument("--bounds: " + name + ": given twice");
+    const std::vector<std::string> parts =
+        eq == std::string::npos ? std::vector<std::string>{} : split(item.substr(eq + 1), ':');
+    const std::optional<double> lo = parts.size() == 2 ? number(parts[0]) : std::nullopt;
+    const std::optional<double> hi = parts.size() == 2 ? number(parts[1]) : std::nullopt;
+    if (!lo || !hi) {
+      throw std::invalid_argument("--bounds: " + name + ": expected " + name +
+                                  "=lo:hi with two finite numbers, got '" + item + "'");
+    }
+    const std::string why = tuning_bound_violation(name, *lo, *hi);
+    if (!why.empty()) {
+      throw std::invalid_argument("--bounds: " + name + ": " + why + ", got " +
+                                  item.substr(eq + 1));
+    }
+    b.range[k] = std::make_pair(*lo, *hi);
+  }
+  return b;
+}
+
+pagmo::vector_double parse_start(const std::string& text, std::size_t dimension) {
+  const std::string form = dimension == 3 ? "kp,ki,kd" : "kp,ki,kd,lambda,mu";
+  pagmo::vector_double x;
+  for (const std::string& item : split(text, ',')) {
+    const std::optional<double> v = number(item);
+    if (!v) {
+      throw std::invalid_argument("--start: not a finite number: '" + item + "' (expected " + form +
+                                  ")");
+    }
+    x.push_back(*v);
+  }
+  if (x.size() != dimension) {
+    throw std::invalid_argument("--start: expected " + form + " (" + std::to_string(dimension) +
+                                " numbers), got " + std::to_string(x.size()));
+  }
+  return x;
 }
 
 namespace {
@@ -192,6 +449,9 @@ struct TuneCommand {
   std::filesystem::path out_dir = "out";
   std::string algorithm = "gwo";
   std::string penalty = "excess";
+  std::string refine_method = "bobyqa";
+  std::string restart_refine = "best";
+  std::optional<std::string> bounds, start;
   TuneOptions options;
   bool no_refine = false;
   JitMode jit = JitMode::automatic;
@@ -203,9 +463,24 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
   const std::string& algorithm = command.algorithm;
   options.global.algorithm = *parse_algorithm(algorithm);  // checked by IsMember
   options.refine = !command.no_refine;
-  options.problem.penalty = *parse_penalty(command.penalty);  // checked by IsMember
+  options.problem.penalty = *parse_penalty(command.penalty);                // checked by IsMember
+  options.refinement.method = *parse_refine_method(command.refine_method);  // IsMember
+  options.restart_refine =
+      command.restart_refine == "all" ? RestartRefine::kAll : RestartRefine::kBest;
+  options.notes = &err;
   std::shared_ptr<const Scenario> scenario;
   try {
+    if (command.bounds) options.bounds = parse_bounds(*command.bounds);
+    if (command.start) {
+      options.start = parse_start(*command.start, options.problem.iopid ? 3 : 5);
+      if (options.restarts > 1) {
+        throw std::invalid_argument(
+            "--start: cannot be combined with --restarts > 1 (the refinement starts at --start)");
+      }
+    }
+    if (options.global.generations == 0 && options.restarts > 1) {
+      throw std::invalid_argument("--restarts: needs a global stage (--iters > 0)");
+    }
     LoadOptions load;
     load.dynamics.jit = command.jit;
     load.dynamics.notes = &err;
@@ -231,9 +506,8 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
   int code = kExitOk;
   try {
     Tune(options, scenario, &summary);
-  } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    code = kExitFailure;
+  } catch (...) {
+    code = report_exception(err);  // 2 for bad input (std::invalid_argument: the box), else 1
   }
   std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
   if (code != kExitOk) return code;
@@ -247,15 +521,34 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
     return kExitFailure;
   }
   const std::array<double, 5>& g = summary.best_gains;
-  out << (summary.global.interrupted ? "interrupted; best so far\n" : "") << "global (" << algorithm
-      << "): cost " << summary.global.best_f << " after " << summary.global.fevals
-      << " evaluations, " << summary.global.wall_seconds << " s\n";
+  if (summary.global_run) {
+    out << (summary.global.interrupted ? "interrupted; best so far\n" : "") << "global ("
+        << algorithm << "): cost " << summary.global.best_f << " after " << summary.global.fevals
+        << " evaluations, " << summary.global.wall_seconds << " s\n";
+    if (summary.restarts.size() > 1) {
+      out << "restarts:";
+      for (const RestartRun& r : summary.restarts) out << "  seed " << r.seed << " " << r.cost;
+      out << "  (best: seed " << summary.restarts[summary.winner].seed << ")\n";
+    }
+  } else {
+    out << "global: skipped (--iters 0)\n";
+  }
   if (summary.refined) {
-    out << "refinement: cost " << summary.refinement.cost_start << " -> " << summary.refinement.cost
-        << " (ITAE " << summary.refinement.itae_start << " -> " << summary.refinement.itae << "), "
+    out << "refinement (" << to_string(summary.refinement.method) << "): cost "
+        << summary.refinement.cost_start << " -> " << summary.refinement.cost << " (ITAE "
+        << summary.refinement.itae_start << " -> " << summary.refinement.itae << "), "
         << summary.refinement.simulations << " simulations, " << summary.refinement.wall_seconds
         << " s\n"
         << "  " << summary.refinement.brief_report << "\n";
+  }
+  const auto active = active_bounds(summary.best_x, summary.lower, summary.upper);
+  if (!active.empty()) {
+    out << "on a bound:";
+    for (const auto& [k, upper] : active) {
+      out << " " << TuningBounds::kNames[k] << " (" << (upper ? "upper " : "lower ")
+          << (upper ? summary.upper[k] : summary.lower[k]) << ")";
+    }
+    out << "\n";
   }
   out << "best: kp " << g[0] << "  ki " << g[1] << "  kd " << g[2] << "  lambda " << g[3] << "  mu "
       << g[4] << "  ITAE " << summary.best_evaluation.itae << "\n"
@@ -270,7 +563,7 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
 void add_tune_command(CLI::App& parent, CommandContext& context) {
   const auto c = std::make_shared<TuneCommand>();
   CLI::App* app = parent.add_subcommand(
-      "tune", "GWO (or a baseline) + Ceres tuning of the FOPID gains -> result.json");
+      "tune", "GWO (or a baseline) + local refinement of the FOPID gains -> result.json");
   app->add_option("scenario", c->scenario_path, "scenario YAML")->required();
   std::vector<std::string> algorithms;  // the registry's names (global.hpp)
   for (const AlgorithmInfo& a : registered_algorithms()) algorithms.emplace_back(a.name);
@@ -278,11 +571,34 @@ void add_tune_command(CLI::App& parent, CommandContext& context) {
       ->check(CLI::IsMember(algorithms));
   app->add_option("--pop", c->options.global.population, "population size (default 30)")
       ->check(CLI::Range(3u, 100000u));
-  app->add_option("--iters", c->options.global.generations, "iterations (default 100)");
+  app->add_option("--iters", c->options.global.generations,
+                  "iterations (default 100); 0 skips the global stage");
   app->add_option("--seed", c->options.global.seed, "random seed (default 1)");
   app->add_option("--threads", c->options.global.threads, "threads, 0 = all cores (default)")
       ->check(thread_count_check());
-  app->add_flag("--no-refine", c->no_refine, "skip the Ceres refinement");
+  app->add_flag("--no-refine", c->no_refine, "skip the local refinement");
+  std::vector<std::string> methods;  // the registry's names (refine.hpp)
+  for (const RefineMethodInfo& m : registered_refine_methods()) methods.emplace_back(m.name);
+  app->add_option("--refine-method", c->refine_method,
+                  "refinement: " + refine_method_names() + " (default bobyqa)")
+      ->check(CLI::IsMember(methods));
+  app->add_option("--refine-evals", c->options.refinement.max_evaluations,
+                  "simulations at most for bobyqa / compass (default 300)")
+      ->check(CLI::Range(2, 10000000));
+  app->add_option("--start", c->start,
+                  "refinement start kp,ki,kd,lambda,mu (kp,ki,kd with --iopid); projected into "
+                  "the box");
+  app->add_option("--bounds", c->bounds,
+                  "search box per gain, e.g. kp=0:500,mu=0.01:1.5 (overrides tuning.bounds)");
+  app->add_option("--penalty-weight", c->options.problem.penalty_weight,
+                  "weight w of the torque penalty (default 10)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--restarts", c->options.restarts,
+                  "global runs from seeds seed, seed+1, ... (default 1); the best is kept")
+      ->check(CLI::Range(1u, 10000u));
+  app->add_option("--refine-restarts", c->restart_refine,
+                  "with --restarts: refine the best global result (default) or all")
+      ->check(CLI::IsMember({"best", "all"}));
   app->add_flag("--iopid", c->options.problem.iopid, "integer-order PID: λ = μ = 1 fixed");
   app->add_option("--penalty", c->penalty, "torque penalty: excess (default), time, death, none")
       ->check(CLI::IsMember({"excess", "time", "death", "none"}));

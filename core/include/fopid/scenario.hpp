@@ -19,10 +19,15 @@
 // read "file:line:column: key: reason".
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "fopid/controller.hpp"
@@ -47,6 +52,30 @@ struct DivergenceOptions {
   double error_bound = 10.0;  // rad; |e_i| beyond it stops the run
   double penalty = 1e6;       // cost of a diverged run (× (2 − t_stop / horizon))
 };
+
+// tuning.bounds: the search box of `fopid tune` for (kp, ki, kd, λ, μ), each optional (the
+// tuner's default where absent). Read by the YAML loader, used by the tuner only.
+struct TuningBounds {
+  static constexpr std::array<std::string_view, 5> kNames = {"kp", "ki", "kd", "lambda", "mu"};
+  std::array<std::optional<std::pair<double, double>>, 5> range{};  // [lo, hi] by kNames order
+};
+
+// Why [lo, hi] is not a usable search range for the gain `name` (one of TuningBounds::kNames),
+// or "" if it is: both finite, lo < hi, inside the operators' ranges (kp, ki, kd >= 0;
+// λ in (0, 1]; μ in (0, 2)). Shared by the scenario reader and `fopid tune --bounds`.
+inline std::string tuning_bound_violation(std::string_view name, double lo, double hi) {
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return "bounds must be finite";
+  if (!(lo < hi)) return "lower bound must be < upper bound";
+  if (name == "lambda") {
+    if (!(lo > 0.0) || hi > 1.0) return "must lie in (0, 1] (the fractional integral's orders)";
+  } else if (name == "mu") {
+    if (!(lo > 0.0) || !(hi < 2.0))
+      return "must lie in (0, 2) (the fractional derivative's orders)";
+  } else if (lo < 0.0) {
+    return "must be >= 0";
+  }
+  return "";
+}
 
 struct Scenario {
   std::string name;                  // file stem unless given
@@ -73,6 +102,7 @@ struct Scenario {
   DivergenceOptions divergence;
   int output_decimation = 10;      // trajectory.csv keeps every n-th control sample
   std::vector<std::string> notes;  // remarks made while loading (e.g. model path chosen)
+  TuningBounds tuning_bounds;      // tuning.bounds (the tuner's box; empty = its default)
 
   int dof() const { return model ? model->dof() : 0; }
 };

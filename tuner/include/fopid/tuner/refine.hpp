@@ -1,34 +1,52 @@
-// Local refinement of the tuned gains with Ceres: bounded nonlinear least squares whose
-// objective is the tuner's J = ITAE + P (fopid/tuner/problem.hpp) written as a sum of squares.
+// Local refinement of the tuned gains inside the problem's box, on the tuner's exact
+// J = ITAE + P (fopid/tuner/problem.hpp). The methods are a registry (kRefineMethods in
+// refine.cpp), chosen by RefineOptions::method (`fopid tune --refine-method`):
 //
-// Residuals (x = the problem's decision vector, h the control period, t_k = k h):
+//   bobyqa (default)  NLopt's BOBYQA (Powell 2009): a derivative-free trust-region method on
+//                     quadratic models interpolating J, with the box as hard bounds. Runs in the
+//                     box-normalised coordinates u = (x − lo)/(hi − lo) ∈ [0, 1]ⁿ; the first
+//                     trust radius is `initial_step`, it stops when the radius falls below
+//                     `step_tolerance` or after `max_evaluations` simulations. Serial.
+//   compass           pagmo's compass_search: poll ±step along every coordinate (normalised
+//                     as above), move to the first improvement, halve the step after a failed
+//                     poll; start step `initial_step`, stop at `step_tolerance` or the budget.
+//                     Serial.
+//   ceres             Gauss–Newton / Levenberg–Marquardt (Ceres) on residuals whose squares sum
+//                     to J (below); kept for comparison. Its 1 + 2n simulations per Jacobian
+//                     run in parallel.
+//
+// Why the default is BOBYQA: measured in docs/tuner.md (±20 % perturbations of a found
+// optimum, starts refined to within 1 % of the best J, simulations, time). J is not smooth
+// (the torque saturation, the excess penalty's kink, ITAE's |e|) and Gauss–Newton's quadratic
+// model of Σ r² fits it badly; a model built from values of J itself does not need a gradient.
+//
+// Ceres residuals (x = the decision vector, h the control period, t_k = k h):
 //   r_{k,i} = sqrt(w_k t_k (sqrt(e_{k,i}² + δ²) − δ)),  w_k = h (h/2 at both ends),
-//     one per control sample and joint, so Σ r² is the trapezoidal ITAE of eq. (22) with |e|
-//     smoothed within δ = RefineOptions::smoothing of zero;
+//     so Σ r² is the trapezoidal ITAE of eq. (22) with |e| smoothed within δ = `smoothing`;
 //   r_i = sqrt(w · excess_i) per joint (kExcess) or one r = sqrt(P) (the other penalties);
 //   a diverged run makes the evaluation fail (Ceres then shortens the step).
-// Ceres minimises ½ Σ r², i.e. ½ J up to the smoothing. Bounds (the problem's) by projection:
-// the residuals are evaluated at clamp(x) and the Jacobian is zero in coordinates outside the
-// box, so Ceres solves an unconstrained problem. (With Ceres' own parameter bounds every trial
-// step runs a projected line search that evaluates the Jacobian, 2–4 Jacobians = 22–44
-// simulations per iteration instead of ~1.)
+// Box by projection: residuals at clamp(x); the Jacobian column of a coordinate outside the box
+// is zero (the clamped residuals do not depend on it there), and on a bound the difference is
+// one-sided into the box. Derivatives by central differences, steps h_j = relative_step ·
+// max(|x_j|, 1 for gains, 0.1 for orders).
 //
-// Derivatives: central differences of the simulation, 1 + 2 n simulations per Jacobian
-// (n = 5: 11), run in parallel (ParallelBfe's parallel_for). Steps h_j = relative_step ·
-// max(|x_j|, 1 for gains, 0.1 for orders), shrunk to stay inside the bounds, one-sided on an
-// active bound. The simulator is double-only, so automatic differentiation would need a Jet
-// instantiation of the whole loop (docs/tuner.md).
-//
-// Refine() never returns a worse point than its start: J (the exact fitness) is evaluated at
-// the start and at Ceres' solution and the better one is kept.
+// Every method sees J through one objective that clamps into the box, counts simulations and
+// keeps the best point evaluated (ties broken by the smaller x, lexicographically, so parallel
+// evaluation order does not matter). Refine() returns that best point: it is inside the box, no
+// worse than the (projected) start, and its cost is the exact J — for Ceres this is how its
+// steps are accepted on the exact J rather than on the smoothed least-squares sum.
 //
 // Usage
 //   fopid::tuner::RefineSummary s;
-//   fopid::tuner::Refine({}, udp, global.best_x, &s);
-//   s.x, s.cost_start, s.cost, s.brief_report
+//   fopid::tuner::Refine({}, udp, global.best_x, &s);     // BOBYQA, 300 simulations at most
+//   s.x, s.cost_start, s.cost, s.simulations, s.brief_report
 #pragma once
 
+#include <mutex>
+#include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 
 #include <pagmo/types.hpp>
 
@@ -36,25 +54,84 @@
 
 namespace fopid::tuner {
 
+// One enumerator per row of the registry (refine.cpp, kRefineMethods), in the same order.
+enum class RefineMethod { kBobyqa, kCompass, kCeres };
+
+std::string to_string(RefineMethod method);
+// "bobyqa", "compass", "ceres"; nullopt otherwise.
+std::optional<RefineMethod> parse_refine_method(const std::string& name);
+
 struct RefineOptions {
+  RefineMethod method = RefineMethod::kBobyqa;
+  // Derivative-free methods (bobyqa, compass), in box-normalised units (fractions of hi − lo).
+  int max_evaluations = 300;     // simulations at most (the start's included)
+  double initial_step = 0.05;    // first trust radius / poll step
+  double step_tolerance = 1e-4;  // stop when the radius / step is below this
+  // Ceres.
   int max_iterations = 15;      // Ceres iterations (each: one Jacobian + trial steps)
   double relative_step = 1e-4;  // finite-difference step, relative (see above)
   double smoothing = 1e-6;      // δ of |e| ≈ sqrt(e² + δ²) − δ, rad
   double function_tolerance = 1e-8;
-  int threads = 0;       // simulations of one Jacobian in parallel; 0 = all cores
+  int threads = 0;       // simulations of one Ceres Jacobian in parallel; 0 = all cores
   bool verbose = false;  // Ceres' per-iteration log to stdout
 };
 
 struct RefineSummary {
-  pagmo::vector_double x_start, x;      // start and result (x == x_start if Ceres did not improve)
-  double cost_start = 0.0, cost = 0.0;  // J (exact fitness) at both
+  RefineMethod method = RefineMethod::kBobyqa;
+  pagmo::vector_double x_requested;     // the start as given
+  pagmo::vector_double x_start, x;      // the start projected into the box, and the result
+  bool start_projected = false;         // x_start != x_requested
+  double cost_start = 0.0, cost = 0.0;  // J (exact fitness) at x_start and x
   double itae_start = 0.0, itae = 0.0;
   bool improved = false;  // cost < cost_start
-  int simulations = 0;    // closed-loop runs made by the refinement
+  int simulations = 0;    // closed-loop runs made by the refinement (the start's included)
   double wall_seconds = 0.0;
-  std::string brief_report;  // ceres::Solver::Summary::BriefReport()
+  std::string brief_report;  // the method's stop reason (Ceres: BriefReport, NLopt: result code)
 };
 
+// The exact J as the methods see it: x clamped into the box, simulations counted, the best
+// point kept. Thread-safe.
+class RefineObjective {
+ public:
+  explicit RefineObjective(const TuningProblem& problem);
+  // J at clamp(x); `result` (if not null) receives the recorded simulation.
+  Evaluation evaluate(const pagmo::vector_double& x, SimulationResult* result = nullptr);
+  double operator()(const pagmo::vector_double& x) { return evaluate(x).cost; }
+
+  const TuningProblem& problem() const { return problem_; }
+  const pagmo::vector_double& lower() const { return lower_; }
+  const pagmo::vector_double& upper() const { return upper_; }
+  pagmo::vector_double clamp(pagmo::vector_double x) const;
+  int simulations() const;
+  pagmo::vector_double best_x() const;
+  Evaluation best() const;
+
+ private:
+  const TuningProblem& problem_;
+  pagmo::vector_double lower_, upper_;
+  mutable std::mutex mutex_;
+  int simulations_ = 0;
+  pagmo::vector_double best_x_;
+  Evaluation best_;
+};
+
+// A registered method.
+struct RefineMethodInfo {
+  RefineMethod method = RefineMethod::kBobyqa;
+  std::string_view name;         // --refine-method value, result.json "refinement.method"
+  std::string_view description;  // one line for the help
+  // Minimises J from x0 (inside the box) through `objective`; returns the stop reason.
+  std::string (*run)(const RefineOptions& options, const pagmo::vector_double& x0,
+                     RefineObjective& objective) = nullptr;
+};
+
+std::span<const RefineMethodInfo> registered_refine_methods();
+const RefineMethodInfo& refine_method_info(RefineMethod method);
+// "bobyqa, compass, ceres".
+std::string refine_method_names(std::string_view separator = ", ");
+
+// Throws std::invalid_argument for a null summary, a start of the wrong size or not finite.
+// A start outside the box is projected into it (summary->start_projected).
 void Refine(const RefineOptions& options, const TuningProblem& problem,
             const pagmo::vector_double& x0, RefineSummary* summary);
 
