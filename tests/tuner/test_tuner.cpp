@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <mutex>
@@ -426,8 +427,10 @@ std::shared_ptr<const Scenario> quick_with(const std::string& extra) {
       parse_scenario(text, "quick_bounds.yaml", fs::path(FOPID_SOURCE_DIR) / "scenarios"));
 }
 
-// A refined optimum of tune_quick (measured, docs/tuner.md: GWO 30 × 40 seed 1 then BOBYQA).
-const pagmo::vector_double kQuickOptimum = {100.0, 50.0, 20.0, 0.5, 0.5};
+// The best J found on tune_quick (J* = 3.0685116; docs/tuner.md, the refinement comparison:
+// GWO 30 × 40 seed 1, then every method from the global best; Ceres found this one). kp and ki
+// are on their lower bound 0 and λ on 0.01.
+const pagmo::vector_double kQuickOptimum = {0.0, 0.0, 5.078925646, 0.01, 0.3389133676};
 
 // The ±20 % starts of the comparison: every coordinate × (1 ± 0.2), signs from mt19937(seed).
 std::vector<pagmo::vector_double> perturbed_starts(const pagmo::vector_double& x, int count,
@@ -491,8 +494,13 @@ TEST(Refine, StartOutsideTheBoxComesBackInside) {
 // An optimum of tune_quick (GWO 30 × 40, seed 1, then every method from the global best; the
 // lowest J is J*), then N = 10 starts at ±20 % of it; per method the number of starts refined to
 // within 1 % of J*, the simulations and the wall time.
+// FOPID_REFINE_SCENARIO=path and FOPID_REFINE_STARTS=N select another scenario and count.
 TEST(Timing, DISABLED_RefineComparison) {
-  const TuningProblem udp(quick(), {});
+  const char* path = std::getenv("FOPID_REFINE_SCENARIO");
+  const char* count = std::getenv("FOPID_REFINE_STARTS");
+  const std::shared_ptr<const Scenario> sc =
+      path == nullptr ? quick() : std::make_shared<const Scenario>(load_scenario(path));
+  const TuningProblem udp(sc, {});
   using clock = std::chrono::steady_clock;
   TuneOptions o;
   o.global.population = 30;
@@ -501,8 +509,8 @@ TEST(Timing, DISABLED_RefineComparison) {
   o.global.threads = 1;
   o.refine = false;
   TuneSummary t;
-  Tune(o, quick(), &t);
-  std::printf("global best J %.8g at", t.global.best_f);
+  Tune(o, sc, &t);
+  std::printf("%s: global best J %.8g at", sc->name.c_str(), t.global.best_f);
   for (double v : t.global.best_x) std::printf(" %.10g", v);
   std::printf("\n");
   double best = t.global.best_f;
@@ -526,7 +534,7 @@ TEST(Timing, DISABLED_RefineComparison) {
   std::printf("J* %.8g at", best);
   for (double v : best_x) std::printf(" %.10g", v);
   std::printf("\n");
-  const int n = 10;
+  const int n = count == nullptr ? 10 : std::atoi(count);
   const std::vector<pagmo::vector_double> starts = perturbed_starts(best_x, n, 20);
   for (const RefineMethodInfo& m : registered_refine_methods()) {
     for (const int budget : {150, 300}) {
@@ -583,6 +591,27 @@ TEST(Timing, DISABLED_RestartRefineComparison) {
       std::printf("; final J %.8g, %.1f s\n", t.best_evaluation.cost, t.wall_seconds);
     }
   }
+}
+
+// From ±20 % perturbations of the optimum the default method comes back: measured (BOBYQA, 300
+// simulations) on these five starts J/J* − 1 = 0.030 %, 0.030 %, 0.0021 %, 0.22 %, 0.0021 %;
+// the test wants 4 of 5 within 3 × 0.030 % (the aim is 4 of 5 within 1 %).
+TEST(Refine, DefaultMethodConvergesFromPerturbedOptimum) {
+  const TuningProblem udp(quick(), {});
+  const double best = udp.evaluate(kQuickOptimum).cost;
+  EXPECT_NEAR(best, 3.0685116, 1e-6);
+  int within = 0;
+  std::ostringstream seen;
+  for (const pagmo::vector_double& x0 : perturbed_starts(kQuickOptimum, 5, 20)) {
+    RefineSummary s;
+    Refine({}, udp, x0, &s);
+    EXPECT_LE(s.simulations, RefineOptions{}.max_evaluations);
+    const double rel = s.cost / best - 1.0;
+    seen << " " << 100 * rel << " %";
+    if (rel <= 3 * 0.030e-2) ++within;
+    EXPECT_GT(rel, -1e-3);  // J* is (near) the best there is
+  }
+  EXPECT_GE(within, 4) << seen.str();
 }
 
 TEST(Bounds, FromTheScenario) {

@@ -80,15 +80,24 @@ std::vector<double> to_unit(const RefineObjective& o, const pagmo::vector_double
   return u;
 }
 
-std::string run_bobyqa(const RefineOptions& options, const pagmo::vector_double& x0,
-                       RefineObjective& objective) {
+// One BOBYQA run from x0 with at most `budget` evaluations; the NLopt result.
+nlopt::result bobyqa_round(const RefineOptions& options, const pagmo::vector_double& x0,
+                           RefineObjective& objective, int budget, int* evaluations) {
   const unsigned n = static_cast<unsigned>(x0.size());
   nlopt::opt opt(nlopt::LN_BOBYQA, n);
   opt.set_lower_bounds(std::vector<double>(n, 0.0));
   opt.set_upper_bounds(std::vector<double>(n, 1.0));
-  // The start has been evaluated already (Refine): the budget counts it.
-  opt.set_maxeval(std::max(1, options.max_evaluations - 1));
-  opt.set_initial_step(options.initial_step);
+  opt.set_maxeval(budget);
+  // The first trust radius per coordinate: `initial_step` of the coordinate's own size (at least
+  // 1 % of the box width), in unit coordinates. NLopt rescales BOBYQA's variables by these
+  // steps, so a gain of 3 in a box of 300 is searched on its own scale (docs/tuner.md: with one
+  // radius of 5 % of the box, BOBYQA made no progress from the global best of paper.yaml).
+  std::vector<double> dx(n);
+  for (unsigned j = 0; j < n; ++j) {
+    const double width = objective.upper()[j] - objective.lower()[j];
+    dx[j] = std::min(0.5, options.initial_step * std::max(std::abs(x0[j]), 0.01 * width) / width);
+  }
+  opt.set_initial_step(dx);
   opt.set_xtol_abs(options.step_tolerance);
   struct Data {
     RefineObjective* objective;
@@ -102,16 +111,38 @@ std::string run_bobyqa(const RefineOptions& options, const pagmo::vector_double&
   std::vector<double> u = to_unit(objective, x0);
   double f = 0.0;
   nlopt::result result = nlopt::FAILURE;
-  std::string why;
   try {
     result = opt.optimize(u, f);
   } catch (const nlopt::roundoff_limited&) {
-    why = " (roundoff limited)";
     result = nlopt::ROUNDOFF_LIMITED;
   }
+  *evaluations = opt.get_numevals();
+  return result;
+}
+
+// BOBYQA restarted from its best point with a fresh trust radius while a round improves J by
+// more than 1e-6 (relative) and the budget allows a round's interpolation set (2n + 2): on a
+// kink of J the trust radius of one run collapses before the model is right (docs/tuner.md).
+std::string run_bobyqa(const RefineOptions& options, const pagmo::vector_double& x0,
+                       RefineObjective& objective) {
+  const int n = static_cast<int>(x0.size());
   std::ostringstream s;
-  s << "NLopt BOBYQA: " << nlopt_result_to_string(static_cast<nlopt_result>(result)) << why
-    << " after " << opt.get_numevals() << " evaluations";
+  s << "NLopt BOBYQA:";
+  pagmo::vector_double x = x0;
+  double before = objective.best().cost;
+  for (int round = 1;; ++round) {
+    const int budget = options.max_evaluations - objective.simulations();
+    if (budget < 2 * n + 2) break;
+    int evaluations = 0;
+    const nlopt::result r = bobyqa_round(options, x, objective, budget, &evaluations);
+    const double after = objective.best().cost;
+    s << (round > 1 ? ";" : "") << " round " << round << " "
+      << nlopt_result_to_string(static_cast<nlopt_result>(r)) << " after " << evaluations
+      << " evaluations, J " << after;
+    if (!(after < before - 1e-6 * std::abs(before)) || r == nlopt::MAXEVAL_REACHED) break;
+    before = after;
+    x = objective.best_x();
+  }
   return s.str();
 }
 
@@ -132,7 +163,7 @@ std::string run_compass(const RefineOptions& options, const pagmo::vector_double
   pagmo::problem problem{UnitProblem{&objective}};
   pagmo::population pop{problem, 0u};
   pop.push_back(to_unit(objective, x0));  // evaluates the start once more (counted)
-  const double stop = std::min(options.step_tolerance, 0.5 * options.initial_step);
+  const double stop = std::min(options.step_tolerance, 0.5 * options.compass_step);
   // pagmo checks its budget between polls, so a poll (2n evaluations at most) may overrun it:
   // the budget handed on leaves room for one.
   const int n = static_cast<int>(x0.size());

@@ -450,7 +450,7 @@ struct TuneCommand {
   std::string algorithm = "gwo";
   std::string penalty = "excess";
   std::string refine_method = "bobyqa";
-  std::string restart_refine = "best";
+  std::string restart_refine = "all";
   std::optional<std::string> bounds, start;
   TuneOptions options;
   bool no_refine = false;
@@ -596,8 +596,9 @@ void add_tune_command(CLI::App& parent, CommandContext& context) {
   app->add_option("--restarts", c->options.restarts,
                   "global runs from seeds seed, seed+1, ... (default 1); the best is kept")
       ->check(CLI::Range(1u, 10000u));
-  app->add_option("--refine-restarts", c->restart_refine,
-                  "with --restarts: refine the best global result (default) or all")
+  app->add_option(
+         "--refine-restarts", c->restart_refine,
+         "with --restarts: refine every run's best (all, default) or only the best run's (best)")
       ->check(CLI::IsMember({"best", "all"}));
   app->add_flag("--iopid", c->options.problem.iopid, "integer-order PID: λ = μ = 1 fixed");
   app->add_option("--penalty", c->penalty, "torque penalty: excess (default), time, death, none")

@@ -4,12 +4,15 @@
 //
 //   bobyqa (default)  NLopt's BOBYQA (Powell 2009): a derivative-free trust-region method on
 //                     quadratic models interpolating J, with the box as hard bounds. Runs in the
-//                     box-normalised coordinates u = (x − lo)/(hi − lo) ∈ [0, 1]ⁿ; the first
-//                     trust radius is `initial_step`, it stops when the radius falls below
-//                     `step_tolerance` or after `max_evaluations` simulations. Serial.
+//                     box-normalised coordinates u = (x − lo)/(hi − lo) ∈ [0, 1]ⁿ, rescaled
+//                     by the first trust radius per coordinate, `initial_step` of the
+//                     coordinate's size; it stops when the radius falls below
+//                     `step_tolerance` or after `max_evaluations` simulations, and is restarted
+//                     from its best point while a round improves J (a kink of J collapses one
+//                     run's radius early). Serial.
 //   compass           pagmo's compass_search: poll ±step along every coordinate (normalised
 //                     as above), move to the first improvement, halve the step after a failed
-//                     poll; start step `initial_step`, stop at `step_tolerance` or the budget.
+//                     poll; start step `compass_step`, stop at `step_tolerance` or the budget.
 //                     Serial.
 //   ceres             Gauss–Newton / Levenberg–Marquardt (Ceres) on residuals whose squares sum
 //                     to J (below); kept for comparison. Its 1 + 2n simulations per Jacobian
@@ -63,10 +66,12 @@ std::optional<RefineMethod> parse_refine_method(const std::string& name);
 
 struct RefineOptions {
   RefineMethod method = RefineMethod::kBobyqa;
-  // Derivative-free methods (bobyqa, compass), in box-normalised units (fractions of hi − lo).
-  int max_evaluations = 300;     // simulations at most (the start's included)
-  double initial_step = 0.05;    // first trust radius / poll step
-  double step_tolerance = 1e-4;  // stop when the radius / step is below this
+  // Derivative-free methods (bobyqa, compass).
+  int max_evaluations = 300;  // simulations at most (the start's included)
+  // BOBYQA's first trust radius per coordinate, relative to max(|x0_j|, 1 % of the box width).
+  double initial_step = 0.2;
+  double compass_step = 0.05;    // compass' first poll step, a fraction of the box width
+  double step_tolerance = 1e-4;  // stop when the radius / step (fraction of the box) is below
   // Ceres.
   int max_iterations = 15;      // Ceres iterations (each: one Jacobian + trial steps)
   double relative_step = 1e-4;  // finite-difference step, relative (see above)

@@ -5,7 +5,7 @@
 //   fopid tune SCENARIO.yaml [--algorithm gwo|sga|pso|de|cmaes] [--pop N] [--iters N]
 //              [--seed S] [--threads N] [--no-refine] [--iopid] [--penalty excess|time|death|none]
 //              [--penalty-weight W] [--bounds kp=LO:HI,...] [--start kp,ki,kd,lambda,mu]
-//              [--restarts N] [--refine-restarts best|all] [--refine-method bobyqa|compass|ceres]
+//              [--restarts N] [--refine-restarts all|best] [--refine-method bobyqa|compass|ceres]
 //              [--refine-evals N] [--out DIR]
 //   writes DIR/result.json and DIR/history.csv (atomically); progress on stdout when it is a
 //   terminal. Ctrl-C stops at the next iteration boundary; the best found so far is refined
@@ -60,7 +60,7 @@ struct TuneOptions {
   RefineOptions refinement;
   std::optional<pagmo::vector_double> start;  // refinement start (size = the dimension)
   unsigned restarts = 1;                      // global runs, seeds seed .. seed + restarts − 1
-  RestartRefine restart_refine = RestartRefine::kBest;
+  RestartRefine restart_refine = RestartRefine::kAll;
   std::ostream* notes = nullptr;  // remarks (a projected start), one line each
 };
 
