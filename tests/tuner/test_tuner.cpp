@@ -427,10 +427,10 @@ std::shared_ptr<const Scenario> quick_with(const std::string& extra) {
       parse_scenario(text, "quick_bounds.yaml", fs::path(FOPID_SOURCE_DIR) / "scenarios"));
 }
 
-// The best J found on tune_quick (J* = 3.0685116; docs/tuner.md, the refinement comparison:
-// GWO 30 × 40 seed 1, then every method from the global best; Ceres found this one). kp and ki
-// are on their lower bound 0 and λ on 0.01.
-const pagmo::vector_double kQuickOptimum = {0.0, 0.0, 5.078925646, 0.01, 0.3389133676};
+// The best J found on tune_quick (J* = 3.0684247; docs/tuner.md, the refinement comparison:
+// GWO 30 × 40 seed 1, then every method from the global best; BOBYQA found this one). kp and
+// ki are on their lower bound 0 (so λ has no effect there).
+const pagmo::vector_double kQuickOptimum = {0.0, 0.0, 5.069367644, 0.2825349833, 0.3399167468};
 
 // The ±20 % starts of the comparison: every coordinate × (1 ± 0.2), signs from mt19937(seed).
 std::vector<pagmo::vector_double> perturbed_starts(const pagmo::vector_double& x, int count,
@@ -594,12 +594,12 @@ TEST(Timing, DISABLED_RestartRefineComparison) {
 }
 
 // From ±20 % perturbations of the optimum the default method comes back: measured (BOBYQA, 300
-// simulations) on these five starts J/J* − 1 = 0.030 %, 0.030 %, 0.0021 %, 0.22 %, 0.0021 %;
-// the test wants 4 of 5 within 3 × 0.030 % (the aim is 4 of 5 within 1 %).
+// simulations) on these five starts J/J* − 1 = 2.1e-6, 2.0e-6, 1.4e-7, 1.1e-6, 1.4e-7; the test
+// wants 4 of 5 within 3 × 2.1e-6 (the aim is 4 of 5 within 1 %).
 TEST(Refine, DefaultMethodConvergesFromPerturbedOptimum) {
   const TuningProblem udp(quick(), {});
   const double best = udp.evaluate(kQuickOptimum).cost;
-  EXPECT_NEAR(best, 3.0685116, 1e-6);
+  EXPECT_NEAR(best, 3.0684247, 1e-6);
   int within = 0;
   std::ostringstream seen;
   for (const pagmo::vector_double& x0 : perturbed_starts(kQuickOptimum, 5, 20)) {
@@ -608,7 +608,7 @@ TEST(Refine, DefaultMethodConvergesFromPerturbedOptimum) {
     EXPECT_LE(s.simulations, RefineOptions{}.max_evaluations);
     const double rel = s.cost / best - 1.0;
     seen << " " << 100 * rel << " %";
-    if (rel <= 3 * 0.030e-2) ++within;
+    if (rel <= 3 * 2.1e-6) ++within;
     EXPECT_GT(rel, -1e-3);  // J* is (near) the best there is
   }
   EXPECT_GE(within, 4) << seen.str();
