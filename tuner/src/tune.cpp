@@ -528,7 +528,7 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
     if (summary.restarts.size() > 1) {
       out << "restarts:";
       for (const RestartRun& r : summary.restarts) out << "  seed " << r.seed << " " << r.cost;
-      out << "  (best: seed " << summary.restarts[summary.winner].seed << ")\n";
+      out << "  (kept: seed " << summary.restarts[summary.winner].seed << ")\n";
     }
   } else {
     out << "global: skipped (--iters 0)\n";
