@@ -709,6 +709,25 @@ TEST(Bounds, BadInputExitsWithTwoAndWritesNothing) {
   }
 }
 
+// A bad tuning.bounds in the scenario file: exit 2, the message names file:line:column and the
+// key, nothing written.
+TEST(Bounds, BadScenarioBoundsExitWithTwo) {
+  const fs::path dir = fresh_dir("fopid_tuner_yaml_bounds_test");
+  fs::create_directories(dir);
+  std::string text = rdyn::read_file(fs::path(FOPID_SOURCE_DIR) / "scenarios" / "tune_quick.yaml");
+  const std::string from = "model: planar_2r.urdf";
+  text.replace(text.find(from), from.size(),
+               "model: " + (fs::path(FOPID_SOURCE_DIR) / "models" / "planar_2r.urdf").string());
+  rdyn::write_file_atomically(dir / "bad.yaml", text + "tuning: {bounds: {mu: [0.5, 2.5]}}\n");
+  const CliRun r =
+      tune_cli({(dir / "bad.yaml").string(), "--pop", "4", "--out", (dir / "out").string()});
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("bad.yaml:23:23: tuning.bounds.mu: must lie in (0, 2)"), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
+}
+
 TEST(Start, Parsing) {
   EXPECT_EQ(parse_start("1,2.5,3e1,0.5,0.75", 5), (pagmo::vector_double{1, 2.5, 30, 0.5, 0.75}));
   EXPECT_EQ(parse_start("1,2,3", 3), (pagmo::vector_double{1, 2, 3}));
