@@ -690,6 +690,8 @@ TEST(Bounds, BadInputExitsWithTwoAndWritesNothing) {
       {"--bounds", "mu=0.5:2.5"},
       {"--bounds", "x=1:2"},
       {"--penalty-weight", "0"},
+      {"--penalty-weight", "nan"},
+      {"--penalty-weight", "inf"},
       {"--penalty-weight", "-1"},
       {"--start", "1,2,nan,0.5,0.5"},
       {"--start", "1,2,3"},

@@ -470,6 +470,10 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
   options.notes = &err;
   std::shared_ptr<const Scenario> scenario;
   try {
+    const double w = options.problem.penalty_weight;
+    if (!(w > 0.0) || !std::isfinite(w)) {  // CLI11's PositiveNumber lets nan and inf through
+      throw std::invalid_argument("--penalty-weight: must be a finite number > 0");
+    }
     if (command.bounds) options.bounds = parse_bounds(*command.bounds);
     if (command.start) {
       options.start = parse_start(*command.start, options.problem.iopid ? 3 : 5);
