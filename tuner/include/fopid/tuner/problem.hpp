@@ -52,6 +52,7 @@ std::optional<Penalty> parse_penalty(const std::string& name);
 
 struct ProblemOptions {
   // Bounds of (kp, ki, kd, λ, μ); the defaults contain Table 2 (131.1, 155, 200, 0.106, 0.99).
+  // lo < hi, kp, ki, kd >= 0, λ in (0, 1], μ in (0, 2), or the constructor throws.
   std::array<double, 5> lower{0.0, 0.0, 0.0, 0.01, 0.01};
   std::array<double, 5> upper{300.0, 300.0, 300.0, 1.0, 1.0};
   bool iopid = false;  // λ = μ = 1 fixed: a 3-dimensional problem (kp, ki, kd)
