@@ -6,9 +6,11 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config clang-format
-  # product dependencies (orocos-kdl + kdl_parser: the reference of urdf2dyn verify)
+  # product dependencies (orocos-kdl + kdl_parser: the reference of urdf2dyn verify; NLopt:
+  # the refinement's BOBYQA)
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libceres-dev libpagmo-dev
   libcli11-dev libyaml-cpp-dev libssl-dev nlohmann-json3-dev liborocos-kdl-dev libkdl-parser-dev
+  libnlopt-cxx-dev
   # the Python module (pybind11) and its tests
   pybind11-dev python3-pybind11 python3-dev python3-pytest python3-hypothesis
   # tests and benchmarks
