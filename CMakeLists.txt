@@ -93,6 +93,7 @@ function(fopid_public_library target export_name)
 endfunction()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(xsimd 8 REQUIRED)  # SIMD batches of the batched simulation (libxsimd-dev)
 find_package(urdfdom REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)

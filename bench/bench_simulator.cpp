@@ -5,15 +5,26 @@
 //   Simulate_Kdl        KDL ChainDynParam: JntToMass + JntToCoriolis + JntToGravity,
 // all through the same fopid::simulate loop (KDL behind the RobotDynamics interface), and the
 // cost of building the fractional operators (soe kernels) once per (λ, μ).
+// Batched simulation (fopid/batch_simulator.hpp): BatchedOverScalar/W runs the same 8 candidates
+// (different kp, λ, μ; operator banks prebuilt) through simulate() one by one and through
+// simulate_batch with W lanes (2 = SSE2, 4 = AVX2, 8 = AVX-512), alternately in every
+// iteration, on one core; counters: ms per candidate of each and `speedup`, the median over
+// the iterations of the per-iteration ratio scalar / batched (candidate-simulations per
+// second per core, batched over scalar, same run).
 //   build/bin/bench_simulator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/bin/bench_simulator --benchmark_filter=BatchedOverScalar
 #include <benchmark/benchmark.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <kdl/chaindynparam.hpp>
 #include <kdl_parser/kdl_parser.hpp>
+#include <algorithm>
+#include <chrono>
 #include <memory>
 #include <stdexcept>
+#include <vector>
 
+#include "fopid/batch_simulator.hpp"
 #include "fopid/scenario_yaml.hpp"
 #include "fopid/simulator.hpp"
 #include "rdyn/urdf_chain.hpp"
@@ -121,8 +132,62 @@ void OperatorBank_Build(benchmark::State& state) {
   }
 }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+void BatchedOverScalar(benchmark::State& state) {
+  const int lanes = static_cast<int>(state.range(0));
+  bool supported = false;
+  for (fopid::SimdArch a : fopid::supported_simd_archs()) supported |= fopid::simd_lanes(a) == lanes;
+  if (!supported) {
+    state.SkipWithError("instruction set not supported here");
+    return;
+  }
+  const fopid::Scenario sc = load(true);
+  std::vector<fopid::Gains> gains;
+  for (int i = 0; i < 8; ++i) {
+    gains.push_back(fopid::Gains::uniform(sc.dof(), 131.1 + 5.0 * i, 155, 200, 0.106 + 0.05 * i,
+                                          0.99 - 0.04 * i));
+  }
+  std::vector<fopid::OperatorBank> banks;
+  std::vector<const fopid::OperatorBank*> bank_ptrs;
+  for (const fopid::Gains& g : gains) banks.push_back(fopid::OperatorBank::build(g, sc.operators));
+  for (const fopid::OperatorBank& b : banks) bank_ptrs.push_back(&b);
+  using clock = std::chrono::steady_clock;
+  std::vector<double> scalar_ms, batched_ms, ratio;
+  double diverged = 0.0;
+  for (auto _ : state) {
+    const auto t0 = clock::now();
+    for (std::size_t i = 0; i < gains.size(); ++i) {
+      benchmark::DoNotOptimize(fopid::simulate(sc, gains[i], {.operators = &banks[i]}).metrics.itae);
+    }
+    const auto t1 = clock::now();
+    const auto r = fopid::simulate_batch(sc, gains, {.lanes = lanes, .operators = bank_ptrs});
+    const auto t2 = clock::now();
+    benchmark::DoNotOptimize(r.front().metrics.itae);
+    diverged = 0.0;
+    for (const auto& x : r) diverged += x.metrics.diverged;
+    const double s = std::chrono::duration<double, std::milli>(t1 - t0).count() / 8.0;
+    const double b = std::chrono::duration<double, std::milli>(t2 - t1).count() / 8.0;
+    scalar_ms.push_back(s);
+    batched_ms.push_back(b);
+    ratio.push_back(s / b);
+  }
+  state.counters["scalar_ms_per_candidate"] = median(scalar_ms);
+  state.counters["batched_ms_per_candidate"] = median(batched_ms);
+  state.counters["speedup"] = median(ratio);
+  state.counters["diverged"] = diverged;
+  state.SetLabel(std::string(fopid::to_string(lanes == 8   ? fopid::SimdArch::kAvx512
+                                              : lanes == 4 ? fopid::SimdArch::kAvx2
+                                                           : fopid::SimdArch::kSse2)));
+}
+
 }  // namespace
 
+BENCHMARK(BatchedOverScalar)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(Simulate_Generated)->Unit(benchmark::kMillisecond);
 BENCHMARK(Simulate_Templated)->Unit(benchmark::kMillisecond);
 BENCHMARK(Simulate_Kdl)->Unit(benchmark::kMillisecond);

@@ -16,8 +16,27 @@ add_library(fopid_core
   src/controller.cpp
   src/metrics.cpp
   src/scenario.cpp
-  src/simulator.cpp)
+  src/simulator.cpp
+  src/batch_simulator.cpp
+  src/batch_simulator_sse2.cpp
+  src/batch_simulator_avx2.cpp
+  src/batch_simulator_avx512.cpp)
 fopid_public_library(fopid_core core)
 # Every user of the headers must see the same bound (the vector types depend on it).
 target_compile_definitions(fopid_core PUBLIC FOPID_MAX_DOF=${FOPID_MAX_DOF})
 target_link_libraries(fopid_core PUBLIC rdyn Eigen3::Eigen)
+# xsimd is header-only; its Debian target also links xtl (only for xtl's complex numbers, not
+# used here, and not a dependency of the package), so take the include directory alone.
+target_include_directories(fopid_core SYSTEM PUBLIC
+  $<TARGET_PROPERTY:xsimd,INTERFACE_INCLUDE_DIRECTORIES>)
+
+# The batched loop once per x86-64 instruction set, chosen at run time (batch_simulator.cpp):
+# the rest of the library stays on the baseline so the binaries run on any x86-64. No FMA
+# contraction in these files: a lane must round as the scalar loop (compiled without FMA) does.
+set(FOPID_NO_CONTRACT -ffp-contract=off)
+set_source_files_properties(src/batch_simulator_sse2.cpp PROPERTIES
+  COMPILE_OPTIONS "${FOPID_NO_CONTRACT}")
+set_source_files_properties(src/batch_simulator_avx2.cpp PROPERTIES
+  COMPILE_OPTIONS "-mavx2;${FOPID_NO_CONTRACT}")
+set_source_files_properties(src/batch_simulator_avx512.cpp PROPERTIES
+  COMPILE_OPTIONS "-mavx512f;-mfma;-Wno-maybe-uninitialized;${FOPID_NO_CONTRACT}")

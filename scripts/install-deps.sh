@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config clang-format
   # product dependencies
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libceres-dev libpagmo-dev
-  libcli11-dev libyaml-cpp-dev libssl-dev nlohmann-json3-dev
+  libcli11-dev libyaml-cpp-dev libssl-dev nlohmann-json3-dev libxsimd-dev
   # the Python module (pybind11) and its tests
   pybind11-dev python3-pybind11 python3-dev python3-pytest python3-hypothesis
   # tests and benchmarks (references only, never linked into the product)

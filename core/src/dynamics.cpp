@@ -25,6 +25,25 @@ void RobotDynamics::friction(const JointVector& qd, double velocity_scale, Joint
   }
 }
 
+void RobotDynamics::mass_and_bias_batch(SimdArch arch, const double* q, const double* qd,
+                                        double* M, double* b) const {
+  const int w = simd_lanes(arch);
+  const int n = dof();
+  JointVector ql(n), qdl(n), bl;
+  JointMatrix Ml;
+  for (int l = 0; l < w; ++l) {
+    for (int i = 0; i < n; ++i) {
+      ql(i) = q[i * w + l];
+      qdl(i) = qd[i * w + l];
+    }
+    mass_and_bias(ql, qdl, Ml, bl);
+    for (int i = 0; i < n; ++i) {
+      b[i * w + l] = bl(i);
+      for (int j = 0; j < n; ++j) M[(i * n + j) * w + l] = Ml(i, j);
+    }
+  }
+}
+
 void RobotDynamics::gravity(const JointVector& q, JointVector& g) const {
   JointMatrix M;
   mass_and_bias(q, JointVector::Zero(dof()), M, g);

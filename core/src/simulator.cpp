@@ -1,7 +1,8 @@
 // The closed loop (see simulator.hpp for the step order).
 #include "fopid/simulator.hpp"
 
-#include <Eigen/Cholesky>
+#include "plant.hpp"
+
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -12,149 +13,8 @@ namespace fopid {
 
 namespace {
 
-// Views of the first n entries of a JointVector as an Eigen vector of compile-time size N (6
-// for the study's arm, so that Eigen unrolls the RK4 vector algebra) or of runtime size.
-template <int N>
-Eigen::Map<Eigen::Matrix<double, N, 1>> view(JointVector& v) {
-  return {v.data(), v.size()};
-}
-template <int N>
-Eigen::Map<const Eigen::Matrix<double, N, 1>> view(const JointVector& v) {
-  return {v.data(), v.size()};
-}
-
-// Solve M x = rhs for symmetric positive definite M (lower triangle read). N = 6: a
-// fixed-size LDLᵀ factorisation written out, M = L D Lᵀ with L unit lower triangular, and the
-// reciprocals 1/D_j kept: one division per column and no square root. The simulator's RK4
-// stages are a serial chain (M → q̈ → the next stage's state → M), so the solve's latency, not
-// its throughput, is what counts, and the square roots and divisions of L Lᵀ are the long
-// links of that chain. Other sizes: Eigen's fixed-max-size LLT. False if M is not positive
-// definite (a pivot D_j <= 0; Eigen's LLT: a pivot <= 0 as well).
-template <int N>
-class SpdSolver {
- public:
-  bool solve(const JointMatrix& M, const JointVector& rhs, JointVector& x) {
-    x.resize(rhs.size());
-    if constexpr (N == Eigen::Dynamic) {
-      llt_.compute(M);
-      if (llt_.info() != Eigen::Success) return false;
-      x = llt_.solve(rhs);
-      return true;
-    } else {
-      const double* a = M.data();  // compact column-major, leading dimension N
-      double l[N][N];              // l[i][k] = L(i, k), k < i
-      double ld[N][N];             // ld[i][k] = L(i, k) D_k
-      double inv_d[N];             // 1 / D_j
-#pragma GCC unroll 6
-      for (int j = 0; j < N; ++j) {
-        double d = a[j + j * N];
-#pragma GCC unroll 6
-        for (int k = 0; k < j; ++k) d -= l[j][k] * ld[j][k];
-        if (d <= 0.0) return false;
-        inv_d[j] = 1.0 / d;
-#pragma GCC unroll 6
-        for (int i = j + 1; i < N; ++i) {
-          double v = a[i + j * N];
-#pragma GCC unroll 6
-          for (int k = 0; k < j; ++k) v -= l[i][k] * ld[j][k];
-          ld[i][j] = v;  // L(i, j) D_j
-          l[i][j] = v * inv_d[j];
-        }
-      }
-      double y[N];
-#pragma GCC unroll 6
-      for (int i = 0; i < N; ++i) {  // L y = rhs
-        double v = rhs(i);
-#pragma GCC unroll 6
-        for (int k = 0; k < i; ++k) v -= l[i][k] * y[k];
-        y[i] = v;
-      }
-#pragma GCC unroll 6
-      for (int i = N - 1; i >= 0; --i) {  // D Lᵀ x = y
-        double v = y[i] * inv_d[i];
-#pragma GCC unroll 6
-        for (int k = i + 1; k < N; ++k) v -= l[k][i] * x(k);
-        x(i) = v;
-      }
-      return true;
-    }
-  }
-
- private:
-  std::conditional_t<N == Eigen::Dynamic, Eigen::LLT<JointMatrix>, char> llt_{};
-};
-
-// The plant of eq. (1) with RK4; state (q, q̇). N = the number of joints when known at compile
-// time (6), else Eigen::Dynamic.
-template <int N>
-class Plant {
- public:
-  Plant(const RobotDynamics& dynamics, const FrictionOptions& friction, const JointVector& armature)
-      : dynamics_(dynamics), friction_(friction), armature_(armature) {
-    const Eigen::Index n = armature.size();
-    for (JointVector* v :
-         {&b_, &rhs_, &a1_, &a2_, &a3_, &a4_, &q2_, &q3_, &q4_, &v2_, &v3_, &v4_}) {
-      v->setZero(n);
-    }
-  }
-
-  // q̈ = M⁻¹ (τ − C q̇ − G − F) with M (armature included), b = C q̇ + G given. False if M is
-  // not positive definite.
-  bool acceleration_from(const JointMatrix& M, const JointVector& b, const JointVector& qd,
-                         const JointVector& tau, JointVector& qdd) {
-    view<N>(rhs_) = view<N>(tau) - view<N>(b);
-    if (friction_.plant) {
-      dynamics_.friction(qd, friction_.velocity_scale, f_);
-      view<N>(rhs_) -= view<N>(f_);
-    }
-    return solver_.solve(M, rhs_, qdd);
-  }
-
-  bool acceleration(const JointVector& q, const JointVector& qd, const JointVector& tau,
-                    JointVector& qdd) {
-    dynamics_.mass_and_bias(q, qd, M_, b_);
-    M_.diagonal() += armature_;
-    return acceleration_from(M_, b_, qd, tau, qdd);
-  }
-
-  // One RK4 step of length dt; `first` (optional) is q̈ at the current state, already known.
-  bool rk4(JointVector& q, JointVector& qd, const JointVector& tau, double dt,
-           const JointVector* first) {
-    if (first != nullptr) {
-      a1_ = *first;
-    } else if (!acceleration(q, qd, tau, a1_)) {
-      return false;
-    }
-    const auto Q = view<N>(q);
-    const auto V = view<N>(qd);
-    const Eigen::Matrix<double, N, 1> v1 = V;
-    view<N>(q2_) = Q + 0.5 * dt * v1;
-    view<N>(v2_) = V + 0.5 * dt * view<N>(a1_);
-    if (!acceleration(q2_, v2_, tau, a2_)) return false;
-    view<N>(q3_) = Q + 0.5 * dt * view<N>(v2_);
-    view<N>(v3_) = V + 0.5 * dt * view<N>(a2_);
-    if (!acceleration(q3_, v3_, tau, a3_)) return false;
-    view<N>(q4_) = Q + dt * view<N>(v3_);
-    view<N>(v4_) = V + dt * view<N>(a3_);
-    if (!acceleration(q4_, v4_, tau, a4_)) return false;
-    view<N>(q) += (dt / 6.0) * (v1 + 2.0 * view<N>(v2_) + 2.0 * view<N>(v3_) + view<N>(v4_));
-    view<N>(qd) +=
-        (dt / 6.0) * (view<N>(a1_) + 2.0 * view<N>(a2_) + 2.0 * view<N>(a3_) + view<N>(a4_));
-    return true;
-  }
-
- private:
-  const RobotDynamics& dynamics_;
-  FrictionOptions friction_;
-  JointVector armature_;
-  JointMatrix M_;
-  JointVector b_, f_, rhs_, a1_, a2_, a3_, a4_, q2_, q3_, q4_, v2_, v3_, v4_;
-  SpdSolver<N> solver_;
-};
-
-JointVector settling_band(const Reference& reference) {
-  return (0.02 * reference.travel().array()).max(1e-3).matrix();
-}
+using detail::Plant;
+using detail::settling_band;
 
 // The loop of simulate() for N joints (N = Eigen::Dynamic: any number).
 template <int N>
@@ -225,10 +85,10 @@ SimulationResult run(const Scenario& sc, const Gains& gains, const SimulationOpt
     for (int s = 0; s < substeps && ok; ++s) {
       const JointVector* first = nullptr;
       if (reuse && s == 0) {
-        ok = plant.acceleration_from(model_terms.mass, model_terms.bias, qd, tau_total, qdd0);
+        ok = !plant.acceleration_from(model_terms.mass, model_terms.bias, qd, tau_total, qdd0);
         first = &qdd0;
       }
-      ok = ok && plant.rk4(q, qd, tau_total, dt, first);
+      ok = ok && !plant.rk4(q, qd, tau_total, dt, first);
     }
     result.steps = k + 1;
     if (!ok) {

@@ -5,3 +5,5 @@ string(REPLACE ";" "," compiled_models "${FOPID_COMPILED_MODELS}")
 target_compile_definitions(test_simulator PRIVATE FOPID_COMPILED_MODELS="${compiled_models}")
 fopid_add_gtest(test_closed_loop SOURCES test_closed_loop.cpp LIBS fopid_app)
 fopid_add_gtest(test_scenarios SOURCES test_scenarios.cpp LIBS fopid_app nlohmann_json::nlohmann_json)
+# The batched simulation against simulate() (every instruction set the processor runs).
+fopid_add_gtest(test_batch SOURCES test_batch.cpp LIBS fopid_app)

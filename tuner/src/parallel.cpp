@@ -1,6 +1,9 @@
 // See fopid/tuner/parallel.hpp.
 #include "fopid/tuner/parallel.hpp"
 
+#include "fopid/batch_simulator.hpp"
+#include "fopid/tuner/problem.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -49,6 +52,24 @@ pagmo::vector_double ParallelBfe::operator()(const pagmo::problem& problem,
   const std::size_t n = nx == 0 ? 0 : decision_vectors.size() / nx;
   pagmo::vector_double out(n * nf);
   const bool concurrent = problem.get_thread_safety() >= pagmo::thread_safety::constant;
+  // A tuning problem: groups of batch_lanes candidates, one batched simulation per thread task
+  // (each result still at its index, so the output does not depend on the threads).
+  if (const TuningProblem* udp = problem.extract<TuningProblem>();
+      udp != nullptr && udp->options().batch_lanes != 1 && nf == 1) {
+    const int lanes = udp->options().batch_lanes;
+    const std::size_t w = static_cast<std::size_t>(lanes == 0 ? default_batch_lanes() : lanes);
+    const std::size_t groups = (n + w - 1) / w;
+    parallel_for(groups, threads, [&](std::size_t g) {
+      std::vector<pagmo::vector_double> xs;
+      for (std::size_t i = g * w; i < std::min(n, (g + 1) * w); ++i) {
+        xs.emplace_back(decision_vectors.begin() + static_cast<std::ptrdiff_t>(i * nx),
+                        decision_vectors.begin() + static_cast<std::ptrdiff_t>((i + 1) * nx));
+      }
+      const std::vector<Evaluation> e = udp->evaluate_batch(xs);
+      for (std::size_t k = 0; k < e.size(); ++k) out[g * w + k] = e[k].cost;
+    });
+    return out;
+  }
   // Evaluated on a copy: pagmo's callers of a bfe count the evaluations themselves.
   const pagmo::problem copy = problem;
   parallel_for(n, concurrent ? threads : 1, [&](std::size_t i) {

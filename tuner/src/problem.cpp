@@ -1,6 +1,8 @@
 // See fopid/tuner/problem.hpp.
 #include "fopid/tuner/problem.hpp"
 
+#include "fopid/batch_simulator.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <deque>
@@ -140,6 +142,31 @@ Evaluation TuningProblem::evaluate(const pagmo::vector_double& x, const Operator
   SimulationResult local;
   SimulationResult& r = result ? *result : local;
   r = simulate(*scenario_, g, sim);
+  return evaluation_of(r);
+}
+
+std::vector<Evaluation> TuningProblem::evaluate_batch(
+    const std::vector<pagmo::vector_double>& xs) const {
+  std::vector<Gains> gains;
+  std::vector<std::shared_ptr<const OperatorBank>> cached;
+  std::vector<const OperatorBank*> banks;
+  for (const pagmo::vector_double& x : xs) {
+    gains.push_back(this->gains(x));
+    cached.push_back(cache_ ? cache_->get(gains.back(), scenario_->operators) : nullptr);
+    banks.push_back(cached.back().get());
+  }
+  BatchOptions options;
+  options.lanes = options_.batch_lanes;
+  options.operators = banks;
+  options.decimation = 1;
+  const std::vector<SimulationResult> results = simulate_batch(*scenario_, gains, options);
+  std::vector<Evaluation> out;
+  out.reserve(results.size());
+  for (const SimulationResult& r : results) out.push_back(evaluation_of(r));
+  return out;
+}
+
+Evaluation TuningProblem::evaluation_of(const SimulationResult& r) const {
   Evaluation e;
   e.metrics = r.metrics;
   e.itae = r.metrics.itae;

@@ -18,6 +18,7 @@
 #include <CLI/CLI.hpp>
 
 #include "fopid/cli.hpp"
+#include "fopid/batch_simulator.hpp"
 #include "fopid/json.hpp"
 #include "fopid/tuner/parallel.hpp"
 #include "rdyn/io.hpp"
@@ -286,6 +287,22 @@ void add_tune_command(CLI::App& parent, CommandContext& context) {
   app->add_flag("--iopid", c->options.problem.iopid, "integer-order PID: λ = μ = 1 fixed");
   app->add_option("--penalty", c->penalty, "torque penalty: excess (default), time, death, none")
       ->check(CLI::IsMember({"excess", "time", "death", "none"}));
+  app->add_option("--batch", c->options.problem.batch_lanes,
+                  "candidates per batched simulation: 1 = scalar, 2/4/8 = SSE2/AVX2/AVX-512 "
+                  "lanes, 0 = the widest the CPU supports (default)")
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            if (v == "0" || v == "1") return "";
+            for (SimdArch a : supported_simd_archs()) {
+              if (v == std::to_string(simd_lanes(a))) return "";
+            }
+            std::string widths = "0, 1";
+            for (SimdArch a : supported_simd_archs()) {
+              widths += ", " + std::to_string(simd_lanes(a));
+            }
+            return "must be one of " + widths + " on this processor";
+          },
+          "WIDTH", "batch"));
   app->add_option("--out", c->out_dir, "output folder (default: out)");
   add_jit_options(*app, c->jit);
   app->callback([c, &context] { context.code = run_tune_command(*c, *context.out, *context.err); });

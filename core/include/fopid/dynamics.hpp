@@ -62,6 +62,21 @@ struct DynamicsInfo {
   JointVector coulomb;                         // Coulomb friction, N·m
 };
 
+// x86-64 instruction sets of the batched simulation (fopid/batch_simulator.hpp): the lanes
+// of one SIMD register of doubles. kSse2 is the x86-64 baseline.
+enum class SimdArch { kSse2, kAvx2, kAvx512 };
+// Doubles per register: 2, 4, 8.
+constexpr int simd_lanes(SimdArch arch) {
+  return arch == SimdArch::kAvx512 ? 8 : (arch == SimdArch::kAvx2 ? 4 : 2);
+}
+
+// A batched M(q), b = C q̇ + G for `simd_lanes(arch)` lanes, compiled for `arch` (see
+// RobotDynamics::mass_and_bias_batch for the layout), e.g. from fopid/batch_dynamics.hpp.
+struct BatchMassAndBias {
+  SimdArch arch = SimdArch::kSse2;
+  void (*function)(const double* q, const double* qd, double* M, double* b) = nullptr;
+};
+
 class RobotDynamics {
  public:
   virtual ~RobotDynamics() = default;
@@ -72,6 +87,16 @@ class RobotDynamics {
   // M(q) (n×n, kg·m²) and b = C(q, q̇) q̇ + G(q) (n, N·m). Friction is not included.
   virtual void mass_and_bias(const JointVector& q, const JointVector& qd, JointMatrix& M,
                              JointVector& b) const = 0;
+
+  // mass_and_bias for W = simd_lanes(arch) states at once, lane-interleaved (structure of
+  // arrays): q[i W + l], qd[i W + l] is joint i of lane l, M[(i n + j) W + l] = M_ij of lane l,
+  // b[i W + l]. Each lane's values equal mass_and_bias's for that lane's state, up to the
+  // instruction set's sin and cos (docs/simulator.md, "Batched simulation"). The caller
+  // guarantees the processor runs `arch` (batch_simulator.hpp: supported_simd_archs). The
+  // default runs the lanes one by one through mass_and_bias; GeneratedDynamics runs the
+  // generated code on SIMD batches when it was given kernels for `arch`.
+  virtual void mass_and_bias_batch(SimdArch arch, const double* q, const double* qd, double* M,
+                                   double* b) const;
 
   // τ = M(q) q̈ + C(q, q̇) q̇ + G(q), N·m; friction not included.
   virtual void inverse_dynamics(const JointVector& q, const JointVector& qd, const JointVector& qdd,
@@ -102,7 +127,11 @@ class GeneratedDynamics final : public RobotDynamics {
   static_assert(Robot::kDof <= kMaxDof, "model has more joints than fopid::kMaxDof");
 
   // `header_sha256`: SHA-256 of the generated header, for the record (DynamicsInfo).
-  explicit GeneratedDynamics(std::string source, std::string header_sha256 = {}) {
+  // `batch`: the header's mass_matrix_and_bias instantiated on SIMD batches, one per
+  // instruction set (fopid/batch_dynamics.hpp); others take the lane-by-lane default.
+  explicit GeneratedDynamics(std::string source, std::string header_sha256 = {},
+                             std::vector<BatchMassAndBias> batch = {})
+      : batch_(std::move(batch)) {
     info_.source = std::move(source);
     info_.header_sha256 = std::move(header_sha256);
     info_.implementation = "generated";
@@ -132,6 +161,14 @@ class GeneratedDynamics final : public RobotDynamics {
     Robot::mass_matrix_and_bias(q.data(), qd.data(), M.data(), b.data());
   }
 
+  void mass_and_bias_batch(SimdArch arch, const double* q, const double* qd, double* M,
+                           double* b) const override {
+    for (const BatchMassAndBias& k : batch_) {
+      if (k.arch == arch && k.function != nullptr) return k.function(q, qd, M, b);
+    }
+    RobotDynamics::mass_and_bias_batch(arch, q, qd, M, b);
+  }
+
   void inverse_dynamics(const JointVector& q, const JointVector& qd, const JointVector& qdd,
                         JointVector& tau) const override {
     tau.resize(Robot::kDof);
@@ -155,6 +192,7 @@ class GeneratedDynamics final : public RobotDynamics {
 
  private:
   DynamicsInfo info_;
+  std::vector<BatchMassAndBias> batch_;
 };
 
 // Defines struct `traits` forwarding to the urdf2dyn namespace `ns` (for GeneratedDynamics).

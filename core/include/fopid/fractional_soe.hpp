@@ -26,6 +26,7 @@
 #pragma once
 
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "fopid/fractional_memory.hpp"
@@ -75,6 +76,18 @@ class SoeQuadrature {
   double evaluate(double x) const;
   void reset();
   std::size_t modes() const { return modes_; }
+
+  // The recursion's coefficients (the class comment's names), for a caller that runs the same
+  // recursion on SIMD lanes (the batched simulation: one lane per candidate, each lane its own
+  // kernel, the shorter ones padded with zero modes). Spans of modes() entries.
+  struct Coefficients {
+    double c_now = 0.0, c_prev = 0.0, sum_now = 0.0;  // c_now, c_prev, Σ_l B_l
+    std::span<const double> decay, now, carry;        // e_l, B_l, D_l
+  };
+  Coefficients coefficients() const {
+    return {c_now_, c_prev_, sum_now_, {decay_.data(), modes_}, {coef_now_.data(), modes_},
+            {coef_carry_.data(), modes_}};
+  }
 
  private:
   double history() const;  // Σ_l V_l

@@ -62,6 +62,11 @@ struct ProblemOptions {
   // shared by copies of the problem, thread-safe; 0 = build every time. Repeats come from
   // wolves clamped to a bound, the IOPID (λ = μ = 1 always) and the refinement's kp/ki/kd steps.
   std::size_t bank_cache_size = 64;
+  // Candidates per batched simulation in evaluate_batch (and so in ParallelBfe): 0 = the widest
+  // the processor supports (fopid::default_batch_lanes()), 1 = one simulate() per candidate,
+  // 2, 4, 8 = SSE2, AVX2, AVX-512 lanes (fopid/batch_simulator.hpp). The costs do not depend on
+  // it beyond the batched simulation's tolerance (docs/simulator.md, "Batched simulation").
+  int batch_lanes = 0;
   // (The excess integral is exact: the simulator accumulates it every control step,
   // Metrics::torque_excess.)
 };
@@ -93,6 +98,9 @@ class TuningProblem {
   // null) receives the simulation, recorded every control step.
   Evaluation evaluate(const pagmo::vector_double& x, const OperatorBank* bank = nullptr,
                       SimulationResult* result = nullptr) const;
+  // evaluate(x) for each of `xs` (each of size dimension()), simulated batch_lanes candidates at
+  // a time (fopid::simulate_batch); const and thread-safe like evaluate.
+  std::vector<Evaluation> evaluate_batch(const std::vector<pagmo::vector_double>& xs) const;
   // The gains x stands for (uniform over the joints, clamped into the valid range).
   Gains gains(const pagmo::vector_double& x) const;
   // Five-vector (kp, ki, kd, λ, μ) of x.
@@ -103,6 +111,8 @@ class TuningProblem {
   const ProblemOptions& options() const { return options_; }
 
  private:
+  Evaluation evaluation_of(const SimulationResult& r) const;
+
   std::shared_ptr<const Scenario> scenario_;
   ProblemOptions options_;
   std::shared_ptr<BankCache> cache_;

@@ -1,0 +1,11 @@
+// The batched loop compiled for avx2 (core/CMakeLists.txt sets this file's flags).
+#include "batch_simulator_impl.hpp"
+
+namespace fopid::detail {
+
+void run_batch_avx2(const Scenario& sc, const LaneJob* jobs, const SimulationOptions& options,
+                    SimulationResult* out) {
+  run_batch<xsimd::avx2>(sc, jobs, options, out);
+}
+
+}  // namespace fopid::detail

@@ -1,0 +1,272 @@
+// The batched closed loop for one instruction set (included by batch_simulator_<arch>.cpp, each
+// compiled for its set with -ffp-contract=off). W = xsimd::batch<double, Arch>::size candidates
+// advance together; each lane performs the operations of simulate()'s loop (simulator.cpp) in
+// the same order, so that its results are the scalar run's (docs/simulator.md, "Batched
+// simulation"). Internal to the core.
+#pragma once
+
+#include "fopid/batch_dynamics.hpp"  // first: xsimd with this set's names
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "batch_lanes.hpp"
+#include "fopid/batch_simulator.hpp"
+#include "fopid/simulator.hpp"
+#include "plant.hpp"
+
+namespace fopid::detail {
+
+template <class A>
+constexpr SimdArch arch_of() {
+  if constexpr (std::is_same_v<A, xsimd::avx512f>) {
+    return SimdArch::kAvx512;
+  } else if constexpr (std::is_same_v<A, xsimd::avx2>) {
+    return SimdArch::kAvx2;
+  } else {
+    static_assert(std::is_same_v<A, xsimd::sse2>, "unsupported instruction set");
+    return SimdArch::kSse2;
+  }
+}
+
+template <class A>
+struct DynamicsCall<xsimd::batch<double, A>> {
+  using B = xsimd::batch<double, A>;
+  static void mass_and_bias(const RobotDynamics& d, const LaneVector<B>& q,
+                            const LaneVector<B>& qd, LaneMatrix<B>& M, LaneVector<B>& b) {
+    d.mass_and_bias_batch(arch_of<A>(), reinterpret_cast<const double*>(q.data()),
+                          reinterpret_cast<const double*>(qd.data()),
+                          reinterpret_cast<double*>(M.data()), reinterpret_cast<double*>(b.data()));
+  }
+};
+
+// One term's soe operators (I^λ or D^μ) of every joint and lane: SoeQuadratureBatch's
+// recursion (one running sum per channel, modes in order) with per-lane coefficients; a lane
+// whose kernel has fewer modes than the widest has zero modes appended (decay, B, D = 0), which
+// leave its sums unchanged.
+template <class B>
+class SoeLanes {
+ public:
+  static constexpr std::size_t W = B::size;
+
+  SoeLanes(const SoeQuadrature* const* lanes, int channels) : channels_(channels) {
+    std::size_t modes = 0;
+    for (std::size_t l = 0; l < W; ++l) modes = std::max(modes, lanes[l]->modes());
+    modes_ = modes;
+    decay_.assign(modes, B(0.0));
+    now_.assign(modes, B(0.0));
+    carry_.assign(modes, B(0.0));
+    state_.assign(modes * static_cast<std::size_t>(channels), B(0.0));
+    alignas(64) double c[3][W];
+    std::vector<double> e(modes * W, 0.0), bn(modes * W, 0.0), d(modes * W, 0.0);
+    for (std::size_t l = 0; l < W; ++l) {
+      const SoeQuadrature::Coefficients k = lanes[l]->coefficients();
+      c[0][l] = k.c_now;
+      c[1][l] = k.c_prev;
+      c[2][l] = k.sum_now;
+      for (std::size_t m = 0; m < k.decay.size(); ++m) {
+        e[m * W + l] = k.decay[m];
+        bn[m * W + l] = k.now[m];
+        d[m * W + l] = k.carry[m];
+      }
+    }
+    c_now_ = B::load_aligned(c[0]);
+    c_prev_ = B::load_aligned(c[1]);
+    sum_now_ = B::load_aligned(c[2]);
+    for (std::size_t m = 0; m < modes; ++m) {
+      decay_[m] = B::load_unaligned(&e[m * W]);
+      now_[m] = B::load_unaligned(&bn[m * W]);
+      carry_[m] = B::load_unaligned(&d[m * W]);
+    }
+  }
+
+  void step(const B* x, B* y) {
+    const int n = channels_;
+    B* z = state_.data();
+    if (!started_) {  // V = 0 at t_0: Z = −B x_0
+      started_ = true;
+      for (int c = 0; c < n; ++c) {
+        prev_[c] = x[c];
+        y[c] = B(0.0);
+      }
+      for (std::size_t l = 0; l < modes_; ++l) {
+        for (int c = 0; c < n; ++c) z[l * n + c] = -now_[l] * x[c];
+      }
+      return;
+    }
+    B sum[kMaxDof];
+    for (int c = 0; c < n; ++c) sum[c] = B(0.0);
+    for (std::size_t l = 0; l < modes_; ++l, z += n) {
+      const B el = decay_[l], dl = carry_[l];
+      for (int c = 0; c < n; ++c) {
+        sum[c] += z[c];
+        z[c] = el * z[c] + dl * prev_[c];
+      }
+    }
+    for (int c = 0; c < n; ++c) {
+      const B p = prev_[c];
+      y[c] = c_now_ * x[c] + c_prev_ * p + (sum_now_ * p + sum[c]);
+      prev_[c] = x[c];
+    }
+  }
+
+ private:
+  int channels_;
+  std::size_t modes_ = 0;
+  B c_now_, c_prev_, sum_now_;
+  std::vector<B> decay_, now_, carry_, state_;  // per mode; state Z[l][c]
+  B prev_[kMaxDof];
+  bool started_ = false;
+};
+
+template <class B>
+B lanes_of(const double* v) {
+  return B::load_unaligned(v);
+}
+
+// The loop of simulate() (simulator.cpp, run<6>) for W lanes; lanes[l] = (gains, bank) of lane
+// l, all of them batch_supported. out[l] receives lane l's result.
+template <class A>
+void run_batch(const Scenario& sc, const LaneJob* jobs, const SimulationOptions& options,
+               SimulationResult* out) {
+  using B = xsimd::batch<double, A>;
+  constexpr int N = 6;
+  constexpr std::size_t W = B::size;
+  using Vec = LaneVector<B>;
+  using Mat = LaneMatrix<B>;
+  const int n = N;
+
+  // Per-lane gains and operators.
+  alignas(64) double tmp[W];
+  auto gather = [&](auto get) {
+    for (std::size_t l = 0; l < W; ++l) tmp[l] = get(l);
+    return B::load_aligned(tmp);
+  };
+  Vec kp, ki, kd;
+  for (int i = 0; i < n; ++i) {
+    kp(i) = gather([&](std::size_t l) { return jobs[l].gains->kp(i); });
+    ki(i) = gather([&](std::size_t l) { return jobs[l].gains->ki(i); });
+    kd(i) = gather([&](std::size_t l) { return jobs[l].gains->kd(i); });
+  }
+  const SoeQuadrature* integral_soe[W];
+  const SoeQuadrature* derivative_soe[W];
+  for (std::size_t l = 0; l < W; ++l) {
+    integral_soe[l] = jobs[l].bank->integrals().front().bare_soe();
+    derivative_soe[l] = jobs[l].bank->derivatives().front().bare_soe();
+  }
+  SoeLanes<B> integral(integral_soe, n), derivative(derivative_soe, n);
+  const bool velocity_input = sc.operators.derivative_input == DerivativeInput::kVelocity;
+
+  NoiseGenerator noise(sc.noise, n, sc.control_period, sc.seed);
+  bool noisy[kMaxDof] = {};
+  for (const SensorNoise& s : sc.noise) {
+    for (int j : s.joints) noisy[j] = true;
+  }
+  Plant<N, B> plant(*sc.plant, sc.friction, sc.armature);
+  const RobotDynamics& model = *sc.model;
+  const bool shared_model = sc.plant.get() == sc.model.get();
+  const double friction_scale = sc.friction.compensate ? sc.friction.velocity_scale : -1.0;
+
+  const double h = sc.control_period;
+  const long last_step = std::lround(sc.horizon / h);
+  const int substeps = static_cast<int>(std::lround(h / sc.integration_step));
+  const double dt = h / substeps;
+
+  ReferenceSample ref;
+  sc.reference.evaluate(0.0, ref);
+  Vec q, qd, qm, e, e_dot, v, tau_cmd, tau, tau_total, qdd0, iv, dv, f;
+  for (int i = 0; i < n; ++i) {
+    q(i) = B(ref.position(i) + sc.initial_offset(i));
+    qd(i) = B(sc.initial_velocity(i));
+  }
+  Mat Mh;
+  Vec bh;
+  JointVector tau_d(n), nz(n);
+
+  LaneBook book(sc, options, static_cast<int>(W), out);
+  alignas(64) double sq[kMaxDof][W], sqd[kMaxDof][W], se[kMaxDof][W], sc_[kMaxDof][W],
+      st[kMaxDof][W], sqm[kMaxDof][W];
+  auto store = [&](const Vec& x, double (*dst)[W]) {
+    for (int i = 0; i < n; ++i) x(i).store_aligned(dst[i]);
+  };
+
+  for (long k = 0;; ++k) {
+    const double t = static_cast<double>(k) * h;
+    sc.reference.evaluate(t, ref);
+    for (int i = 0; i < n; ++i) e(i) = ref.position(i) - q(i);
+    store(q, sq);
+    store(qd, sqd);
+    store(e, se);
+    book.check_state(t, &sq[0][0], &sqd[0][0], &se[0][0]);
+    if (book.active() == 0) break;
+
+    // Controller (eq. (11), FopidLaw::step; eq. (12), computed_torque) on the measurement.
+    nz.setZero();
+    noise.add(k, nz);
+    for (int i = 0; i < n; ++i) qm(i) = noisy[i] ? q(i) + nz(i) : q(i);
+    for (int i = 0; i < n; ++i) {
+      e(i) = ref.position(i) - qm(i);
+      e_dot(i) = ref.velocity(i) - qd(i);
+    }
+    integral.step(e.data(), iv.data());
+    derivative.step(velocity_input ? e_dot.data() : e.data(), dv.data());
+    for (int i = 0; i < n; ++i) {
+      v(i) = ref.acceleration(i) + kp(i) * e(i) + ki(i) * iv(i) + kd(i) * dv(i);
+    }
+    DynamicsCall<B>::mass_and_bias(model, qm, qd, Mh, bh);
+    for (int i = 0; i < n; ++i) Mh.m[i + i * n] += sc.armature(i);
+    for (int i = 0; i < n; ++i) {  // Eigen's fixed 6×6 product: Σ_k in order, then + b
+      B s = Mh.m[i] * v(0);
+      for (int c = 1; c < n; ++c) s = Mh.m[i + c * n] * v(c) + s;
+      tau_cmd(i) = s + bh(i);
+    }
+    if (friction_scale >= 0.0) {
+      friction_lanes<B>(model, qd, n, friction_scale, f);
+      for (int i = 0; i < n; ++i) tau_cmd(i) += f(i);
+    }
+    for (int i = 0; i < n; ++i) {  // saturate(): NaN → 0, clamp to ±limit
+      const B c = xsimd::select(xsimd::isnan(tau_cmd(i)), B(0.0), tau_cmd(i));
+      const double lim = sc.effort_limit(i);
+      tau(i) = (lim > 0.0 && std::isfinite(lim))
+                   ? xsimd::select(c < B(-lim), B(-lim), xsimd::select(B(lim) < c, B(lim), c))
+                   : c;
+    }
+    disturbance_torque(sc.disturbances, k, h, tau_d);
+
+    store(tau_cmd, sc_);
+    store(tau, st);
+    if (options.record) {
+      // e: the true error, as simulate() logs it (se holds it from the check above).
+      store(qm, sqm);
+      book.log(k, t, &sq[0][0], &sqd[0][0], ref.position.data(), &se[0][0], &sc_[0][0],
+               &st[0][0], &sqm[0][0]);
+    }
+    if (k == last_step) {
+      book.finish_all(t);
+      break;
+    }
+    book.add_step(t, &sc_[0][0], &st[0][0], &sqd[0][0]);
+    if (book.active() == 0) break;
+
+    // Plant (eq. (1)), zero-order hold on τ + τ_d.
+    for (int i = 0; i < n; ++i) tau_total(i) = tau(i) + tau_d(i);
+    bool reuse = shared_model;  // M̂, b̂ are the plant's at the true state (all lanes)
+    for (int i = 0; i < n && reuse; ++i) reuse = xsimd::all(qm(i) == q(i));
+    LaneMask<B> failed(false);
+    for (int s = 0; s < substeps; ++s) {
+      const Vec* first = nullptr;
+      if (reuse && s == 0) {
+        failed = failed | plant.acceleration_from(Mh, bh, qd, tau_total, qdd0);
+        first = &qdd0;
+      }
+      failed = failed | plant.rk4(q, qd, tau_total, dt, first);
+    }
+    xsimd::select(failed, B(1.0), B(0.0)).store_aligned(tmp);
+    book.plant_done(k, t + h, tmp);
+  }
+}
+
+}  // namespace fopid::detail

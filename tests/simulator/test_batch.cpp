@@ -1,0 +1,234 @@
+// Batched simulation (fopid/batch_simulator.hpp): every lane's result against simulate()'s for
+// the same candidate, on the paper scenario and a short one, with lanes of different (λ, μ) and
+// one lane diverging, on every instruction set the processor runs; the coverage predicate; the
+// batched dynamics against the scalar call.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "fopid/batch_simulator.hpp"
+#include "fopid/scenario_yaml.hpp"
+#include "fopid/simulator.hpp"
+#include "sim_test_util.hpp"
+
+using namespace fopid;
+
+namespace {
+
+// Measured (docs/simulator.md, "Batched simulation"): the lanes differ from the scalar runs only
+// through the SIMD sin/cos of the dynamics; the largest relative difference seen over these
+// tests is printed by Compare below. The bound is a few times that.
+constexpr double kTolerance = 3e-13;
+
+Scenario paper() {
+  LoadOptions options;
+  options.models_dir = FOPID_MODELS_DIR;
+  return load_scenario(std::string(FOPID_SOURCE_DIR) + "/scenarios/paper.yaml", options);
+}
+
+// Candidates of different orders (kernels of different sizes), one with kp < 0 (diverges).
+std::vector<Gains> candidates(int dof, std::size_t count) {
+  const double table[][5] = {{131.1, 155, 200, 0.106, 0.99}, {80, 40, 120, 0.5, 0.7},
+                             {200, 250, 150, 0.3, 0.95},     {-50, 10, 20, 0.9, 0.4},
+                             {60, 20, 90, 0.8, 0.5},         {250, 100, 280, 0.05, 0.2},
+                             {120, 300, 60, 0.65, 0.85},     {30, 5, 40, 0.2, 0.6},
+                             {150, 150, 150, 0.45, 0.3}};
+  std::vector<Gains> out;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double* g = table[i % 9];
+    out.push_back(Gains::uniform(dof, g[0], g[1], g[2], g[3], g[4]));
+  }
+  return out;
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
+// Relative to the vector's scale (a joint's trajectory crosses zero).
+double rel_vec(const JointVector& a, const JointVector& b) {
+  const double scale = std::max({a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff(), 1e-300});
+  return (a - b).cwiseAbs().maxCoeff() / scale;
+}
+
+double g_worst = 0.0;  // largest difference over the file's tests, printed at the end
+
+void compare(const SimulationResult& batch, const SimulationResult& scalar, const char* what) {
+  SCOPED_TRACE(what);
+  const Metrics& a = batch.metrics;
+  const Metrics& b = scalar.metrics;
+  ASSERT_EQ(a.diverged, b.diverged);
+  EXPECT_EQ(a.divergence_reason, b.divergence_reason);
+  EXPECT_EQ(a.divergence_time, b.divergence_time);
+  EXPECT_EQ(batch.steps, scalar.steps);
+  double worst = std::max({rel(a.itae, b.itae), rel(a.iae, b.iae), rel(a.ise, b.ise),
+                           rel(a.cost, b.cost), rel(a.energy, b.energy)});
+  worst = std::max(worst, rel_vec(a.torque_excess, b.torque_excess));
+  worst = std::max(worst, rel_vec(a.max_abs_error, b.max_abs_error));
+  EXPECT_EQ(a.settled, b.settled);
+  EXPECT_EQ(a.saturated_time, b.saturated_time);
+  ASSERT_EQ(batch.log.size(), scalar.log.size());
+  for (std::size_t k = 0; k < batch.log.size(); ++k) {
+    const LogRow& x = batch.log[k];
+    const LogRow& y = scalar.log[k];
+    ASSERT_EQ(x.t, y.t);
+    worst = std::max({worst, rel_vec(x.q, y.q), rel_vec(x.qd, y.qd), rel_vec(x.tau_applied, y.tau_applied),
+                      rel_vec(x.tau_commanded, y.tau_commanded), rel_vec(x.q_measured, y.q_measured)});
+  }
+  EXPECT_LE(worst, kTolerance);
+  g_worst = std::max(g_worst, worst);
+}
+
+void check_all_archs(const Scenario& sc, const std::vector<Gains>& gains, const char* name) {
+  std::vector<SimulationResult> scalar;
+  for (const Gains& g : gains) scalar.push_back(simulate(sc, g, {.record = true, .decimation = 1}));
+  for (SimdArch arch : supported_simd_archs()) {
+    const auto batch = simulate_batch(
+        sc, gains, {.lanes = simd_lanes(arch), .record = true, .decimation = 1});
+    ASSERT_EQ(batch.size(), gains.size());
+    for (std::size_t i = 0; i < gains.size(); ++i) {
+      const std::string what = std::string(name) + " " + std::string(to_string(arch)) +
+                               " lane " + std::to_string(i);
+      compare(batch[i], scalar[i], what.c_str());
+    }
+  }
+  int diverged = 0;
+  for (const SimulationResult& r : scalar) diverged += r.metrics.diverged;
+  EXPECT_GE(diverged, 1) << "a lane must diverge";
+  EXPECT_LT(diverged, static_cast<int>(gains.size()));
+}
+
+}  // namespace
+
+TEST(BatchSimulator, PaperScenarioLanesEqualScalarRuns) {
+  const Scenario sc = paper();
+  // 9 candidates: a full group of the widest set plus a remainder group.
+  check_all_archs(sc, candidates(sc.dof(), 9), "paper");
+}
+
+TEST(BatchSimulator, ShortScenarioWithFrictionLanesEqualScalarRuns) {
+  // Friction in the plant and compensated, noise on two joints, a disturbance.
+  const Scenario sc = test::scenario_from(
+      test::base_yaml(1.0, "{plant: true, compensate: true, velocity_scale: 0.05}") +
+      "armature: [1, 1, 0.5, 0.2, 0.2, 0.1]\n"
+      "noise: [{joints: [1, 3], std: 0.002, start: 0.2, end: 0.6}]\n"
+      "disturbances: [{type: pulse, start: 0.5, width: 0.02, torque: [100, 50, 20, 0, 0, 0]}]\n"
+      "initial_offset: 0.05\ndivergence: {error_bound: 0.3, penalty: 1.0e6}\n");
+  check_all_archs(sc, candidates(sc.dof(), 5), "short");
+}
+
+TEST(BatchSimulator, LanesAreBitIdenticalWithScalarDynamics) {
+  // The templated dynamics have no SIMD kernel: the batch entry runs each lane through the
+  // scalar call, so the lanes must give simulate()'s bits exactly (the loop itself performs
+  // the same operations in the same order).
+  const Scenario sc = test::scenario_from(
+      test::base_yaml(0.5) + "initial_offset: 0.05\nnoise: [{joints: [2], std: 0.002, start: 0.1, "
+                             "end: 0.3}]\ndivergence: {error_bound: 0.2, penalty: 1.0e6}\n",
+      /*allow_generated=*/false);
+  ASSERT_EQ(sc.model->info().implementation, "templated");
+  const std::vector<Gains> gains = candidates(sc.dof(), 4);
+  for (SimdArch arch : supported_simd_archs()) {
+    const auto batch = simulate_batch(sc, gains, {.lanes = simd_lanes(arch), .record = true});
+    for (std::size_t i = 0; i < gains.size(); ++i) {
+      const SimulationResult s = simulate(sc, gains[i], {.record = true});
+      EXPECT_EQ(batch[i].metrics.itae, s.metrics.itae) << to_string(arch) << " lane " << i;
+      EXPECT_EQ(batch[i].metrics.cost, s.metrics.cost);
+      EXPECT_EQ(batch[i].metrics.diverged, s.metrics.diverged);
+      ASSERT_EQ(batch[i].log.size(), s.log.size());
+      for (std::size_t k = 0; k < s.log.size(); ++k) {
+        ASSERT_EQ(batch[i].log[k].q, s.log[k].q) << to_string(arch) << " lane " << i << " row " << k;
+        ASSERT_EQ(batch[i].log[k].tau_commanded, s.log[k].tau_commanded);
+      }
+    }
+  }
+}
+
+TEST(BatchSimulator, UnsupportedCandidatesTakeTheScalarPathInTheSameCall) {
+  const Scenario sc = test::scenario_from(test::base_yaml(0.3));
+  std::vector<Gains> gains = candidates(sc.dof(), 4);
+  gains[1].lambda(2) = 0.4;                                   // per-joint orders
+  gains[2] = Gains::uniform(sc.dof(), 100, 50, 80, 1.0, 0.9);  // λ = 1: trapezoidal integral
+  const OperatorBank b1 = OperatorBank::build(gains[1], sc.operators);
+  const OperatorBank b2 = OperatorBank::build(gains[2], sc.operators);
+  const OperatorBank b0 = OperatorBank::build(gains[0], sc.operators);
+  EXPECT_TRUE(batch_supported(sc, gains[0], b0));
+  EXPECT_FALSE(batch_supported(sc, gains[1], b1));
+  EXPECT_FALSE(batch_supported(sc, gains[2], b2));
+  const auto batch = simulate_batch(sc, gains);
+  for (std::size_t i = 0; i < gains.size(); ++i) {
+    const SimulationResult s = simulate(sc, gains[i]);
+    if (i == 1 || i == 2) {
+      EXPECT_EQ(batch[i].metrics.itae, s.metrics.itae);  // the scalar run itself
+    } else {
+      EXPECT_LE(rel(batch[i].metrics.itae, s.metrics.itae), kTolerance);
+    }
+  }
+}
+
+TEST(BatchSimulator, CoverageRefusesOtherSizesAndMethods) {
+  LoadOptions options;
+  options.models_dir = FOPID_MODELS_DIR;
+  const Scenario two = load_scenario(std::string(FOPID_SOURCE_DIR) + "/scenarios/tune_quick.yaml",
+                                     options);
+  const OperatorBank bank = OperatorBank::build(two.gains, two.operators);
+  EXPECT_FALSE(batch_supported(two, two.gains, bank));  // 2 joints: Eigen's LLT in simulate()
+  Scenario direct = test::scenario_from(test::base_yaml(0.1));
+  direct.operators.method = Method::kDirect;
+  const OperatorBank db = OperatorBank::build(direct.gains, direct.operators);
+  EXPECT_FALSE(batch_supported(direct, direct.gains, db));
+  // The 2-joint scenario still runs through simulate_batch (scalar), exactly.
+  const auto r = simulate_batch(two, std::vector<Gains>{two.gains, two.gains});
+  EXPECT_EQ(r[1].metrics.itae, simulate(two, two.gains).metrics.itae);
+}
+
+TEST(BatchSimulator, BadLanesAndSizesAreRefused) {
+  const Scenario sc = test::scenario_from(test::base_yaml(0.1));
+  const std::vector<Gains> gains = candidates(sc.dof(), 2);
+  EXPECT_THROW(simulate_batch(sc, gains, {.lanes = 3}), std::invalid_argument);
+  std::vector<Gains> bad = gains;
+  bad[1].kp.resize(2);
+  EXPECT_THROW(simulate_batch(sc, bad), std::invalid_argument);
+  const OperatorBank* one[] = {nullptr};
+  EXPECT_THROW(simulate_batch(sc, gains, {.operators = one}), std::invalid_argument);
+  EXPECT_TRUE(simulate_batch(sc, std::vector<Gains>{}).empty());
+}
+
+TEST(BatchDynamics, SimdKernelsMatchTheScalarCall) {
+  const Scenario sc = paper();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  double worst = 0.0;
+  for (SimdArch arch : supported_simd_archs()) {
+    const int w = simd_lanes(arch);
+    std::vector<double> q(6 * w), qd(6 * w), M(36 * w), b(6 * w);
+    for (int trial = 0; trial < 200; ++trial) {
+      for (int k = 0; k < 6 * w; ++k) {
+        q[k] = u(rng);
+        qd[k] = u(rng);
+      }
+      sc.model->mass_and_bias_batch(arch, q.data(), qd.data(), M.data(), b.data());
+      for (int l = 0; l < w; ++l) {
+        JointVector ql(6), qdl(6), bl;
+        JointMatrix Ml;
+        for (int i = 0; i < 6; ++i) {
+          ql(i) = q[i * w + l];
+          qdl(i) = qd[i * w + l];
+        }
+        sc.model->mass_and_bias(ql, qdl, Ml, bl);
+        for (int i = 0; i < 6; ++i) {
+          worst = std::max(worst, std::abs(b[i * w + l] - bl(i)) / bl.cwiseAbs().maxCoeff());
+          for (int j = 0; j < 6; ++j) {
+            worst = std::max(worst, std::abs(M[(i * 6 + j) * w + l] - Ml(i, j)) /
+                                        Ml.cwiseAbs().maxCoeff());
+          }
+        }
+      }
+    }
+  }
+  std::printf("batched M, b vs scalar: max relative difference %.3g\n", worst);
+  EXPECT_LE(worst, 1e-14);
+}
+
+TEST(BatchSimulator, ReportLargestDifference) {
+  std::printf("lanes vs scalar runs: max relative difference %.3g\n", g_worst);
+}
