@@ -16,10 +16,10 @@
 #include <benchmark/benchmark.h>
 #include <urdf_parser/urdf_parser.h>
 
-#include <kdl/chaindynparam.hpp>
-#include <kdl_parser/kdl_parser.hpp>
 #include <algorithm>
 #include <chrono>
+#include <kdl/chaindynparam.hpp>
+#include <kdl_parser/kdl_parser.hpp>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -141,7 +141,8 @@ double median(std::vector<double> v) {
 void BatchedOverScalar(benchmark::State& state) {
   const int lanes = static_cast<int>(state.range(0));
   bool supported = false;
-  for (fopid::SimdArch a : fopid::supported_simd_archs()) supported |= fopid::simd_lanes(a) == lanes;
+  for (fopid::SimdArch a : fopid::supported_simd_archs())
+    supported |= fopid::simd_lanes(a) == lanes;
   if (!supported) {
     state.SkipWithError("instruction set not supported here");
     return;
@@ -162,7 +163,8 @@ void BatchedOverScalar(benchmark::State& state) {
   for (auto _ : state) {
     const auto t0 = clock::now();
     for (std::size_t i = 0; i < gains.size(); ++i) {
-      benchmark::DoNotOptimize(fopid::simulate(sc, gains[i], {.operators = &banks[i]}).metrics.itae);
+      benchmark::DoNotOptimize(
+          fopid::simulate(sc, gains[i], {.operators = &banks[i]}).metrics.itae);
     }
     const auto t1 = clock::now();
     const auto r = fopid::simulate_batch(sc, gains, {.lanes = lanes, .operators = bank_ptrs});

@@ -16,9 +16,18 @@ struct LaneJob {
   const OperatorBank* bank = nullptr;
 };
 
-// Per-lane bookkeeping of the batched loop (divergence checks, metrics, log, results) in plain
-// double arrays, lane-interleaved (x[i W + l]). Compiled for the baseline (batch_simulator.cpp):
-// a per-instruction-set file must emit no inline function that the baseline code shares (the
+// One lane's metric accumulators as the batched loop keeps them (the state of a
+// MetricsAccumulator, metrics.cpp), handed over when the lane ends.
+struct LaneMetrics {
+  double itae, iae, ise, itse, energy;
+  double max_abs_error[kMaxDof], last_outside[kMaxDof], outside_now[kMaxDof];
+  double peak_commanded[kMaxDof], peak_applied[kMaxDof], saturated_time[kMaxDof];
+  double torque_excess[kMaxDof];
+};
+
+// The results side of the batched loop (lane ends, log rows) in plain double arrays,
+// lane-interleaved (x[i W + l]). Compiled for the baseline (batch_simulator.cpp): a
+// per-instruction-set file must emit no inline function that the baseline code shares (the
 // linker keeps one copy of each, which must not be an AVX-512 one), so the Eigen and standard
 // library work on results lives here, behind a pointer.
 class LaneBook {
@@ -29,16 +38,15 @@ class LaneBook {
   LaneBook& operator=(const LaneBook&) = delete;
 
   int active() const;
-  // The true error's checks at t (simulate()'s order) and add_error for the lanes still running.
-  void check_state(double t, const double* q, const double* qd, const double* e);
-  // A log row per running lane when the options record this step.
+  bool done(int lane) const;
+  // Lane `lane` ends at end_time (reason null: not diverged) with these accumulators (as
+  // MetricsAccumulator::finish).
+  void finish(int lane, double end_time, const char* reason, const LaneMetrics& m);
+  // A log row per running lane when the options record step k.
   void log(long k, double t, const double* q, const double* qd, const double* q_desired,
            const double* e, const double* tau_cmd, const double* tau, const double* qm);
-  void finish_all(double t);  // the last step: every running lane ends undiverged
-  // add_step and the commanded-torque check.
-  void add_step(double t, const double* tau_cmd, const double* tau, const double* qd);
-  // After the plant step of step k: steps = k + 1; failed[l] != 0: M not positive definite.
-  void plant_done(long k, double t, const double* failed);
+  // After the plant step of step k: steps = k + 1 for the running lanes.
+  void plant_done(long k);
 
  private:
   struct Impl;

@@ -62,67 +62,74 @@ struct LaneBook::Impl {
   int w, n, decimation;
   bool record;
   SimulationResult* out;
-  std::vector<MetricsAccumulator> metrics;
   std::vector<bool> done;
   int active;
-  std::vector<JointVector> q, qd, e;
 
-  void unpack(const double* x, std::vector<JointVector>& dst) const {
-    for (int l = 0; l < w; ++l) {
-      for (int i = 0; i < n; ++i) dst[l](i) = x[i * w + l];
-    }
-  }
   JointVector lane(const double* x, int l) const {
     JointVector v(n);
     for (int i = 0; i < n; ++i) v(i) = x[i * w + l];
     return v;
   }
-  void finish(int l, double t, const char* reason) {
-    out[l].metrics = metrics[l].finish(t, sc.horizon, reason != nullptr, reason ? reason : "",
-                                       sc.divergence.penalty);
-    done[l] = true;
-    --active;
-  }
 };
 
 LaneBook::LaneBook(const Scenario& sc, const SimulationOptions& options, int lanes,
                    SimulationResult* out)
-    : impl_(new Impl{sc,
-                     lanes,
-                     sc.dof(),
+    : impl_(new Impl{sc, lanes, sc.dof(),
                      options.decimation > 0 ? options.decimation : sc.output_decimation,
-                     options.record,
-                     out,
-                     std::vector<MetricsAccumulator>(
-                         lanes, MetricsAccumulator(detail::settling_band(sc.reference),
-                                                   sc.effort_limit, sc.control_period)),
-                     std::vector<bool>(lanes, false),
-                     lanes,
-                     std::vector<JointVector>(lanes, JointVector::Zero(sc.dof())),
-                     std::vector<JointVector>(lanes, JointVector::Zero(sc.dof())),
-                     std::vector<JointVector>(lanes, JointVector::Zero(sc.dof()))}) {
+                     options.record, out, std::vector<bool>(lanes, false), lanes}) {
   for (int l = 0; l < lanes; ++l) out[l] = SimulationResult{};
 }
 
 LaneBook::~LaneBook() = default;
 
-int LaneBook::active() const { return impl_->active; }
+int LaneBook::active() const {
+  return impl_->active;
+}
 
-void LaneBook::check_state(double t, const double* q, const double* qd, const double* e) {
+bool LaneBook::done(int lane) const {
+  return impl_->done[lane];
+}
+
+void LaneBook::finish(int lane, double end_time, const char* reason, const LaneMetrics& a) {
   Impl& m = *impl_;
-  m.unpack(q, m.q);
-  m.unpack(qd, m.qd);
-  m.unpack(e, m.e);
-  for (int l = 0; l < m.w; ++l) {
-    if (m.done[l]) continue;
-    if (!m.q[l].allFinite() || !m.qd[l].allFinite()) {
-      m.finish(l, t, "state not finite");
-    } else if (m.e[l].cwiseAbs().maxCoeff() > m.sc.divergence.error_bound) {
-      m.finish(l, t, "|e| above the divergence bound");
+  if (m.done[lane]) return;
+  m.done[lane] = true;
+  --m.active;
+  // MetricsAccumulator::finish on the lane's accumulators (metrics.cpp: the same rules).
+  const int n = m.n;
+  const bool diverged = reason != nullptr;
+  Metrics& out = m.out[lane].metrics;
+  out = Metrics{};
+  out.itae = a.itae;
+  out.iae = a.iae;
+  out.ise = a.ise;
+  out.itse = a.itse;
+  out.energy = a.energy;
+  for (JointVector* v : {&out.max_abs_error, &out.settling_time, &out.peak_torque_commanded,
+                         &out.peak_torque_applied, &out.saturated_time, &out.torque_excess}) {
+    v->resize(n);
+  }
+  out.settled.assign(n, true);
+  const double h = m.sc.control_period;
+  for (int i = 0; i < n; ++i) {
+    out.max_abs_error(i) = a.max_abs_error[i];
+    out.peak_torque_commanded(i) = a.peak_commanded[i];
+    out.peak_torque_applied(i) = a.peak_applied[i];
+    out.saturated_time(i) = a.saturated_time[i];
+    out.torque_excess(i) = a.torque_excess[i];
+    if (a.outside_now[i] != 0.0 || diverged) {
+      out.settled[i] = false;
+      out.settling_time(i) = end_time;
     } else {
-      m.metrics[l].add_error(t, m.e[l]);
+      out.settling_time(i) = a.last_outside[i] < 0.0 ? 0.0 : a.last_outside[i] + h;
     }
   }
+  out.diverged = diverged;
+  out.divergence_reason = diverged ? reason : "";
+  out.divergence_time = diverged ? end_time : 0.0;
+  out.cost = diverged
+                 ? m.sc.divergence.penalty * (2.0 - std::clamp(end_time / m.sc.horizon, 0.0, 1.0))
+                 : out.itae;
 }
 
 void LaneBook::log(long k, double t, const double* q, const double* qd, const double* q_desired,
@@ -138,28 +145,10 @@ void LaneBook::log(long k, double t, const double* q, const double* qd, const do
   }
 }
 
-void LaneBook::finish_all(double t) {
-  for (int l = 0; l < impl_->w; ++l) {
-    if (!impl_->done[l]) impl_->finish(l, t, nullptr);
-  }
-}
-
-void LaneBook::add_step(double t, const double* tau_cmd, const double* tau, const double* qd) {
+void LaneBook::plant_done(long k) {
   Impl& m = *impl_;
   for (int l = 0; l < m.w; ++l) {
-    if (m.done[l]) continue;
-    const JointVector c = m.lane(tau_cmd, l);
-    m.metrics[l].add_step(c, m.lane(tau, l), m.lane(qd, l));
-    if (!c.allFinite()) m.finish(l, t, "commanded torque not finite");
-  }
-}
-
-void LaneBook::plant_done(long k, double t, const double* failed) {
-  Impl& m = *impl_;
-  for (int l = 0; l < m.w; ++l) {
-    if (m.done[l]) continue;
-    m.out[l].steps = k + 1;
-    if (failed[l] != 0.0) m.finish(l, t, "plant mass matrix not positive definite");
+    if (!m.done[l]) m.out[l].steps = k + 1;
   }
 }
 
@@ -195,7 +184,9 @@ std::vector<SimdArch> supported_simd_archs() {
   return out;
 }
 
-int default_batch_lanes() { return simd_lanes(supported_simd_archs().back()); }
+int default_batch_lanes() {
+  return simd_lanes(supported_simd_archs().back());
+}
 
 bool batch_supported(const Scenario& sc, const Gains& gains, const OperatorBank& bank) {
   if (sc.dof() != 6 || gains.dof() != 6) return false;

@@ -4,7 +4,7 @@
 namespace fopid::detail {
 
 void run_batch_avx512(const Scenario& sc, const LaneJob* jobs, const SimulationOptions& options,
-                    SimulationResult* out) {
+                      SimulationResult* out) {
   run_batch<xsimd::avx512f>(sc, jobs, options, out);
 }
 

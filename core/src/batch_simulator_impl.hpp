@@ -35,8 +35,8 @@ constexpr SimdArch arch_of() {
 template <class A>
 struct DynamicsCall<xsimd::batch<double, A>> {
   using B = xsimd::batch<double, A>;
-  static void mass_and_bias(const RobotDynamics& d, const LaneVector<B>& q,
-                            const LaneVector<B>& qd, LaneMatrix<B>& M, LaneVector<B>& b) {
+  static void mass_and_bias(const RobotDynamics& d, const LaneVector<B>& q, const LaneVector<B>& qd,
+                            LaneMatrix<B>& M, LaneVector<B>& b) {
     d.mass_and_bias_batch(arch_of<A>(), reinterpret_cast<const double*>(q.data()),
                           reinterpret_cast<const double*>(qd.data()),
                           reinterpret_cast<double*>(M.data()), reinterpret_cast<double*>(b.data()));
@@ -122,10 +122,113 @@ class SoeLanes {
   bool started_ = false;
 };
 
+// MetricsAccumulator (metrics.cpp) on lanes: the same operations in the same order, e.g. the
+// sums over joints in the pairwise order of Eigen's vectorised redux of a 6-vector,
+// ((x0 + x2) + x4) + ((x1 + x3) + x5). A lane that has ended is handed to LaneBook::finish
+// first; what its accumulators do afterwards does not matter.
 template <class B>
-B lanes_of(const double* v) {
-  return B::load_unaligned(v);
-}
+class SimdMetrics {
+ public:
+  static constexpr std::size_t W = B::size;
+
+  SimdMetrics(const JointVector& band, const JointVector& limit, double h, int n) : n_(n), h_(h) {
+    for (int i = 0; i < n; ++i) {
+      band_[i] = band(i);
+      limit_[i] = limit(i);
+      max_abs_[i] = peak_c_[i] = peak_a_[i] = sat_[i] = excess_[i] = B(0.0);
+      last_outside_[i] = B(-1.0);
+      outside_now_[i] = B(0.0);
+    }
+  }
+
+  void add_error(double t, const B* e) {
+    B a[kMaxDof], q[kMaxDof];
+    for (int i = 0; i < n_; ++i) {
+      a[i] = xsimd::abs(e[i]);
+      q[i] = e[i] * e[i];
+    }
+    const B abs_sum = sum(a), sq_sum = sum(q);
+    if (have_previous_) {
+      const double dt = t - previous_t_;
+      iae_ += 0.5 * dt * (previous_abs_ + abs_sum);
+      ise_ += 0.5 * dt * (previous_sq_ + sq_sum);
+      itae_ += 0.5 * dt * (previous_t_ * previous_abs_ + t * abs_sum);
+      itse_ += 0.5 * dt * (previous_t_ * previous_sq_ + t * sq_sum);
+    }
+    have_previous_ = true;
+    previous_t_ = t;
+    previous_abs_ = abs_sum;
+    previous_sq_ = sq_sum;
+    for (int i = 0; i < n_; ++i) {
+      max_abs_[i] = xsimd::select(max_abs_[i] < a[i], a[i], max_abs_[i]);  // std::max
+      const auto outside = a[i] > B(band_[i]);
+      outside_now_[i] = xsimd::select(outside, B(1.0), B(0.0));
+      last_outside_[i] = xsimd::select(outside, B(t), last_outside_[i]);
+    }
+  }
+
+  void add_step(const B* tau_cmd, const B* tau, const B* qd) {
+    for (int i = 0; i < n_; ++i) {
+      const B c = xsimd::abs(tau_cmd[i]);
+      const B a = xsimd::abs(tau[i]);
+      peak_c_[i] = xsimd::select(peak_c_[i] < c, c, peak_c_[i]);
+      peak_a_[i] = xsimd::select(peak_a_[i] < a, a, peak_a_[i]);
+      const double l = limit_[i];
+      if (l > 0.0) {
+        const auto over_limit = c > B(l);
+        sat_[i] = xsimd::select(over_limit, sat_[i] + h_, sat_[i]);
+        const B over = (c - l) / l;
+        excess_[i] =
+            xsimd::select(over_limit & xsimd::isfinite(over), excess_[i] + h_ * over, excess_[i]);
+      }
+      energy_ += h_ * xsimd::abs(tau[i] * qd[i]);
+    }
+  }
+
+  LaneMetrics lane(std::size_t l) const {
+    LaneMetrics m{};
+    m.itae = pick(itae_, l);
+    m.iae = pick(iae_, l);
+    m.ise = pick(ise_, l);
+    m.itse = pick(itse_, l);
+    m.energy = pick(energy_, l);
+    for (int i = 0; i < n_; ++i) {
+      m.max_abs_error[i] = pick(max_abs_[i], l);
+      m.last_outside[i] = pick(last_outside_[i], l);
+      m.outside_now[i] = pick(outside_now_[i], l);
+      m.peak_commanded[i] = pick(peak_c_[i], l);
+      m.peak_applied[i] = pick(peak_a_[i], l);
+      m.saturated_time[i] = pick(sat_[i], l);
+      m.torque_excess[i] = pick(excess_[i], l);
+    }
+    return m;
+  }
+
+ private:
+  static double pick(const B& x, std::size_t l) {
+    alignas(64) double v[W];
+    x.store_aligned(v);
+    return v[l];
+  }
+  // Σ_i x_i in the order of Eigen's redux over a JointVector of n entries (packets of 2 from
+  // an aligned start, two packet accumulators, then the leftover entry).
+  B sum(const B* x) const {
+    if (n_ == 6) return ((x[0] + x[2]) + x[4]) + ((x[1] + x[3]) + x[5]);
+    B s = x[0];
+    for (int i = 1; i < n_; ++i) s = s + x[i];
+    return s;
+  }
+
+  int n_;
+  double h_;
+  double band_[kMaxDof], limit_[kMaxDof];
+  B iae_ = B(0.0), ise_ = B(0.0), itae_ = B(0.0), itse_ = B(0.0), energy_ = B(0.0);
+  B max_abs_[kMaxDof], last_outside_[kMaxDof], outside_now_[kMaxDof];
+  B peak_c_[kMaxDof], peak_a_[kMaxDof], sat_[kMaxDof], excess_[kMaxDof];
+  bool have_previous_ = false;
+  double previous_t_ = 0.0;
+  B previous_abs_ = B(0.0), previous_sq_ = B(0.0);
+};
 
 // The loop of simulate() (simulator.cpp, run<6>) for W lanes; lanes[l] = (gains, bank) of lane
 // l, all of them batch_supported. out[l] receives lane l's result.
@@ -187,21 +290,42 @@ void run_batch(const Scenario& sc, const LaneJob* jobs, const SimulationOptions&
   JointVector tau_d(n), nz(n);
 
   LaneBook book(sc, options, static_cast<int>(W), out);
+  SimdMetrics<B> metrics(settling_band(sc.reference), sc.effort_limit, h, n);
   alignas(64) double sq[kMaxDof][W], sqd[kMaxDof][W], se[kMaxDof][W], sc_[kMaxDof][W],
       st[kMaxDof][W], sqm[kMaxDof][W];
-  auto store = [&](const Vec& x, double (*dst)[W]) {
+  auto store = [&](const Vec& x, double(*dst)[W]) {
     for (int i = 0; i < n; ++i) x(i).store_aligned(dst[i]);
+  };
+  // Ends the lanes of `mask` not ended yet (their accumulators as they are now).
+  auto finish = [&](const LaneMask<B>& mask, double t, const char* reason) {
+    if (!xsimd::any(mask)) return;
+    xsimd::select(mask, B(1.0), B(0.0)).store_aligned(tmp);
+    for (std::size_t l = 0; l < W; ++l) {
+      if (tmp[l] != 0.0 && !book.done(static_cast<int>(l))) {
+        book.finish(static_cast<int>(l), t, reason, metrics.lane(l));
+      }
+    }
   };
 
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * h;
     sc.reference.evaluate(t, ref);
-    for (int i = 0; i < n; ++i) e(i) = ref.position(i) - q(i);
-    store(q, sq);
-    store(qd, sqd);
-    store(e, se);
-    book.check_state(t, &sq[0][0], &sqd[0][0], &se[0][0]);
+    LaneMask<B> not_finite(false), too_far(false);
+    for (int i = 0; i < n; ++i) {
+      e(i) = ref.position(i) - q(i);
+      not_finite = not_finite | !xsimd::isfinite(q(i)) | !xsimd::isfinite(qd(i));
+    }
+    for (int i = 0; i < n; ++i)
+      too_far = too_far | (xsimd::abs(e(i)) > B(sc.divergence.error_bound));
+    finish(not_finite, t, "state not finite");
+    finish(too_far, t, "|e| above the divergence bound");
     if (book.active() == 0) break;
+    metrics.add_error(t, e.data());
+    if (options.record) {
+      store(q, sq);
+      store(qd, sqd);
+      store(e, se);
+    }
 
     // Controller (eq. (11), FopidLaw::step; eq. (12), computed_torque) on the measurement.
     nz.setZero();
@@ -236,19 +360,22 @@ void run_batch(const Scenario& sc, const LaneJob* jobs, const SimulationOptions&
     }
     disturbance_torque(sc.disturbances, k, h, tau_d);
 
-    store(tau_cmd, sc_);
-    store(tau, st);
     if (options.record) {
       // e: the true error, as simulate() logs it (se holds it from the check above).
+      store(tau_cmd, sc_);
+      store(tau, st);
       store(qm, sqm);
-      book.log(k, t, &sq[0][0], &sqd[0][0], ref.position.data(), &se[0][0], &sc_[0][0],
-               &st[0][0], &sqm[0][0]);
+      book.log(k, t, &sq[0][0], &sqd[0][0], ref.position.data(), &se[0][0], &sc_[0][0], &st[0][0],
+               &sqm[0][0]);
     }
     if (k == last_step) {
-      book.finish_all(t);
+      finish(LaneMask<B>(true), t, nullptr);
       break;
     }
-    book.add_step(t, &sc_[0][0], &st[0][0], &sqd[0][0]);
+    metrics.add_step(tau_cmd.data(), tau.data(), qd.data());
+    LaneMask<B> cmd_not_finite(false);
+    for (int i = 0; i < n; ++i) cmd_not_finite = cmd_not_finite | !xsimd::isfinite(tau_cmd(i));
+    finish(cmd_not_finite, t, "commanded torque not finite");
     if (book.active() == 0) break;
 
     // Plant (eq. (1)), zero-order hold on τ + τ_d.
@@ -264,8 +391,8 @@ void run_batch(const Scenario& sc, const LaneJob* jobs, const SimulationOptions&
       }
       failed = failed | plant.rk4(q, qd, tau_total, dt, first);
     }
-    xsimd::select(failed, B(1.0), B(0.0)).store_aligned(tmp);
-    book.plant_done(k, t + h, tmp);
+    book.plant_done(k);
+    finish(failed, t + h, "plant mass matrix not positive definite");
   }
 }
 

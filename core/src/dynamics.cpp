@@ -25,8 +25,8 @@ void RobotDynamics::friction(const JointVector& qd, double velocity_scale, Joint
   }
 }
 
-void RobotDynamics::mass_and_bias_batch(SimdArch arch, const double* q, const double* qd,
-                                        double* M, double* b) const {
+void RobotDynamics::mass_and_bias_batch(SimdArch arch, const double* q, const double* qd, double* M,
+                                        double* b) const {
   const int w = simd_lanes(arch);
   const int n = dof();
   JointVector ql(n), qdl(n), bl;

@@ -139,8 +139,8 @@ void friction_lanes(const RobotDynamics& d, const PlantVector<T>& qd, int n, dou
     for (int i = 0; i < n; ++i) {
       qd(i).store_aligned(v);
       for (std::size_t l = 0; l < W; ++l) {
-        const double sign = scale > 0.0 ? std::tanh(v[l] / scale)
-                                        : (v[l] > 0.0 ? 1.0 : (v[l] < 0.0 ? -1.0 : 0.0));
+        const double sign =
+            scale > 0.0 ? std::tanh(v[l] / scale) : (v[l] > 0.0 ? 1.0 : (v[l] < 0.0 ? -1.0 : 0.0));
         out[l] = m.damping(i) * v[l] + m.coulomb(i) * sign;
       }
       f(i) = T::load_aligned(out);

@@ -31,11 +31,10 @@ Scenario paper() {
 
 // Candidates of different orders (kernels of different sizes), one with kp < 0 (diverges).
 std::vector<Gains> candidates(int dof, std::size_t count) {
-  const double table[][5] = {{131.1, 155, 200, 0.106, 0.99}, {80, 40, 120, 0.5, 0.7},
-                             {200, 250, 150, 0.3, 0.95},     {-50, 10, 20, 0.9, 0.4},
-                             {60, 20, 90, 0.8, 0.5},         {250, 100, 280, 0.05, 0.2},
-                             {120, 300, 60, 0.65, 0.85},     {30, 5, 40, 0.2, 0.6},
-                             {150, 150, 150, 0.45, 0.3}};
+  const double table[][5] = {
+      {131.1, 155, 200, 0.106, 0.99}, {80, 40, 120, 0.5, 0.7}, {200, 250, 150, 0.3, 0.95},
+      {-50, 10, 20, 0.9, 0.4},        {60, 20, 90, 0.8, 0.5},  {250, 100, 280, 0.05, 0.2},
+      {120, 300, 60, 0.65, 0.85},     {30, 5, 40, 0.2, 0.6},   {150, 150, 150, 0.45, 0.3}};
   std::vector<Gains> out;
   for (std::size_t i = 0; i < count; ++i) {
     const double* g = table[i % 9];
@@ -44,14 +43,16 @@ std::vector<Gains> candidates(int dof, std::size_t count) {
   return out;
 }
 
-double rel(double a, double b) { return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300}); }
+double rel(double a, double b) {
+  return std::abs(a - b) / std::max({std::abs(a), std::abs(b), 1e-300});
+}
 // Relative to the vector's scale (a joint's trajectory crosses zero).
 double rel_vec(const JointVector& a, const JointVector& b) {
   const double scale = std::max({a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff(), 1e-300});
   return (a - b).cwiseAbs().maxCoeff() / scale;
 }
 
-double g_worst = 0.0;  // largest difference over the file's tests, printed at the end
+double g_worst = 0.0;  // largest difference of one check_all_archs, printed by it
 
 void compare(const SimulationResult& batch, const SimulationResult& scalar, const char* what) {
   SCOPED_TRACE(what);
@@ -72,26 +73,29 @@ void compare(const SimulationResult& batch, const SimulationResult& scalar, cons
     const LogRow& x = batch.log[k];
     const LogRow& y = scalar.log[k];
     ASSERT_EQ(x.t, y.t);
-    worst = std::max({worst, rel_vec(x.q, y.q), rel_vec(x.qd, y.qd), rel_vec(x.tau_applied, y.tau_applied),
-                      rel_vec(x.tau_commanded, y.tau_commanded), rel_vec(x.q_measured, y.q_measured)});
+    worst = std::max(
+        {worst, rel_vec(x.q, y.q), rel_vec(x.qd, y.qd), rel_vec(x.tau_applied, y.tau_applied),
+         rel_vec(x.tau_commanded, y.tau_commanded), rel_vec(x.q_measured, y.q_measured)});
   }
   EXPECT_LE(worst, kTolerance);
   g_worst = std::max(g_worst, worst);
 }
 
 void check_all_archs(const Scenario& sc, const std::vector<Gains>& gains, const char* name) {
+  g_worst = 0.0;
   std::vector<SimulationResult> scalar;
   for (const Gains& g : gains) scalar.push_back(simulate(sc, g, {.record = true, .decimation = 1}));
   for (SimdArch arch : supported_simd_archs()) {
-    const auto batch = simulate_batch(
-        sc, gains, {.lanes = simd_lanes(arch), .record = true, .decimation = 1});
+    const auto batch =
+        simulate_batch(sc, gains, {.lanes = simd_lanes(arch), .record = true, .decimation = 1});
     ASSERT_EQ(batch.size(), gains.size());
     for (std::size_t i = 0; i < gains.size(); ++i) {
-      const std::string what = std::string(name) + " " + std::string(to_string(arch)) +
-                               " lane " + std::to_string(i);
+      const std::string what =
+          std::string(name) + " " + std::string(to_string(arch)) + " lane " + std::to_string(i);
       compare(batch[i], scalar[i], what.c_str());
     }
   }
+  std::printf("%s: lanes vs scalar runs, max relative difference %.3g\n", name, g_worst);
   int diverged = 0;
   for (const SimulationResult& r : scalar) diverged += r.metrics.diverged;
   EXPECT_GE(diverged, 1) << "a lane must diverge";
@@ -121,10 +125,11 @@ TEST(BatchSimulator, LanesAreBitIdenticalWithScalarDynamics) {
   // The templated dynamics have no SIMD kernel: the batch entry runs each lane through the
   // scalar call, so the lanes must give simulate()'s bits exactly (the loop itself performs
   // the same operations in the same order).
-  const Scenario sc = test::scenario_from(
-      test::base_yaml(0.5) + "initial_offset: 0.05\nnoise: [{joints: [2], std: 0.002, start: 0.1, "
-                             "end: 0.3}]\ndivergence: {error_bound: 0.2, penalty: 1.0e6}\n",
-      /*allow_generated=*/false);
+  const Scenario sc =
+      test::scenario_from(test::base_yaml(0.5) +
+                              "initial_offset: 0.05\nnoise: [{joints: [2], std: 0.002, start: 0.1, "
+                              "end: 0.3}]\ndivergence: {error_bound: 0.2, penalty: 1.0e6}\n",
+                          /*allow_generated=*/false);
   ASSERT_EQ(sc.model->info().implementation, "templated");
   const std::vector<Gains> gains = candidates(sc.dof(), 4);
   for (SimdArch arch : supported_simd_archs()) {
@@ -136,7 +141,8 @@ TEST(BatchSimulator, LanesAreBitIdenticalWithScalarDynamics) {
       EXPECT_EQ(batch[i].metrics.diverged, s.metrics.diverged);
       ASSERT_EQ(batch[i].log.size(), s.log.size());
       for (std::size_t k = 0; k < s.log.size(); ++k) {
-        ASSERT_EQ(batch[i].log[k].q, s.log[k].q) << to_string(arch) << " lane " << i << " row " << k;
+        ASSERT_EQ(batch[i].log[k].q, s.log[k].q)
+            << to_string(arch) << " lane " << i << " row " << k;
         ASSERT_EQ(batch[i].log[k].tau_commanded, s.log[k].tau_commanded);
       }
     }
@@ -146,7 +152,7 @@ TEST(BatchSimulator, LanesAreBitIdenticalWithScalarDynamics) {
 TEST(BatchSimulator, UnsupportedCandidatesTakeTheScalarPathInTheSameCall) {
   const Scenario sc = test::scenario_from(test::base_yaml(0.3));
   std::vector<Gains> gains = candidates(sc.dof(), 4);
-  gains[1].lambda(2) = 0.4;                                   // per-joint orders
+  gains[1].lambda(2) = 0.4;                                    // per-joint orders
   gains[2] = Gains::uniform(sc.dof(), 100, 50, 80, 1.0, 0.9);  // λ = 1: trapezoidal integral
   const OperatorBank b1 = OperatorBank::build(gains[1], sc.operators);
   const OperatorBank b2 = OperatorBank::build(gains[2], sc.operators);
@@ -168,8 +174,8 @@ TEST(BatchSimulator, UnsupportedCandidatesTakeTheScalarPathInTheSameCall) {
 TEST(BatchSimulator, CoverageRefusesOtherSizesAndMethods) {
   LoadOptions options;
   options.models_dir = FOPID_MODELS_DIR;
-  const Scenario two = load_scenario(std::string(FOPID_SOURCE_DIR) + "/scenarios/tune_quick.yaml",
-                                     options);
+  const Scenario two =
+      load_scenario(std::string(FOPID_SOURCE_DIR) + "/scenarios/tune_quick.yaml", options);
   const OperatorBank bank = OperatorBank::build(two.gains, two.operators);
   EXPECT_FALSE(batch_supported(two, two.gains, bank));  // 2 joints: Eigen's LLT in simulate()
   Scenario direct = test::scenario_from(test::base_yaml(0.1));
@@ -218,8 +224,8 @@ TEST(BatchDynamics, SimdKernelsMatchTheScalarCall) {
         for (int i = 0; i < 6; ++i) {
           worst = std::max(worst, std::abs(b[i * w + l] - bl(i)) / bl.cwiseAbs().maxCoeff());
           for (int j = 0; j < 6; ++j) {
-            worst = std::max(worst, std::abs(M[(i * 6 + j) * w + l] - Ml(i, j)) /
-                                        Ml.cwiseAbs().maxCoeff());
+            worst = std::max(
+                worst, std::abs(M[(i * 6 + j) * w + l] - Ml(i, j)) / Ml.cwiseAbs().maxCoeff());
           }
         }
       }
@@ -227,8 +233,4 @@ TEST(BatchDynamics, SimdKernelsMatchTheScalarCall) {
   }
   std::printf("batched M, b vs scalar: max relative difference %.3g\n", worst);
   EXPECT_LE(worst, 1e-14);
-}
-
-TEST(BatchSimulator, ReportLargestDifference) {
-  std::printf("lanes vs scalar runs: max relative difference %.3g\n", g_worst);
 }

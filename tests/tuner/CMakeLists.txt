@@ -2,3 +2,5 @@
 # behaviour on an instrumented problem, thread-count independence, a short tuning on
 # scenarios/tune_quick.yaml, the Ceres refinement and `fopid tune`'s files.
 fopid_add_gtest(test_tuner SOURCES test_tuner.cpp LIBS fopid_tuner rdyn)
+# The batched evaluation: the same search result for every batch width.
+fopid_add_gtest(test_batch_tune SOURCES test_batch_tune.cpp LIBS fopid_tuner)

@@ -17,8 +17,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "fopid/cli.hpp"
 #include "fopid/batch_simulator.hpp"
+#include "fopid/cli.hpp"
 #include "fopid/json.hpp"
 #include "fopid/tuner/parallel.hpp"
 #include "rdyn/io.hpp"

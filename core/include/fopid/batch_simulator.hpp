@@ -60,8 +60,7 @@ struct BatchOptions {
 
 // One result per candidate, in order, each equal to simulate(scenario, gains[i], ...)'s (see
 // above for the tolerance).
-std::vector<SimulationResult> simulate_batch(const Scenario& scenario,
-                                             std::span<const Gains> gains,
+std::vector<SimulationResult> simulate_batch(const Scenario& scenario, std::span<const Gains> gains,
                                              const BatchOptions& options = {});
 
 // True if `gains` with `bank` (built for them and the scenario's operators) can run in a lane
@@ -73,7 +72,7 @@ bool batch_supported(const Scenario& scenario, const Gains& gains, const Operato
 std::vector<SimdArch> supported_simd_archs();
 // simd_lanes of the widest supported instruction set.
 int default_batch_lanes();
-std::string_view to_string(SimdArch arch);            // "sse2", "avx2", "avx512"
+std::string_view to_string(SimdArch arch);  // "sse2", "avx2", "avx512"
 std::optional<SimdArch> parse_simd_arch(std::string_view name);
 
 }  // namespace fopid

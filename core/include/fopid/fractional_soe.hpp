@@ -85,7 +85,11 @@ class SoeQuadrature {
     std::span<const double> decay, now, carry;        // e_l, B_l, D_l
   };
   Coefficients coefficients() const {
-    return {c_now_, c_prev_, sum_now_, {decay_.data(), modes_}, {coef_now_.data(), modes_},
+    return {c_now_,
+            c_prev_,
+            sum_now_,
+            {decay_.data(), modes_},
+            {coef_now_.data(), modes_},
             {coef_carry_.data(), modes_}};
   }
 
