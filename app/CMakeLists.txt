@@ -53,7 +53,8 @@ DynamicsPtr make_@ident@(const std::string& source, const std::string& header_sh
   # The model's M and b on SIMD batches, one file per instruction set (fopid/batch_dynamics.hpp;
   # flags as the core's batched loop: no FMA contraction).
   set(batch_sources "")
-  foreach(arch_flags "sse2;sse2;" "avx2;avx2;-mavx2" "avx512;avx512f;-mavx512f -mfma -Wno-maybe-uninitialized")
+  string(REPLACE ";" " " avx512_flags "${FOPID_AVX512_FLAGS}")  # from core/CMakeLists.txt
+  foreach(arch_flags "sse2;sse2;" "avx2;avx2;-mavx2" "avx512;avx512f;${avx512_flags}")
     list(GET arch_flags 0 arch)
     list(GET arch_flags 1 xsimd_arch)
     list(GET arch_flags 2 flag)

@@ -10,7 +10,8 @@
 // simulate_batch with W lanes (2 = SSE2, 4 = AVX2, 8 = AVX-512), alternately in every
 // iteration, on one core; counters: ms per candidate of each and `speedup`, the median over
 // the iterations of the per-iteration ratio scalar / batched (candidate-simulations per
-// second per core, batched over scalar, same run).
+// second per core, batched over scalar, same run). BatchedOverScalar/8/4: half the candidates
+// diverge early (kp < 0).
 //   build/bin/bench_simulator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //   build/bin/bench_simulator --benchmark_filter=BatchedOverScalar
 #include <benchmark/benchmark.h>
@@ -149,9 +150,12 @@ void BatchedOverScalar(benchmark::State& state) {
   }
   const fopid::Scenario sc = load(true);
   std::vector<fopid::Gains> gains;
+  const int diverging = static_cast<int>(state.range(1));
   for (int i = 0; i < 8; ++i) {
-    gains.push_back(fopid::Gains::uniform(sc.dof(), 131.1 + 5.0 * i, 155, 200, 0.106 + 0.05 * i,
-                                          0.99 - 0.04 * i));
+    // The last `diverging` candidates have kp = −500: they leave the error bound early.
+    const double kp = i >= 8 - diverging ? -500.0 : 131.1 + 5.0 * i;
+    gains.push_back(
+        fopid::Gains::uniform(sc.dof(), kp, 155, 200, 0.106 + 0.05 * i, 0.99 - 0.04 * i));
   }
   std::vector<fopid::OperatorBank> banks;
   std::vector<const fopid::OperatorBank*> bank_ptrs;
@@ -189,7 +193,15 @@ void BatchedOverScalar(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BatchedOverScalar)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+// Args: lanes, how many of the 8 candidates diverge (a diverged lane still occupies its lane
+// until the batch ends; the scalar runs stop at the divergence).
+BENCHMARK(BatchedOverScalar)
+    ->Args({2, 0})
+    ->Args({4, 0})
+    ->Args({8, 0})
+    ->Args({8, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 BENCHMARK(Simulate_Generated)->Unit(benchmark::kMillisecond);
 BENCHMARK(Simulate_Templated)->Unit(benchmark::kMillisecond);
 BENCHMARK(Simulate_Kdl)->Unit(benchmark::kMillisecond);

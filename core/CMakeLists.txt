@@ -34,9 +34,16 @@ target_include_directories(fopid_core SYSTEM PUBLIC
 # the rest of the library stays on the baseline so the binaries run on any x86-64. No FMA
 # contraction in these files: a lane must round as the scalar loop (compiled without FMA) does.
 set(FOPID_NO_CONTRACT -ffp-contract=off)
+# Eigen refuses AVX-512 without FMA (its own kernels); contraction stays off. GCC 12 warns
+# falsely inside its own avx512fintrin.h (_mm512_undefined_pd).
+set(FOPID_AVX512_FLAGS -mavx512f -mfma)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND FOPID_AVX512_FLAGS -Wno-maybe-uninitialized)
+endif()
+set(FOPID_AVX512_FLAGS ${FOPID_AVX512_FLAGS} PARENT_SCOPE)
 set_source_files_properties(src/batch_simulator_sse2.cpp PROPERTIES
   COMPILE_OPTIONS "${FOPID_NO_CONTRACT}")
 set_source_files_properties(src/batch_simulator_avx2.cpp PROPERTIES
   COMPILE_OPTIONS "-mavx2;${FOPID_NO_CONTRACT}")
 set_source_files_properties(src/batch_simulator_avx512.cpp PROPERTIES
-  COMPILE_OPTIONS "-mavx512f;-mfma;-Wno-maybe-uninitialized;${FOPID_NO_CONTRACT}")
+  COMPILE_OPTIONS "${FOPID_AVX512_FLAGS};${FOPID_NO_CONTRACT}")
