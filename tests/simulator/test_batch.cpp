@@ -19,8 +19,8 @@ using namespace fopid;
 namespace {
 
 // Measured (docs/simulator.md, "Batched simulation"): the lanes differ from the scalar runs only
-// through the SIMD sin/cos of the dynamics; the largest relative difference seen over these
-// tests is printed by Compare below. The bound is a few times that.
+// through the SIMD sin/cos of the dynamics (8.9e-14 at most; check_all_archs prints it; the
+// templated dynamics give the same bits). The bound is a few times that.
 constexpr double kTolerance = 3e-13;
 
 Scenario paper() {
