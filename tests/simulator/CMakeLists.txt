@@ -7,3 +7,5 @@ fopid_add_gtest(test_closed_loop SOURCES test_closed_loop.cpp LIBS fopid_app)
 fopid_add_gtest(test_scenarios SOURCES test_scenarios.cpp LIBS fopid_app nlohmann_json::nlohmann_json)
 fopid_add_gtest(test_windup_sensor SOURCES test_anti_windup.cpp test_velocity_sensor.cpp
                 LIBS fopid_app nlohmann_json::nlohmann_json)
+# The batched simulation against simulate() (every instruction set the processor runs).
+fopid_add_gtest(test_batch SOURCES test_batch.cpp LIBS fopid_app)
