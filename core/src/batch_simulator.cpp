@@ -141,7 +141,8 @@ void LaneBook::log(long k, double t, const double* q, const double* qd, const do
   for (int l = 0; l < m.w; ++l) {
     if (m.done[l]) continue;
     m.out[l].log.push_back({t, m.lane(q, l), m.lane(qd, l), desired, m.lane(e, l),
-                            m.lane(tau_cmd, l), m.lane(tau, l), m.lane(qm, l)});
+                            m.lane(tau_cmd, l), m.lane(tau, l), m.lane(qm, l),
+                            m.lane(qd, l)});  // a lane's velocity is measured clean
   }
 }
 

@@ -234,3 +234,32 @@ TEST(BatchDynamics, SimdKernelsMatchTheScalarCall) {
   std::printf("batched M, b vs scalar: max relative difference %.3g\n", worst);
   EXPECT_LE(worst, 1e-14);
 }
+
+// Anti-windup and a differentiated velocity measurement run on the scalar loop, through
+// simulate_batch: the results are simulate()'s exactly.
+TEST(BatchSimulator, AntiWindupAndDifferentiatedVelocityTakeTheScalarPath) {
+  Scenario windup = paper();
+  windup.horizon = 2.0;  // joint 2 saturates from 1.2 s
+  windup.anti_windup.method = AntiWindupMethod::kBackCalculation;
+  windup.anti_windup.tracking_time = 0.1;
+  std::vector<Gains> gains = candidates(windup.dof(), 3);
+  const OperatorBank bank = OperatorBank::build(gains[0], windup.operators);
+  EXPECT_FALSE(batch_supported(windup, gains[0], bank));
+  auto batch = simulate_batch(windup, gains);
+  for (std::size_t i = 0; i < gains.size(); ++i) {
+    EXPECT_EQ(batch[i].metrics.itae, simulate(windup, gains[i]).metrics.itae) << i;
+  }
+  Scenario sensed = test::scenario_from(test::base_yaml(0.3));
+  SensorNoise encoder;
+  encoder.joints = {0};
+  encoder.std_dev = JointVector::Constant(sensed.dof(), 1e-4);
+  encoder.start = 0.0;
+  encoder.velocity = VelocityMeasurement::kDifferentiated;
+  sensed.noise.push_back(encoder);
+  gains = candidates(sensed.dof(), 2);
+  EXPECT_FALSE(batch_supported(sensed, gains[0], OperatorBank::build(gains[0], sensed.operators)));
+  batch = simulate_batch(sensed, gains);
+  for (std::size_t i = 0; i < gains.size(); ++i) {
+    EXPECT_EQ(batch[i].metrics.itae, simulate(sensed, gains[i]).metrics.itae) << i;
+  }
+}
