@@ -389,7 +389,8 @@ std::string results_json(const Study& s) {
   Json budget;
   budget["population"] = b.population;
   budget["generations"] = b.generations;
-  budget["refine_iterations"] = b.refine_iterations;
+  budget["refine_method"] = tuner::to_string(s.tracks.front().fopid_options.refinement.method);
+  budget["refine_evaluations"] = b.refine_evaluations;
   budget["compare_population"] = b.compare_population;
   budget["compare_generations"] = b.compare_generations;
   budget["compare_seeds"] = b.compare_seeds;
@@ -522,8 +523,8 @@ void track_sections(std::ostream& r, const Study& s, const Track& tr) {
       }
       rows.push_back(row);
     }
-    r << table({"gains", "kp", "ki", "kd", "λ", "μ", "J", "ITAE", "J: GWO → Ceres",
-                "evaluations (GWO + Ceres)", "wall [s]"},
+    r << table({"gains", "kp", "ki", "kd", "λ", "μ", "J", "ITAE", "J: GWO → refined",
+                "evaluations (GWO + refinement)", "wall [s]"},
                rows)
       << "\nJ and ITAE on the tracking task; IOPID is the same tuner with λ = μ = 1 fixed. "
          "Per-iteration history: `data/tuning_history.csv`; the tuner's own files: "
@@ -637,9 +638,10 @@ std::string report_markdown(const Study& s) {
     << (s.options.quick ? " (**--quick**: a reduced budget, for tests; the numbers "
                           "are not the study's)"
                         : "")
-    << ": tuning GWO " << b.population << " wolves × " << b.generations
-    << " iterations then Ceres (" << b.refine_iterations << " iterations), seed " << s.options.seed
-    << "; optimiser comparison " << b.compare_population << " × (" << b.compare_generations
+    << ": tuning GWO " << b.population << " wolves × " << b.generations << " iterations then "
+    << tuner::to_string(s.tracks.front().fopid_options.refinement.method) << " (at most "
+    << b.refine_evaluations << " simulations), seed " << s.options.seed << "; optimiser comparison "
+    << b.compare_population << " × (" << b.compare_generations
     << " + 1) evaluations per run, seeds 1–" << b.compare_seeds << "\n"
     << "- Threads: " << tuner::resolve_threads(s.options.threads) << "; wall time "
     << fixed(s.wall_seconds, 1) << " s"

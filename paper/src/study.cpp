@@ -26,7 +26,7 @@ Budget quick_budget() {
   Budget b;
   b.population = 6;
   b.generations = 3;
-  b.refine_iterations = 2;
+  b.refine_evaluations = 20;
   b.compare_population = 6;
   b.compare_generations = 2;
   b.compare_seeds = 2;
@@ -205,7 +205,7 @@ tuner::TuneOptions tune_options(const Study& s, bool iopid, const std::string& l
   }
   o.problem.iopid = iopid;
   o.refine = true;
-  o.refinement.max_iterations = s.options.budget.refine_iterations;
+  o.refinement.max_evaluations = s.options.budget.refine_evaluations;
   return o;
 }
 
@@ -213,8 +213,9 @@ void tune(Study& s, Track& t) {
   const auto nominal = std::make_shared<const Scenario>(t.nominal.scenario);
   const Budget& b = s.options.budget;
   std::ostringstream what;
-  what << "GWO " << b.population << " wolves × " << b.generations << " iterations, then Ceres ("
-       << b.refine_iterations << " iterations)";
+  what << "GWO " << b.population << " wolves × " << b.generations << " iterations, then "
+       << tuner::to_string(tuner::RefineOptions{}.method) << " (at most " << b.refine_evaluations
+       << " simulations)";
   const std::string task = " [" + t.key + " task]";
   say(s, "[2/6] tuning FOPID on the tracking task" + task + ": " + what.str());
   t.fopid_options = tune_options(s, false, t.key + " task, FOPID tuning");

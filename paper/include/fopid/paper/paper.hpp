@@ -5,7 +5,7 @@
 // it by editing its YAML, and written next to the results so every run can be repeated):
 //   1. feasibility of the reference under the torque limits (fopid check);
 //   2. tuning under the limits on the nominal variant (no disturbance, no noise): FOPID (five
-//      gains) and IOPID (λ = μ = 1) with the same tuner and budget, GWO then Ceres; the
+//      gains) and IOPID (λ = μ = 1) with the same tuner and budget, GWO then the refinement; the
 //      scenario's own gains (Table 2 for the paper) are evaluated too;
 //   3. tracking from the offset initial state (Figs. 5–7), FOPID vs IOPID vs Table 2;
 //   4. the impulse at t = 5 s (Figs. 8–9) and the sensor noise on joint 1, 5–7 s (Figs. 10–11),
@@ -46,7 +46,8 @@ namespace fopid::paper {
 struct Budget {
   unsigned population = 30;    // tuning: wolves (Table 1)
   unsigned generations = 100;  // tuning: iterations
-  int refine_iterations = 15;  // Ceres iterations after the global stage
+  // Refinement after the global stage (the tuner's default method, BOBYQA): simulations at most.
+  int refine_evaluations = 300;
   // Fig. 12: every algorithm gets population × (generations + 1) evaluations per seed.
   unsigned compare_population = 20;
   unsigned compare_generations = 20;
