@@ -12,7 +12,7 @@ packages=(
   # the Python module (pybind11) and its tests
   pybind11-dev python3-pybind11 python3-dev python3-pytest python3-hypothesis
   # tests and benchmarks (references only, never linked into the product)
-  libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev libkdl-parser-dev
+  libgtest-dev libgmock-dev libbenchmark-dev liborocos-kdl-dev libkdl-parser-dev libmujoco-dev
   # plots and high-precision oracles (system Python)
   python3 python3-numpy python3-matplotlib python3-mpmath
   # fuzzing: clang and libFuzzer + the sanitizer runtimes (scripts/fuzz.sh, the fuzz stage of

@@ -167,11 +167,28 @@ void count(Op op, EmitStats& s) {
   ++s.operations;
 }
 
+// Identifiers joined by "::", e.g. "detail::sin_cos".
+bool is_qualified_name(std::string_view s) {
+  std::size_t pos = 0;
+  while (true) {
+    const std::size_t start = pos;
+    if (pos == s.size() || !(is_alpha(s[pos]) || s[pos] == '_')) return false;
+    while (pos < s.size() && (is_alpha(s[pos]) || is_digit(s[pos]) || s[pos] == '_')) ++pos;
+    if (pos == s.size()) return pos > start;
+    if (s.substr(pos, 2) != "::") return false;
+    pos += 2;
+  }
+}
+
 void check_options(const EmitOptions& options) {
   if (options.indent.find_first_not_of(" \t") != std::string::npos) {
     throw std::invalid_argument("emit_function_body: indent must be spaces and tabs");
   }
   if (options.scalar.empty()) throw std::invalid_argument("emit_function_body: empty scalar");
+  if (!options.sin_cos_function.empty() && !is_qualified_name(options.sin_cos_function)) {
+    throw std::invalid_argument("emit_function_body: bad sin_cos_function '" +
+                                options.sin_cos_function + "'");
+  }
 }
 
 // The live nodes in the order they are printed. kCreation: id order. kDepthFirst: for each
@@ -323,10 +340,11 @@ class Lister {
     const std::vector<bool> folded = folded_differences(nodes_, live_, outputs_);
     const std::vector<std::vector<std::size_t>> stored_at = early_stores();
     std::vector<bool> stored(outputs_.size(), false);
+    const std::vector<bool> batched = batch_sin_cos();
     for (const NodeId id : emission_order(nodes_, live_, outputs_, scheduled_)) {
       const Op op = nodes_[id].op;
       if (folded[id] || op == Op::kConstant || op == Op::kVariable) continue;
-      add_operation(id);
+      if (!batched[id]) add_operation(id);
       if (!scheduled_) continue;
       for (const std::size_t k : stored_at[id]) {
         add_store(k);
@@ -367,6 +385,50 @@ class Lister {
       add_line("const " + options_.scalar + ' ' + name + " = " + input_name(n) + ';', id, {},
                false);
     }
+  }
+
+  // EmitOptions::sin_cos_function: the sin and cos of every input in one call (emit.hpp); true
+  // for the nodes printed here. Their lines are not operation lines, so that a split never
+  // separates them from the arrays they read: they all stay in the first piece.
+  std::vector<bool> batch_sin_cos() {
+    std::vector<bool> batched(nodes_.size(), false);
+    if (!scheduled_ || options_.sin_cos_function.empty()) return batched;
+    std::vector<NodeId> calls;
+    std::vector<std::pair<int, NodeId>> angles;  // (variable index, variable node)
+    std::vector<std::size_t> slot(nodes_.size(), 0);
+    for (NodeId id = 0; id < nodes_.size(); ++id) {
+      const Node& n = nodes_[id];
+      if (!live_[id] || (n.op != Op::kSin && n.op != Op::kCos)) continue;
+      if (nodes_[n.a].op != Op::kVariable) continue;
+      calls.push_back(id);
+      const std::pair<int, NodeId> angle{nodes_[n.a].variable_index(), n.a};
+      if (std::find(angles.begin(), angles.end(), angle) == angles.end()) angles.push_back(angle);
+    }
+    if (calls.empty()) return batched;
+    std::sort(angles.begin(), angles.end());
+    const std::string& t = options_.scalar;
+    const std::string size = "[" + std::to_string(angles.size()) + "]";
+    std::string init = "const " + t + " i_all" + size + " = {";
+    for (std::size_t k = 0; k < angles.size(); ++k) {
+      init.append(k ? ", " : "").append(listing_.names[angles[k].second]);
+      slot[angles[k].second] = k;
+    }
+    add_line(init + "};", kNoNode, {kNoNode, kNoNode}, false);
+    add_line(t + " s_all" + size + ", c_all" + size + ";", kNoNode, {kNoNode, kNoNode}, false);
+    add_line(options_.sin_cos_function + "(i_all, s_all, c_all);", kNoNode, {kNoNode, kNoNode},
+             false);
+    for (const NodeId id : calls) {
+      const Node& n = nodes_[id];
+      const bool is_sin = n.op == Op::kSin;
+      std::string name = (is_sin ? "s_" : "c_") + input_identifier(input_name(nodes_[n.a]));
+      add_line("const " + t + ' ' + name + " = " + (is_sin ? "s_all[" : "c_all[") +
+                   std::to_string(slot[n.a]) + "];",
+               id, {kNoNode, kNoNode}, false);
+      listing_.names[id] = std::move(name);
+      count(n.op, listing_.counts);
+      batched[id] = true;
+    }
+    return batched;
   }
 
   // Which outputs take node id's value, to store them as soon as it is computed (kDepthFirst).

@@ -47,7 +47,8 @@
 // inputs must look like `q[0]` (lower-case words joined by single underscores, then an index),
 // output lvalues like `M[3]`, `tau[0]` or `M(1, 2)` (an identifier that cannot clash with the
 // temporaries, the input locals or the scratch array: not t<digits>, s_..., c_..., i_..., w;
-// then an index). Anything else throws std::invalid_argument.
+// then an index). EmitOptions::sin_cos_function must be identifiers joined by `::`. Anything
+// else throws std::invalid_argument.
 #pragma once
 
 #include <cstddef>
@@ -93,6 +94,20 @@ struct EmitOptions {
   // emit_function_pieces only: a body of more than this many operations is split into pieces
   // of at most this many (see the top of this file); 0 never splits.
   std::size_t max_piece_operations = 0;
+  // kDepthFirst only. Empty: each sin/cos of an input is its own call, `const T s_q1 =
+  // sin(i_q1);`. Else the name of a function (identifiers joined by ::, e.g.
+  // "detail::sin_cos") that computes the sin and cos of all of them in one call:
+  //
+  //     const T i_all[2] = {i_q1, i_q2};  // every input whose sin or cos is used, by index
+  //     T s_all[2], c_all[2];
+  //     detail::sin_cos(i_all, s_all, c_all);  // s_all[k] = sin(i_all[k]), c_all[k] = cos(...)
+  //     const T s_q1 = s_all[0];
+  //     const T c_q1 = c_all[0];
+  //     ...
+  //
+  // so that the caller can give it a vectorised implementation for some T (urdf2dyn does
+  // for double). EmitStats still count each sin and cos as a call.
+  std::string sin_cos_function;
 };
 
 // A function body, possibly split: pieces[i] is the body of the i-th helper, to be called in
