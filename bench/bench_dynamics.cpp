@@ -6,8 +6,8 @@
 //
 // Before timing, main() checks that every library computes the same M, C·q̇ + G (and C, for
 // Pinocchio) as the generated code on 64 states, prints the largest relative difference and
-// exits 1 if one exceeds 1e-9. After the benchmarks it prints the ratios peer / generated
-// computed from this run's medians (or means, or single runs).
+// exits 1 if one exceeds 1e-9 (1e-7 for MuJoCo, see tolerance()). After the benchmarks it prints
+// the ratios peer / generated computed from this run's medians (or means, or single runs).
 //
 //   build/bin/bench_dynamics --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -521,7 +521,12 @@ double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / std::max(b.cwiseAbs().maxCoeff(), 1e-300);
 }
 
-constexpr double kAgreement = 1e-9;
+// MuJoCo's importer re-expresses each body's inertia tensor in its principal axes (an
+// iterative eigen-decomposition); on these models its M agrees to about 1e-8 relative, against
+// 1e-15 for KDL and Pinocchio, so it is held to 1e-7.
+double tolerance(const std::string& what) {
+  return what.rfind("MuJoCo", 0) == 0 ? 1e-7 : 1e-9;
+}
 
 template <class R>
 bool check_model() {
@@ -581,8 +586,10 @@ bool check_model() {
   std::printf("Agreement with the generated code, %s (%d DoF), 64 states, max relative:\n",
               R::kName, n);
   for (const auto& [what, e] : worst) {
-    std::printf("  %-20s %.1e%s\n", what.c_str(), e, e <= kAgreement ? "" : "  DISAGREES");
-    ok = ok && e <= kAgreement;
+    const double tol = tolerance(what);
+    std::printf("  %-20s %.1e (tolerance %.0e)%s\n", what.c_str(), e, tol,
+                e <= tol ? "" : "  DISAGREES");
+    ok = ok && e <= tol;
   }
   return ok;
 }

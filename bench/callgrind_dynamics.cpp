@@ -9,8 +9,12 @@
 //
 // prints the instructions that valgrind counted inside calls_of(), which calls the function
 // `calls` times over 256 random states: divided by `calls` that is the count per call
-// (the loop adds about 6 instructions per call). Models: fanuc (the checked-in header),
+// (the loop adds about 6 instructions per call). With a fourth argument `--time` it runs 40
+// passes of `calls` calls instead and prints the fastest pass in ns per call (the minimum is
+// what is least disturbed on a shared machine). Models: fanuc (the checked-in header),
 // synthetic_7dof (scripts/synthetic_chain.py 7 --seed 1, a general 7-DoF chain).
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -76,22 +80,31 @@ bool run(const std::string& function, const States& st, long calls) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
+  const bool time = argc == 5 && std::string(argv[4]) == "--time";
+  if (argc != 4 && !time) {
     std::fprintf(stderr,
                  "usage: callgrind_dynamics fanuc|synthetic_7dof "
-                 "mass_matrix|bias|mass_matrix_and_bias|coriolis_matrix CALLS\n");
+                 "mass_matrix|bias|mass_matrix_and_bias|coriolis_matrix CALLS [--time]\n");
     return 2;
   }
   const std::string model = argv[1], function = argv[2];
   const long calls = std::strtol(argv[3], nullptr, 10);
   const States st;
-  bool ok = false;
-  if (model == "fanuc") ok = run<0>(function, st, calls);
-  if (model == "synthetic_7dof") ok = run<1>(function, st, calls);
-  if (!ok) {
-    std::fprintf(stderr, "callgrind_dynamics: unknown model or function\n");
-    return 2;
+  double best = 1e300;
+  for (int pass = 0; pass < (time ? 40 : 1); ++pass) {
+    const auto start = std::chrono::steady_clock::now();
+    bool ok = false;
+    if (model == "fanuc") ok = run<0>(function, st, calls);
+    if (model == "synthetic_7dof") ok = run<1>(function, st, calls);
+    if (!ok) {
+      std::fprintf(stderr, "callgrind_dynamics: unknown model or function\n");
+      return 2;
+    }
+    const std::chrono::duration<double, std::nano> took = std::chrono::steady_clock::now() - start;
+    best = std::min(best, took.count() / static_cast<double>(std::max(calls, 1L)));
   }
-  std::printf("%ld calls of %s::%s\n", calls, model.c_str(), function.c_str());
+  std::printf("%ld calls of %s::%s", calls, model.c_str(), function.c_str());
+  if (time) std::printf(": fastest of 40 passes %.1f ns per call", best);
+  std::printf("\n");
   return 0;
 }
