@@ -76,7 +76,7 @@ TEST(Urdf2dyn, MaxPieceOpsSplitsFunctionsAndIsRecordedInTheHeader) {
   const Result help = run("--help");
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.output.find("--max-piece-ops"), std::string::npos) << help.output;
-  EXPECT_EQ(rdyn::read_file(kCheckedIn).find("namespace detail"), std::string::npos);
+  EXPECT_EQ(rdyn::read_file(kCheckedIn).find("_part0"), std::string::npos);  // no pieces
   TempDir dir;
   const std::string out = " --out " + quote(dir.path().string());
   ASSERT_EQ(run(quote(kFanuc) + out + " --max-piece-ops 1000").exit_code, 0);
