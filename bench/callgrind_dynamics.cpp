@@ -12,7 +12,9 @@
 // (the loop adds about 6 instructions per call). With a fourth argument `--time` it runs 40
 // passes of `calls` calls instead and prints the fastest pass in ns per call (the minimum is
 // what is least disturbed on a shared machine). Models: fanuc (the checked-in header),
-// synthetic_7dof (scripts/synthetic_chain.py 7 --seed 1, a general 7-DoF chain).
+// synthetic_7dof (scripts/synthetic_chain.py 7 --seed 1, a general 7-DoF chain). Besides the
+// generated functions, fused_ldlt: mass_matrix_and_bias, then Eigen's LDLᵀ and solve.
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -30,6 +32,7 @@ constexpr int kMaxDof = 7;
 
 struct States {
   double q[kStates][kMaxDof], qd[kStates][kMaxDof];
+  double tau[kMaxDof] = {10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0};
   States() {
     std::mt19937_64 rng(2023);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -44,6 +47,19 @@ struct States {
 
 double sink[kMaxDof * kMaxDof + kMaxDof];
 
+// The plant's forward dynamics today (core/src/simulator.cpp): the fused call, then a pivoted
+// LDLᵀ of M (Eigen, fixed size) and the solve, qdd = M⁻¹(tau − b).
+template <int N>
+inline void fused_ldlt(void (*mb)(const double*, const double*, double*, double*), const double* q,
+                       const double* qd, const double* tau, double* qdd) {
+  Eigen::Matrix<double, N, N, Eigen::RowMajor> m;
+  Eigen::Matrix<double, N, 1> b;
+  mb(q, qd, m.data(), b.data());
+  const Eigen::LDLT<Eigen::Matrix<double, N, N>> ldlt(m);
+  Eigen::Map<Eigen::Matrix<double, N, 1>> out(qdd);
+  out = ldlt.solve(Eigen::Map<const Eigen::Matrix<double, N, 1>>(tau) - b);
+}
+
 template <int Model, int Function>
 [[gnu::noinline]] void calls_of(const States& st, long calls) {
   for (long k = 0; k < calls; ++k) {
@@ -57,12 +73,18 @@ template <int Model, int Function>
       if constexpr (Function == 1) d::bias(q, qd, b);
       if constexpr (Function == 2) d::mass_matrix_and_bias(q, qd, out, b);
       if constexpr (Function == 3) d::coriolis_matrix(q, qd, out);
+      if constexpr (Function == 4) d::forward_dynamics(q, qd, st.tau, b);
+      if constexpr (Function == 5)
+        fused_ldlt<d::kDof>(&d::mass_matrix_and_bias<double>, q, qd, st.tau, b);
     } else {
       namespace d = synthetic_7dof;
       if constexpr (Function == 0) d::mass_matrix(q, out);
       if constexpr (Function == 1) d::bias(q, qd, b);
       if constexpr (Function == 2) d::mass_matrix_and_bias(q, qd, out, b);
       if constexpr (Function == 3) d::coriolis_matrix(q, qd, out);
+      if constexpr (Function == 4) d::forward_dynamics(q, qd, st.tau, b);
+      if constexpr (Function == 5)
+        fused_ldlt<d::kDof>(&d::mass_matrix_and_bias<double>, q, qd, st.tau, b);
     }
     asm volatile("" : : "r"(out), "r"(b) : "memory");
   }
@@ -74,6 +96,8 @@ bool run(const std::string& function, const States& st, long calls) {
   if (function == "bias") return calls_of<Model, 1>(st, calls), true;
   if (function == "mass_matrix_and_bias") return calls_of<Model, 2>(st, calls), true;
   if (function == "coriolis_matrix") return calls_of<Model, 3>(st, calls), true;
+  if (function == "forward_dynamics") return calls_of<Model, 4>(st, calls), true;
+  if (function == "fused_ldlt") return calls_of<Model, 5>(st, calls), true;
   return false;
 }
 
@@ -84,7 +108,8 @@ int main(int argc, char** argv) {
   if (argc != 4 && !time) {
     std::fprintf(stderr,
                  "usage: callgrind_dynamics fanuc|synthetic_7dof "
-                 "mass_matrix|bias|mass_matrix_and_bias|coriolis_matrix CALLS [--time]\n");
+                 "mass_matrix|bias|mass_matrix_and_bias|coriolis_matrix|forward_dynamics|fused_"
+                 "ldlt CALLS [--time]\n");
     return 2;
   }
   const std::string model = argv[1], function = argv[2];

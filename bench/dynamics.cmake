@@ -32,6 +32,6 @@ fopid_project_warnings(bench_dynamics)
 
 # Instruction counts per call under callgrind (bench/callgrind_dynamics.cpp).
 add_executable(callgrind_dynamics ${CMAKE_CURRENT_SOURCE_DIR}/callgrind_dynamics.cpp)
-target_link_libraries(callgrind_dynamics PRIVATE fanuc_m710ic70_dynamics
+target_link_libraries(callgrind_dynamics PRIVATE Eigen3::Eigen fanuc_m710ic70_dynamics
                       bench_synthetic_7dof_dynamics)
 fopid_project_warnings(callgrind_dynamics)

@@ -385,6 +385,44 @@ std::vector<FunctionSpec> function_specs() {
        [](const Model<Expr>& m, const std::vector<SymVector>& in) {
          return std::vector<std::vector<Expr>>{as_vector(newton_euler(m, in[0], in[1], in[2]))};
        }},
+      {"forward_dynamics",
+       "Forward dynamics qdd = M(q)^-1 (tau - C(q, qd)·qd - G(q)), n: M and C·qd + G as in\n"
+       "mass_matrix_and_bias, then M = L·D·Lᵀ without pivoting (M is symmetric positive\n"
+       "definite) and the two triangular solves, all in closed form. Friction is not included:\n"
+       "subtract friction(qd, f) from tau. rad/s² or m/s².",
+       {"q", "qd", "tau"},
+       {"qdd"},
+       [](const Model<Expr>& m, const std::vector<SymVector>& in) {
+         const SymVector zero = SymVector::Constant(m.dof(), Expr(0.0));
+         const SymMatrix mass = crba_symmetric(m, in[0]);
+         const SymVector bias = newton_euler(m, in[0], in[1], zero);
+         const int n = m.dof();
+         // LDLᵀ, column by column: D_j = M_jj − Σ_k L_jk² D_k, L_ij = (M_ij − Σ_k L_ik L_jk
+         // D_k)/D_j.
+         SymMatrix l = SymMatrix::Constant(n, n, Expr(0.0));
+         SymVector d(n), y(n), x(n);
+         for (int j = 0; j < n; ++j) {
+           Expr dj = mass(j, j);
+           for (int k = 0; k < j; ++k) dj = dj - l(j, k) * l(j, k) * d(k);
+           d(j) = dj;
+           for (int i = j + 1; i < n; ++i) {
+             Expr v = mass(i, j);
+             for (int k = 0; k < j; ++k) v = v - l(i, k) * l(j, k) * d(k);
+             l(i, j) = v / dj;
+           }
+         }
+         for (int i = 0; i < n; ++i) {  // L y = tau − b
+           Expr v = in[2](i) - bias(i);
+           for (int k = 0; k < i; ++k) v = v - l(i, k) * y(k);
+           y(i) = v;
+         }
+         for (int i = n - 1; i >= 0; --i) {  // D Lᵀ x = y
+           Expr v = y(i) / d(i);
+           for (int k = i + 1; k < n; ++k) v = v - l(k, i) * x(k);
+           x(i) = v;
+         }
+         return std::vector<std::vector<Expr>>{as_vector(x)};
+       }},
       {"mass_matrix_and_bias",
        "M(q) (row-major n×n) and C(q, qd)·qd + G(q) (n) in one pass: what a simulator or a\n"
        "computed-torque controller needs each step; shares the trigonometry and transforms.",

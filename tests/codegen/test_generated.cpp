@@ -3,6 +3,7 @@
 // inverse_dynamics against M, C, G) and, for the 2R arm, the textbook closed form.
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
+#include <Eigen/Cholesky>
 
 #include <algorithm>
 #include <cmath>
@@ -419,6 +420,41 @@ TEST(SinCos, OtherScalarsUseTheirOwnSinAndCos) {
     EXPECT_EQ(s[i], ceres::sin(x[i]));
     EXPECT_EQ(c[i], ceres::cos(x[i]));
   }
+}
+
+// forward_dynamics (M, C·q̇ + G and an unpivoted LDLᵀ in closed form) against Eigen's pivoted
+// LDLᵀ solve of the fused call's M and C·q̇ + G; 1e-9 relative leaves room for cond(M)·eps.
+template <int N>
+void check_forward_dynamics(void (*fd)(const double*, const double*, const double*, double*),
+                            void (*mb)(const double*, const double*, double*, double*),
+                            const char* name) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int s = 0; s < 500; ++s) {
+    Eigen::Matrix<double, N, 1> q, qd, tau, b, qdd;
+    for (int i = 0; i < N; ++i) q(i) = u(rng), qd(i) = u(rng), tau(i) = 50.0 * u(rng);
+    Eigen::Matrix<double, N, N, Eigen::RowMajor> m;
+    mb(q.data(), qd.data(), m.data(), b.data());
+    const Eigen::Matrix<double, N, 1> want = Eigen::Matrix<double, N, N>(m).ldlt().solve(tau - b);
+    fd(q.data(), qd.data(), tau.data(), qdd.data());
+    ASSERT_LT((qdd - want).norm() / std::max(1.0, want.norm()), kRelTol) << name << " state " << s;
+  }
+}
+
+TEST(ForwardDynamics, MatchesTheSolveOfMassMatrixAndBias) {
+  check_forward_dynamics<fanuc_m710ic70::kDof>(&fanuc_m710ic70::forward_dynamics<double>,
+                                               &fanuc_m710ic70::mass_matrix_and_bias<double>,
+                                               "fanuc");
+  check_forward_dynamics<arm_7dof::kDof>(&arm_7dof::forward_dynamics<double>,
+                                         &arm_7dof::mass_matrix_and_bias<double>, "arm_7dof");
+  check_forward_dynamics<arm_7dof_split::kDof>(&arm_7dof_split::forward_dynamics<double>,
+                                               &arm_7dof_split::mass_matrix_and_bias<double>,
+                                               "arm_7dof_split");
+  check_forward_dynamics<prismatic_rpy::kDof>(&prismatic_rpy::forward_dynamics<double>,
+                                              &prismatic_rpy::mass_matrix_and_bias<double>,
+                                              "prismatic_rpy");
+  check_forward_dynamics<planar_2r::kDof>(&planar_2r::forward_dynamics<double>,
+                                          &planar_2r::mass_matrix_and_bias<double>, "planar_2r");
 }
 
 }  // namespace
