@@ -521,9 +521,9 @@ double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / std::max(b.cwiseAbs().maxCoeff(), 1e-300);
 }
 
-// MuJoCo's importer re-expresses each body's inertia tensor in its principal axes (an
-// iterative eigen-decomposition); on these models its M agrees to about 1e-8 relative, against
-// 1e-15 for KDL and Pinocchio, so it is held to 1e-7.
+// On these models MuJoCo's M agrees to about 1e-8 relative, against 1e-15 for KDL and
+// Pinocchio, so it is held to 1e-7. Not traced; most likely its model compiler, which stores
+// each body's inertia as principal moments and axes (an iterative eigen-decomposition).
 double tolerance(const std::string& what) {
   return what.rfind("MuJoCo", 0) == 0 ? 1e-7 : 1e-9;
 }
