@@ -10,6 +10,17 @@
 namespace fopid::fuzz {
 namespace {
 
+// The generator's own directives: the includes and the fixed conditionals of the sin_cos
+// helper. None is made from the URDF.
+bool generator_directive(std::string_view line) {
+  for (const char* d :
+       {"#pragma once", "#include <cmath>", "#include <cstdint>", "#if defined(__GNUC__)",
+        "#if defined(__AVX512F__)", "#elif defined(__AVX__)", "#else", "#endif"}) {
+    if (line == d) return true;
+  }
+  return false;
+}
+
 bool is_comment_line(std::string_view line) {
   const std::size_t first = line.find_first_not_of(' ');
   return first != std::string_view::npos && line.substr(first, 2) == "//";
@@ -77,8 +88,7 @@ void check_header(const char* harness, const rdyn::Chain& chain, const std::stri
     const std::string_view line = rest.substr(0, end);
     rest.remove_prefix(end + 1);
     if (!line.empty() && line.back() == '\\') fail("a line ends in a backslash");
-    if (!line.empty() && line.front() == '#' && line != "#pragma once" &&
-        line != "#include <cmath>") {
+    if (!line.empty() && line.front() == '#' && !generator_directive(line)) {
       fail("unexpected preprocessor line: " + std::string(line));
     }
     if (!is_comment_line(line)) {

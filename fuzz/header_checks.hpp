@@ -1,6 +1,7 @@
 // What every header generated from a fuzzed URDF must satisfy, shared by the urdf_codegen and
 // urdf_options harnesses: it ends in a newline; its only preprocessor lines are `#pragma once`
-// and `#include <cmath>`; it holds no `/*`, `*/`, `??`, CR or line splice; it is ASCII outside
+// and `#include <cmath>` / `<cstdint>` and the sin_cos helper's fixed `#if`/`#elif`/`#else`/
+// `#endif` lines; it holds no `/*`, `*/`, `??`, CR or line splice; it is ASCII outside
 // comments; `kJointNames` decodes back to the chain's joint names; and no URDF name holding a
 // quote, backslash, `#`, `?` or control byte appears raw. A broken check aborts, naming
 // `harness` (invariant_broken).

@@ -73,10 +73,10 @@ template <class V, class U>
   const V shifted = x * 0.6366197723675814 + 6755399441055744.0;
   const V k = shifted - 6755399441055744.0;
   const U quadrant = __builtin_bit_cast(U, shifted);  // low bits: k mod 4
-  const V t = x - k * 1.5707963267341256;             // exact: k·(π/2)₁ has ≤ 53 bits
-  const V w0 = k * 6.077100506303966e-11;             // (π/2)₂, exact
+  const V t = x - k * 1.5707963267341256;             // exact: k * (pi/2)_1 has <= 53 bits
+  const V w0 = k * 6.077100506303966e-11;             // (pi/2)_2, exact
   const V r = t - w0;
-  const V w = k * 2.0222662487959506e-21 - ((t - r) - w0);  // (π/2)₃ and the rounding of r
+  const V w = k * 2.0222662487959506e-21 - ((t - r) - w0);  // (pi/2)_3 and the rounding of r
   const V y = r - w;
   const V yl = (r - y) - w;  // r = y + yl
   const V z = y * y;

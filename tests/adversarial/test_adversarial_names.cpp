@@ -233,7 +233,17 @@ void check_header_text(const std::string& header, const std::string& twin, const
   for (const std::string& line : lines_of(header)) {
     EXPECT_TRUE(line.empty() || line.back() != '\\') << "line splice: " << line.substr(0, 200);
     if (!line.empty() && line[0] == '#') {
-      EXPECT_TRUE(line == "#pragma once" || line == "#include <cmath>") << line.substr(0, 200);
+      // The generator's own directives (the includes and the sin_cos helper's fixed
+      // conditionals); none is made from the URDF.
+      const std::set<std::string> allowed = {"#pragma once",
+                                             "#include <cmath>",
+                                             "#include <cstdint>",
+                                             "#if defined(__GNUC__)",
+                                             "#if defined(__AVX512F__)",
+                                             "#elif defined(__AVX__)",
+                                             "#else",
+                                             "#endif"};
+      EXPECT_EQ(allowed.count(line), 1u) << line.substr(0, 200);
     }
     if (is_names_line(line)) {
       EXPECT_TRUE(names_line_is_escaped(line)) << line.substr(0, 400);

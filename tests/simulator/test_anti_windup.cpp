@@ -176,13 +176,17 @@ TEST(AntiWindup, NoneIsTheUnchangedLoop) {
     ASSERT_EQ(base.log[k].tau_commanded, none.log[k].tau_commanded) << k;
   }
   EXPECT_EQ(bits(base.metrics.itae), bits(none.metrics.itae));
-  // Shortest round-trip decimals of the doubles `fopid simulate` wrote before (summary.json):
-  // equality is bit equality.
-  EXPECT_EQ(base.metrics.itae, 32.72139017085625);
-  EXPECT_EQ(base.metrics.peak_torque_commanded(1), 142936.8849045185);
+  // The doubles `fopid simulate` wrote before anti-windup existed (summary.json). They were
+  // bit-equal then; the generated dynamics' one-call sin/cos (within 1 ulp of libm) has since
+  // moved them by at most 1.6e-15 relative (measured), hence the bound of a few times that.
+  const auto near = [](double value, double before) {
+    return std::abs(value - before) <= 5e-15 * std::abs(before);
+  };
+  EXPECT_TRUE(near(base.metrics.itae, 32.72139017085625)) << base.metrics.itae;
+  EXPECT_TRUE(near(base.metrics.peak_torque_commanded(1), 142936.8849045185));
   const Metrics iopid = simulate(paper(), Gains::uniform(6, 131.1, 155.0, 200.0, 1.0, 1.0)).metrics;
-  EXPECT_EQ(iopid.itae, 33.44875949025567);
-  EXPECT_EQ(iopid.peak_torque_commanded(1), 122686.80266783669);
+  EXPECT_TRUE(near(iopid.itae, 33.44875949025567)) << iopid.itae;
+  EXPECT_TRUE(near(iopid.peak_torque_commanded(1), 122686.80266783669));
 }
 
 // The paper task: joint 2 cannot hold q_fin under its 800 N·m limit (eq. (23)) for the last
