@@ -521,9 +521,8 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
     std::filesystem::create_directories(out_dir);
     rdyn::write_files_atomically({{out_dir / "result.json", result_json(options, summary)},
                                   {out_dir / "history.csv", history_csv(summary)}});
-  } catch (const std::exception& e) {
-    err << "error: " << e.what() << "\n";
-    return kExitFailure;
+  } catch (...) {
+    return report_exception(err);  // 1 (a file cannot be written, out of memory)
   }
   const std::array<double, 5>& g = summary.best_gains;
   if (summary.global_run) {
