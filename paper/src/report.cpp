@@ -331,6 +331,18 @@ Json track_json(const Track& t) {
   Json tuning;
   tuning["fopid"] = tuning_json(t.fopid_tune);
   tuning["iopid"] = tuning_json(t.iopid_tune);
+  Json anti_windup;
+  anti_windup["method"] = "back-calculation";
+  anti_windup["tracking_time"] = kAntiWindupTrackingTime;
+  for (int g = 0; g < kGainSets; ++g) {
+    Json m;
+    m["itae"] = t.anti_windup[g].itae;
+    m["diverged"] = t.anti_windup[g].diverged;
+    m["peak_torque_commanded"] = json::array(t.anti_windup[g].peak_torque_commanded);
+    m["saturated_time"] = t.anti_windup[g].saturated_time.sum();
+    anti_windup[kGainSetKey[g]] = std::move(m);
+  }
+  tr["anti_windup"] = std::move(anti_windup);
   tuning["table2"] = std::move(table2);
   tr["tuning"] = std::move(tuning);
   Json cases;
@@ -530,6 +542,17 @@ void track_sections(std::ostream& r, const Study& s, const Track& tr) {
          "Per-iteration history: `data/tuning_history.csv`; the tuner's own files: "
          "`tuning/"
       << tr.key << "-fopid/`, `tuning/" << tr.key << "-iopid/`.\n\n";
+    // The search box shapes the result where the optimum sits on it (issue of the box's limits).
+    const auto on_bounds = [](const tuner::TuneSummary& t) {
+      std::string text;
+      for (const auto& [k, upper] : tuner::active_bounds(t.best_x, t.lower, t.upper))
+        text += (text.empty() ? "" : ", ") + std::string(TuningBounds::kNames[k]) + " at its " +
+                (upper ? "upper" : "lower") + " bound " + sig(upper ? t.upper[k] : t.lower[k], 4);
+      return text.empty() ? std::string("none") : text;
+    };
+    r << "On a bound of the search box (within " << sig(tuner::kActiveBoundTolerance, 2)
+      << " of its width): FOPID " << on_bounds(tr.fopid_tune) << "; IOPID "
+      << on_bounds(tr.iopid_tune) << ".\n\n";
   }
 
   r << "### Tracking from the offset initial state (Figs. 5–7)\n\n"
@@ -538,6 +561,28 @@ void track_sections(std::ostream& r, const Study& s, const Track& tr) {
     << figure(prefixed(tr, "fig05_tracking"), "Fig. 5: joint positions vs the reference")
     << figure(prefixed(tr, "fig06_errors"), "Fig. 6: tracking errors")
     << figure(prefixed(tr, "fig07_torques"), "Fig. 7: applied torques, limits dashed");
+
+  r << "### Anti-windup (beyond the paper)\n\nThe paper's controller has none: the integral "
+       "keeps integrating while a torque is clamped. The same gains (tuned without it) on the "
+       "tracking run with back-calculation on the integrator's input, T_t = "
+    << sig(kAntiWindupTrackingTime, 3) << " s (docs/simulator.md, \"Anti-windup\"):\n\n";
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (int g = 0; g < kGainSets; ++g) {
+      const Metrics& none = tr.cases[0][g].result.metrics;
+      const Metrics& aw = tr.anti_windup[g];
+      const auto peak = [](const Metrics& m) { return m.peak_torque_commanded.maxCoeff(); };
+      rows.push_back({kGainSetLabel[g], none.diverged ? "diverged" : sig(none.itae, 4),
+                      aw.diverged ? "diverged" : sig(aw.itae, 4), sig(peak(none), 4),
+                      sig(peak(aw), 4), fixed(none.saturated_time.sum(), 3),
+                      fixed(aw.saturated_time.sum(), 3)});
+    }
+    r << table({"gains", "ITAE, none", "ITAE, back-calculation", "peak \\|τ_cmd\\| [N·m], none",
+                "peak \\|τ_cmd\\|, back-calculation", "saturated Σ [s], none",
+                "saturated Σ [s], back-calculation"},
+               rows)
+      << "\n";
+  }
 
   r << "### Impulse disturbance at t = "
     << (base.disturbances.empty() ? std::string("–") : sig(base.disturbances.front().start, 3))

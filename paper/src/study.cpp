@@ -335,9 +335,15 @@ void closed_loop_runs(const Study& s, Track& t) {
              "Table 2");
   const std::array<const Scenario*, 3> variants{&t.nominal.scenario, &t.impulse.scenario,
                                                 &t.noise.scenario};
-  tuner::parallel_for(3 * kGainSets, s.options.threads, [&](std::size_t job) {
+  Scenario with_anti_windup = t.nominal.scenario;
+  with_anti_windup.anti_windup = {AntiWindupMethod::kBackCalculation, kAntiWindupTrackingTime};
+  tuner::parallel_for(4 * kGainSets, s.options.threads, [&](std::size_t job) {
     const std::size_t v = job / kGainSets, g = job % kGainSets;
-    t.cases[v][g] = recorded_run(*variants[v], t.gains[g]);
+    if (v < 3) {
+      t.cases[v][g] = recorded_run(*variants[v], t.gains[g]);
+    } else {
+      t.anti_windup[g] = simulate(with_anti_windup, t.gains[g]).metrics;
+    }
   });
   for (int g = 0; g < kGainSets; ++g) {
     t.impulse_response[g] = impulse_response(t.impulse.scenario, t.cases[1][g], t.cases[0][g]);

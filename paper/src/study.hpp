@@ -37,6 +37,8 @@ struct CaseRun {
 };
 
 inline constexpr double kTightBand = 1e-3;  // rad, "the error has disappeared"
+// s, T_t of the back-calculation run beside the paper's (docs/simulator.md, "Anti-windup").
+inline constexpr double kAntiWindupTrackingTime = 0.1;
 
 // Effect of the impulse: Δe = e(impulse run) − e(nominal run), same gains.
 struct ImpulseResponse {
@@ -89,6 +91,9 @@ struct Track {
   std::array<std::array<CaseRun, kGainSets>, 3> cases;
   std::array<ImpulseResponse, kGainSets> impulse_response;
   std::array<NoiseResponse, kGainSets> noise_response;
+  // Beyond the paper: each gain set on the tracking variant with back-calculation anti-windup
+  // (kAntiWindupTrackingTime), gains as tuned without it.
+  std::array<Metrics, kGainSets> anti_windup;
   std::vector<Claim> claims;
 };
 
