@@ -23,6 +23,7 @@
 #include "fopid/batch_simulator.hpp"
 #include "fopid/cli.hpp"
 #include "fopid/json.hpp"
+#include "fopid/progress.hpp"
 #include "fopid/tuner/parallel.hpp"
 #include "rdyn/io.hpp"
 
@@ -495,8 +496,17 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
   }
   const bool tty = ::isatty(STDOUT_FILENO) == 1 && &out == &std::cout;
   const unsigned generations = options.global.generations;
+  // Not a terminal (a log, CI): a line per tenth of each global run on stderr, with the time
+  // left; a new run (a restart's seed) starts its own tenths.
+  std::optional<DecileProgress> deciles;
   options.global.progress = [&](const HistoryPoint& h) {
-    if (!tty) return;
+    if (!tty) {
+      if (h.iteration == 0) deciles.emplace(err, "global stage");
+      std::ostringstream best;
+      best << "best J " << std::setprecision(6) << h.best_cost;
+      if (deciles) deciles->update(h.iteration, generations, h.wall_seconds, best.str());
+      return;
+    }
     const double rate = h.wall_seconds > 0 ? static_cast<double>(h.fevals) / h.wall_seconds : 0;
     const double left =
         h.iteration > 0 ? h.wall_seconds / h.iteration * (generations - h.iteration) : 0.0;
