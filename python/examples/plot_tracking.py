@@ -44,7 +44,7 @@ def main():
     feasibility = fopid.check(scenario)
     print("feasible:", feasibility["feasible"], " peak torque needed [N·m]:",
           feasibility["peak_torque_required"].round(1))
-    # The scenario's own gains, then a short GWO + Ceres tuning.
+    # The scenario's own gains, then a short GWO + refinement tuning.
     base = fopid.simulate(scenario)
     best = fopid.tune(scenario, pop=8, iters=3, seed=1, threads=1)
     g = best["gains"]

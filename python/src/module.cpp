@@ -605,7 +605,7 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
     if (PyErr_CheckSignals() != 0) {
       pending.fetch();
       stop.store(true);
-      // The result is discarded (KeyboardInterrupt follows): skip the Ceres stage too. Tune
+      // The result is discarded (KeyboardInterrupt follows): skip the refinement too. Tune
       // reads `refine` after the global stage, and holds `options` by reference.
       options.refine = false;
       return;
@@ -767,7 +767,8 @@ PYBIND11_MODULE(_fopid, m) {
         py::arg("refine") = true, py::arg("iopid") = false, py::kw_only(),
         py::arg("penalty") = "excess", py::arg("progress") = py::none(),
         py::arg("templated") = false,
-        "Global search (GWO or a pagmo baseline) then Ceres refinement of the FOPID gains "
+        "Global search (GWO or a pagmo baseline) then a refinement (BOBYQA by default) of the "
+        "FOPID gains "
         "(fopid tune). progress(iteration, fevals, best_cost) is called after every iteration. "
         "Ctrl-C stops at the next iteration boundary and raises KeyboardInterrupt.");
   m.attr("compiled_models") = [] {
