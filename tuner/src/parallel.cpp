@@ -2,6 +2,7 @@
 #include "fopid/tuner/parallel.hpp"
 
 #include "fopid/batch_simulator.hpp"
+#include "fopid/tuner/executor.hpp"
 #include "fopid/tuner/problem.hpp"
 
 #include <algorithm>
@@ -78,6 +79,25 @@ pagmo::vector_double ParallelBfe::operator()(const pagmo::problem& problem,
         decision_vectors.begin() + static_cast<std::ptrdiff_t>((i + 1) * nx));
     const pagmo::vector_double f = copy.fitness(x);
     std::copy(f.begin(), f.end(), out.begin() + static_cast<std::ptrdiff_t>(i * nf));
+  });
+  return out;
+}
+
+}  // namespace fopid::tuner
+
+namespace fopid::tuner {
+
+ThreadExecutor::ThreadExecutor(int threads) : threads_(resolve_threads(threads)) {}
+
+std::vector<double> ThreadExecutor::run(std::size_t jobs, std::size_t width, std::size_t chunk,
+                                        const JobChunk& body) const {
+  std::vector<double> out(jobs * width);
+  if (chunk == 0) chunk = 1;
+  const std::size_t chunks = (jobs + chunk - 1) / chunk;
+  parallel_for(chunks, threads_, [&](std::size_t c) {
+    const std::size_t begin = c * chunk;
+    const std::size_t end = std::min(jobs, begin + chunk);
+    body(begin, end, out.data() + begin * width);
   });
   return out;
 }
