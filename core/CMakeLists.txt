@@ -20,7 +20,10 @@ add_library(fopid_core
   src/batch_simulator.cpp
   src/batch_simulator_sse2.cpp
   src/batch_simulator_avx2.cpp
-  src/batch_simulator_avx512.cpp)
+  src/batch_simulator_avx512.cpp
+  src/soe_columns_sse2.cpp
+  src/soe_columns_avx2.cpp
+  src/soe_columns_avx512.cpp)
 fopid_public_library(fopid_core core)
 # Every user of the headers must see the same bound (the vector types depend on it).
 target_compile_definitions(fopid_core PUBLIC FOPID_MAX_DOF=${FOPID_MAX_DOF})
@@ -41,9 +44,15 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   list(APPEND FOPID_AVX512_FLAGS -Wno-maybe-uninitialized)
 endif()
 set(FOPID_AVX512_FLAGS ${FOPID_AVX512_FLAGS} PARENT_SCOPE)
-set_source_files_properties(src/batch_simulator_sse2.cpp PROPERTIES
+set_source_files_properties(src/batch_simulator_sse2.cpp src/soe_columns_sse2.cpp PROPERTIES
   COMPILE_OPTIONS "${FOPID_NO_CONTRACT}")
-set_source_files_properties(src/batch_simulator_avx2.cpp PROPERTIES
+set_source_files_properties(src/batch_simulator_avx2.cpp src/soe_columns_avx2.cpp PROPERTIES
   COMPILE_OPTIONS "-mavx2;${FOPID_NO_CONTRACT}")
-set_source_files_properties(src/batch_simulator_avx512.cpp PROPERTIES
+set_source_files_properties(src/batch_simulator_avx512.cpp src/soe_columns_avx512.cpp PROPERTIES
   COMPILE_OPTIONS "${FOPID_AVX512_FLAGS};${FOPID_NO_CONTRACT}")
+# The same false warning, as -Wuninitialized, from _mm512_max_pd and _mm512_slli_epi64 in the
+# soe kernel's exp (soe_columns.hpp).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  set_property(SOURCE src/soe_columns_avx512.cpp APPEND PROPERTY COMPILE_OPTIONS
+    -Wno-uninitialized)
+endif()

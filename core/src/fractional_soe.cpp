@@ -9,7 +9,29 @@
 #include <string>
 #include <utility>
 
+#include "fopid/batch_simulator.hpp"
+#include "soe_columns.hpp"
+
 namespace fopid {
+
+namespace detail {
+
+void soe_columns(double s, double w, const double* tau, const double* inv_k, std::size_t rows,
+                 double* out) {
+  // The widest lanes the processor runs, found once (every choice gives the same bits).
+  static const SimdArch arch = supported_simd_archs().back();
+  switch (arch) {
+    case SimdArch::kSse2:
+      return soe_columns_sse2(s, w, tau, inv_k, rows, out);
+    case SimdArch::kAvx2:
+      return soe_columns_avx2(s, w, tau, inv_k, rows, out);
+    case SimdArch::kAvx512:
+      return soe_columns_avx512(s, w, tau, inv_k, rows, out);
+  }
+}
+
+}  // namespace detail
+
 namespace {
 
 struct Rule {
@@ -144,13 +166,16 @@ Modes quadrature_modes(double alpha, double h, double horizon, double epsilon, i
 
 // Relative-error matrix on a grid, E(i, l) = w_l e^(-s_l τ_i) / k_α(τ_i) > 0: the SOE with
 // weights c_l w_l has relative error |(E c)_i − 1| and amplitude (E |c|)_i at τ_i. The
-// exponentials are Eigen's vectorised exp (within 2 ulp of std::exp: far below the rounding of
-// the sums themselves, ~r · 8 · 1e-16 for r modes of amplitude <= 8).
+// exponentials are soe_columns.hpp's exp on the widest SIMD lanes (the same bits on every
+// instruction set, within 2 ulp of std::exp: far below the rounding of the sums themselves,
+// ~r · 8 · 1e-16 for r modes of amplitude <= 8).
 Eigen::MatrixXd relative_matrix(const Modes& m, const Eigen::ArrayXd& tau,
                                 const Eigen::ArrayXd& inv_k) {
   Eigen::MatrixXd e(tau.size(), static_cast<Eigen::Index>(m.s.size()));
   for (std::size_t l = 0; l < m.s.size(); ++l) {
-    e.col(static_cast<Eigen::Index>(l)).array() = (-m.s[l] * tau).exp() * (m.w[l] * inv_k);
+    detail::soe_columns(m.s[l], m.w[l], tau.data(), inv_k.data(),
+                        static_cast<std::size_t>(tau.size()),
+                        e.col(static_cast<Eigen::Index>(l)).data());
   }
   return e;
 }

@@ -5,11 +5,13 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
 #include <numbers>
+#include <random>
 #include <span>
 #include <sstream>
 #include <stdexcept>
@@ -17,7 +19,9 @@
 #include <tuple>
 #include <vector>
 
+#include "fopid/batch_simulator.hpp"
 #include "fopid/fractional.hpp"
+#include "soe_columns.hpp"
 
 namespace fopid {
 namespace {
@@ -322,6 +326,52 @@ std::pair<double, double> kernel_error_and_amplitude(const SoeKernel& k, int per
     if (std::isnan(a) || a > amp) amp = a;
   }
   return {err, amp};
+}
+
+// The kernel construction's exp (soe_columns.hpp): within 2 ulp of std::exp on (−708, 0], 0
+// below −708, and the same bits on every instruction set the processor runs (the kernel must not
+// depend on the machine).
+TEST(FractionalSoe, SoeColumnsExp) {
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> wide(-708.0, 0.0), narrow(-1.0, 0.0);
+  const std::size_t n = 200003;  // not a multiple of any lane count: the padded tail is used
+  std::vector<double> x(n), y(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = i % 2 ? wide(rng) : narrow(rng);
+  x[0] = 0.0;
+  x[1] = -708.0;
+  detail::soe_exp(x.data(), n, y.data());
+  double worst = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double e = std::exp(x[i]);
+    const double ulp = std::nextafter(e, 2.0 * e + 1.0) - e;
+    worst = std::max(worst, std::abs(y[i] - e) / ulp);
+  }
+  std::printf("[soe exp] max difference from std::exp: %.1f ulp\n", worst);
+  EXPECT_LE(worst, 2.0);
+  EXPECT_EQ(y[0], 1.0);
+  const double below[] = {-708.5, -745.0, -1e6};
+  double out[3];
+  detail::soe_exp(below, 3, out);
+  for (double v : out) EXPECT_EQ(v, 0.0);
+  // Columns w e^(−s τ) inv_k: every instruction set gives the bits of the SSE2 one.
+  std::vector<double> tau(n), inv_k(n), ref(n), got(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    tau[i] = -x[i] / 3.0;
+    inv_k[i] = 1.0 + 1e-3 * static_cast<double>(i % 97);
+  }
+  detail::soe_columns_sse2(3.0, 0.7, tau.data(), inv_k.data(), n, ref.data());
+  for (SimdArch a : supported_simd_archs()) {
+    std::fill(got.begin(), got.end(), -1.0);
+    if (a == SimdArch::kAvx2)
+      detail::soe_columns_avx2(3.0, 0.7, tau.data(), inv_k.data(), n, got.data());
+    if (a == SimdArch::kAvx512) {
+      detail::soe_columns_avx512(3.0, 0.7, tau.data(), inv_k.data(), n, got.data());
+    }
+    if (a == SimdArch::kSse2) got = ref;
+    EXPECT_EQ(std::memcmp(got.data(), ref.data(), n * sizeof(double)), 0) << to_string(a);
+  }
+  detail::soe_columns(3.0, 0.7, tau.data(), inv_k.data(), n, got.data());
+  EXPECT_EQ(std::memcmp(got.data(), ref.data(), n * sizeof(double)), 0);
 }
 
 TEST(FractionalSoe, KernelMeetsToleranceAndIsSmall) {
