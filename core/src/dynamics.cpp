@@ -210,6 +210,9 @@ bool PlantMismatch::any() const {
   for (double s : link_mass_scale) {
     if (s != 1.0) return true;
   }
+  for (double s : friction_scale) {
+    if (s != 1.0) return true;
+  }
   return false;
 }
 
@@ -222,7 +225,20 @@ rdyn::Chain apply_mismatch(const rdyn::Chain& chain, const PlantMismatch& mismat
     throw std::invalid_argument("link_mass_scale needs one factor per body (" +
                                 std::to_string(chain.dof()) + ")");
   }
+  if (!mismatch.friction_scale.empty() &&
+      static_cast<int>(mismatch.friction_scale.size()) != chain.dof()) {
+    throw std::invalid_argument("friction_scale needs one factor per joint (" +
+                                std::to_string(chain.dof()) + ")");
+  }
   rdyn::Chain out = chain;
+  for (std::size_t i = 0; i < mismatch.friction_scale.size(); ++i) {
+    const double s = mismatch.friction_scale[i];
+    if (!(s >= 0.0) || !std::isfinite(s)) {
+      throw std::invalid_argument("friction_scale factors must be finite and >= 0");
+    }
+    out.joints[i].damping *= s;
+    out.joints[i].friction *= s;
+  }
   for (std::size_t i = 0; i < mismatch.link_mass_scale.size(); ++i) {
     const double s = mismatch.link_mass_scale[i];
     if (!(s > 0.0) || !std::isfinite(s)) {

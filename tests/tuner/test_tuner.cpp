@@ -859,3 +859,78 @@ TEST(Restarts, DeterministicForAnyThreadCountAndReported) {
   }
   EXPECT_EQ(outs[0], outs[1]);
 }
+
+namespace {
+
+// Runs every batch on a ThreadExecutor and counts the jobs it was given.
+class CountingExecutor final : public Executor {
+ public:
+  explicit CountingExecutor(int threads) : inner_(threads) {}
+  std::vector<double> run(std::size_t jobs, std::size_t width, std::size_t chunk,
+                          const JobChunk& body) const override {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    jobs_ += jobs;
+    ++calls_;
+    return inner_.run(jobs, width, chunk, body);
+  }
+  int threads() const override { return inner_.threads(); }
+  std::string name() const override { return "counting"; }
+  std::size_t jobs() const { return jobs_; }
+  std::size_t calls() const { return calls_; }
+
+ private:
+  ThreadExecutor inner_;
+  mutable std::mutex mutex_;
+  mutable std::size_t jobs_ = 0, calls_ = 0;
+};
+
+}  // namespace
+
+// Every simulation of a tuning run (the global stage, the refinement, the best points) goes
+// through ProblemOptions::executor, and the result is that of the default executor.
+TEST(Executor, EveryEvaluationOfATuningRunGoesThroughIt) {
+  TuneOptions o;
+  o.global.population = 6;
+  o.global.generations = 3;
+  o.global.seed = 4;
+  o.global.threads = 2;
+  o.refinement.max_evaluations = 20;
+  TuneSummary plain;
+  Tune(o, quick(), &plain);
+  const auto counting = std::make_shared<CountingExecutor>(2);
+  o.problem.executor = counting;
+  TuneSummary counted;
+  Tune(o, quick(), &counted);
+  EXPECT_EQ(counted.best_x, plain.best_x);
+  EXPECT_EQ(counted.best_evaluation.cost, plain.best_evaluation.cost);
+  // 6 × (1 + 3) global evaluations, the refinement's simulations, and the best points
+  // re-evaluated by Tune (global best and, if it improved, the refined one).
+  const std::size_t reevaluated = counted.refinement.cost < counted.global.best_f ? 2 : 1;
+  EXPECT_EQ(counting->jobs(),
+            24u + static_cast<std::size_t>(counted.refinement.simulations) + reevaluated);
+}
+
+TEST(Executor, EvaluateBatchIsIndependentOfTheThreadCount) {
+  std::vector<pagmo::vector_double> xs;
+  for (int i = 0; i < 7; ++i) xs.push_back({10.0 + 30.0 * i, 5.0 * i, 40.0 + 10.0 * i, 0.5, 0.6});
+  ProblemOptions one, two;
+  one.executor = std::make_shared<const ThreadExecutor>(1);
+  two.executor = std::make_shared<const ThreadExecutor>(2);
+  const std::vector<Evaluation> a = TuningProblem(quick(), one).evaluate_batch(xs);
+  const std::vector<Evaluation> b = TuningProblem(quick(), two).evaluate_batch(xs);
+  ASSERT_EQ(a.size(), xs.size());
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    EXPECT_EQ(a[i].cost, b[i].cost) << i;
+    EXPECT_EQ(a[i].metrics.saturated_time, b[i].metrics.saturated_time) << i;
+  }
+  // The packed evaluation carries the metrics: the same as a direct simulation's.
+  SimulationResult r;
+  const TuningProblem p(quick(), one);
+  const Evaluation direct = p.evaluate(xs[3], nullptr, &r);
+  const Evaluation packed = p.evaluate(xs[3]);
+  EXPECT_EQ(packed.cost, direct.cost);
+  EXPECT_EQ(packed.metrics.settling_time, direct.metrics.settling_time);
+  EXPECT_EQ(packed.metrics.settled, direct.metrics.settled);
+  EXPECT_EQ(packed.metrics.iae, direct.metrics.iae);
+  EXPECT_EQ(packed.metrics.divergence_reason, direct.metrics.divergence_reason);
+}

@@ -53,22 +53,20 @@ pagmo::vector_double ParallelBfe::operator()(const pagmo::problem& problem,
   const std::size_t n = nx == 0 ? 0 : decision_vectors.size() / nx;
   pagmo::vector_double out(n * nf);
   const bool concurrent = problem.get_thread_safety() >= pagmo::thread_safety::constant;
-  // A tuning problem: groups of batch_lanes candidates, one batched simulation per thread task
-  // (each result still at its index, so the output does not depend on the threads).
-  if (const TuningProblem* udp = problem.extract<TuningProblem>();
-      udp != nullptr && udp->options().batch_lanes != 1 && nf == 1) {
-    const int lanes = udp->options().batch_lanes;
-    const std::size_t w = static_cast<std::size_t>(lanes == 0 ? default_batch_lanes() : lanes);
-    const std::size_t groups = (n + w - 1) / w;
-    parallel_for(groups, threads, [&](std::size_t g) {
-      std::vector<pagmo::vector_double> xs;
-      for (std::size_t i = g * w; i < std::min(n, (g + 1) * w); ++i) {
-        xs.emplace_back(decision_vectors.begin() + static_cast<std::ptrdiff_t>(i * nx),
-                        decision_vectors.begin() + static_cast<std::ptrdiff_t>((i + 1) * nx));
-      }
-      const std::vector<Evaluation> e = udp->evaluate_batch(xs);
-      for (std::size_t k = 0; k < e.size(); ++k) out[g * w + k] = e[k].cost;
-    });
+  // A tuning problem: one Executor::run() of (candidate × variant) jobs (TuningProblem::
+  // evaluate_batch), on the problem's executor or, without one, on `threads` threads. Every
+  // result is stored at its index, so the output depends on neither threads nor ranks.
+  if (const TuningProblem* udp = problem.extract<TuningProblem>(); udp != nullptr && nf == 1) {
+    std::vector<pagmo::vector_double> xs;
+    xs.reserve(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      xs.emplace_back(decision_vectors.begin() + static_cast<std::ptrdiff_t>(i * nx),
+                      decision_vectors.begin() + static_cast<std::ptrdiff_t>((i + 1) * nx));
+    }
+    const std::vector<Evaluation> e = udp->options().executor
+                                          ? udp->evaluate_batch(xs)
+                                          : udp->evaluate_batch(xs, ThreadExecutor(threads));
+    for (std::size_t k = 0; k < e.size(); ++k) out[k] = e[k].cost;
     return out;
   }
   // Evaluated on a copy: pagmo's callers of a bfe count the evaluations themselves.

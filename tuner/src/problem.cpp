@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <iterator>
 #include <mutex>
 #include <stdexcept>
 
@@ -18,6 +19,90 @@ constexpr std::pair<Penalty, const char*> kPenaltyNames[] = {{Penalty::kExcess, 
                                                              {Penalty::kSaturatedTime, "time"},
                                                              {Penalty::kDeath, "death"},
                                                              {Penalty::kNone, "none"}};
+
+// An Evaluation as the doubles of one job (evaluation_job_width): scalars, then the joint
+// vectors one after another. Every evaluation goes through these, on one process or many, so
+// the result is the same whichever process simulated it.
+constexpr std::size_t kJobScalars = 14;
+constexpr std::size_t kJobJointVectors = 7;
+
+// The simulator's divergence reasons (simulator.cpp, batch_simulator_impl.hpp), sent by index;
+// 0 = none, an unknown reason comes back as "diverged".
+constexpr const char* kReasons[] = {"", "state not finite", "|e| above the divergence bound",
+                                    "commanded torque not finite",
+                                    "plant mass matrix not positive definite"};
+
+void pack(const Evaluation& e, int dof, double* out) {
+  const Metrics& m = e.metrics;
+  double reason = m.divergence_reason.empty() ? 0.0 : -1.0;
+  for (std::size_t k = 1; k < std::size(kReasons); ++k) {
+    if (m.divergence_reason == kReasons[k]) reason = static_cast<double>(k);
+  }
+  const double scalars[kJobScalars] = {
+      e.cost, e.itae, e.penalty, e.excess, e.diverged ? 1.0 : 0.0, m.itae,
+      m.iae,  m.ise,  m.itse,    m.energy, m.diverged ? 1.0 : 0.0, m.divergence_time,
+      m.cost, reason};
+  std::copy(std::begin(scalars), std::end(scalars), out);
+  double* v = out + kJobScalars;
+  const JointVector* vectors[] = {&m.max_abs_error,         &m.settling_time,
+                                  &m.peak_torque_commanded, &m.peak_torque_applied,
+                                  &m.saturated_time,        &m.torque_excess};
+  for (const JointVector* x : vectors) {
+    for (int i = 0; i < dof; ++i) *v++ = i < x->size() ? (*x)(i) : 0.0;
+  }
+  for (int i = 0; i < dof; ++i) {  // settled per joint, 1 or 0
+    *v++ = static_cast<std::size_t>(i) < m.settled.size() && m.settled[i] ? 1.0 : 0.0;
+  }
+}
+
+Evaluation unpack(const double* in, int dof) {
+  Evaluation e;
+  Metrics& m = e.metrics;
+  e.cost = in[0];
+  e.itae = in[1];
+  e.penalty = in[2];
+  e.excess = in[3];
+  e.diverged = in[4] != 0.0;
+  m.itae = in[5];
+  m.iae = in[6];
+  m.ise = in[7];
+  m.itse = in[8];
+  m.energy = in[9];
+  m.diverged = in[10] != 0.0;
+  m.divergence_time = in[11];
+  m.cost = in[12];
+  const double reason = in[13];
+  const double* v = in + kJobScalars;
+  for (JointVector* x : {&m.max_abs_error, &m.settling_time, &m.peak_torque_commanded,
+                         &m.peak_torque_applied, &m.saturated_time, &m.torque_excess}) {
+    x->resize(dof);
+    for (int i = 0; i < dof; ++i) (*x)(i) = *v++;
+  }
+  m.settled.assign(static_cast<std::size_t>(dof), false);
+  for (int i = 0; i < dof; ++i) m.settled[static_cast<std::size_t>(i)] = *v++ != 0.0;
+  if (m.diverged) {
+    const auto k = static_cast<std::ptrdiff_t>(reason);
+    m.divergence_reason =
+        k >= 1 && k < static_cast<std::ptrdiff_t>(std::size(kReasons)) ? kReasons[k] : "diverged";
+  }
+  return e;
+}
+
+// One scenario per plant the candidates are simulated on: the nominal scenario alone, or a copy
+// per robust variant with that variant's plant (the controller keeps the nominal model).
+std::vector<std::shared_ptr<const Scenario>> plant_scenarios(
+    const std::shared_ptr<const Scenario>& scenario) {
+  if (!scenario->robust.enabled()) return {scenario};
+  std::vector<std::shared_ptr<const Scenario>> plants;
+  for (const PlantVariant& v : scenario->robust.variants) {
+    Scenario copy = *scenario;
+    copy.robust = {};
+    copy.plant = v.plant;
+    copy.mismatch = v.mismatch;
+    plants.push_back(std::make_shared<const Scenario>(std::move(copy)));
+  }
+  return plants;
+}
 
 }  // namespace
 
@@ -79,6 +164,12 @@ TuningProblem::TuningProblem(std::shared_ptr<const Scenario> scenario, ProblemOp
     throw std::invalid_argument("TuningProblem: λ bounds must lie in (0, 1], μ bounds in (0, 2)");
   }
   if (options_.bank_cache_size > 0) cache_ = std::make_shared<BankCache>(options_.bank_cache_size);
+  executor_ = options_.executor ? options_.executor : std::make_shared<const ThreadExecutor>(1);
+  plants_ = plant_scenarios(scenario_);
+}
+
+bool TuningProblem::robust() const {
+  return scenario_->robust.enabled();
 }
 
 std::pair<pagmo::vector_double, pagmo::vector_double> TuningProblem::get_bounds() const {
@@ -128,6 +219,13 @@ std::vector<double> torque_excess(const SimulationResult& result, const JointVec
 
 Evaluation TuningProblem::evaluate(const pagmo::vector_double& x, const OperatorBank* bank,
                                    SimulationResult* result) const {
+  if (result == nullptr) return run_jobs({x}, /*scalar=*/true, *executor_).front();
+  if (robust()) {
+    throw std::invalid_argument(
+        "TuningProblem::evaluate: a recorded simulation needs the nominal objective (the robust "
+        "objective has " +
+        std::to_string(variants()) + " plants)");
+  }
   const Gains g = gains(x);
   SimulationOptions sim;
   std::shared_ptr<const OperatorBank> cached;
@@ -136,38 +234,103 @@ Evaluation TuningProblem::evaluate(const pagmo::vector_double& x, const Operator
     bank = cached.get();
   }
   sim.operators = bank;
-  // The excess integral is the simulator's exact metric (every control step), so the log is
-  // recorded only when the caller asks for it.
-  sim.record = result != nullptr;
+  // The excess integral is the simulator's exact metric (every control step); the log is
+  // recorded because the caller asks for it.
+  sim.record = true;
   sim.decimation = 1;
-  SimulationResult local;
-  SimulationResult& r = result ? *result : local;
-  r = simulate(*scenario_, g, sim);
-  return evaluation_of(r);
+  *result = simulate(*scenario_, g, sim);
+  return evaluation_of(*result, *scenario_);
 }
 
 std::vector<Evaluation> TuningProblem::evaluate_batch(
     const std::vector<pagmo::vector_double>& xs) const {
-  std::vector<Gains> gains;
-  std::vector<std::shared_ptr<const OperatorBank>> cached;
-  std::vector<const OperatorBank*> banks;
-  for (const pagmo::vector_double& x : xs) {
-    gains.push_back(this->gains(x));
-    cached.push_back(cache_ ? cache_->get(gains.back(), scenario_->operators) : nullptr);
-    banks.push_back(cached.back().get());
-  }
-  BatchOptions options;
-  options.lanes = options_.batch_lanes;
-  options.operators = banks;
-  options.decimation = 1;
-  const std::vector<SimulationResult> results = simulate_batch(*scenario_, gains, options);
-  std::vector<Evaluation> out;
-  out.reserve(results.size());
-  for (const SimulationResult& r : results) out.push_back(evaluation_of(r));
-  return out;
+  return run_jobs(xs, /*scalar=*/false, *executor_);
 }
 
-Evaluation TuningProblem::evaluation_of(const SimulationResult& r) const {
+std::vector<Evaluation> TuningProblem::evaluate_batch(const std::vector<pagmo::vector_double>& xs,
+                                                      const Executor& executor) const {
+  return run_jobs(xs, /*scalar=*/false, executor);
+}
+
+std::size_t evaluation_job_width(int dof) {
+  return kJobScalars + kJobJointVectors * static_cast<std::size_t>(std::max(dof, 0));
+}
+
+std::vector<Evaluation> TuningProblem::run_jobs(const std::vector<pagmo::vector_double>& xs,
+                                                bool scalar, const Executor& executor) const {
+  const std::size_t n = xs.size(), nv = plants_.size();
+  const int dof = scenario_->dof();
+  const std::size_t width = evaluation_job_width(dof);
+  std::vector<Gains> gains;
+  gains.reserve(n);
+  for (const pagmo::vector_double& x : xs) gains.push_back(this->gains(x));
+  const int lanes = scalar ? 1 : options_.batch_lanes;
+  const std::size_t per_chunk =
+      scalar ? 1 : static_cast<std::size_t>(lanes == 0 ? default_batch_lanes() : lanes);
+  // A chunk: `per_chunk` candidates on every variant (scalar: one job, so that a single
+  // candidate's variants run in parallel). The boundaries depend on n, the variants and the
+  // batch width only, never on the executor's threads or ranks.
+  const std::size_t chunk = scalar ? 1 : per_chunk * nv;
+  const std::vector<double> out =
+      executor.run(n * nv, width, chunk, [&](std::size_t begin, std::size_t end, double* rows) {
+        for (std::size_t v = 0; v < nv; ++v) {
+          std::vector<std::size_t> jobs;
+          for (std::size_t j = begin; j < end; ++j) {
+            if (j % nv == v) jobs.push_back(j);
+          }
+          if (jobs.empty()) continue;
+          std::vector<Gains> g;
+          std::vector<std::shared_ptr<const OperatorBank>> cached;
+          std::vector<const OperatorBank*> banks;
+          for (std::size_t j : jobs) {
+            g.push_back(gains[j / nv]);
+            cached.push_back(cache_ ? cache_->get(g.back(), scenario_->operators) : nullptr);
+            banks.push_back(cached.back().get());
+          }
+          BatchOptions options;
+          options.lanes = lanes;
+          options.operators = banks;
+          options.decimation = 1;
+          const Scenario& plant = *plants_[v];
+          const std::vector<SimulationResult> results = simulate_batch(plant, g, options);
+          for (std::size_t k = 0; k < jobs.size(); ++k) {
+            pack(evaluation_of(results[k], plant), dof, rows + (jobs[k] - begin) * width);
+          }
+        }
+      });
+  std::vector<Evaluation> evaluations;
+  evaluations.reserve(n);
+  for (std::size_t c = 0; c < n; ++c) evaluations.push_back(combine(out.data() + c * nv * width));
+  return evaluations;
+}
+
+Evaluation TuningProblem::combine(const double* rows) const {
+  const int dof = scenario_->dof();
+  const std::size_t width = evaluation_job_width(dof);
+  if (!robust()) return unpack(rows, dof);
+  Evaluation e;
+  std::vector<double> costs;
+  std::size_t costliest = 0;
+  for (std::size_t v = 0; v < plants_.size(); ++v) {
+    e.variants.push_back(unpack(rows + v * width, dof));
+    const Evaluation& ev = e.variants.back();
+    costs.push_back(ev.cost);
+    if (ev.cost > e.variants[costliest].cost) costliest = v;
+    e.itae += ev.itae;
+    e.penalty += ev.penalty;
+    e.excess += ev.excess;
+    e.diverged = e.diverged || ev.diverged;
+  }
+  const double count = static_cast<double>(plants_.size());
+  e.itae /= count;
+  e.penalty /= count;
+  e.excess /= count;
+  e.metrics = e.variants[costliest].metrics;
+  e.cost = robust_aggregate(scenario_->robust.aggregate, scenario_->robust.alpha, costs);
+  return e;
+}
+
+Evaluation TuningProblem::evaluation_of(const SimulationResult& r, const Scenario& plant) const {
   Evaluation e;
   e.metrics = r.metrics;
   e.itae = r.metrics.itae;
@@ -192,7 +355,7 @@ Evaluation TuningProblem::evaluation_of(const SimulationResult& r) const {
       break;
   }
   e.cost = e.diverged ? r.metrics.cost : e.itae + e.penalty;
-  if (!std::isfinite(e.cost)) e.cost = 2.0 * scenario_->divergence.penalty;
+  if (!std::isfinite(e.cost)) e.cost = 2.0 * plant.divergence.penalty;
   return e;
 }
 

@@ -389,6 +389,12 @@ void Refine(const RefineOptions& options, const TuningProblem& problem,
     if (!std::isfinite(v)) throw std::invalid_argument("Refine: the start is not finite");
   }
   const RefineMethodInfo& info = refine_method_info(options.method);
+  if (options.method == RefineMethod::kCeres && problem.robust()) {
+    // Its residuals are one simulation's errors; J of a robust objective is an aggregate.
+    throw std::invalid_argument("--refine-method ceres: not available with a robust objective (" +
+                                std::to_string(problem.variants()) +
+                                " plants); use bobyqa or compass");
+  }
   *summary = {};
   const auto start = std::chrono::steady_clock::now();
   RefineObjective objective(problem);

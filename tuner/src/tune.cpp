@@ -85,6 +85,9 @@ void Tune(const TuneOptions& options, std::shared_ptr<const Scenario> scenario,
       if (b->range[k]) std::tie(po.lower[k], po.upper[k]) = *b->range[k];
     }
   }
+  // Every evaluation of the run (the global stage's batches, the refinement's points, the best
+  // points re-evaluated below) runs on one executor: the caller's, or the run's threads.
+  if (!po.executor) po.executor = std::make_shared<const ThreadExecutor>(options.global.threads);
   const TuningProblem udp(scenario, po);
   summary->scenario_name = scenario->name;
   summary->dynamics_source = scenario->model->info().code_source;

@@ -256,12 +256,16 @@ struct PlantMismatch {
   Eigen::Vector3d payload_com = Eigen::Vector3d::Zero();  // m, in the tip (tool) frame
   std::vector<double> link_mass_scale;  // per body, empty = all 1; scales mass and inertia
                                         // tensor, COM unchanged (e.g. 1.2 = +20 %)
+  std::vector<double> friction_scale;   // per joint, empty = all 1; scales the plant's viscous
+                                        // and Coulomb friction (the controller's F̂ stays
+                                        // nominal; only acts with friction.plant)
 
   bool any() const;
 };
 
-// `chain` with the payload lumped into its last body and the link masses scaled. Throws
-// std::invalid_argument on a negative mass, a non-positive scale or a size mismatch.
+// `chain` with the payload lumped into its last body, the link masses and the joint friction
+// scaled. Throws std::invalid_argument on a negative mass, a non-positive link mass scale, a
+// negative friction scale or a size mismatch.
 rdyn::Chain apply_mismatch(const rdyn::Chain& chain, const PlantMismatch& mismatch);
 
 }  // namespace fopid

@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -77,6 +78,68 @@ inline std::string tuning_bound_violation(std::string_view name, double lo, doub
   return "";
 }
 
+// ---- Robust objective (scenario key `robust`, docs/tuner.md "Robust objective") ----
+//
+// The tuner simulates every candidate on each plant variant (the controller keeps the nominal
+// model) and minimises an aggregate of the per-variant costs J_1 .. J_N:
+//   mean   (1/N) Σ_v J_v;
+//   worst  max_v J_v;
+//   cvar   the mean of the worst (1 − α) share: with J_(1) >= J_(2) >= ... sorted and
+//          m = (1 − α) N, CVaR_α = (Σ_{k <= ⌊m⌋} J_(k) + (m − ⌊m⌋) J_(⌊m⌋+1)) / m, and
+//          CVaR_α = J_(1) (the worst) when m < 1. So m = N gives the mean (α → 0), m an integer
+//          the mean of the m costliest variants, and a fraction of the next one in between
+//          (the discrete Rockafellar–Uryasev CVaR).
+
+enum class RobustAggregate { kMean, kWorst, kCvar };
+
+// "mean", "worst", "cvar".
+std::string to_string(RobustAggregate aggregate);
+// The aggregate of that name; nullopt otherwise.
+std::optional<RobustAggregate> parse_robust_aggregate(std::string_view name);
+
+// The aggregate above of `costs` (not empty; alpha in (0, 1) for kCvar, ignored otherwise).
+// Throws std::invalid_argument for an empty list or such an alpha.
+double robust_aggregate(RobustAggregate aggregate, double alpha, std::span<const double> costs);
+
+// One plant of a robust objective: its mismatch from the nominal chain and the plant built
+// from it once, when the scenario is read (the nominal `model` itself when mismatch.any() is
+// false).
+struct PlantVariant {
+  std::string name;
+  PlantMismatch mismatch;
+  DynamicsPtr plant;
+};
+
+// robust.samples: `count` variants drawn from `seed`, each key uniform on its [lo, hi]
+// (draw_plant_samples). An absent range leaves that part of the plant nominal.
+inline constexpr int kMaxRobustSamples = 4096;  // count <= this (the variants multiply J's cost)
+struct RobustSamples {
+  int count = 0;
+  std::uint64_t seed = 1;
+  std::optional<std::pair<double, double>> payload_mass;                // kg
+  std::optional<std::array<std::pair<double, double>, 3>> payload_com;  // m, tool frame
+  std::optional<std::pair<double, double>> link_mass_scale;             // per body, independent
+  std::optional<std::pair<double, double>> friction_scale;              // per joint, independent
+};
+
+// `samples.count` mismatches drawn reproducibly from `samples.seed` for a robot of `dof` joints:
+// a 64-bit Mersenne Twister (std::mt19937_64, whose sequence the C++ standard fixes) seeded with
+// the seed; every value is lo + u (hi − lo) with u = (next() >> 11) · 2⁻⁵³ in [0, 1), drawn in
+// this order per sample: payload_mass, payload_com x, y, z, link_mass_scale body 1 .. dof,
+// friction_scale joint 1 .. dof (absent keys draw nothing). The same seed gives the same
+// samples on every platform.
+std::vector<PlantMismatch> draw_plant_samples(const RobustSamples& samples, int dof);
+
+struct RobustObjective {
+  RobustAggregate aggregate = RobustAggregate::kMean;
+  double alpha = 0.9;  // kCvar only: the tail is the worst (1 − alpha) share
+  // The listed variants, then the drawn samples ("sample_1", ...), in that order.
+  std::vector<PlantVariant> variants;
+  std::optional<RobustSamples> samples;  // as given (the variants hold the drawn plants)
+
+  bool enabled() const { return !variants.empty(); }
+};
+
 struct Scenario {
   std::string name;                  // file stem unless given
   std::filesystem::path source;      // the YAML file ("" if parsed from text)
@@ -104,6 +167,7 @@ struct Scenario {
   int output_decimation = 10;      // trajectory.csv keeps every n-th control sample
   std::vector<std::string> notes;  // remarks made while loading (e.g. model path chosen)
   TuningBounds tuning_bounds;      // tuning.bounds (the tuner's box; empty = its default)
+  RobustObjective robust;          // robust (the tuner's objective); empty = the nominal plant
 
   int dof() const { return model ? model->dof() : 0; }
 };

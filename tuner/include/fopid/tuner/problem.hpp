@@ -40,6 +40,7 @@
 
 #include "fopid/scenario.hpp"
 #include "fopid/simulator.hpp"
+#include "fopid/tuner/executor.hpp"
 
 namespace fopid::tuner {
 
@@ -68,6 +69,12 @@ struct ProblemOptions {
   // 2, 4, 8 = SSE2, AVX2, AVX-512 lanes (fopid/batch_simulator.hpp). The costs do not depend on
   // it beyond the batched simulation's tolerance (docs/simulator.md, "Batched simulation").
   int batch_lanes = 0;
+  // Where the simulations run (fopid/tuner/executor.hpp): every evaluation — evaluate(),
+  // evaluate_batch(), fitness(), ParallelBfe's batches — is one Executor::run() of
+  // (candidate × plant variant) jobs. Null: a ThreadExecutor with the run's thread count
+  // (Tune: GlobalOptions::threads; ParallelBfe: its `threads`; a TuningProblem used alone:
+  // one thread).
+  ExecutorPtr executor;
   // (The excess integral is exact: the simulator accumulates it every control step,
   // Metrics::torque_excess.)
 };
@@ -82,7 +89,18 @@ struct Evaluation {
   double excess = 0.0;   // Σ_i ∫ max(0, |τ_cmd,i| − L_i) / L_i dt, s
   bool diverged = false;
   Metrics metrics;  // the simulator's metrics (saturated time, peaks, ...)
+  // A robust objective (Scenario::robust): one evaluation per plant variant, in the scenario's
+  // order; empty for the nominal objective. Then `cost` is the aggregate (robust_aggregate,
+  // fopid/scenario.hpp), itae, penalty and excess are the means over the variants, `diverged`
+  // is true if any variant diverged and `metrics` are those of the costliest variant (the
+  // first of equal ones).
+  std::vector<Evaluation> variants;
 };
+
+// Doubles per job an evaluation's Executor::run() writes for a robot of `dof` joints: J, its
+// parts and the simulator's metrics (everything an Evaluation holds; the divergence reason as
+// an index into the simulator's reasons).
+std::size_t evaluation_job_width(int dof);
 
 class TuningProblem {
  public:
@@ -95,13 +113,20 @@ class TuningProblem {
   pagmo::thread_safety get_thread_safety() const { return pagmo::thread_safety::constant; }
   std::string get_name() const;
 
-  // J at x (size dimension()); `bank` is reused when it matches the orders, `result` (if not
-  // null) receives the simulation, recorded every control step.
+  // J at x (size dimension()): one Executor::run() of variants() jobs, one job (a scalar
+  // simulate()) per chunk, so the variants run in parallel. With `result` (not null), the
+  // nominal objective only: simulated here instead, recorded every control step, with `bank`
+  // reused when it matches the orders (std::invalid_argument for a robust objective).
   Evaluation evaluate(const pagmo::vector_double& x, const OperatorBank* bank = nullptr,
                       SimulationResult* result = nullptr) const;
-  // evaluate(x) for each of `xs` (each of size dimension()), simulated batch_lanes candidates at
-  // a time (fopid::simulate_batch); const and thread-safe like evaluate.
+  // evaluate(x) for each of `xs` (each of size dimension()): one Executor::run() of
+  // xs.size() · variants() jobs, job c · variants() + v = candidate c on plant v; a chunk is
+  // batch_lanes candidates on every variant (batch_lanes · variants() jobs), each variant's
+  // candidates one fopid::simulate_batch. Const and thread-safe like evaluate.
   std::vector<Evaluation> evaluate_batch(const std::vector<pagmo::vector_double>& xs) const;
+  // The same on `executor` instead of executor() (ParallelBfe without ProblemOptions::executor).
+  std::vector<Evaluation> evaluate_batch(const std::vector<pagmo::vector_double>& xs,
+                                         const Executor& executor) const;
   // The gains x stands for (uniform over the joints, clamped into the valid range).
   Gains gains(const pagmo::vector_double& x) const;
   // Five-vector (kp, ki, kd, λ, μ) of x.
@@ -110,13 +135,27 @@ class TuningProblem {
   std::size_t dimension() const { return options_.iopid ? 3 : 5; }
   const Scenario& scenario() const { return *scenario_; }
   const ProblemOptions& options() const { return options_; }
+  // Plants every candidate is simulated on: 1 (the scenario's plant) for the nominal objective,
+  // the robust objective's variant count otherwise.
+  std::size_t variants() const { return plants_.size(); }
+  // True if the scenario has a robust objective (Scenario::robust.enabled()).
+  bool robust() const;
+  // The executor the evaluations run on (options().executor, or the one-thread default).
+  const Executor& executor() const { return *executor_; }
 
  private:
-  Evaluation evaluation_of(const SimulationResult& r) const;
+  Evaluation evaluation_of(const SimulationResult& r, const Scenario& plant) const;
+  // The Evaluation of candidate rows[0 .. variants() · width) (one row per variant).
+  Evaluation combine(const double* rows) const;
+  std::vector<Evaluation> run_jobs(const std::vector<pagmo::vector_double>& xs, bool scalar,
+                                   const Executor& executor) const;
 
   std::shared_ptr<const Scenario> scenario_;
   ProblemOptions options_;
   std::shared_ptr<BankCache> cache_;
+  // One scenario per plant variant (the nominal scenario itself without a robust objective).
+  std::vector<std::shared_ptr<const Scenario>> plants_;
+  ExecutorPtr executor_;
 };
 
 // Σ_i ∫ max(0, |τ_cmd,i| − L_i) / L_i dt per joint from a recorded run whose rows are
