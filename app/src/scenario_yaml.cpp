@@ -5,7 +5,9 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <new>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <system_error>
@@ -403,23 +405,165 @@ AntiWindup read_anti_windup(const Reader& r, const YAML::Node& node) {
   return a;
 }
 
-PlantMismatch read_mismatch(const Reader& r, const YAML::Node& node, int n) {
-  r.check_map(node, "mismatch", {"payload_mass", "payload_com", "link_mass_scale"});
+// `key` names the map in messages ("mismatch", "robust.variants[0].mismatch").
+PlantMismatch read_mismatch(const Reader& r, const YAML::Node& node, int n,
+                            const std::string& key = "mismatch") {
+  r.check_map(node, key, {"payload_mass", "payload_com", "link_mass_scale", "friction_scale"});
   PlantMismatch m;
   if (node["payload_mass"])
-    m.payload_mass = r.non_negative(node["payload_mass"], "mismatch.payload_mass");
+    m.payload_mass = r.non_negative(node["payload_mass"], key + ".payload_mass");
   if (const YAML::Node c = node["payload_com"]) {
     if (!c.IsSequence() || c.size() != 3) {
-      r.fail(c, "mismatch.payload_com", "expected [x, y, z] in m (tool frame)");
+      r.fail(c, key + ".payload_com", "expected [x, y, z] in m (tool frame)");
     }
-    for (int i = 0; i < 3; ++i) m.payload_com(i) = r.number(c[i], "mismatch.payload_com");
+    for (int i = 0; i < 3; ++i) m.payload_com(i) = r.number(c[i], key + ".payload_com");
   }
   if (const YAML::Node s = node["link_mass_scale"]) {
-    const JointVector v = r.joints(s, "mismatch.link_mass_scale", n);
-    if (!(v.array() > 0.0).all()) r.fail(s, "mismatch.link_mass_scale", "factors must be > 0");
+    const JointVector v = r.joints(s, key + ".link_mass_scale", n);
+    if (!(v.array() > 0.0).all()) r.fail(s, key + ".link_mass_scale", "factors must be > 0");
     m.link_mass_scale.assign(v.data(), v.data() + n);
   }
+  if (const YAML::Node s = node["friction_scale"]) {
+    const JointVector v = r.joints(s, key + ".friction_scale", n);
+    if (!(v.array() >= 0.0).all()) r.fail(s, key + ".friction_scale", "factors must be >= 0");
+    m.friction_scale.assign(v.data(), v.data() + n);
+  }
   return m;
+}
+
+// [lo, hi] of robust.samples: two finite numbers, lo <= hi (lo == hi fixes the value), lo >=
+// `min` (`strict`: lo > min).
+std::pair<double, double> read_range(const Reader& r, const YAML::Node& node,
+                                     const std::string& key, double min, bool strict,
+                                     const std::string& what) {
+  if (!node.IsSequence() || node.size() != 2) r.fail(node, key, "expected [lo, hi]");
+  const double lo = r.number(node[0], key + "[0]"), hi = r.number(node[1], key + "[1]");
+  if (lo > hi) {
+    r.fail(node, key,
+           "lo > hi (got [" + node[0].Scalar() + ", " + node[1].Scalar() + "]; expected lo <= hi)");
+  }
+  if (strict ? !(lo > min) : lo < min) r.fail(node, key, what + ", got lo = " + node[0].Scalar());
+  return {lo, hi};
+}
+
+RobustSamples read_samples(const Reader& r, const YAML::Node& node) {
+  const std::string key = "robust.samples";
+  r.check_map(
+      node, key,
+      {"count", "seed", "payload_mass", "payload_com", "link_mass_scale", "friction_scale"});
+  RobustSamples s;
+  if (!node["count"]) r.fail(node, key + ".count", "missing (how many plants to draw)");
+  const YAML::Node c = node["count"];
+  const double count = r.number(c, key + ".count");
+  if (count != std::floor(count) || count < 1.0 || count > kMaxRobustSamples) {
+    r.fail(c, key + ".count",
+           "expected an integer in 1.." + std::to_string(kMaxRobustSamples) +
+               " (each sample multiplies the cost of every candidate), got " + c.Scalar());
+  }
+  s.count = static_cast<int>(count);
+  if (node["seed"]) s.seed = static_cast<std::uint64_t>(r.integer(node["seed"], key + ".seed", 0));
+  if (const YAML::Node m = node["payload_mass"]) {
+    s.payload_mass =
+        read_range(r, m, key + ".payload_mass", 0.0, false, "a payload mass must be >= 0 kg");
+  }
+  if (const YAML::Node m = node["payload_com"]) {
+    if (!m.IsSequence() || m.size() != 3) {
+      r.fail(m, key + ".payload_com", "expected [[lo, hi], [lo, hi], [lo, hi]] (x, y, z in m)");
+    }
+    std::array<std::pair<double, double>, 3> com{};
+    for (std::size_t k = 0; k < 3; ++k) {
+      com[k] = read_range(r, m[k], key + ".payload_com[" + std::to_string(k) + "]",
+                          -std::numeric_limits<double>::infinity(), false, "");
+    }
+    s.payload_com = com;
+  }
+  if (const YAML::Node m = node["link_mass_scale"]) {
+    s.link_mass_scale =
+        read_range(r, m, key + ".link_mass_scale", 0.0, true, "mass factors must be > 0");
+  }
+  if (const YAML::Node m = node["friction_scale"]) {
+    s.friction_scale =
+        read_range(r, m, key + ".friction_scale", 0.0, false, "friction factors must be >= 0");
+  }
+  return s;
+}
+
+// robust: {aggregate, alpha, variants: [{name, mismatch}], samples: {...}} — the tuner's
+// robust objective (fopid/scenario.hpp RobustObjective); each variant's plant is built here,
+// once. `chain` loads the nominal chain (only if some variant changes the plant).
+template <class LoadChain>
+RobustObjective read_robust(const Reader& r, const YAML::Node& node, int n,
+                            const DynamicsPtr& model, const LoadChain& chain) {
+  r.check_map(node, "robust", {"aggregate", "alpha", "variants", "samples"});
+  RobustObjective o;
+  if (const YAML::Node a = node["aggregate"]) {
+    const std::optional<RobustAggregate> parsed =
+        parse_robust_aggregate(r.text(a, "robust.aggregate"));
+    if (!parsed) {
+      r.fail(a, "robust.aggregate", "unknown aggregate '" + a.Scalar() + "' (mean, worst, cvar)");
+    }
+    o.aggregate = *parsed;
+  }
+  if (o.aggregate == RobustAggregate::kCvar) {
+    if (!node["alpha"]) r.fail(node, "robust.alpha", "missing (cvar needs alpha in (0, 1))");
+    o.alpha = r.number(node["alpha"], "robust.alpha");
+    if (!(o.alpha > 0.0 && o.alpha < 1.0)) {
+      r.fail(node["alpha"], "robust.alpha",
+             "must lie in (0, 1) for cvar (the tail is the worst 1 − alpha share), got " +
+                 node["alpha"].Scalar());
+    }
+  } else if (node["alpha"]) {
+    r.fail(node["alpha"], "robust.alpha",
+           "only the cvar aggregate has an alpha (aggregate is " + to_string(o.aggregate) + ")");
+  }
+  std::vector<std::pair<std::string, PlantMismatch>> plants;
+  std::vector<YAML::Node> where;
+  std::set<std::string> names;
+  if (const YAML::Node v = node["variants"]) {
+    if (!v.IsSequence()) r.fail(v, "robust.variants", "expected a list of {name, mismatch}");
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      const std::string key = "robust.variants[" + std::to_string(k) + "]";
+      r.check_map(v[k], key, {"name", "mismatch"});
+      const std::string name =
+          v[k]["name"] ? r.text(v[k]["name"], key + ".name") : "variant_" + std::to_string(k + 1);
+      if (!names.insert(name).second) r.fail(v[k], key + ".name", "duplicate name '" + name + "'");
+      PlantMismatch m;
+      if (v[k]["mismatch"]) m = read_mismatch(r, v[k]["mismatch"], n, key + ".mismatch");
+      plants.emplace_back(name, m);
+      where.push_back(v[k]);
+    }
+  }
+  if (const YAML::Node s = node["samples"]) {
+    o.samples = read_samples(r, s);
+    const std::vector<PlantMismatch> drawn = draw_plant_samples(*o.samples, n);
+    for (std::size_t k = 0; k < drawn.size(); ++k) {
+      const std::string name = "sample_" + std::to_string(k + 1);
+      if (!names.insert(name).second) {
+        r.fail(s, "robust.samples", "a listed variant is already named '" + name + "'");
+      }
+      plants.emplace_back(name, drawn[k]);
+      where.push_back(s);
+    }
+  }
+  if (plants.empty()) {
+    r.fail(node["variants"] ? node["variants"] : node, "robust.variants",
+           "empty: give at least one variant or robust.samples");
+  }
+  for (std::size_t k = 0; k < plants.size(); ++k) {
+    PlantVariant pv;
+    pv.name = plants[k].first;
+    pv.mismatch = plants[k].second;
+    pv.plant = model;
+    if (pv.mismatch.any()) {
+      try {
+        pv.plant = make_templated_dynamics(apply_mismatch(chain(), pv.mismatch));
+      } catch (const std::exception& e) {
+        r.fail(where[k], "robust (variant '" + pv.name + "')", e.what());
+      }
+    }
+    o.variants.push_back(std::move(pv));
+  }
+  return o;
 }
 
 // tuning: {bounds: {kp: [lo, hi], ki: ..., kd: ..., lambda: ..., mu: ...}} — the search box of
@@ -483,7 +627,8 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
                          "disturbances",   "noise",
                          "seed",           "mismatch",
                          "divergence",     "output",
-                         "anti_windup",    "tuning"});
+                         "anti_windup",    "tuning",
+                         "robust"});
   Scenario sc;
   sc.name = root["name"] ? r.text(root["name"], "name")
                          : std::filesystem::path(source_name).stem().string();
@@ -610,6 +755,21 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
       }
       sc.notes.push_back("plant: templated dynamics on the modified chain (mismatch)");
     }
+  }
+  if (const YAML::Node rb = root["robust"]) {
+    if (sc.mismatch.any()) {
+      r.fail(rb, "robust",
+             "cannot be combined with a top-level mismatch (each variant gives its own, from the "
+             "nominal model)");
+    }
+    std::optional<rdyn::Chain> chain;
+    const auto load = [&]() -> const rdyn::Chain& {
+      if (!chain) chain = rdyn::load_chain(sc.model_path, dynamics.chain);
+      return *chain;
+    };
+    sc.robust = read_robust(r, rb, n, sc.model, load);
+    sc.notes.push_back("robust objective: " + std::to_string(sc.robust.variants.size()) +
+                       " plant variants, aggregate " + to_string(sc.robust.aggregate));
   }
   validate(sc);
   return sc;

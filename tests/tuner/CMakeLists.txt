@@ -4,3 +4,5 @@
 fopid_add_gtest(test_tuner SOURCES test_tuner.cpp LIBS fopid_tuner rdyn)
 # The batched evaluation: the same search result for every batch width.
 fopid_add_gtest(test_batch_tune SOURCES test_batch_tune.cpp LIBS fopid_tuner)
+# The robust objective (scenario key `robust`): aggregates, samples, threads and batch width.
+fopid_add_gtest(test_robust SOURCES test_robust.cpp LIBS fopid_tuner rdyn)

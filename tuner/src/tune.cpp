@@ -93,6 +93,7 @@ void Tune(const TuneOptions& options, std::shared_ptr<const Scenario> scenario,
   summary->dynamics_source = scenario->model->info().code_source;
   summary->dynamics_header_sha256 = scenario->model->info().header_sha256;
   summary->problem_name = udp.get_name();
+  summary->robust = scenario->robust;
   std::tie(summary->lower, summary->upper) = udp.get_bounds();
   const std::size_t n = udp.dimension();
   if (options.start && options.start->size() != n) {
@@ -211,6 +212,73 @@ Json evaluation_object(const Evaluation& e) {
   j["peak_torque_commanded"] = json::array(e.metrics.peak_torque_commanded);
   j["peak_torque_applied"] = json::array(e.metrics.peak_torque_applied);
   return j;
+}
+
+// result.json's "robust": the aggregate and each variant's parts at the best point (null for
+// the nominal objective). value == best.evaluation.cost.
+Json robust_json(const TuneSummary& s) {
+  if (!s.robust.enabled()) return Json(nullptr);
+  Json r;
+  r["aggregate"] = to_string(s.robust.aggregate);
+  r["alpha"] = s.robust.aggregate == RobustAggregate::kCvar ? Json(s.robust.alpha) : Json(nullptr);
+  if (s.robust.samples) {
+    Json samples;
+    samples["count"] = s.robust.samples->count;
+    samples["seed"] = s.robust.samples->seed;
+    r["samples"] = std::move(samples);
+  } else {
+    r["samples"] = nullptr;
+  }
+  Json variants = Json::array();
+  const std::vector<Evaluation>& e = s.best_evaluation.variants;
+  for (std::size_t k = 0; k < s.robust.variants.size(); ++k) {
+    const PlantVariant& pv = s.robust.variants[k];
+    Json v;
+    v["name"] = pv.name;
+    if (k < e.size()) {
+      v["cost"] = e[k].cost;
+      v["itae"] = e[k].itae;
+      v["penalty"] = e[k].penalty;
+      v["torque_excess_s"] = e[k].excess;
+      v["diverged"] = e[k].diverged;
+      v["saturated_time"] = json::array(e[k].metrics.saturated_time);
+    }
+    Json m;
+    m["payload_mass"] = pv.mismatch.payload_mass;
+    m["payload_com"] = Json::array(
+        {pv.mismatch.payload_com.x(), pv.mismatch.payload_com.y(), pv.mismatch.payload_com.z()});
+    m["link_mass_scale"] = pv.mismatch.link_mass_scale;
+    m["friction_scale"] = pv.mismatch.friction_scale;
+    v["mismatch"] = std::move(m);
+    variants.push_back(std::move(v));
+  }
+  r["variants"] = std::move(variants);
+  r["value"] = s.best_evaluation.cost;
+  return r;
+}
+
+// `fopid tune`'s per-variant table at the best point (nothing for the nominal objective); the
+// first kRobustRows rows, the rest in result.json.
+constexpr std::size_t kRobustRows = 20;
+void print_robust(std::ostream& out, const TuneSummary& s) {
+  if (!s.robust.enabled()) return;
+  const std::vector<Evaluation>& e = s.best_evaluation.variants;
+  std::ostringstream head;
+  head << "robust objective: " << to_string(s.robust.aggregate);
+  if (s.robust.aggregate == RobustAggregate::kCvar) head << " (alpha " << s.robust.alpha << ")";
+  head << " over " << s.robust.variants.size() << " plants = " << s.best_evaluation.cost;
+  out << head.str() << "\n"
+      << "  " << std::left << std::setw(16) << "variant" << std::right << std::setw(14) << "J"
+      << std::setw(14) << "ITAE" << std::setw(14) << "penalty"
+      << "  diverged\n";
+  for (std::size_t k = 0; k < e.size() && k < s.robust.variants.size() && k < kRobustRows; ++k) {
+    out << "  " << std::left << std::setw(16) << s.robust.variants[k].name << std::right
+        << std::setprecision(6) << std::setw(14) << e[k].cost << std::setw(14) << e[k].itae
+        << std::setw(14) << e[k].penalty << "  " << (e[k].diverged ? "yes" : "no") << "\n";
+  }
+  if (e.size() > kRobustRows) {
+    out << "  ... " << e.size() - kRobustRows << " more in result.json\n";
+  }
 }
 
 // For the terminal.
@@ -349,6 +417,7 @@ std::string result_json(const TuneOptions& options, const TuneSummary& s) {
   }
   j["active_bounds"] = std::move(active);
   j["active_bound_tolerance"] = kActiveBoundTolerance;
+  j["robust"] = robust_json(s);
   j["wall_seconds"] = s.wall_seconds;
   return json::dump(j);
 }
@@ -569,8 +638,9 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
   }
   out << "best: kp " << g[0] << "  ki " << g[1] << "  kd " << g[2] << "  lambda " << g[3] << "  mu "
       << g[4] << "  ITAE " << summary.best_evaluation.itae << "\n"
-      << "saturated time [s] " << list(summary.best_evaluation.metrics.saturated_time) << "\n"
-      << "wrote " << (out_dir / "result.json").string() << " and "
+      << "saturated time [s] " << list(summary.best_evaluation.metrics.saturated_time) << "\n";
+  print_robust(out, summary);
+  out << "wrote " << (out_dir / "result.json").string() << " and "
       << (out_dir / "history.csv").string() << "\n";
   return kExitOk;
 }

@@ -90,6 +90,9 @@ struct TuneSummary {
   pagmo::vector_double best_x;         // the final result (refined if it helped)
   std::array<double, 5> best_gains{};  // (kp, ki, kd, λ, μ) of best_x
   Evaluation best_evaluation;
+  // The scenario's robust objective (not enabled: the nominal plant); then every Evaluation's
+  // `variants` follow robust.variants and result.json gets a "robust" object.
+  RobustObjective robust;
   double wall_seconds = 0.0;
 };
 

@@ -1,0 +1,6 @@
+# expect: mismatch.friction_scale: factors must be >= 0
+model: planar_2r.urdf
+trajectory: {q_init: [0, 0], q_fin: [1, 0.5], duration: 1.5}
+horizon: 2.0
+limits: {effort: [60, 30]}
+mismatch: {friction_scale: [1.0, -0.5]}
