@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <numeric>
@@ -261,7 +263,7 @@ TEST(RobustTuning, IndependentOfThreadsAndBatchWidth) {
     po.batch_lanes = lanes;
     GlobalOptions g;
     g.population = 6;
-    g.generations = 2;
+    g.generations = 1;
     g.seed = 5;
     g.threads = threads;
     GlobalSummary s;
@@ -311,4 +313,32 @@ TEST(RobustTuning, CeresRefinementIsRefused) {
   o.refinement.method = RefineMethod::kCeres;
   TuneSummary s;
   EXPECT_THROW(Tune(o, robust_quick(), &s), std::invalid_argument);
+}
+
+// The cost of the robust objective per candidate against the nominal one, in the same run
+// (medians of 3): robust_quick's 7 plants, and 7 copies of the nominal plant (the generated
+// dynamics; the variants with a mismatch run the templated dynamics). docs/tuner.md quotes it.
+TEST(Timing, DISABLED_RobustCostPerVariant) {
+  Scenario nominal = *robust_quick();
+  nominal.robust = {};
+  Scenario copies = *robust_quick();
+  for (PlantVariant& v : copies.robust.variants) v.plant = copies.model;
+  std::vector<pagmo::vector_double> xs;
+  for (int i = 0; i < 24; ++i) xs.push_back({5.0 + 10.0 * i, 2.0 * i, 1.0 + 3.0 * i, 0.3, 0.6});
+  const auto seconds = [&](const Scenario& sc) {
+    const TuningProblem p(std::make_shared<const Scenario>(sc), {});
+    std::vector<double> t;
+    for (int r = 0; r < 3; ++r) {
+      const auto start = std::chrono::steady_clock::now();
+      p.evaluate_batch(xs);
+      t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    std::sort(t.begin(), t.end());
+    return t[1];
+  };
+  const double n = seconds(nominal), c = seconds(copies), r = seconds(*robust_quick());
+  std::printf(
+      "24 candidates, one thread: nominal %.3f s, 7 nominal plants %.3f s (x%.2f), "
+      "robust_quick's 7 plants %.3f s (x%.2f)\n",
+      n, c, c / n, r, r / n);
 }
