@@ -342,3 +342,25 @@ TEST(Timing, DISABLED_RobustCostPerVariant) {
       "robust_quick's 7 plants %.3f s (x%.2f)\n",
       n, c, c / n, r, r / n);
 }
+
+TEST(RobustTuning, CommandPrintsThePerVariantTable) {
+  const fs::path out = fs::temp_directory_path() / "fopid_test_robust_cli";
+  fs::remove_all(out);
+  std::vector<std::string> args = {"tune",        scenario_path("robust_quick.yaml").string(),
+                                   "--pop",       "6",
+                                   "--iters",     "1",
+                                   "--no-refine", "--out",
+                                   out.string()};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  std::ostringstream o, e;
+  ASSERT_EQ(run_tune(static_cast<int>(argv.size()), argv.data(), o, e), 0) << e.str();
+  const std::string text = o.str();
+  EXPECT_NE(text.find("robust objective: mean over 7 plants = "), std::string::npos) << text;
+  for (const char* name : {"nominal", "payload_1kg", "links_-20%", "sample_2"}) {
+    EXPECT_NE(text.find(name), std::string::npos) << name;
+  }
+  const json::Json j = json::Json::parse(rdyn::read_file(out / "result.json"));
+  EXPECT_EQ(j["robust"]["value"].get<double>(), j["best"]["evaluation"]["cost"].get<double>());
+  fs::remove_all(out);
+}
