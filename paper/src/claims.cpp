@@ -56,10 +56,31 @@ Claim table2_claim(const Track& t) {
           "50 %"};
 }
 
+// The multi-start spread beside a FOPID-vs-IOPID claim (judged on the best of each).
+std::string spread_text(const Track& t) {
+  const auto one = [](const char* name, const tuner::TuneSummary& tune) {
+    const RestartSpread r = restart_spread(tune);
+    return std::string(name) + " " + num(r.best, 4) + " / " + num(r.median, 4) + " / " +
+           num(r.worst, 4);
+  };
+  return " [judged on the best of " + std::to_string(restart_spread(t.fopid_tune).runs) +
+         " seeds; tuned J best / median / worst: " + one("FOPID", t.fopid_tune) + ", " +
+         one("IOPID", t.iopid_tune) + "]";
+}
+
+// The worst ratio over the noised joints of the RMS true-position deviation to the noise σ.
+double noise_ratio(const NoiseResponse& r) {
+  double ratio = 0.0;
+  for (const int j : r.joints)
+    ratio = std::max(ratio, r.rms_deviation(j) / std::max(r.noise_std(j), 1e-300));
+  return ratio;
+}
+
 }  // namespace
 
 std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
   std::vector<Claim> c;
+  const std::string spread = spread_text(t);
   const auto& nominal = t.cases[0];
   const Metrics& f = nominal[kFopid].result.metrics;
   const Metrics& i = nominal[kIopid].result.metrics;
@@ -132,6 +153,7 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
                  verdict::less_energy(r),
                  "holds below 0.95× the IOPID's energy, partly within ±5 %"});
   }
+  for (std::size_t k = 1; k < c.size(); ++k) c[k].measured += spread;  // C2–C7: FOPID vs IOPID
   {  // C8: the torque constraints are respected.
     const double sat = f.saturated_time.sum();
     const double applied = relative_max(f.peak_torque_applied, limit);
@@ -179,23 +201,37 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
          "within 10 % of its peak deviation within 2 s, partly if before the end; not tested "
          "without a disturbance"});
   }
-  {  // C10: noise suppression.
+  {  // C10: noise suppression, on both velocity measurements.
     const NoiseResponse& r = t.noise_response[kFopid];
-    double ratio = 0.0;
-    std::string text;
-    for (const int j : r.joints) {
-      const double a = r.rms_deviation(j) / std::max(r.noise_std(j), 1e-300);
-      ratio = std::max(ratio, a);
-      text += (text.empty() ? "" : "; ") + std::string("J") + std::to_string(j + 1) +
-              ": RMS deviation of the true position " + num(r.rms_deviation(j)) +
-              " rad for measurement noise σ = " + num(r.noise_std(j)) + " rad (" + num(a) +
-              "×), torque RMS change " + num(r.rms_torque_change(j)) + " N·m";
-    }
+    const NoiseResponse& o = t.noise_other_response[kFopid];
+    const bool clean = t.noise.scenario.noise.empty() ||
+                       t.noise.scenario.noise.front().velocity == VelocityMeasurement::kClean;
+    const bool both = !t.noise_other.key.empty() && !o.joints.empty();
+    const auto describe = [](const NoiseResponse& n, const std::string& how) {
+      std::string text;
+      for (const int j : n.joints) {
+        const double a = n.rms_deviation(j) / std::max(n.noise_std(j), 1e-300);
+        text += (text.empty() ? "" : "; ") + std::string("J") + std::to_string(j + 1) + ", " + how +
+                ": RMS deviation of the true position " + num(n.rms_deviation(j)) +
+                " rad for measurement noise σ = " + num(n.noise_std(j)) + " rad (" + num(a) +
+                "×), torque RMS change " + num(n.rms_torque_change(j)) + " N·m";
+      }
+      return text;
+    };
+    const std::string own = clean ? "velocity clean" : "velocity differentiated";
+    const std::string other = clean ? "velocity differentiated" : "velocity clean";
+    std::string text = describe(r, own);
+    if (both) text += "; " + describe(o, other);
+    const double ratio = noise_ratio(r);
+    const double other_ratio = both ? noise_ratio(o) : ratio;
     c.push_back({"4.2.2", "FOPID suppresses the sensor noise on joint 1, 5–7 s (Fig. 11)",
                  "suppressed", r.joints.empty() ? "no noise in the scenario" : text,
-                 verdict::noise_suppressed(!r.joints.empty(), ratio),
-                 "ratio of the RMS true-position deviation (vs the noise-free run) to the noise σ: "
-                 "holds < 0.5, partly < 1; not tested without noise"});
+                 clean ? verdict::noise_suppressed_both(!r.joints.empty(), ratio, other_ratio)
+                       : verdict::noise_suppressed_both(!r.joints.empty(), other_ratio, ratio),
+                 "ratio of the RMS true-position deviation (vs the same run without noise) to "
+                 "the noise σ, with the velocity measured clean and differentiated from the noisy "
+                 "position: holds if both < 0.5, partly if the worse < 1 or one < 0.5; not tested "
+                 "without noise"});
   }
   if (t.key != "paper") {  // the optimiser comparison runs on the paper's task only
     c.push_back(table2_claim(t));
@@ -221,9 +257,12 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
     const double gwo_t = median_time_to(s, tuner::Algorithm::kGwo, target);
     const double ratio = gwo.median_cpu / std::max(ga.median_cpu, 1e-12);
     c.push_back({"4.3", "GWO has a shorter execution time than GA (Fig. 12)", "shorter",
-                 "median CPU time per run (one thread, own cache) for the same evaluations: GWO " +
+                 "median CPU time per run (runs one at a time, own cache) for the same "
+                 "evaluations: GWO " +
                      num(gwo.median_cpu) + " s, GA " + num(ga.median_cpu) + " s (" + num(ratio) +
-                     "×); GWO reaches GA's median final J after " + num(gwo_t) + " s (median)",
+                     "×); GWO reaches GA's median final J after " + num(gwo_t) + " s CPU and " +
+                     num(median_evaluations_to(s, tuner::Algorithm::kGwo, target), 5) +
+                     " evaluations (median)",
                  verdict::shorter_time(ratio),
                  "judged on CPU time alone (the time to GA's J is shown, not judged): holds if "
                  "GWO's run is ≥ 10 % shorter, partly if within +10 %"});

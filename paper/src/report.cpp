@@ -303,6 +303,27 @@ Json tuning_json(const tuner::TuneSummary& t) {
   j["ceres"] = t.refinement.brief_report;
   j["wall_seconds"] = t.wall_seconds;
   j["interrupted"] = t.global.interrupted;
+  // Multi-start: every seed's global and refined J and gains, and the spread of the final J.
+  Json runs = Json::array();
+  for (const tuner::RestartRun& r : t.restarts) {
+    Json o;
+    o["seed"] = r.seed;
+    o["global_cost"] = r.cost;
+    o["global_x"] = r.x;
+    o["refined"] = r.refined;
+    o["cost"] = r.refined ? r.refined_cost : r.cost;
+    o["x"] = r.refined ? r.refined_x : r.x;
+    runs.push_back(std::move(o));
+  }
+  j["restarts"] = std::move(runs);
+  j["winner_seed"] = t.winner < t.restarts.size() ? t.restarts[t.winner].seed : 0u;
+  const RestartSpread sp = restart_spread(t);
+  Json spread;
+  spread["runs"] = sp.runs;
+  spread["best"] = sp.best;
+  spread["median"] = sp.median;
+  spread["worst"] = sp.worst;
+  j["spread"] = std::move(spread);
   return j;
 }
 
@@ -316,6 +337,14 @@ Json response_window(const std::vector<int>& joints, double start, double end) {
   o["start"] = start;
   o["end"] = end;
   return o;
+}
+
+Json noise_json(const NoiseResponse& n) {
+  Json nr = response_window(n.joints, n.start, n.end);
+  nr["noise_std"] = json::array(n.noise_std);
+  nr["rms_deviation"] = json::array(n.rms_deviation);
+  nr["rms_torque_change"] = json::array(n.rms_torque_change);
+  return nr;
 }
 
 Json track_json(const Track& t) {
@@ -360,15 +389,19 @@ Json track_json(const Track& t) {
     ir["recovery_time"] = json::array(i.recovery_time);
     ir["recovered"] = i.recovered;
     impulse[kGainSetKey[g]] = std::move(ir);
-    const NoiseResponse& n = t.noise_response[g];
-    Json nr = response_window(n.joints, n.start, n.end);
-    nr["noise_std"] = json::array(n.noise_std);
-    nr["rms_deviation"] = json::array(n.rms_deviation);
-    nr["rms_torque_change"] = json::array(n.rms_torque_change);
-    noise[kGainSetKey[g]] = std::move(nr);
+    noise[kGainSetKey[g]] = noise_json(t.noise_response[g]);
   }
   tr["impulse_response"] = std::move(impulse);
   tr["noise_response"] = std::move(noise);
+  if (!t.noise_other.key.empty()) {
+    Json other;
+    other["variant"] = t.noise_other.key;
+    other["reference"] = t.noise_other_reference.key;
+    other["description"] = t.noise_other.description;
+    for (int g = 0; g < kGainSets; ++g)
+      other[kGainSetKey[g]] = noise_json(t.noise_other_response[g]);
+    tr["noise_response_other_velocity"] = std::move(other);
+  }
   Json claims = Json::array();
   for (const Claim& c : t.claims) {
     Json o;
@@ -402,7 +435,11 @@ std::string results_json(const Study& s) {
   budget["population"] = b.population;
   budget["generations"] = b.generations;
   budget["refine_method"] = tuner::to_string(s.tracks.front().fopid_options.refinement.method);
+  budget["restarts"] = b.restarts;
   budget["refine_evaluations"] = b.refine_evaluations;
+  budget["sensitivity_population"] = b.sensitivity_population;
+  budget["sensitivity_generations"] = b.sensitivity_generations;
+  budget["sensitivity_refine_evaluations"] = b.sensitivity_refine_evaluations;
   budget["compare_population"] = b.compare_population;
   budget["compare_generations"] = b.compare_generations;
   budget["compare_seeds"] = b.compare_seeds;
@@ -432,9 +469,32 @@ std::string results_json(const Study& s) {
     c["max_final_cost"] = st.max_final;
     c["median_wall_seconds"] = st.median_wall;
     c["median_cpu_seconds"] = st.median_cpu;
+    const ComparisonStats ga = comparison_stats(s, tuner::Algorithm::kSga);
+    if (ga.runs > 0) {
+      const double e = median_evaluations_to(s, a, ga.median_final);
+      const double t = median_time_to(s, a, ga.median_final);
+      c["target_cost"] = ga.median_final;  // GA's median final J
+      // Absent when at least half the runs never reached it (the report's "never").
+      if (std::isfinite(e)) c["median_evaluations_to_target"] = e;
+      if (std::isfinite(t)) c["median_cpu_seconds_to_target"] = t;
+    }
     comparison[tuner::to_string(a)] = std::move(c);
   }
   root["comparison"] = std::move(comparison);
+  Json sensitivity = Json::array();
+  for (const SensitivityRow& row : s.sensitivity) {
+    Json o;
+    o["penalty_weight"] = row.weight;
+    o["gains"] = gains_json(row.tune.best_gains);
+    o["cost"] = row.tune.best_evaluation.cost;
+    o["itae"] = row.tune.best_evaluation.itae;
+    o["excess"] = row.tune.best_evaluation.excess;
+    o["penalty"] = row.tune.best_evaluation.penalty;
+    o["fevals"] = row.tune.global.fevals;
+    o["refine_simulations"] = row.tune.refinement.simulations;
+    sensitivity.push_back(std::move(o));
+  }
+  root["penalty_sensitivity"] = std::move(sensitivity);
   Json robust;
   for (const RobustnessRow& r : s.robustness) {
     Json per;
@@ -554,6 +614,32 @@ void track_sections(std::ostream& r, const Study& s, const Track& tr) {
       << " of its width): FOPID " << on_bounds(tr.fopid_tune) << "; IOPID "
       << on_bounds(tr.iopid_tune) << ".\n\n";
   }
+  {  // Multi-start: the landscape of the FOPID is rugged, one seed must not decide a verdict.
+    std::vector<std::vector<std::string>> rows;
+    const std::array<const tuner::TuneSummary*, 2> tunes{&tr.fopid_tune, &tr.iopid_tune};
+    for (int g = 0; g < 2; ++g) {
+      const tuner::TuneSummary& tune = *tunes[g];
+      for (std::size_t k = 0; k < tune.restarts.size(); ++k) {
+        const tuner::RestartRun& run = tune.restarts[k];
+        const pagmo::vector_double& x = run.refined ? run.refined_x : run.x;
+        std::array<double, 5> gains{x[0], x[1], x[2], 1.0, 1.0};
+        if (x.size() == 5) gains = {x[0], x[1], x[2], x[3], x[4]};
+        std::vector<std::string> row{
+            kGainSetLabel[g], std::to_string(run.seed) + (k == tune.winner ? " (kept)" : "")};
+        row.push_back(sig(run.cost, 5));
+        row.push_back(run.refined ? sig(run.refined_cost, 5) : "–");
+        for (const std::string& c : gain_cells(gains)) row.push_back(c);
+        rows.push_back(row);
+      }
+    }
+    const RestartSpread f = restart_spread(tr.fopid_tune), i = restart_spread(tr.iopid_tune);
+    r << "Multi-start: each controller tuned from " << f.runs
+      << " seeds (the same budget each), the best refined J kept; the claims compare the best "
+         "of each. FOPID J best / median / worst "
+      << sig(f.best, 5) << " / " << sig(f.median, 5) << " / " << sig(f.worst, 5) << "; IOPID "
+      << sig(i.best, 5) << " / " << sig(i.median, 5) << " / " << sig(i.worst, 5) << ".\n\n"
+      << table({"gains", "seed", "J, GWO", "J, refined", "kp", "ki", "kd", "λ", "μ"}, rows) << "\n";
+  }
 
   r << "### Tracking from the offset initial state (Figs. 5–7)\n\n"
     << totals_table(tr, 0) << "\n"
@@ -618,8 +704,26 @@ void track_sections(std::ostream& r, const Study& s, const Track& tr) {
     r << "Inside the noise window, against the noise-free run with the same gains:\n\n"
       << table({"gains", "joint", "noise σ [rad]", "RMS Δq true [rad]", "ratio", "RMS Δτ [N·m]"},
                rows)
-      << "\n"
-      << figure(prefixed(tr, "fig10_noise_measurement"),
+      << "\n";
+    if (!tr.noise_other.key.empty()) {
+      std::vector<std::vector<std::string>> other;
+      for (int g = 0; g < kGainSets; ++g) {
+        const NoiseResponse& nr = tr.noise_other_response[g];
+        for (const int j : nr.joints)
+          other.push_back({kGainSetLabel[g], joint_label(j), sig(nr.noise_std(j), 3),
+                           sig(nr.rms_deviation(j), 3),
+                           sig(nr.rms_deviation(j) / std::max(nr.noise_std(j), 1e-300), 3),
+                           sig(nr.rms_torque_change(j), 3)});
+      }
+      r << "The other sensor model (`scenarios/" << tr.noise_other.key
+        << ".yaml`): " << tr.noise_other.description
+        << ", against the same measurement without noise (σ = 0, `scenarios/"
+        << tr.noise_other_reference.key << ".yaml`), so the filter's own lag is not counted:\n\n"
+        << table({"gains", "joint", "noise σ [rad]", "RMS Δq true [rad]", "ratio", "RMS Δτ [N·m]"},
+                 other)
+        << "\n";
+    }
+    r << figure(prefixed(tr, "fig10_noise_measurement"),
                 "Fig. 10: measured vs true position of joint 1")
       << figure(prefixed(tr, "fig11_noise_error"),
                 "Fig. 11: error and torque of joint 1 with sensor noise");
@@ -683,9 +787,11 @@ std::string report_markdown(const Study& s) {
     << (s.options.quick ? " (**--quick**: a reduced budget, for tests; the numbers "
                           "are not the study's)"
                         : "")
-    << ": tuning GWO " << b.population << " wolves × " << b.generations << " iterations then "
+    << ": tuning from " << b.restarts << " seeds (" << s.options.seed << "–"
+    << s.options.seed + b.restarts - 1 << "), each GWO " << b.population << " wolves × "
+    << b.generations << " iterations then "
     << tuner::to_string(s.tracks.front().fopid_options.refinement.method) << " (at most "
-    << b.refine_evaluations << " simulations), seed " << s.options.seed << "; optimiser comparison "
+    << b.refine_evaluations << " simulations), the best kept; optimiser comparison "
     << b.compare_population << " × (" << b.compare_generations
     << " + 1) evaluations per run, seeds 1–" << b.compare_seeds << "\n"
     << "- Threads: " << tuner::resolve_threads(s.options.threads) << "; wall time "
@@ -784,9 +890,10 @@ std::string report_markdown(const Study& s) {
     }
     r << "The FOPID tuning problem, the same evaluation budget for every algorithm, seeds 1–"
       << b.compare_seeds
-      << ". Each run has one thread and its own copy of the problem (no operator cache shared "
-         "between runs) and is timed by its thread's CPU time, so that runs going side by side "
-         "do not share their time. Target: "
+      << ". The runs go one at a time, each with its own copy of the problem (no operator "
+         "cache shared between runs), timed by the process's CPU time over the run (all the "
+         "threads of its batched evaluations: GWO and PSO evaluate a generation in batches, "
+         "sga, de and cmaes one candidate at a time inside pagmo). Target: "
       << (std::isfinite(target) ? "GA's median final J, " + sig(target, 5) : std::string("none"))
       << " (median over seeds of the evaluations and CPU time at which a run first reached it; "
          "\"never\" when at least half the runs did not):\n\n"
@@ -798,7 +905,30 @@ std::string report_markdown(const Study& s) {
                 "Fig. 12: best J against evaluations and CPU time, median and range over seeds");
   }
 
-  r << "## " << next + 1 << ". Robustness beyond the paper\n\nThe gains tuned on the "
+  r << "## " << next + 1
+    << ". Penalty-weight sensitivity (beyond the paper)\n\nThe FOPID on the paper's task "
+       "tuned again with penalty weights w = 1, 10, 100 (the study uses "
+    << sig(s.tracks.front().fopid_options.problem.penalty_weight, 3) << "), a smaller budget: GWO "
+    << b.sensitivity_population << " wolves × " << b.sensitivity_generations << " iterations, seed "
+    << s.options.seed << ", then at most " << b.sensitivity_refine_evaluations
+    << " refinement simulations. J = ITAE + w · excess; excess = Σ_i ∫ max(0, |τ_cmd,i| − "
+       "L_i)/L_i dt [s]:\n\n";
+  {
+    std::vector<std::vector<std::string>> rows;
+    for (const SensitivityRow& row : s.sensitivity) {
+      std::vector<std::string> cells{sig(row.weight, 3)};
+      for (const std::string& c : gain_cells(row.tune.best_gains)) cells.push_back(c);
+      cells.push_back(sig(row.tune.best_evaluation.cost, 5));
+      cells.push_back(sig(row.tune.best_evaluation.itae, 5));
+      cells.push_back(sig(row.tune.best_evaluation.excess, 4));
+      rows.push_back(cells);
+    }
+    r << (rows.empty() ? std::string("Not run (interrupted).\n")
+                       : table({"w", "kp", "ki", "kd", "λ", "μ", "J", "ITAE", "excess [s]"}, rows))
+      << "\n";
+  }
+
+  r << "## " << next + 2 << ". Robustness beyond the paper\n\nThe gains tuned on the "
     << s.tracks.back().key
     << " task, on its tracking variant with a different plant (the controller keeps the "
        "nominal model) or operator method:\n\n";
@@ -827,7 +957,7 @@ std::string report_markdown(const Study& s) {
       << figure("robustness", "ITAE of each gain set on each plant and operator variant");
   }
 
-  r << "## " << next + 2 << ". Claims\n\n";
+  r << "## " << next + 3 << ". Claims\n\n";
   for (const Track& t : s.tracks) {
     std::vector<std::vector<std::string>> rows;
     for (const Claim& c : t.claims)
@@ -869,8 +999,9 @@ void write_outputs(const Study& s) {
   for (const Variant& v : s.robustness_variants)
     files.push_back({dir / "scenarios" / (v.key + ".yaml"), v.yaml});
   for (const Track& t : s.tracks) {
-    for (const Variant* v : {&t.nominal, &t.impulse, &t.noise})
-      files.push_back({dir / "scenarios" / (v->key + ".yaml"), v->yaml});
+    for (const Variant* v :
+         {&t.nominal, &t.impulse, &t.noise, &t.noise_other, &t.noise_other_reference})
+      if (!v->key.empty()) files.push_back({dir / "scenarios" / (v->key + ".yaml"), v->yaml});
     const std::array<std::pair<const tuner::TuneOptions*, const tuner::TuneSummary*>, 2> tunes{
         {{&t.fopid_options, &t.fopid_tune}, {&t.iopid_options, &t.iopid_tune}}};
     for (std::size_t k = 0; k < tunes.size(); ++k) {

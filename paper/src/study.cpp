@@ -9,7 +9,6 @@
 #include <functional>
 #include <iostream>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <sstream>
 #include <system_error>
@@ -26,10 +25,14 @@ Budget quick_budget() {
   Budget b;
   b.population = 6;
   b.generations = 3;
+  b.restarts = 2;
   b.refine_evaluations = 20;
   b.compare_population = 6;
   b.compare_generations = 2;
   b.compare_seeds = 2;
+  b.sensitivity_population = 6;
+  b.sensitivity_generations = 2;
+  b.sensitivity_refine_evaluations = 10;
   return b;
 }
 
@@ -42,10 +45,11 @@ std::string sig(double v, int digits) {
   return buffer;
 }
 
-// CPU time of the calling thread, s.
-double thread_cpu_seconds() {
+// CPU time of the whole process (every thread), s: the comparison's runs go one at a time, so
+// while one runs this is its time alone, however many threads its batches use.
+double process_cpu_seconds() {
   timespec t{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
@@ -107,6 +111,29 @@ void make_case_variants(Track& t, const Variant& task, const YAML::Node& yaml) {
                            drop({"noise"}));
   t.noise = make_variant(task, yaml, prefix + "noise",
                          "the sensor noise only (no torque disturbance)", drop({"disturbances"}));
+  if (!yaml["noise"] || !yaml["noise"].IsSequence() || yaml["noise"].size() == 0) return;
+  // The other velocity measurement: differentiated if the scenario's is clean, and back.
+  const bool differentiated =
+      !t.noise.scenario.noise.empty() &&
+      t.noise.scenario.noise.front().velocity == VelocityMeasurement::kDifferentiated;
+  const std::string other = differentiated ? "clean" : "differentiated";
+  const auto measure = [other, differentiated](bool zero_noise) {
+    return [other, differentiated, zero_noise](YAML::Node& n) {
+      n.remove("disturbances");
+      for (std::size_t i = 0; i < n["noise"].size(); ++i) {
+        YAML::Node e = n["noise"][i];
+        e["velocity"] = other;
+        if (differentiated) e.remove("velocity_cutoff");
+        if (zero_noise) e["std"] = 0.0;
+      }
+    };
+  };
+  t.noise_other = make_variant(task, yaml, prefix + "noise-" + other,
+                               "the sensor noise only, velocity measured " + other, measure(false));
+  t.noise_other_reference = make_variant(
+      task, yaml, prefix + "noise-" + other + "-reference",
+      "no noise (σ = 0), velocity measured " + other + " (the reference of noise-" + other + ")",
+      measure(true));
 }
 
 // Robustness (section 6 of the report): the nominal task on a different plant, or with a
@@ -188,19 +215,33 @@ tuner::TuneOptions tune_options(const Study& s, bool iopid, const std::string& l
   o.global.seed = s.options.seed;
   o.global.threads = s.options.threads;
   o.global.stop = s.options.stop;
+  o.restarts = std::max(1u, s.options.budget.restarts);
   const unsigned generations = o.global.generations;
+  // Progress over all the restarts: a restart's iterations count from 0 again.
+  struct Count {
+    unsigned long long calls = 0;
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+  };
+  const auto count = std::make_shared<Count>();
+  const unsigned long long total = static_cast<unsigned long long>(o.restarts) *
+                                   (static_cast<unsigned long long>(generations) + 1);
+  const unsigned restarts = o.restarts;
   const auto status = s.options.status;
   if (status) {
-    o.global.progress = [status, generations, label](const tuner::HistoryPoint& h) {
+    o.global.progress = [status, generations, restarts, label,
+                         count](const tuner::HistoryPoint& h) {
+      const unsigned long long run = count->calls++ / (generations + 1ull) + 1;
       std::ostringstream line;
-      line << label << ": iteration " << h.iteration << "/" << generations << "  best J "
-           << h.best_cost << "  " << h.fevals << " evaluations  " << h.wall_seconds << " s";
+      line << label << ": seed " << run << "/" << restarts << ", iteration " << h.iteration << "/"
+           << generations << "  best J " << h.best_cost << "  " << h.wall_seconds << " s";
       status(line.str());
     };
   } else if (s.options.progress_log != nullptr) {
     auto deciles = std::make_shared<DecileProgress>(*s.options.progress_log, label);
-    o.global.progress = [deciles, generations](const tuner::HistoryPoint& h) {
-      deciles->update(h.iteration, generations, h.wall_seconds, "best J " + sig(h.best_cost, 4));
+    o.global.progress = [deciles, total, count](const tuner::HistoryPoint& h) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - count->start).count();
+      deciles->update(++count->calls, total, elapsed, "best J of this seed " + sig(h.best_cost, 4));
     };
   }
   o.problem.iopid = iopid;
@@ -213,20 +254,24 @@ void tune(Study& s, Track& t) {
   const auto nominal = std::make_shared<const Scenario>(t.nominal.scenario);
   const Budget& b = s.options.budget;
   std::ostringstream what;
-  what << "GWO " << b.population << " wolves × " << b.generations << " iterations, then "
-       << tuner::to_string(tuner::RefineOptions{}.method) << " (at most " << b.refine_evaluations
-       << " simulations)";
+  what << std::max(1u, b.restarts) << " seeds × (GWO " << b.population << " wolves × "
+       << b.generations << " iterations, then " << tuner::to_string(tuner::RefineOptions{}.method)
+       << ", at most " << b.refine_evaluations << " simulations), the best kept";
   const std::string task = " [" + t.key + " task]";
   say(s, "[2/6] tuning FOPID on the tracking task" + task + ": " + what.str());
   t.fopid_options = tune_options(s, false, t.key + " task, FOPID tuning");
   tuner::Tune(t.fopid_options, nominal, &t.fopid_tune);
-  say(s, "      FOPID: J " + sig(t.fopid_tune.best_evaluation.cost, 6) + " in " +
-             sig(t.fopid_tune.wall_seconds, 3) + " s");
+  const auto spread = [](const tuner::TuneSummary& tune) {
+    const RestartSpread r = restart_spread(tune);
+    return "J " + sig(tune.best_evaluation.cost, 6) + " (over " + std::to_string(r.runs) +
+           " seeds: median " + sig(r.median, 4) + ", worst " + sig(r.worst, 4) + ") in " +
+           sig(tune.wall_seconds, 3) + " s";
+  };
+  say(s, "      FOPID: " + spread(t.fopid_tune));
   say(s, "[2/6] tuning IOPID (λ = μ = 1)" + task + ": " + what.str());
   t.iopid_options = tune_options(s, true, t.key + " task, IOPID tuning");
   tuner::Tune(t.iopid_options, nominal, &t.iopid_tune);
-  say(s, "      IOPID: J " + sig(t.iopid_tune.best_evaluation.cost, 6) + " in " +
-             sig(t.iopid_tune.wall_seconds, 3) + " s");
+  say(s, "      IOPID: " + spread(t.iopid_tune));
   s.interrupted =
       s.interrupted || t.fopid_tune.global.interrupted || t.iopid_tune.global.interrupted;
   const int n = s.base.scenario.dof();
@@ -337,17 +382,24 @@ void closed_loop_runs(const Study& s, Track& t) {
                                                 &t.noise.scenario};
   Scenario with_anti_windup = t.nominal.scenario;
   with_anti_windup.anti_windup = {AntiWindupMethod::kBackCalculation, kAntiWindupTrackingTime};
-  tuner::parallel_for(4 * kGainSets, s.options.threads, [&](std::size_t job) {
+  const bool other = !t.noise_other.key.empty();
+  tuner::parallel_for((other ? 6 : 4) * kGainSets, s.options.threads, [&](std::size_t job) {
     const std::size_t v = job / kGainSets, g = job % kGainSets;
     if (v < 3) {
       t.cases[v][g] = recorded_run(*variants[v], t.gains[g]);
-    } else {
+    } else if (v == 3) {
       t.anti_windup[g] = simulate(with_anti_windup, t.gains[g]).metrics;
+    } else {
+      t.noise_other_cases[v - 4][g] = recorded_run(
+          v == 4 ? t.noise_other_reference.scenario : t.noise_other.scenario, t.gains[g]);
     }
   });
   for (int g = 0; g < kGainSets; ++g) {
     t.impulse_response[g] = impulse_response(t.impulse.scenario, t.cases[1][g], t.cases[0][g]);
     t.noise_response[g] = noise_response(t.noise.scenario, t.cases[2][g], t.cases[0][g]);
+    if (other)
+      t.noise_other_response[g] = noise_response(t.noise_other.scenario, t.noise_other_cases[1][g],
+                                                 t.noise_other_cases[0][g]);
   }
 }
 
@@ -357,20 +409,22 @@ void compare_optimisers(Study& s) {
   what << "[4/6] optimisers on the FOPID problem: " << s.options.comparison.size()
        << " algorithms × " << b.compare_seeds << " seeds, " << b.compare_population << " × ("
        << b.compare_generations
-       << " + 1) evaluations each, one thread, its own problem and CPU-time clock per run";
+       << " + 1) evaluations each, one run at a time, its own problem, timed by CPU time";
   say(s, what.str());
   const auto nominal = std::make_shared<const Scenario>(s.tracks[0].nominal.scenario);
   s.comparison.clear();
   for (const tuner::Algorithm a : s.options.comparison)
     for (unsigned seed = 1; seed <= b.compare_seeds; ++seed)
       s.comparison.push_back({a, seed, {}, {}, 0.0});
-  std::atomic<std::size_t> done{0};
   std::optional<DecileProgress> deciles;
   if (!s.options.status && s.options.progress_log != nullptr)
     deciles.emplace(*s.options.progress_log, "optimiser comparison, runs");
-  std::mutex deciles_mutex;
   const auto start = std::chrono::steady_clock::now();
-  tuner::parallel_for(s.comparison.size(), s.options.threads, [&](std::size_t i) {
+  // One run at a time, so that no run shares the machine with another: the process's CPU time
+  // over the run is the run's (all the threads of its batched evaluations, which GWO and PSO
+  // use and sga, de and cmaes, serial inside pagmo, do not), and its wall time is not
+  // confounded by a neighbour. The time claim is judged on the CPU time.
+  for (std::size_t i = 0; i < s.comparison.size() && !stopped(s); ++i) {
     ComparisonRun& run = s.comparison[i];
     // Its own problem: the operator-bank cache is not shared with the other runs.
     const pagmo::problem problem{tuner::TuningProblem(nominal, s.tracks[0].fopid_options.problem)};
@@ -379,29 +433,59 @@ void compare_optimisers(Study& s) {
     o.population = b.compare_population;
     o.generations = b.compare_generations;
     o.seed = run.seed;
-    o.threads = 1;
+    o.threads = s.options.threads;
     o.stop = s.options.stop;
-    // One thread: every evaluation (and the progress call after each iteration) runs on this
-    // thread, so its CPU clock times the run alone.
-    const double cpu_start = thread_cpu_seconds();
+    const double cpu_start = process_cpu_seconds();
     o.progress = [&run, cpu_start](const tuner::HistoryPoint&) {
-      run.cpu_seconds.push_back(thread_cpu_seconds() - cpu_start);
+      run.cpu_seconds.push_back(process_cpu_seconds() - cpu_start);
     };
     tuner::SolveGlobal(o, problem, &run.summary);
-    run.cpu_total = thread_cpu_seconds() - cpu_start;
-    const std::size_t finished = ++done;
+    run.cpu_total = process_cpu_seconds() - cpu_start;
     if (s.options.status) {
-      s.options.status("comparison: " + std::to_string(finished) + "/" +
+      s.options.status("comparison: " + std::to_string(i + 1) + "/" +
                        std::to_string(s.comparison.size()) + " runs done");
     } else if (deciles) {
-      const std::lock_guard<std::mutex> lock(deciles_mutex);
       deciles->update(
-          finished, s.comparison.size(),
+          i + 1, s.comparison.size(),
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
-  });
+  }
+  // Runs not started (Ctrl-C) are dropped; a run cut short is kept and marks the study.
+  s.comparison.erase(
+      std::remove_if(s.comparison.begin(), s.comparison.end(),
+                     [](const ComparisonRun& r) { return r.summary.history.empty(); }),
+      s.comparison.end());
   for (const ComparisonRun& r : s.comparison)
     s.interrupted = s.interrupted || r.summary.interrupted;
+}
+
+// The FOPID on the paper's task tuned again with w = 1, 10, 100 (a smaller budget, one seed):
+// how much the penalty weight, never varied in the paper, moves the gains and the trade-off.
+void sensitivity(Study& s) {
+  const Budget& b = s.options.budget;
+  say(s, "[5/6] penalty-weight sensitivity: FOPID tuned with w = 1, 10, 100, GWO " +
+             std::to_string(b.sensitivity_population) + " × " +
+             std::to_string(b.sensitivity_generations) + " then at most " +
+             std::to_string(b.sensitivity_refine_evaluations) + " refinement simulations");
+  const auto nominal = std::make_shared<const Scenario>(s.tracks[0].nominal.scenario);
+  s.sensitivity.clear();
+  for (const double w : kSensitivityWeights) {
+    if (stopped(s)) break;
+    tuner::TuneOptions o;
+    o.global.population = b.sensitivity_population;
+    o.global.generations = b.sensitivity_generations;
+    o.global.seed = s.options.seed;
+    o.global.threads = s.options.threads;
+    o.global.stop = s.options.stop;
+    o.problem = s.tracks[0].fopid_options.problem;
+    o.problem.penalty_weight = w;
+    o.refinement.max_evaluations = b.sensitivity_refine_evaluations;
+    SensitivityRow row;
+    row.weight = w;
+    tuner::Tune(o, nominal, &row.tune);
+    s.interrupted = s.interrupted || row.tune.global.interrupted;
+    s.sensitivity.push_back(std::move(row));
+  }
 }
 
 void robustness(Study& s) {
@@ -419,6 +503,20 @@ void robustness(Study& s) {
 
 }  // namespace
 
+RestartSpread restart_spread(const tuner::TuneSummary& tune) {
+  std::vector<double> j;
+  for (const tuner::RestartRun& r : tune.restarts) j.push_back(r.refined ? r.refined_cost : r.cost);
+  if (j.empty()) j.push_back(tune.best_evaluation.cost);
+  std::sort(j.begin(), j.end());
+  RestartSpread out;
+  out.runs = j.size();
+  out.best = j.front();
+  out.worst = j.back();
+  const std::size_t m = j.size() / 2;
+  out.median = j.size() % 2 ? j[m] : 0.5 * (j[m - 1] + j[m]);
+  return out;
+}
+
 void run_stages(Study& s) {
   const auto start = std::chrono::steady_clock::now();
   s.base = read_base(s.options.scenario);
@@ -430,6 +528,7 @@ void run_stages(Study& s) {
     tune(s, t);
     closed_loop_runs(s, t);
   }
+  if (!stopped(s)) sensitivity(s);
   if (!stopped(s)) compare_optimisers(s);
   robustness(s);
   s.interrupted = s.interrupted || stopped(s);

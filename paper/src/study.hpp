@@ -58,14 +58,14 @@ struct NoiseResponse {
   double start = 0.0, end = 0.0;
 };
 
-// One optimiser run of Fig. 12, on one thread, with its own copy of the problem (its own
-// operator-bank cache), timed by its thread's CPU time so that runs side by side do not share
-// their time.
+// One optimiser run of Fig. 12, with its own copy of the problem (its own operator-bank cache),
+// run alone (the runs go one after another) and timed by the process's CPU time, which is then
+// the run's: every thread of its batches, nothing else.
 struct ComparisonRun {
   tuner::Algorithm algorithm = tuner::Algorithm::kGwo;
   unsigned seed = 1;
   tuner::GlobalSummary summary;
-  std::vector<double> cpu_seconds;  // per summary.history point: thread CPU time since the start
+  std::vector<double> cpu_seconds;  // per summary.history point: CPU time since the start
   double cpu_total = 0.0;           // s, the whole run
 };
 
@@ -91,11 +91,32 @@ struct Track {
   std::array<std::array<CaseRun, kGainSets>, 3> cases;
   std::array<ImpulseResponse, kGainSets> impulse_response;
   std::array<NoiseResponse, kGainSets> noise_response;
+  // The noise again with the velocity differentiated from the noisy position (noise[].velocity:
+  // differentiated) when the scenario measures it clean, or clean when it differentiates: both
+  // sensor models. Its reference is the same measurement without noise (σ = 0), so the filter's
+  // own effect on tracking is not counted as noise. Empty keys when the scenario has no noise.
+  Variant noise_other, noise_other_reference;
+  std::array<std::array<CaseRun, kGainSets>, 2> noise_other_cases;  // [0] reference, [1] noisy
+  std::array<NoiseResponse, kGainSets> noise_other_response;
   // Beyond the paper: each gain set on the tracking variant with back-calculation anti-windup
   // (kAntiWindupTrackingTime), gains as tuned without it.
   std::array<Metrics, kGainSets> anti_windup;
   std::vector<Claim> claims;
 };
+
+// The FOPID tuned with one penalty weight w (sensitivity table, Budget::sensitivity_*).
+struct SensitivityRow {
+  double weight = 0.0;
+  tuner::TuneSummary tune;
+};
+inline constexpr std::array<double, 3> kSensitivityWeights{1.0, 10.0, 100.0};
+
+// Spread over a tuning's restarts of the refined J (the global J where a run was not refined).
+struct RestartSpread {
+  double best = 0.0, median = 0.0, worst = 0.0;
+  std::size_t runs = 0;
+};
+RestartSpread restart_spread(const tuner::TuneSummary& tune);
 
 struct Study {
   PaperOptions options;
@@ -105,6 +126,7 @@ struct Study {
   std::vector<Variant> robustness_variants;  // of the paper's task, gains of tracks[0]
   std::vector<ComparisonRun> comparison;     // on tracks[0]'s FOPID problem
   std::vector<RobustnessRow> robustness;
+  std::vector<SensitivityRow> sensitivity;  // on tracks[0], one row per kSensitivityWeights
   bool interrupted = false;
   double wall_seconds = 0.0;
 };

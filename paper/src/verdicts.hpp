@@ -70,6 +70,17 @@ inline std::string noise_suppressed(bool noisy, double ratio) {
   return ratio < 0.5 ? kHolds : ratio < 1.0 ? kPartly : kNot;
 }
 
+// C10 on both velocity measurements (clean and differentiated from the noisy position): not
+// tested without noise; both ratios < 0.5 holds; the worse < 1, or one of them < 0.5, partly.
+inline std::string noise_suppressed_both(bool noisy, double clean_ratio,
+                                         double differentiated_ratio) {
+  if (!noisy) return kNotTested;
+  const double worse = clean_ratio > differentiated_ratio ? clean_ratio : differentiated_ratio;
+  const double better = clean_ratio > differentiated_ratio ? differentiated_ratio : clean_ratio;
+  if (worse < 0.5) return kHolds;
+  return worse < 1.0 || better < 0.5 ? kPartly : kNot;
+}
+
 // 4.3 (Fig. 12), solution quality: GWO's median final J lower and GWO better on most seeds
 // holds, one of the two partly.
 inline std::string lower_cost(bool median_lower, bool most_seeds) {
@@ -77,10 +88,10 @@ inline std::string lower_cost(bool median_lower, bool most_seeds) {
   return median_lower || most_seeds ? kPartly : kNot;
 }
 
-// 4.3 (Fig. 12), execution time, judged on time alone: GWO / GA median wall time for the same
-// evaluations ≤ 0.9 holds, ≤ 1.1 partly.
-inline std::string shorter_time(double wall_ratio) {
-  return wall_ratio <= 0.9 ? kHolds : wall_ratio <= 1.1 ? kPartly : kNot;
+// 4.3 (Fig. 12), execution time, judged on time alone: GWO / GA median CPU time per run for the
+// same evaluations ≤ 0.9 holds, ≤ 1.1 partly.
+inline std::string shorter_time(double cpu_ratio) {
+  return cpu_ratio <= 0.9 ? kHolds : cpu_ratio <= 1.1 ? kPartly : kNot;
 }
 
 // Table 2: its J / the tuned FOPID's J ≤ 1.05 holds, ≤ 1.5 partly.

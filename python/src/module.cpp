@@ -29,6 +29,7 @@
 #include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -564,9 +565,76 @@ class PendingError {
   PyObject* traceback_ = nullptr;
 };
 
+// tune(start=): a sequence of 5 numbers (kp, ki, kd, λ, μ), 3 for the IOPID; the messages of
+// `fopid tune --start` with the keyword's name.
+pagmo::vector_double start_vector(const py::object& start, std::size_t dimension) {
+  const std::string form = dimension == 3 ? "kp,ki,kd" : "kp,ki,kd,lambda,mu";
+  if (py::isinstance<py::str>(start) || !py::isinstance<py::sequence>(start)) {
+    throw py::value_error("start: expected a sequence " + form + " (" + std::to_string(dimension) +
+                          " numbers)");
+  }
+  pagmo::vector_double x;
+  for (const py::handle item : start.cast<py::sequence>()) {
+    double v = std::numeric_limits<double>::quiet_NaN();
+    try {
+      v = item.cast<double>();
+    } catch (const py::cast_error&) {
+    }
+    if (!std::isfinite(v)) {
+      throw py::value_error("start: not a finite number: '" + py::str(item).cast<std::string>() +
+                            "' (expected " + form + ")");
+    }
+    x.push_back(v);
+  }
+  if (x.size() != dimension) {
+    throw py::value_error("start: expected " + form + " (" + std::to_string(dimension) +
+                          " numbers), got " + std::to_string(x.size()));
+  }
+  return x;
+}
+
+// tune(bounds=): {gain: (lo, hi)} for any of kp, ki, kd, lambda, mu; the messages of
+// `fopid tune --bounds` (tuning_bound_violation) with the keyword's name.
+fopid::TuningBounds bounds_of(const py::object& bounds) {
+  if (!py::isinstance<py::dict>(bounds)) {
+    throw py::value_error("bounds: expected a dict {gain: (lo, hi)} (kp, ki, kd, lambda, mu)");
+  }
+  fopid::TuningBounds b;
+  for (const auto& [key, value] : bounds.cast<py::dict>()) {
+    const std::string name = py::str(key).cast<std::string>();
+    std::size_t k = 0;
+    while (k < fopid::TuningBounds::kNames.size() && fopid::TuningBounds::kNames[k] != name) ++k;
+    if (k == fopid::TuningBounds::kNames.size()) {
+      throw py::value_error("bounds: unknown gain '" + name + "' (kp, ki, kd, lambda, mu)");
+    }
+    const std::string got = py::repr(value).cast<std::string>();
+    double lo = std::numeric_limits<double>::quiet_NaN(), hi = lo;
+    bool pair = false;
+    if (!py::isinstance<py::str>(value) && py::isinstance<py::sequence>(value)) {
+      const py::sequence seq = value.cast<py::sequence>();
+      if (seq.size() == 2) {
+        try {
+          lo = seq[0].cast<double>();
+          hi = seq[1].cast<double>();
+          pair = true;
+        } catch (const py::cast_error&) {
+        }
+      }
+    }
+    if (!pair) {
+      throw py::value_error("bounds: " + name + ": expected (lo, hi) with two numbers, got " + got);
+    }
+    const std::string why = fopid::tuning_bound_violation(name, lo, hi);
+    if (!why.empty()) throw py::value_error("bounds: " + name + ": " + why + ", got " + got);
+    b.range[k] = std::make_pair(lo, hi);
+  }
+  return b;
+}
+
 py::dict tune(const py::handle& scenario, const std::string& algorithm, long long pop,
               long long iters, long long seed, long long threads, bool refine, bool iopid,
-              const std::string& penalty, const py::object& progress, bool templated) {
+              const std::string& penalty, const py::object& progress, bool templated,
+              const py::object& start, const py::object& bounds) {
   namespace t = fopid::tuner;
   t::TuneOptions options;
   const std::optional<t::Algorithm> a = t::parse_algorithm(algorithm);
@@ -595,6 +663,10 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
   options.problem.iopid = iopid;
   options.problem.penalty = *p;
   options.refine = refine;
+  if (!bounds.is_none()) options.bounds = bounds_of(bounds);
+  if (!start.is_none()) options.start = start_vector(start, iopid ? 3 : 5);
+  std::ostringstream notes;  // a start outside the box: projected, with a note (as the CLI)
+  options.notes = &notes;
 
   auto sc = std::make_shared<const fopid::Scenario>(load_with_gil(scenario, templated));
   std::atomic<bool> stop{false};
@@ -628,6 +700,15 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
     t::Tune(options, sc, &s);
   }
   if (pending.set()) pending.raise();
+  py::list note_list;
+  {
+    std::istringstream lines(notes.str());
+    for (std::string line; std::getline(lines, line);) {
+      if (line.empty()) continue;
+      note_list.append(line);
+      if (PyErr_WarnEx(PyExc_UserWarning, line.c_str(), 1) != 0) throw py::error_already_set();
+    }
+  }
 
   py::dict d;
   d["gains"] = gains5(s.best_gains);
@@ -672,6 +753,19 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
   d["iopid"] = iopid;
   d["penalty"] = t::to_string(options.problem.penalty);
   d["wall_seconds"] = s.wall_seconds;
+  py::list lower, upper;
+  for (std::size_t k = 0; k < s.lower.size(); ++k) {
+    lower.append(s.lower[k]);
+    upper.append(s.upper[k]);
+  }
+  d["bounds"] = py::make_tuple(lower, upper);  // the box used, in x's order
+  py::list active;
+  for (const auto& [k, is_upper] : t::active_bounds(s.best_x, s.lower, s.upper))
+    active.append(py::make_tuple(std::string(fopid::TuningBounds::kNames[k]),
+                                 is_upper ? "upper" : "lower"));
+  d["active_bounds"] = active;
+  d["start"] = options.start ? py::cast(*options.start) : py::none();
+  d["notes"] = note_list;
   return d;
 }
 
@@ -766,11 +860,16 @@ PYBIND11_MODULE(_fopid, m) {
         py::arg("iters") = 100, py::arg("seed") = 1, py::arg("threads") = 0,
         py::arg("refine") = true, py::arg("iopid") = false, py::kw_only(),
         py::arg("penalty") = "excess", py::arg("progress") = py::none(),
-        py::arg("templated") = false,
+        py::arg("templated") = false, py::arg("start") = py::none(),
+        py::arg("bounds") = py::none(),
         "Global search (GWO or a pagmo baseline) then a refinement (BOBYQA by default) of the "
         "FOPID gains "
         "(fopid tune). progress(iteration, fevals, best_cost) is called after every iteration. "
-        "Ctrl-C stops at the next iteration boundary and raises KeyboardInterrupt.");
+        "Ctrl-C stops at the next iteration boundary and raises KeyboardInterrupt. "
+        "start: (kp, ki, kd, lambda, mu), or (kp, ki, kd) with iopid=True, where the refinement "
+        "starts (--start; projected into the box with a UserWarning; iters=0 skips the global "
+        "stage). bounds: {gain: (lo, hi)} for any of kp, ki, kd, lambda, mu, over the "
+        "scenario's tuning.bounds (--bounds).");
   m.attr("compiled_models") = [] {
     std::vector<std::string> stems;
     for (const fopid::CompiledModel& model : fopid::compiled_models()) {

@@ -112,3 +112,46 @@ def test_ctrl_c_stops_cleanly():
         p.kill()
     assert p.returncode == 0, err
     assert out.startswith("interrupted after"), out
+
+
+def test_start_and_bounds(short):
+    # start= with iters=0: the refinement alone, from the given gains (fopid tune --start
+    # --iters 0); bounds= narrows the box, reported back with the coordinates on it.
+    x = [short["gains"][k] for k in ("kp", "ki", "kd", "lambda", "mu")]
+    r = fopid.tune(str(QUICK), iters=0, threads=1, start=x)
+    assert r["start"] == x and r["notes"] == []
+    assert r["refinement"]["cost_before"] == pytest.approx(short["cost"], rel=1e-12)
+    assert r["cost"] <= short["cost"]
+    box = dict(kp=(1.0, 5.0), mu=(0.2, 1.5))
+    b = fopid.tune(str(QUICK), pop=6, iters=1, seed=3, threads=1, refine=False, bounds=box)
+    lower, upper = b["bounds"]
+    assert (lower[0], upper[0]) == (1.0, 5.0) and (lower[4], upper[4]) == (0.2, 1.5)
+    assert lower[0] <= b["gains"]["kp"] <= upper[0]
+    assert all(name in ("kp", "ki", "kd", "lambda", "mu") and side in ("lower", "upper")
+               for name, side in b["active_bounds"])
+
+
+def test_start_outside_the_box_is_projected_with_a_warning():
+    with pytest.warns(UserWarning, match="outside the box; projected"):
+        r = fopid.tune(str(QUICK), iters=0, threads=1, start=[500, 1, 1, 0.5, 0.5],
+                       bounds=dict(kp=(0.0, 100.0)))
+    assert len(r["notes"]) == 1 and "--start" in r["notes"][0]
+    assert 0.0 <= r["refinement"]["x"][0] <= 100.0
+
+
+def test_bad_start_and_bounds():
+    for kwargs, match in [
+        (dict(start=[1, 2, 3]), r"start: expected kp,ki,kd,lambda,mu \(5 numbers\), got 3"),
+        (dict(start=[1, 2, 3, 4, 5], iopid=True), r"start: expected kp,ki,kd \(3 numbers\), got 5"),
+        (dict(start=[1, 2, float("nan"), 0.5, 0.5]), "start: not a finite number: 'nan'"),
+        (dict(start="1,2,3,0.5,0.5"), "start: expected a sequence"),
+        (dict(bounds=[1, 2]), "bounds: expected a dict"),
+        (dict(bounds=dict(kq=(0, 1))), "bounds: unknown gain 'kq'"),
+        (dict(bounds=dict(kp=(5, 1))), "bounds: kp: lower bound must be < upper bound"),
+        (dict(bounds=dict(mu=(0.1, 2.5))), r"bounds: mu: must lie in \(0, 2\)"),
+        (dict(bounds=dict(lambda_=(0.1, 0.5))), "bounds: unknown gain 'lambda_'"),
+        (dict(bounds=dict(kd=(1,))), r"bounds: kd: expected \(lo, hi\)"),
+        (dict(bounds=dict(ki=(0, float("inf")))), "bounds: ki: bounds must be finite"),
+    ]:
+        with pytest.raises(ValueError, match=match):
+            fopid.tune(str(QUICK), pop=6, iters=1, threads=1, **kwargs)

@@ -83,6 +83,23 @@ TEST(Verdicts, NoiseNotTestedWithoutNoise) {
   EXPECT_EQ(v::noise_suppressed(true, 1.0), v::kNot);
 }
 
+TEST(Verdicts, NoiseOnBothVelocityMeasurements) {
+  EXPECT_EQ(v::noise_suppressed_both(false, 0.0, 0.0), v::kNotTested);
+  // Both below 0.5, in either order.
+  EXPECT_EQ(v::noise_suppressed_both(true, just_below(0.5), 0.1), v::kHolds);
+  EXPECT_EQ(v::noise_suppressed_both(true, 0.1, just_below(0.5)), v::kHolds);
+  // One at 0.5: the worse decides, partly.
+  EXPECT_EQ(v::noise_suppressed_both(true, 0.1, 0.5), v::kPartly);
+  EXPECT_EQ(v::noise_suppressed_both(true, 0.5, 0.1), v::kPartly);
+  EXPECT_EQ(v::noise_suppressed_both(true, 0.5, just_below(1.0)), v::kPartly);
+  // The worse at 1: partly only if the other is below 0.5.
+  EXPECT_EQ(v::noise_suppressed_both(true, just_below(0.5), 1.0), v::kPartly);
+  EXPECT_EQ(v::noise_suppressed_both(true, 1.0, just_below(0.5)), v::kPartly);
+  EXPECT_EQ(v::noise_suppressed_both(true, 0.5, 1.0), v::kNot);
+  EXPECT_EQ(v::noise_suppressed_both(true, 1.0, 0.5), v::kNot);
+  EXPECT_EQ(v::noise_suppressed_both(true, 3.0, 2.0), v::kNot);
+}
+
 TEST(Verdicts, OptimiserComparison) {
   EXPECT_EQ(v::lower_cost(true, true), v::kHolds);
   EXPECT_EQ(v::lower_cost(true, false), v::kPartly);

@@ -10,8 +10,8 @@
 //   3. tracking from the offset initial state (Figs. 5–7), FOPID vs IOPID vs Table 2;
 //   4. the impulse at t = 5 s (Figs. 8–9) and the sensor noise on joint 1, 5–7 s (Figs. 10–11),
 //      each alone, so its effect is the difference from the nominal run;
-//   5. GWO against GA and the other pagmo baselines (Fig. 12): the same problem and the same
-//      number of evaluations, several seeds, median and spread;
+//   5. GWO against GA and the other pagmo baselines (Fig. 12): the same problem and the tuning
+//      budget of evaluations, ten seeds, runs one at a time, median and spread;
 //   6. robustness beyond the paper: the three gain sets on plants with a payload and ±20 %
 //      masses, and with the other fractional-operator methods.
 //
@@ -46,15 +46,24 @@ namespace fopid::paper {
 struct Budget {
   unsigned population = 30;    // tuning: wolves (Table 1)
   unsigned generations = 100;  // tuning: iterations
+  // Tuning: global runs per controller from seeds seed .. seed + restarts − 1 (each refined;
+  // the best refined J is kept, the spread is reported).
+  unsigned restarts = 5;
   // Refinement after the global stage (the tuner's default method, BOBYQA): simulations at most.
   int refine_evaluations = 300;
-  // Fig. 12: every algorithm gets population × (generations + 1) evaluations per seed.
-  unsigned compare_population = 20;
-  unsigned compare_generations = 20;
-  unsigned compare_seeds = 5;  // seeds 1 .. compare_seeds
+  // Fig. 12: every algorithm gets population × (generations + 1) evaluations per seed (the
+  // tuning budget), runs one at a time.
+  unsigned compare_population = 30;
+  unsigned compare_generations = 100;
+  unsigned compare_seeds = 10;  // seeds 1 .. compare_seeds
+  // Penalty-weight sensitivity (w = 1, 10, 100): the FOPID tuned again per weight, one seed,
+  // a smaller budget (GWO population × generations, then at most refine_evaluations).
+  unsigned sensitivity_population = 20;
+  unsigned sensitivity_generations = 20;
+  int sensitivity_refine_evaluations = 100;
 };
 
-Budget quick_budget();  // 6 × 3 tuning, 2 Ceres iterations, 6 × 2 × 2 seeds comparison
+Budget quick_budget();  // 6 × 3 tuning × 2 restarts, 20 refinement simulations, 6 × 2 × 2 seeds
 
 struct PaperOptions {
   std::filesystem::path scenario = "scenarios/paper.yaml";
