@@ -28,8 +28,8 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <stdexcept>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -761,8 +761,8 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
   d["bounds"] = py::make_tuple(lower, upper);  // the box used, in x's order
   py::list active;
   for (const auto& [k, is_upper] : t::active_bounds(s.best_x, s.lower, s.upper))
-    active.append(py::make_tuple(std::string(fopid::TuningBounds::kNames[k]),
-                                 is_upper ? "upper" : "lower"));
+    active.append(
+        py::make_tuple(std::string(fopid::TuningBounds::kNames[k]), is_upper ? "upper" : "lower"));
   d["active_bounds"] = active;
   d["start"] = options.start ? py::cast(*options.start) : py::none();
   d["notes"] = note_list;
@@ -860,8 +860,7 @@ PYBIND11_MODULE(_fopid, m) {
         py::arg("iters") = 100, py::arg("seed") = 1, py::arg("threads") = 0,
         py::arg("refine") = true, py::arg("iopid") = false, py::kw_only(),
         py::arg("penalty") = "excess", py::arg("progress") = py::none(),
-        py::arg("templated") = false, py::arg("start") = py::none(),
-        py::arg("bounds") = py::none(),
+        py::arg("templated") = false, py::arg("start") = py::none(), py::arg("bounds") = py::none(),
         "Global search (GWO or a pagmo baseline) then a refinement (BOBYQA by default) of the "
         "FOPID gains "
         "(fopid tune). progress(iteration, fevals, best_cost) is called after every iteration. "
