@@ -594,8 +594,9 @@ TEST(Timing, DISABLED_RestartRefineComparison) {
 }
 
 // From ±20 % perturbations of the optimum the default method comes back: measured (BOBYQA, 300
-// simulations) on these five starts J/J* − 1 = 2.1e-6, 2.0e-6, 1.4e-7, 1.1e-6, 1.4e-7; the test
-// wants 4 of 5 within 3 × 2.1e-6 (the aim is 4 of 5 within 1 %).
+// simulations, with the radius escalation) on these five starts J/J* − 1 = 2.1e-6, 1.8e-6,
+// 1.4e-7, 1.8e-6, 1.4e-7 (before it: 2.1e-6, 2.0e-6, 1.4e-7, 1.1e-6, 1.4e-7); the test wants
+// 4 of 5 within 3 × 2.1e-6 (the aim is 4 of 5 within 1 %).
 TEST(Refine, DefaultMethodConvergesFromPerturbedOptimum) {
   const TuningProblem udp(quick(), {});
   const double best = udp.evaluate(kQuickOptimum).cost;
@@ -611,6 +612,7 @@ TEST(Refine, DefaultMethodConvergesFromPerturbedOptimum) {
     if (rel <= 3 * 2.1e-6) ++within;
     EXPECT_GT(rel, -1e-3);  // J* is (near) the best there is
   }
+  std::printf("J/J* - 1 per start (%%):%s\n", seen.str().c_str());  // the figures in the comment
   EXPECT_GE(within, 4) << seen.str();
 }
 

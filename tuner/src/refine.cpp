@@ -123,24 +123,36 @@ nlopt::result bobyqa_round(const RefineOptions& options, const pagmo::vector_dou
 // BOBYQA restarted from its best point with a fresh trust radius while a round improves J by
 // more than 1e-6 (relative) and the budget allows a round's interpolation set (2n + 2): on a
 // kink of J the trust radius of one run collapses before the model is right (docs/tuner.md).
+// A round that does not improve is tried again with the first radius doubled (at most twice,
+// kEscalations): from ±20 % of the optimum of paper.yaml one radius stopped in a local minimum
+// 2–15 % above it with most of the budget unused (docs/tuner.md, "Comparison").
 std::string run_bobyqa(const RefineOptions& options, const pagmo::vector_double& x0,
                        RefineObjective& objective) {
+  constexpr int kEscalations = 2;
   const int n = static_cast<int>(x0.size());
   std::ostringstream s;
   s << "NLopt BOBYQA:";
   pagmo::vector_double x = x0;
   double before = objective.best().cost;
+  int escalation = 0;
   for (int round = 1;; ++round) {
     const int budget = options.max_evaluations - objective.simulations();
     if (budget < 2 * n + 2) break;
+    RefineOptions o = options;
+    o.initial_step = options.initial_step * static_cast<double>(1 << escalation);
     int evaluations = 0;
-    const nlopt::result r = bobyqa_round(options, x, objective, budget, &evaluations);
+    const nlopt::result r = bobyqa_round(o, x, objective, budget, &evaluations);
     const double after = objective.best().cost;
-    s << (round > 1 ? ";" : "") << " round " << round << " "
+    s << (round > 1 ? ";" : "") << " round " << round << " (radius " << o.initial_step << ") "
       << nlopt_result_to_string(static_cast<nlopt_result>(r)) << " after " << evaluations
       << " evaluations, J " << after;
-    if (!(after < before - 1e-6 * std::abs(before)) || r == nlopt::MAXEVAL_REACHED) break;
-    before = after;
+    if (r == nlopt::MAXEVAL_REACHED) break;
+    if (after < before - 1e-6 * std::abs(before)) {
+      escalation = 0;
+    } else if (++escalation > kEscalations) {
+      break;
+    }
+    before = std::min(before, after);
     x = objective.best_x();
   }
   return s.str();
