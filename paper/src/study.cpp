@@ -413,8 +413,10 @@ void compare_optimisers(Study& s) {
   say(s, what.str());
   const auto nominal = std::make_shared<const Scenario>(s.tracks[0].nominal.scenario);
   s.comparison.clear();
-  for (const tuner::Algorithm a : s.options.comparison)
-    for (unsigned seed = 1; seed <= b.compare_seeds; ++seed)
+  // Seed by seed, every algorithm on each: a run stopped early (Ctrl-C) still compares the
+  // algorithms on the same seeds.
+  for (unsigned seed = 1; seed <= b.compare_seeds; ++seed)
+    for (const tuner::Algorithm a : s.options.comparison)
       s.comparison.push_back({a, seed, {}, {}, 0.0});
   std::optional<DecileProgress> deciles;
   if (!s.options.status && s.options.progress_log != nullptr)

@@ -24,7 +24,7 @@ def test_short_tune(short):
     assert set(short["gains"]) == {"kp", "ki", "kd", "lambda", "mu"}
     assert np.isfinite(short["cost"]) and short["cost"] > 0
     assert short["cost"] == short["evaluation"]["cost"]
-    assert short["cost"] <= short["global"]["cost"] + 1e-12
+    assert short["cost"] <= short["global"]["cost"]  # never worse than the global best
     h = short["history"]
     np.testing.assert_array_equal(h["iteration"], [0, 1, 2])
     assert np.all(np.diff(h["best_cost"]) <= 0)  # the best so far never gets worse
@@ -33,7 +33,7 @@ def test_short_tune(short):
     # The best gains reproduce the reported ITAE in a plain simulation.
     g = short["gains"]
     run = fopid.simulate(str(QUICK), [g["kp"], g["ki"], g["kd"], g["lambda"], g["mu"]])
-    assert run["itae"] == pytest.approx(short["itae"], rel=1e-9)
+    assert run["itae"] == short["itae"]  # the same scalar simulation (measured: equal bits)
 
 
 def test_deterministic(short):
@@ -120,7 +120,7 @@ def test_start_and_bounds(short):
     x = [short["gains"][k] for k in ("kp", "ki", "kd", "lambda", "mu")]
     r = fopid.tune(str(QUICK), iters=0, threads=1, start=x)
     assert r["start"] == x and r["notes"] == []
-    assert r["refinement"]["cost_before"] == pytest.approx(short["cost"], rel=1e-12)
+    assert r["refinement"]["cost_before"] == short["cost"]  # measured: equal bits
     assert r["cost"] <= short["cost"]
     box = dict(kp=(1.0, 5.0), mu=(0.2, 1.5))
     b = fopid.tune(str(QUICK), pop=6, iters=1, seed=3, threads=1, refine=False, bounds=box)

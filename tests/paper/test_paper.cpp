@@ -175,7 +175,8 @@ TEST_F(PaperQuick, AppliedTorqueNeverExceedsTheLimits) {
         const auto limit = gains.second["torque_limit"].as<std::vector<double>>();
         ASSERT_EQ(peak.size(), limit.size());
         for (std::size_t j = 0; j < peak.size(); ++j) {
-          EXPECT_LE(peak[j], limit[j] * (1 + 1e-12)) << track.first << " joint " << j + 1;
+          // Exactly: the applied torque is the command clamped to the limit (measured: equal).
+          EXPECT_LE(peak[j], limit[j]) << track.first << " joint " << j + 1;
           ++checked;
         }
       }
@@ -227,6 +228,46 @@ TEST_F(PaperQuick, ReportTablesMatchTheJson) {
     ++rows;
   }
   EXPECT_GE(rows, 1000);  // 10 s every 5 ms
+}
+
+// Multi-start, penalty-weight sensitivity, the other velocity measurement: each in
+// results.json and consistent with the rest.
+TEST_F(PaperQuick, MultiStartSensitivityAndBothVelocityMeasurements) {
+  ASSERT_EQ(exit_code(*run_), 0) << run_->output;
+  const YAML::Node r = results();
+  const unsigned restarts = r["budget"]["restarts"].as<unsigned>();
+  EXPECT_EQ(restarts, 2u);  // --quick
+  for (const auto& track : r["tracks"]) {
+    for (const char* key : {"fopid", "iopid"}) {
+      const YAML::Node t = track.second["tuning"][key];
+      ASSERT_EQ(t["restarts"].size(), restarts) << track.first << " " << key;
+      std::vector<double> j;
+      for (const auto& run : t["restarts"]) j.push_back(run["cost"].as<double>());
+      std::sort(j.begin(), j.end());
+      // The kept result is the best seed's, exactly (the spread's best is the tuning's J).
+      EXPECT_EQ(t["spread"]["best"].as<double>(), j.front()) << track.first << " " << key;
+      EXPECT_EQ(t["spread"]["worst"].as<double>(), j.back());
+      EXPECT_EQ(t["cost"].as<double>(), j.front()) << track.first << " " << key;
+    }
+    const YAML::Node other = track.second["noise_response_other_velocity"];
+    ASSERT_TRUE(other) << track.first;
+    EXPECT_EQ(other["fopid"]["joints"][0].as<int>(), 1);
+    EXPECT_GT(other["fopid"]["rms_deviation"][0].as<double>(), 0.0);
+    EXPECT_TRUE(
+        fs::is_regular_file(*dir_ / "scenarios" / (other["variant"].as<std::string>() + ".yaml")));
+  }
+  const YAML::Node sens = r["penalty_sensitivity"];
+  ASSERT_EQ(sens.size(), 3u);
+  const double weights[] = {1.0, 10.0, 100.0};
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(sens[k]["penalty_weight"].as<double>(), weights[k]);
+    // J = ITAE + w · excess, the same sum (measured: equal bits; 4 ulps allowed).
+    const double j = sens[k]["itae"].as<double>() + weights[k] * sens[k]["excess"].as<double>();
+    EXPECT_DOUBLE_EQ(sens[k]["cost"].as<double>(), j) << k;
+  }
+  const std::string report = read(*dir_ / "report.md");
+  EXPECT_NE(report.find("Penalty-weight sensitivity"), std::string::npos);
+  EXPECT_NE(report.find("Multi-start: each controller tuned from 2 seeds"), std::string::npos);
 }
 
 TEST(PaperCommand, BadScenarioExitsTwoAndWritesNothing) {
