@@ -452,13 +452,15 @@ void compare_optimisers(Study& s) {
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
   }
-  // Runs not started (Ctrl-C) are dropped; a run cut short is kept and marks the study.
-  s.comparison.erase(
-      std::remove_if(s.comparison.begin(), s.comparison.end(),
-                     [](const ComparisonRun& r) { return r.summary.history.empty(); }),
-      s.comparison.end());
+  // Ctrl-C: runs not started and the run cut short are dropped (a shorter run would bias its
+  // algorithm's statistics); the study is marked interrupted.
   for (const ComparisonRun& r : s.comparison)
     s.interrupted = s.interrupted || r.summary.interrupted;
+  s.comparison.erase(std::remove_if(s.comparison.begin(), s.comparison.end(),
+                                    [](const ComparisonRun& r) {
+                                      return r.summary.history.empty() || r.summary.interrupted;
+                                    }),
+                     s.comparison.end());
 }
 
 // The FOPID on the paper's task tuned again with w = 1, 10, 100 (a smaller budget, one seed):
