@@ -27,6 +27,11 @@ int urdf_codegen(const std::uint8_t* data, std::size_t size);
 // header text, and that `allow` never changes an accepted chain.
 int urdf_options(const std::uint8_t* data, std::size_t size);
 
+// The same input as urdf_options -> rdyn::parse_chain and, from the same text, the KDL
+// reference of `urdf2dyn verify` (rdyn::verify::KdlReference); the templated M, C q̇, G and τ
+// must agree with KDL within verify's tolerance on a few states, or the input be refused.
+int urdf_verify(const std::uint8_t* data, std::size_t size);
+
 // Scenario YAML text -> fopid::parse_scenario; must succeed or throw ScenarioError.
 int scenario_yaml(const std::uint8_t* data, std::size_t size);
 

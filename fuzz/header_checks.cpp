@@ -126,4 +126,27 @@ void check_header(const char* harness, const rdyn::Chain& chain, const std::stri
   }
 }
 
+bool parse_chain_options(std::string_view line, rdyn::ChainOptions& options) {
+  int tokens = 0;
+  while (!line.empty()) {
+    const std::size_t end = line.find(';');
+    const std::string_view token = line.substr(0, end);
+    line = end == std::string_view::npos ? std::string_view{} : line.substr(end + 1);
+    if (token.empty()) continue;
+    if (++tokens > kMaxOptionTokens) return false;
+    if (token == "allow") {
+      options.allow_nonphysical_inertia = true;
+    } else if (token.substr(0, 5) == "lock ") {
+      rdyn::add_lock(options, std::string(token.substr(5)));  // may throw ModelError
+    } else if (token.substr(0, 5) == "root ") {
+      options.root = std::string(token.substr(5));
+    } else if (token.substr(0, 4) == "tip ") {
+      options.tip = std::string(token.substr(4));
+    } else {
+      return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace fopid::fuzz

@@ -26,35 +26,8 @@ namespace fopid::fuzz {
 namespace {
 
 constexpr const char* kHarness = "urdf_options";
-constexpr int kMaxOptionTokens = 8;
-
 [[noreturn]] void fail(const std::string& what) {
   invariant_broken(kHarness, what);
-}
-
-// Parses the option line; false if it is not well formed (the input is skipped: the CLI's own
-// parser would refuse it before the front end).
-bool parse_options(std::string_view line, rdyn::ChainOptions& options) {
-  int tokens = 0;
-  while (!line.empty()) {
-    const std::size_t end = line.find(';');
-    const std::string_view token = line.substr(0, end);
-    line = end == std::string_view::npos ? std::string_view{} : line.substr(end + 1);
-    if (token.empty()) continue;
-    if (++tokens > kMaxOptionTokens) return false;
-    if (token == "allow") {
-      options.allow_nonphysical_inertia = true;
-    } else if (token.substr(0, 5) == "lock ") {
-      rdyn::add_lock(options, std::string(token.substr(5)));  // may throw ModelError
-    } else if (token.substr(0, 5) == "root ") {
-      options.root = std::string(token.substr(5));
-    } else if (token.substr(0, 4) == "tip ") {
-      options.tip = std::string(token.substr(4));
-    } else {
-      return false;
-    }
-  }
-  return true;
 }
 
 rdyn::GeneratorOptions generator_options() {
@@ -76,7 +49,7 @@ int urdf_options(const std::uint8_t* data, std::size_t size) {
   rdyn::ChainOptions options;
   rdyn::Chain chain;
   try {
-    if (!parse_options(std::string_view(input).substr(0, newline), options)) return 0;
+    if (!parse_chain_options(std::string_view(input).substr(0, newline), options)) return 0;
     chain = rdyn::parse_chain(urdf, "fuzz.urdf", options);
   } catch (const rdyn::ModelError&) {
     return 0;  // a clear refusal

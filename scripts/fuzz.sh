@@ -3,19 +3,20 @@
 # for the given time, seeded from the models, scenarios, test corpora, fuzz/seeds/ and every
 # earlier finding (tests/data/fuzz_regression/<harness>/).
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]       explore: default 60 s each; harnesses:
-#                                                urdf_codegen, urdf_options, scenario_yaml,
-#                                                simulate_gains
-#                                                (default all, one after another)
+#                                                urdf_codegen, urdf_options, urdf_verify,
+#                                                scenario_yaml, simulate_gains (default all)
 #   scripts/fuzz.sh 1800                         the fuzzing campaign: 30 minutes per harness
 #                                                (docs/robustness.md, "Fuzzing campaigns")
 #   scripts/fuzz.sh --ci [SECONDS] [HARNESS...]  the CI stage (.ci/run): default 120 s each
 #                                                (or $FUZZ_SECONDS); exits 1 on any finding
-# Explore mode runs one process in fork mode and keeps going after a finding (-ignore_*=1), so
-# one run collects them all. CI mode runs $FUZZ_JOBS (default: nproc) processes in fork mode
-# per harness, stops a harness at its first crash, timeout (> 10 s), out-of-memory (> 2 GB RSS)
-# or leak, goes on with the next harness, prints every artifact and exits 1 if there was any
-# (or if libFuzzer itself failed). $FUZZ_FLAGS is appended to libFuzzer's flags (e.g.
-# FUZZ_FLAGS=-rss_limit_mb=10 to see the stage fail).
+# Harnesses run $FUZZ_PARALLEL at a time (default: nproc, so two at a time on a 2-core machine;
+# the campaign of five harnesses takes three rounds of 30 minutes there), each for the full
+# time. Explore mode runs one process per harness in fork mode and keeps going after a finding
+# (-ignore_*=1), so one run collects them all. CI mode runs $FUZZ_JOBS fork-mode workers per
+# harness (default: nproc / FUZZ_PARALLEL, at least 1: one worker each on 2 cores), stops a
+# harness at its first crash, timeout (> 10 s), out-of-memory (> 2 GB RSS) or leak, prints
+# every artifact and exits 1 if there was any (or if libFuzzer itself failed). $FUZZ_FLAGS is
+# appended to libFuzzer's flags (e.g. FUZZ_FLAGS=-rss_limit_mb=10 to see the stage fail).
 # Working corpora grow in build-fuzz/corpus/<harness>/; crashes, timeouts, OOMs and leaks land
 # in build-fuzz/artifacts/<harness>/; logs: build-fuzz/fuzz_<harness>.log (CI mode: ci-corpus/,
 # ci-artifacts/ (emptied at the start) and fuzz_ci_<harness>.log, so that it can run beside an
@@ -34,8 +35,12 @@ if [ $ci = 1 ]; then default_seconds=${FUZZ_SECONDS:-120}; else default_seconds=
 seconds=${1:-$default_seconds}
 shift || true
 harnesses=("$@")
-[ ${#harnesses[@]} -gt 0 ] || harnesses=(urdf_codegen urdf_options scenario_yaml simulate_gains)
-jobs=${FUZZ_JOBS:-$(nproc)}
+[ ${#harnesses[@]} -gt 0 ] ||
+  harnesses=(urdf_codegen urdf_options urdf_verify scenario_yaml simulate_gains)
+parallel=${FUZZ_PARALLEL:-$(nproc)}
+[ "$parallel" -ge 1 ] || parallel=1
+jobs=${FUZZ_JOBS:-$(($(nproc) / parallel))}
+[ "$jobs" -ge 1 ] || jobs=1
 read -r -a extra_flags <<<"${FUZZ_FLAGS:-}"
 
 scripts/install-deps.sh # clang and libclang-rt-14-dev: the "fuzzing" group
@@ -50,6 +55,7 @@ seed_dirs() {
   case "$1" in
     urdf_codegen) echo models tests/data/good_urdf tests/data/bad_urdf tests/data/adversarial_urdf ;;
     urdf_options) echo fuzz/seeds/urdf_options ;;
+    urdf_verify) echo fuzz/seeds/urdf_verify fuzz/seeds/urdf_options ;;
     scenario_yaml) echo scenarios tests/data/bad_scenarios ;;
     simulate_gains) echo fuzz/seeds/simulate_gains ;;
   esac
@@ -75,20 +81,24 @@ figures() {
 }
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-failed=()
-for h in "${harnesses[@]}"; do
+paths() { # corpus artifacts log of harness $1
   if [ $ci = 1 ]; then
-    corpus=$dir/ci-corpus/$h
-    artifacts=$dir/ci-artifacts/$h
-    log=$dir/fuzz_ci_$h.log
+    echo "$dir/ci-corpus/$1 $dir/ci-artifacts/$1 $dir/fuzz_ci_$1.log"
+  else
+    echo "$dir/corpus/$1 $dir/artifacts/$1 $dir/fuzz_$1.log"
+  fi
+}
+
+# Runs harness $1 for $seconds; its exit status goes to LOG.status.
+fuzz_one() {
+  local h=$1 corpus artifacts log
+  read -r corpus artifacts log <<<"$(paths "$h")"
+  if [ $ci = 1 ]; then
     rm -rf "$artifacts"
     # Fork mode with $jobs workers; every kind of finding ends the harness's run (libFuzzer
     # ignores timeouts and OOMs in fork mode by default).
     mode=(-fork="$jobs" -ignore_crashes=0 -ignore_timeouts=0 -ignore_ooms=0)
   else
-    corpus=$dir/corpus/$h
-    artifacts=$dir/artifacts/$h
-    log=$dir/fuzz_$h.log
     mode=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
   fi
   mkdir -p "$corpus" "$artifacts"
@@ -98,7 +108,7 @@ for h in "${harnesses[@]}"; do
   done
   dict=()
   [ -f "fuzz/$h.dict" ] && dict=(-dict="fuzz/$h.dict")
-  [ "$h" = urdf_options ] && dict=(-dict=fuzz/urdf_codegen.dict)
+  case "$h" in urdf_options | urdf_verify) dict=(-dict=fuzz/urdf_codegen.dict) ;; esac
   echo "== $h: $seconds s, ${mode[0]} ${extra_flags[*]} (corpus $corpus, seeds: ${seeds[*]:-none})"
   # -timeout: an input taking longer than 10 s is a finding (one input should take well under
   # one second); -rss_limit_mb: 2 GB per process.
@@ -107,13 +117,22 @@ for h in "${harnesses[@]}"; do
     "${mode[@]}" -rss_limit_mb=2048 -max_len="$(max_len "$h")" -print_final_stats=1 \
     -artifact_prefix="$artifacts/" "${dict[@]}" "${extra_flags[@]}" >"$log" 2>&1 ||
     status=$?
+  echo $status >"$log.status"
+}
+
+# Prints the end of harness $1's log and its figures; in CI mode records a finding in `failed`.
+report_one() {
+  local h=$1 corpus artifacts log status
+  read -r corpus artifacts log <<<"$(paths "$h")"
+  status=$(cat "$log.status" 2>/dev/null || echo 1)
+  echo "== $h (log $log):"
   grep -v "^#[0-9]*\s*\(NEW\|REDUCE\|pulse\)\|NEW_FUNC\|^INFO: *[0-9]* files found" \
     "$log" | tail -n 40 || true
   echo "$(figures "$h" "$seconds" "$log"), $(find "$artifacts" -type f | wc -l) artifacts" |
     tee -a "$dir/figures.txt"
   if [ $ci = 1 ]; then
     found=$(find "$artifacts" -type f | sort)
-    if [ $status -ne 0 ] || [ -n "$found" ]; then
+    if [ "$status" -ne 0 ] || [ -n "$found" ]; then
       echo "FAIL $h: libFuzzer exited with $status; log $log"
       [ -z "$found" ] || echo "$found" | sed 's/^/artifact: /'
       failed+=("$h")
@@ -121,6 +140,21 @@ for h in "${harnesses[@]}"; do
       echo "ok $h: no finding"
     fi
   fi
+}
+
+# $parallel harnesses at a time, each for the full time; reports in the order of the list.
+failed=()
+for ((i = 0; i < ${#harnesses[@]}; i += parallel)); do
+  batch=("${harnesses[@]:i:parallel}")
+  pids=()
+  for h in "${batch[@]}"; do
+    fuzz_one "$h" &
+    pids+=($!)
+  done
+  wait "${pids[@]}" || true
+  for h in "${batch[@]}"; do
+    report_one "$h"
+  done
 done
 
 if [ $ci = 1 ]; then
