@@ -6,10 +6,11 @@ add_library(fopid_fuzz_replay STATIC
   ${PROJECT_SOURCE_DIR}/fuzz/header_checks.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/urdf_codegen.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/urdf_options.cpp
+  ${PROJECT_SOURCE_DIR}/fuzz/urdf_verify.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/scenario_yaml.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/simulate_gains.cpp)
 target_include_directories(fopid_fuzz_replay PUBLIC ${PROJECT_SOURCE_DIR}/fuzz)
-target_link_libraries(fopid_fuzz_replay PUBLIC rdyn_codegen fopid_app)
+target_link_libraries(fopid_fuzz_replay PUBLIC rdyn_codegen rdyn_verify fopid_app)
 target_compile_definitions(fopid_fuzz_replay PRIVATE FOPID_FUZZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fopid_project_warnings(fopid_fuzz_replay)
 

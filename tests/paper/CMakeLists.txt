@@ -10,8 +10,12 @@ target_compile_definitions(test_paper PRIVATE
 fopid_project_warnings(test_paper)
 add_dependencies(test_paper fopid)
 add_test(NAME PaperCommand.QuickRunEndToEnd COMMAND test_paper)
+# The longest test of the suite (about 30 s in Release, 7 min under ASan + UBSan): a high COST
+# makes `ctest -j` start it first, so the other tests run beside it instead of after it (ctest
+# orders by COST until it has measured times of its own, in Testing/Temporary/CTestCostData.txt).
 set_tests_properties(PaperCommand.QuickRunEndToEnd PROPERTIES
-                     ENVIRONMENT "FOPID_CACHE_DIR=${FOPID_TEST_JIT_CACHE}")
+                     ENVIRONMENT "FOPID_CACHE_DIR=${FOPID_TEST_JIT_CACHE}" COST 10000
+                     LABELS "end_to_end;long")
 
 # The verdict rules of the claims table at their boundaries (a unit test of paper/src/).
 fopid_add_gtest(test_verdicts SOURCES test_verdicts.cpp)
