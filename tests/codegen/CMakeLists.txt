@@ -21,7 +21,12 @@ add_robot_dynamics(test_dyn_gripper_locked URDF ${good_urdf}/gripper.urdf NAME g
 add_robot_dynamics(test_dyn_triangle URDF ${PROJECT_SOURCE_DIR}/tests/data/bad_urdf/triangle_inequality.urdf
                    NAME triangle_allowed ALLOW_NONPHYSICAL_INERTIA)
 list(APPEND generated_models test_dyn_gripper_locked test_dyn_triangle)
-fopid_add_gtest(test_generated SOURCES test_generated.cpp
+# One binary from one translation unit per model or group of models (generated_common.hpp):
+# the generated code is most of the compile time, so the units build in parallel, and a change
+# to one model's test rebuilds only that unit.
+set(generated_test_sources test_generated_fanuc.cpp test_generated_fanuc_split.cpp
+    test_generated_arm_7dof.cpp test_generated_arm_7dof_split.cpp test_generated_small.cpp)
+fopid_add_gtest(test_generated SOURCES ${generated_test_sources}
                 LIBS rdyn test_kdl Ceres::ceres ${generated_models})
 fopid_add_gtest(test_urdf2dyn SOURCES test_urdf2dyn.cpp LIBS rdyn)
 add_dependencies(test_urdf2dyn urdf2dyn)

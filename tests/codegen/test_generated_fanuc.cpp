@@ -1,0 +1,101 @@
+// Tests of the generated headers (tests/codegen/CMakeLists.txt: one test binary, test_generated,
+// from several translation units, one or a few models each, so that they compile in parallel).
+// This one: the Fanuc M-710iC/70 (6 DoF), and the sin_cos helper every header carries.
+#include <cmath>
+
+#include "fanuc_m710ic70/fanuc_m710ic70.hpp"
+#include "generated_common.hpp"
+
+namespace generated_test {
+
+namespace {
+
+GENERATED_MODEL(fanuc_m710ic70)
+
+}  // namespace
+
+DoubleFunctions fanuc_m710ic70_functions() {
+  return functions_of<fanuc_m710ic70_model>();
+}
+
+namespace {
+
+INSTANTIATE_TYPED_TEST_SUITE_P(Fanuc, GeneratedTest, ::testing::Types<fanuc_m710ic70_model>);
+
+TEST(ForwardDynamics, MatchesTheSolveOfMassMatrixAndBias_fanuc_m710ic70) {
+  check_forward_dynamics<fanuc_m710ic70::kDof>(&fanuc_m710ic70::forward_dynamics<double>,
+                                               &fanuc_m710ic70::mass_matrix_and_bias<double>,
+                                               "fanuc");
+}
+
+// detail::sin_cos, which every generated function calls once for the sin and cos of all its
+// joint angles: for double a vectorised reduction and polynomial (GCC, Clang), within 1 ulp of
+// libm; 13 angles, so that every lane width (2, 4, 8) also has a partly filled vector.
+double ulps(double got, double want) {
+  if (got == want) return 0.0;
+  return std::fabs(got - want) / std::ldexp(1.0, std::ilogb(want) - 52);
+}
+
+TEST(SinCos, DoubleIsWithinOneUlpOfLibm) {
+  constexpr int kN = 13;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> joint(-10.0, 10.0), wide(-1e5, 1e5);
+  double worst = 0.0;
+  long differing = 0, total = 0;
+  const auto check = [&](const double(&x)[kN]) {
+    double s[kN], c[kN];
+    fanuc_m710ic70::detail::sin_cos(x, s, c);
+    for (int i = 0; i < kN; ++i) {
+      const double ws = std::sin(x[i]), wc = std::cos(x[i]);
+      worst = std::max({worst, ulps(s[i], ws), ulps(c[i], wc)});
+      differing += (s[i] != ws) + (c[i] != wc);
+      total += 2;
+    }
+  };
+  double x[kN];
+  for (int r = 0; r < 20000; ++r) {
+    for (int i = 0; i < kN; ++i) x[i] = r % 2 ? joint(rng) : wide(rng);
+    check(x);
+  }
+  // Next to multiples of π/2, where the reduction cancels most digits.
+  for (int k = -300; k <= 300; k += 1) {
+    const double a = k * M_PI_2;
+    for (int i = 0; i < kN; ++i) x[i] = i % 3 == 0 ? a : std::nextafter(a, i % 3 == 1 ? 1e9 : -1e9);
+    check(x);
+  }
+  EXPECT_LE(worst, 1.0);
+  // Not libm's bits everywhere (else this test would not see the vectorised path at all).
+  EXPECT_GT(differing, 0);
+  EXPECT_LT(differing, total / 10);
+}
+
+TEST(SinCos, HugeNonFiniteAndZeroAnglesMatchLibm) {
+  const double x[10] = {1e5 + 1.0, -3e7, 1e300, -HUGE_VAL, HUGE_VAL, NAN, 0.0, -0.0, 1e-310, 2.5};
+  double s[10], c[10];
+  fanuc_m710ic70::detail::sin_cos(x, s, c);
+  for (int i = 0; i < 10; ++i) {
+    const double ws = std::sin(x[i]), wc = std::cos(x[i]);
+    if (std::isnan(ws)) {
+      EXPECT_TRUE(std::isnan(s[i])) << x[i];
+      EXPECT_TRUE(std::isnan(c[i])) << x[i];
+      continue;
+    }
+    EXPECT_LE(ulps(s[i], ws), i < 6 ? 0.0 : 1.0) << x[i];  // beyond 1e5: libm itself
+    EXPECT_LE(ulps(c[i], wc), i < 6 ? 0.0 : 1.0) << x[i];
+    EXPECT_EQ(std::signbit(s[i]), std::signbit(ws)) << x[i];
+  }
+}
+
+TEST(SinCos, OtherScalarsUseTheirOwnSinAndCos) {
+  using Jet = ceres::Jet<double, 2>;
+  const Jet x[3] = {Jet(0.3, 0), Jet(-2.0, 1), Jet(7.5)};
+  Jet s[3], c[3];
+  fanuc_m710ic70::detail::sin_cos(x, s, c);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_EQ(s[i], ceres::sin(x[i]));
+    EXPECT_EQ(c[i], ceres::cos(x[i]));
+  }
+}
+
+}  // namespace
+}  // namespace generated_test
