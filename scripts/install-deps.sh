@@ -11,6 +11,9 @@ packages=(
   libeigen3-dev liburdfdom-dev liburdfdom-headers-dev libceres-dev libpagmo-dev
   libcli11-dev libyaml-cpp-dev libssl-dev nlohmann-json3-dev liborocos-kdl-dev libkdl-parser-dev
   libnlopt-cxx-dev libxsimd-dev
+  # MPI: `mpirun -np N fopid tune` spreads the evaluations over ranks (OpenMPI; the mpirun
+  # tests of tests/mpi)
+  libopenmpi-dev openmpi-bin
   # the Python module (pybind11) and its tests
   pybind11-dev python3-pybind11 python3-dev python3-pytest python3-hypothesis
   # tests and benchmarks (references only, never linked into the product)

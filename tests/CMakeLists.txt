@@ -38,7 +38,7 @@ file(GLOB test_subdirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT test_subdirs)
 # Without the tuner (FOPID_BUILD_TUNER=OFF) there is no `fopid` command: the suites of the
 # tuner, the study and the commands' exit codes are left out.
-set(tests_needing_tuner tuner paper exit_codes examples)
+set(tests_needing_tuner tuner paper exit_codes examples mpi)
 foreach(sub ${test_subdirs})
   get_filename_component(sub_name ${sub} NAME)
   if(NOT FOPID_BUILD_TUNER AND sub_name IN_LIST tests_needing_tuner)

@@ -1,0 +1,24 @@
+# The MPI executor and `mpirun -np N fopid tune` (fopid/tuner/mpi.hpp, docs/scaling.md), run on
+# localhost with OpenMPI's mpirun. The flags let it run as root (CI containers), with more ranks
+# than cores, unbound, and over shared memory only (no network in a container): btl self,vader
+# without the single-copy mechanism, which needs ptrace rights a container may not grant.
+set(MPI_CXX_SKIP_MPICXX TRUE)
+find_package(MPI REQUIRED COMPONENTS CXX)  # MPIEXEC_EXECUTABLE
+set(FOPID_MPIRUN_FLAGS --allow-run-as-root --oversubscribe --bind-to none --mca btl self,vader
+    --mca btl_vader_single_copy_mechanism none)
+# OpenMPI leaks its runtime's allocations at exit (libmpi, libopen-pal, libopen-rte); under
+# scripts/test.sh --sanitize LeakSanitizer would report them, so the processes these tests start
+# get the suppressions of lsan.supp (only those libraries; leaks in fopid still fail).
+set(FOPID_MPI_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+
+# The executor alone: run() against a ThreadExecutor, collective errors (1 and 2 ranks).
+add_executable(test_mpi_executor test_mpi_executor.cpp)
+target_link_libraries(test_mpi_executor PRIVATE GTest::gtest fopid_tuner)
+fopid_project_warnings(test_mpi_executor)
+foreach(np 1 2)
+  add_test(NAME mpi.Executor.np${np}
+           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} ${FOPID_MPIRUN_FLAGS}
+                   $<TARGET_FILE:test_mpi_executor>)
+  set_tests_properties(mpi.Executor.np${np} PROPERTIES TIMEOUT 60
+                       ENVIRONMENT "${FOPID_MPI_TEST_ENV}")
+endforeach()
