@@ -22,3 +22,12 @@ foreach(np 1 2)
   set_tests_properties(mpi.Executor.np${np} PROPERTIES TIMEOUT 60
                        ENVIRONMENT "${FOPID_MPI_TEST_ENV}")
 endforeach()
+
+# `mpirun -np N fopid tune`: the same result for any rank and thread count, a wrong launch and a
+# rank dying mid-run end with an error on every rank, never a hang (each command has a deadline).
+fopid_add_gtest(test_mpi_tune SOURCES test_mpi_tune.cpp LIBS nlohmann_json::nlohmann_json)
+list(JOIN FOPID_MPIRUN_FLAGS "|" mpirun_flags)
+target_compile_definitions(test_mpi_tune PRIVATE
+  "FOPID_MPIRUN=\"${MPIEXEC_EXECUTABLE}|${mpirun_flags}\""
+  FOPID_MPI_LSAN_SUPPRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+add_dependencies(test_mpi_tune fopid)

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -24,6 +25,8 @@
 #include "fopid/cli.hpp"
 #include "fopid/json.hpp"
 #include "fopid/progress.hpp"
+#include "fopid/tuner/executor.hpp"
+#include "fopid/tuner/mpi.hpp"
 #include "fopid/tuner/parallel.hpp"
 #include "rdyn/io.hpp"
 
@@ -243,6 +246,15 @@ std::string result_json(const TuneOptions& options, const TuneSummary& s) {
   j["generations"] = options.global.generations;
   j["seed"] = options.global.seed;
   j["threads"] = resolve_threads(options.global.threads);
+  // Where the evaluations ran (the result does not depend on it): `fopid tune` under mpirun
+  // records "mpi" and the rank count.
+  Json parallel;
+  const Executor* executor = options.problem.executor.get();
+  parallel["executor"] = executor != nullptr ? executor->name() : std::string("threads");
+  parallel["ranks"] = executor != nullptr ? executor->ranks() : 1;
+  parallel["threads"] =
+      executor != nullptr ? executor->threads() : resolve_threads(options.global.threads);
+  j["parallel"] = std::move(parallel);
   j["iopid"] = options.problem.iopid;
   // Sub-objects are filled as locals and then moved in: a reference into an ordered_json is
   // invalidated when a key is added to its parent.
@@ -462,8 +474,124 @@ struct TuneCommand {
   JitMode jit = JitMode::automatic;
 };
 
-int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) {
+// The file's bytes ("" if it cannot be read: the scenario loader reports that).
+std::string file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Under mpirun, stderr in whole lines, those of ranks other than 0 prefixed "[rank r] ", so
+// that the ranks' messages do not interleave mid-line and say where they come from.
+class RankLines : public std::streambuf {
+ public:
+  RankLines(std::ostream& to, int rank)
+      : to_(to), prefix_(rank == 0 ? "" : "[rank " + std::to_string(rank) + "] ") {}
+  ~RankLines() override { flush_line(); }
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (c == traits_type::eof()) return traits_type::not_eof(c);
+    line_ += traits_type::to_char_type(c);
+    if (c == '\n') flush_line();
+    return c;
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    for (std::streamsize i = 0; i < n; ++i) overflow(traits_type::to_int_type(s[i]));
+    return n;
+  }
+  int sync() override {
+    flush_line();
+    return 0;
+  }
+
+ private:
+  void flush_line() {
+    if (line_.empty()) return;
+    const std::string whole = prefix_ + line_;
+    to_.write(whole.data(), static_cast<std::streamsize>(whole.size()));
+    to_.flush();
+    line_.clear();
+  }
+  std::ostream& to_;
+  std::string prefix_, line_;
+};
+
+// Under mpirun, the collective start of a run, on every rank: every rank loaded its scenario
+// (else those that did say which did not), the launch is the same everywhere (the command line,
+// the scenario file and the dynamics code: a fingerprint) and the batch width is rank 0's
+// (FOPID_SIMD or the processor may differ per node; refused if a rank cannot run it). Returns
+// the exit code (the same on every rank).
+int start_on_ranks(const MpiExecutor& mpi, int code, const std::string& command_line,
+                   const TuneCommand& command, const Scenario* scenario, TuneOptions& options,
+                   std::ostream& err) {
+  const long long worst = mpi.max_over_ranks(code);
+  if (worst != kExitOk) {
+    if (code == kExitOk) {
+      std::string failed;
+      for (int r : mpi.ranks_where(false))
+        failed += (failed.empty() ? "" : ", ") + std::to_string(r);
+      err << "error: the run cannot start: rank(s) " << failed << " failed (see their error)\n";
+    } else {
+      (void)mpi.ranks_where(true);
+    }
+    return static_cast<int>(worst);
+  }
+  try {
+    const DynamicsInfo& info = scenario->model->info();
+    mpi.require_same("command line, scenario file or dynamics",
+                     command_line + '\0' + file_bytes(command.scenario_path) + '\0' +
+                         info.code_source + '\0' + info.header_sha256);
+    const int wanted =
+        options.problem.batch_lanes == 0 ? default_batch_lanes() : options.problem.batch_lanes;
+    const int width = static_cast<int>(mpi.broadcast(wanted));
+    bool runs_here = width == 1;
+    for (SimdArch a : supported_simd_archs()) runs_here = runs_here || simd_lanes(a) == width;
+    const std::vector<int> cannot = mpi.ranks_where(!runs_here);
+    if (!cannot.empty()) {
+      std::string list;
+      for (int r : cannot) list += (list.empty() ? "" : ", ") + std::to_string(r);
+      throw std::invalid_argument("--batch: rank 0 simulates " + std::to_string(width) +
+                                  " candidates per batch, which rank(s) " + list +
+                                  " cannot (processor or FOPID_SIMD); pass a --batch width every "
+                                  "node supports (1 always works)");
+    }
+    options.problem.batch_lanes = width;
+  } catch (...) {
+    return report_exception(err);  // 2, on every rank alike
+  }
+  return kExitOk;
+}
+
+int run_tune_command(TuneCommand command, const std::string& command_line, std::ostream& out_all,
+                     std::ostream& err_all) {
   TuneOptions& options = command.options;
+  // Under mpirun (and only then: a singleton MPI_Init costs ~0.9 s, mpi.hpp) every evaluation
+  // runs over the ranks; only rank 0 prints (errors: every rank) and writes files.
+  std::optional<MpiSession> session;
+  std::shared_ptr<const MpiExecutor> mpi;
+  if (MpiSession::launched_by_mpirun()) {
+    try {
+      session.emplace();
+      mpi = std::make_shared<const MpiExecutor>(options.global.threads);
+    } catch (...) {
+      return report_exception(err_all);
+    }
+    options.problem.executor = mpi;
+  }
+  // The executor ends before MPI_Finalize (the session's end), whichever way this returns.
+  struct DropExecutor {
+    TuneOptions& options;
+    ~DropExecutor() { options.problem.executor.reset(); }
+  } drop_executor{options};
+  const bool root = !mpi || mpi->rank() == 0;
+  std::ostream silent(nullptr);  // the other ranks' progress and summary: discarded
+  std::ostream& out = root ? out_all : silent;
+  std::optional<RankLines> rank_lines;
+  if (mpi) rank_lines.emplace(err_all, mpi->rank());
+  std::ostream rank_err(rank_lines ? &*rank_lines : err_all.rdbuf());
+  std::ostream& err = mpi ? rank_err : err_all;
   const std::filesystem::path& out_dir = command.out_dir;
   const std::string& algorithm = command.algorithm;
   options.global.algorithm = *parse_algorithm(algorithm);  // checked by IsMember
@@ -472,8 +600,9 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
   options.refinement.method = *parse_refine_method(command.refine_method);  // IsMember
   options.restart_refine =
       command.restart_refine == "all" ? RestartRefine::kAll : RestartRefine::kBest;
-  options.notes = &err;
+  options.notes = root ? &err : nullptr;
   std::shared_ptr<const Scenario> scenario;
+  int start_code = kExitOk;
   try {
     const double w = options.problem.penalty_weight;
     if (!(w > 0.0) || !std::isfinite(w)) {  // CLI11's PositiveNumber lets nan and inf through
@@ -492,17 +621,27 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
     }
     LoadOptions load;
     load.dynamics.jit = command.jit;
-    load.dynamics.notes = &err;
+    load.dynamics.notes = root ? &err : nullptr;
     scenario = std::make_shared<const Scenario>(load_scenario(command.scenario_path, load));
   } catch (...) {
-    return report_exception(err);
+    start_code = report_exception(err);
   }
-  const bool tty = ::isatty(STDOUT_FILENO) == 1 && &out == &std::cout;
+  if (mpi) {
+    start_code =
+        start_on_ranks(*mpi, start_code, command_line, command, scenario.get(), options, err);
+  }
+  if (start_code != kExitOk) return start_code;
+  const bool tty = root && ::isatty(STDOUT_FILENO) == 1 && &out_all == &std::cout;
   const unsigned generations = options.global.generations;
   // Not a terminal (a log, CI): a line per tenth of each global run on stderr, with the time
   // left; a new run (a restart's seed) starts its own tenths.
   std::optional<DecileProgress> deciles;
+  // Under MPI a Ctrl-C (or a SIGINT to one rank) stops every rank at the same iteration: the
+  // progress report, which every rank reaches at the same points, reduces the flag.
+  std::atomic<bool> stop_all{false};
   options.global.progress = [&](const HistoryPoint& h) {
+    if (mpi && mpi->max_over_ranks(g_interrupted.load() ? 1 : 0) != 0) stop_all.store(true);
+    if (!root) return;
     if (!tty) {
       if (h.iteration == 0) deciles.emplace(err, "global stage");
       std::ostringstream best;
@@ -518,7 +657,7 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
         << std::setprecision(3) << left << " s left   " << std::flush;
   };
   g_interrupted.store(false);
-  options.global.stop = &g_interrupted;
+  options.global.stop = mpi ? &stop_all : &g_interrupted;
   const auto previous = std::signal(SIGINT, on_sigint);
   TuneSummary summary;
   int code = kExitOk;
@@ -529,6 +668,7 @@ int run_tune_command(TuneCommand command, std::ostream& out, std::ostream& err) 
   }
   std::signal(SIGINT, previous == SIG_ERR ? SIG_DFL : previous);
   if (code != kExitOk) return code;
+  if (!root) return kExitOk;
   if (tty) out << "\n";
   try {
     std::filesystem::create_directories(out_dir);
@@ -638,7 +778,9 @@ void add_tune_command(CLI::App& parent, CommandContext& context) {
           "WIDTH", "batch"));
   app->add_option("--out", c->out_dir, "output folder (default: out)");
   add_jit_options(*app, c->jit);
-  app->callback([c, &context] { context.code = run_tune_command(*c, *context.out, *context.err); });
+  app->callback([c, &context] {
+    context.code = run_tune_command(*c, context.command_line, *context.out, *context.err);
+  });
 }
 
 int run_tune(int argc, char** argv, std::ostream& out, std::ostream& err) {
