@@ -848,12 +848,13 @@ TEST(Restarts, DeterministicForAnyThreadCountAndReported) {
     EXPECT_EQ(j["restart_spread"]["global"]["worst"].get<double>(), costs[2]);
     EXPECT_LE(j["best"]["evaluation"]["cost"].get<double>(),
               j["restart_spread"]["refined"]["best"].get<double>());
-    // Everything but the timings and the thread count.
+    // Everything but the timings and the thread count (also in `parallel`).
     j["global"].erase("history");
     j["global"].erase("wall_seconds");
     j["refinement"].erase("wall_seconds");
     j.erase("wall_seconds");
     j.erase("threads");
+    j.erase("parallel");  // {executor, ranks, threads}
     outs.push_back(json::dump(j));
     fs::remove_all(dir);
   }
