@@ -6,10 +6,12 @@ set(MPI_CXX_SKIP_MPICXX TRUE)
 find_package(MPI REQUIRED COMPONENTS CXX)  # MPIEXEC_EXECUTABLE
 set(FOPID_MPIRUN_FLAGS --allow-run-as-root --oversubscribe --bind-to none --mca btl self,vader
     --mca btl_vader_single_copy_mechanism none)
-# OpenMPI leaks its runtime's allocations at exit (libmpi, libopen-pal, libopen-rte); under
-# scripts/test.sh --sanitize LeakSanitizer would report them, so the processes these tests start
-# get the suppressions of lsan.supp (only those libraries; leaks in fopid still fail).
-set(FOPID_MPI_TEST_ENV "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+# OpenMPI keeps its runtime's allocations until exit, in plugins it has unloaded by then, so
+# LeakSanitizer (scripts/test.sh --sanitize) reports them with unknown modules that no
+# suppression can name: the processes these tests start run with detect_leaks=0 (ASan's other
+# checks and UBSan stay on; the leak check covers fopid tune without mpirun in tests/tuner and
+# tests/exit_codes).
+set(FOPID_MPI_TEST_ENV "ASAN_OPTIONS=abort_on_error=1:detect_leaks=0")
 
 # The executor alone: run() against a ThreadExecutor, collective errors (1 and 2 ranks).
 add_executable(test_mpi_executor test_mpi_executor.cpp)
@@ -28,6 +30,5 @@ endforeach()
 fopid_add_gtest(test_mpi_tune SOURCES test_mpi_tune.cpp LIBS nlohmann_json::nlohmann_json)
 list(JOIN FOPID_MPIRUN_FLAGS "|" mpirun_flags)
 target_compile_definitions(test_mpi_tune PRIVATE
-  "FOPID_MPIRUN=\"${MPIEXEC_EXECUTABLE}|${mpirun_flags}\""
-  FOPID_MPI_LSAN_SUPPRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  "FOPID_MPIRUN=\"${MPIEXEC_EXECUTABLE}|${mpirun_flags}\"")
 add_dependencies(test_mpi_tune fopid)

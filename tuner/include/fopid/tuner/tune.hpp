@@ -11,6 +11,12 @@
 //   terminal. Ctrl-C stops at the next iteration boundary; the best found so far is refined
 //   (unless --no-refine) and written. Exit codes as fopid/cli.hpp (0, 1, 2; 130 never).
 //   add_tune_command registers it on the `fopid` app (paper/tools/fopid_main.cpp).
+//   Under mpirun (`mpirun -np N fopid tune ...`, detected from the environment; MPI is not
+//   initialised otherwise) every evaluation runs over the ranks, --threads per rank
+//   (MpiExecutor, mpi.hpp): the ranks check they were given the same command line, scenario and
+//   dynamics (else exit 2 on every rank), take rank 0's batch width, stop together on Ctrl-C;
+//   only rank 0 prints and writes; result.json is the same as without mpirun apart from timings
+//   and `parallel` {executor, ranks, threads}. docs/scaling.md.
 //
 // The search box: ProblemOptions' bounds, replaced per gain by the scenario's tuning.bounds,
 // then by TuneOptions::bounds (`--bounds`). Global stage: skipped when generations == 0;
@@ -54,7 +60,8 @@ enum class RestartRefine { kBest, kAll };
 
 struct TuneOptions {
   GlobalOptions global;    // algorithm, population 30, generations 100 (0: no global stage)
-  ProblemOptions problem;  // bounds (the base, see above), IOPID, penalty and its weight
+  ProblemOptions problem;  // bounds (the base, see above), IOPID, penalty and its weight;
+                           // problem.executor: where the evaluations run (null: the threads)
   TuningBounds bounds;     // per-gain overrides of the box (after the scenario's tuning.bounds)
   bool refine = true;      // local stage after the global one
   RefineOptions refinement;
