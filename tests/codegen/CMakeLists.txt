@@ -26,6 +26,12 @@ list(APPEND generated_models test_dyn_gripper_locked test_dyn_triangle)
 # to one model's test rebuilds only that unit.
 set(generated_test_sources test_generated_fanuc.cpp test_generated_fanuc_split.cpp
     test_generated_arm_7dof.cpp test_generated_arm_7dof_split.cpp test_generated_small.cpp)
+# Under the sanitizers these units build at -O0: the optimiser's work on the long straight-line
+# functions is most of their compile time (measured on test_generated_fanuc.cpp under ASan:
+# 36 s at -O0, 79 s at -O1, 135 s at -O2 CPU), and the checks are the same at any level.
+if(FOPID_SANITIZE)
+  set_source_files_properties(${generated_test_sources} PROPERTIES COMPILE_OPTIONS -O0)
+endif()
 fopid_add_gtest(test_generated SOURCES ${generated_test_sources}
                 LIBS rdyn test_kdl Ceres::ceres ${generated_models})
 fopid_add_gtest(test_urdf2dyn SOURCES test_urdf2dyn.cpp LIBS rdyn)

@@ -267,40 +267,52 @@ std::vector<Evaluation> TuningProblem::run_jobs(const std::vector<pagmo::vector_
   const int lanes = scalar ? 1 : options_.batch_lanes;
   const std::size_t per_chunk =
       scalar ? 1 : static_cast<std::size_t>(lanes == 0 ? default_batch_lanes() : lanes);
-  // A chunk: `per_chunk` candidates on every variant (scalar: one job, so that a single
-  // candidate's variants run in parallel). The boundaries depend on n, the variants and the
-  // batch width only, never on the executor's threads or ranks.
-  const std::size_t chunk = scalar ? 1 : per_chunk * nv;
-  const std::vector<double> out =
-      executor.run(n * nv, width, chunk, [&](std::size_t begin, std::size_t end, double* rows) {
-        for (std::size_t v = 0; v < nv; ++v) {
-          std::vector<std::size_t> jobs;
-          for (std::size_t j = begin; j < end; ++j) {
-            if (j % nv == v) jobs.push_back(j);
-          }
-          if (jobs.empty()) continue;
-          std::vector<Gains> g;
-          std::vector<std::shared_ptr<const OperatorBank>> cached;
-          std::vector<const OperatorBank*> banks;
-          for (std::size_t j : jobs) {
-            g.push_back(gains[j / nv]);
-            cached.push_back(cache_ ? cache_->get(g.back(), scenario_->operators) : nullptr);
-            banks.push_back(cached.back().get());
-          }
-          BatchOptions options;
-          options.lanes = lanes;
-          options.operators = banks;
-          options.decimation = 1;
-          const Scenario& plant = *plants_[v];
-          const std::vector<SimulationResult> results = simulate_batch(plant, g, options);
-          for (std::size_t k = 0; k < jobs.size(); ++k) {
-            pack(evaluation_of(results[k], plant), dof, rows + (jobs[k] - begin) * width);
-          }
+  // Jobs are variant-major over the candidates padded to whole groups of `per_chunk`:
+  // job j = v · padded + c (candidate c on plant v), and a chunk is one group of `per_chunk`
+  // candidates on one plant, one batched simulation (scalar: one job, so that a single
+  // candidate's variants run in parallel). So a robust batch has variants × groups chunks to
+  // spread over threads and ranks, not only the groups (docs/scaling.md). The boundaries depend
+  // on n, the variants and the batch width only, never on the executor's threads or ranks; the
+  // padding slots are not simulated.
+  const std::size_t groups = (n + per_chunk - 1) / per_chunk;
+  const std::size_t padded = groups * per_chunk;
+  const std::vector<double> out = executor.run(
+      padded * nv, width, per_chunk, [&](std::size_t begin, std::size_t end, double* rows) {
+        const std::size_t v = begin / padded;
+        std::vector<std::size_t> candidates;
+        for (std::size_t j = begin; j < end; ++j) {
+          if (j - v * padded < n) candidates.push_back(j - v * padded);
+        }
+        if (candidates.empty()) return;
+        std::vector<Gains> g;
+        std::vector<std::shared_ptr<const OperatorBank>> cached;
+        std::vector<const OperatorBank*> banks;
+        for (std::size_t c : candidates) {
+          g.push_back(gains[c]);
+          cached.push_back(cache_ ? cache_->get(g.back(), scenario_->operators) : nullptr);
+          banks.push_back(cached.back().get());
+        }
+        BatchOptions options;
+        options.lanes = lanes;
+        options.operators = banks;
+        options.decimation = 1;
+        const Scenario& plant = *plants_[v];
+        const std::vector<SimulationResult> results = simulate_batch(plant, g, options);
+        for (std::size_t k = 0; k < candidates.size(); ++k) {
+          pack(evaluation_of(results[k], plant), dof,
+               rows + (v * padded + candidates[k] - begin) * width);
         }
       });
   std::vector<Evaluation> evaluations;
   evaluations.reserve(n);
-  for (std::size_t c = 0; c < n; ++c) evaluations.push_back(combine(out.data() + c * nv * width));
+  std::vector<double> rows(nv * width);
+  for (std::size_t c = 0; c < n; ++c) {
+    for (std::size_t v = 0; v < nv; ++v) {
+      const double* row = out.data() + (v * padded + c) * width;
+      std::copy(row, row + width, rows.begin() + static_cast<std::ptrdiff_t>(v * width));
+    }
+    evaluations.push_back(combine(rows.data()));
+  }
   return evaluations;
 }
 
