@@ -20,6 +20,7 @@
 #include <pagmo/problems/rastrigin.hpp>
 #include <pagmo/problems/rosenbrock.hpp>
 
+#include "fopid/batch_simulator.hpp"
 #include "fopid/scenario_yaml.hpp"
 #include "fopid/tuner/global.hpp"
 #include "fopid/tuner/gwo.hpp"
@@ -906,11 +907,15 @@ TEST(Executor, EveryEvaluationOfATuningRunGoesThroughIt) {
   Tune(o, quick(), &counted);
   EXPECT_EQ(counted.best_x, plain.best_x);
   EXPECT_EQ(counted.best_evaluation.cost, plain.best_evaluation.cost);
-  // 6 × (1 + 3) global evaluations, the refinement's simulations, and the best points
-  // re-evaluated by Tune (global best and, if it improved, the refined one).
+  // 1 + 3 global batches of 6 candidates, each padded to whole groups of the batch width (the
+  // job slots a batch hands the executor: TuningProblem::run_jobs), the refinement's
+  // simulations (one job each), and the best points re-evaluated by Tune (global best and, if
+  // it improved, the refined one).
+  const std::size_t lanes = static_cast<std::size_t>(fopid::default_batch_lanes());
+  const std::size_t padded = (6 + lanes - 1) / lanes * lanes;
   const std::size_t reevaluated = counted.refinement.cost < counted.global.best_f ? 2 : 1;
   EXPECT_EQ(counting->jobs(),
-            24u + static_cast<std::size_t>(counted.refinement.simulations) + reevaluated);
+            4 * padded + static_cast<std::size_t>(counted.refinement.simulations) + reevaluated);
 }
 
 TEST(Executor, EvaluateBatchIsIndependentOfTheThreadCount) {
