@@ -267,21 +267,27 @@ std::vector<Evaluation> TuningProblem::run_jobs(const std::vector<pagmo::vector_
   const int lanes = scalar ? 1 : options_.batch_lanes;
   const std::size_t per_chunk =
       scalar ? 1 : static_cast<std::size_t>(lanes == 0 ? default_batch_lanes() : lanes);
-  // Jobs are variant-major over the candidates padded to whole groups of `per_chunk`:
-  // job j = v · padded + c (candidate c on plant v), and a chunk is one group of `per_chunk`
-  // candidates on one plant, one batched simulation (scalar: one job, so that a single
-  // candidate's variants run in parallel). So a robust batch has variants × groups chunks to
-  // spread over threads and ranks, not only the groups (docs/scaling.md). The boundaries depend
-  // on n, the variants and the batch width only, never on the executor's threads or ranks; the
-  // padding slots are not simulated.
+  // The candidates are cut into groups of `per_chunk` (the last one padded), and a chunk is one
+  // group on one plant, one batched simulation (scalar: one job, so that a single candidate's
+  // variants run in parallel): chunk k = group · variants + variant, job j = k · per_chunk +
+  // lane. So a robust batch has groups × variants chunks to spread over threads and ranks, not
+  // only the groups, and group-major order gives every rank's block of chunks the same mix of
+  // plants (a variant with a mismatch runs the slower templated dynamics) (docs/scaling.md).
+  // The boundaries depend on n, the variants and the batch width only, never on the executor's
+  // threads or ranks; the padding slots are not simulated.
   const std::size_t groups = (n + per_chunk - 1) / per_chunk;
-  const std::size_t padded = groups * per_chunk;
+  auto job_of = [&](std::size_t candidate, std::size_t variant) {
+    return ((candidate / per_chunk) * nv + variant) * per_chunk + candidate % per_chunk;
+  };
   const std::vector<double> out = executor.run(
-      padded * nv, width, per_chunk, [&](std::size_t begin, std::size_t end, double* rows) {
-        const std::size_t v = begin / padded;
+      groups * nv * per_chunk, width, per_chunk,
+      [&](std::size_t begin, std::size_t end, double* rows) {
+        const std::size_t k = begin / per_chunk;
+        const std::size_t group = k / nv, v = k % nv;
         std::vector<std::size_t> candidates;
         for (std::size_t j = begin; j < end; ++j) {
-          if (j - v * padded < n) candidates.push_back(j - v * padded);
+          const std::size_t c = group * per_chunk + (j - begin);
+          if (c < n) candidates.push_back(c);
         }
         if (candidates.empty()) return;
         std::vector<Gains> g;
@@ -298,9 +304,9 @@ std::vector<Evaluation> TuningProblem::run_jobs(const std::vector<pagmo::vector_
         options.decimation = 1;
         const Scenario& plant = *plants_[v];
         const std::vector<SimulationResult> results = simulate_batch(plant, g, options);
-        for (std::size_t k = 0; k < candidates.size(); ++k) {
-          pack(evaluation_of(results[k], plant), dof,
-               rows + (v * padded + candidates[k] - begin) * width);
+        for (std::size_t i = 0; i < candidates.size(); ++i) {
+          pack(evaluation_of(results[i], plant), dof,
+               rows + (job_of(candidates[i], v) - begin) * width);
         }
       });
   std::vector<Evaluation> evaluations;
@@ -308,7 +314,7 @@ std::vector<Evaluation> TuningProblem::run_jobs(const std::vector<pagmo::vector_
   std::vector<double> rows(nv * width);
   for (std::size_t c = 0; c < n; ++c) {
     for (std::size_t v = 0; v < nv; ++v) {
-      const double* row = out.data() + (v * padded + c) * width;
+      const double* row = out.data() + job_of(c, v) * width;
       std::copy(row, row + width, rows.begin() + static_cast<std::ptrdiff_t>(v * width));
     }
     evaluations.push_back(combine(rows.data()));
