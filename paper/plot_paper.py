@@ -212,18 +212,23 @@ def robustness_figure(out_dir, data_dir, results):
     r = read_csv(os.path.join(data_dir, "robustness.csv"))
     variants = list(dict.fromkeys(r["variant"])) if r else []
     last = list(results["tracks"].values())[-1]
-    nominal = last["cases"]["nominal"]
+    nominal = {key: last["cases"]["nominal"][key] for key, _, _, _ in GAINS}
+    sets = list(GAINS)
+    robust = results.get("robust_tuning", {})
+    if robust.get("tuned"):  # the robust-tuned FOPID, its nominal bar from its own run
+        sets.append(("fopid_robust", "FOPID (robust-tuned)", "tab:purple", 1.6))
+        nominal["fopid_robust"] = robust["nominal_run"]
     labels = ["nominal"] + variants
     fig, ax = plt.subplots(figsize=(12, 4.5))
-    width = 0.27
-    for k, (key, label, colour, _) in enumerate(GAINS):
+    width = 0.8 / len(sets)
+    for k, (key, label, colour, _) in enumerate(sets):
         values = [nominal[key]["itae"]]
         diverged = [nominal[key]["diverged"]]
         for v in variants:
             i = [n for n in range(len(r["variant"])) if r["variant"][n] == v and r["gains"][n] == key][0]
             values.append(float(r["itae"][i]))
             diverged.append(r["diverged"][i] == "1")
-        xs = [i + (k - 1) * width for i in range(len(labels))]
+        xs = [i + (k - (len(sets) - 1) / 2) * width for i in range(len(labels))]
         ax.bar(xs, values, width, color=colour, label=label)
         for x, v, d in zip(xs, values, diverged):
             if d:

@@ -32,6 +32,8 @@ namespace {
 
 // Every this many control steps a row of the per-figure CSVs (5 ms at h = 1 ms).
 constexpr std::size_t kCsvStride = 5;
+// The robust-tuned FOPID in data/robustness.csv and results.json's robustness rows.
+constexpr const char* kRobustTunedKey = "fopid_robust";
 
 std::string fixed(double v, int decimals) {
   if (!std::isfinite(v)) return v > 0 ? "∞" : "NaN";
@@ -245,16 +247,16 @@ std::string robustness_csv(const Study& s) {
   std::ostringstream c;
   c << "variant,gains,itae,iae,max_settling_time_s,all_settled,saturated_time_s,energy_J,"
        "diverged\n";
+  const auto row = [&c](const std::string& variant, const char* gains, const Metrics& m) {
+    const bool settled = std::all_of(m.settled.begin(), m.settled.end(), [](bool b) { return b; });
+    c << variant << "," << gains << "," << csv_number(m.itae) << "," << csv_number(m.iae) << ","
+      << csv_number(m.settling_time.maxCoeff()) << "," << (settled ? 1 : 0) << ","
+      << csv_number(m.saturated_time.sum()) << "," << csv_number(m.energy) << ","
+      << (m.diverged ? 1 : 0) << "\n";
+  };
   for (const RobustnessRow& r : s.robustness) {
-    for (int g = 0; g < kGainSets; ++g) {
-      const Metrics& m = r.metrics[g];
-      const bool settled =
-          std::all_of(m.settled.begin(), m.settled.end(), [](bool b) { return b; });
-      c << r.variant << "," << kGainSetKey[g] << "," << csv_number(m.itae) << ","
-        << csv_number(m.iae) << "," << csv_number(m.settling_time.maxCoeff()) << ","
-        << (settled ? 1 : 0) << "," << csv_number(m.saturated_time.sum()) << ","
-        << csv_number(m.energy) << "," << (m.diverged ? 1 : 0) << "\n";
-    }
+    for (int g = 0; g < kGainSets; ++g) row(r.variant, kGainSetKey[g], r.metrics[g]);
+    if (r.has_robust_tuned) row(r.variant, kRobustTunedKey, r.robust_tuned);
   }
   return c.str();
 }
@@ -417,6 +419,66 @@ Json track_json(const Track& t) {
   return tr;
 }
 
+bool all_settled(const Metrics& m) {
+  return !m.diverged && std::all_of(m.settled.begin(), m.settled.end(), [](bool b) { return b; });
+}
+
+Json robustness_cell_json(const Metrics& m) {
+  Json o;
+  o["itae"] = m.itae;
+  o["max_settling_time"] = m.settling_time.maxCoeff();
+  o["settled"] = all_settled(m);
+  o["saturated_time"] = m.saturated_time.sum();
+  o["diverged"] = m.diverged;
+  return o;
+}
+
+Json evaluation_json(const tuner::Evaluation& e, Json o = Json::object()) {
+  o["cost"] = e.cost;
+  o["itae"] = e.itae;
+  o["penalty"] = e.penalty;
+  o["excess"] = e.excess;
+  o["settled"] = all_settled(e.metrics);
+  o["diverged"] = e.diverged;
+  return o;
+}
+
+// results.json `robust_tuning`: {"tuned": false} when the stage was skipped (interrupted).
+Json robust_tuning_json(const Study& s) {
+  const RobustTuning& rt = s.robust_tuning;
+  Json j;
+  j["tuned"] = rt.tuned;
+  if (!rt.tuned) return j;
+  const tuner::TuneSummary& t = rt.tune;
+  j["task"] = s.tracks.back().key;
+  j["scenario"] = "scenarios/" + rt.scenario.key + ".yaml";
+  j["aggregate"] = to_string(t.robust.aggregate);
+  std::vector<std::string> names;
+  for (const PlantVariant& v : t.robust.variants) names.push_back(v.name);
+  j["variants"] = names;
+  j["gains"] = gains_json(t.best_gains);
+  j["cost"] = t.best_evaluation.cost;  // the aggregate: the worst variant's J
+  j["global_cost"] = t.global.best_f;
+  j["global_fevals"] = t.global.fevals;
+  j["refine_simulations"] = t.refinement.simulations;
+  j["nominal_tuned_cost"] = rt.nominal_tuned.cost;  // the nominal-tuned FOPID, same objective
+  Json per = Json::array();
+  for (std::size_t k = 0; k < t.best_evaluation.variants.size(); ++k) {
+    Json name;
+    name["name"] = k < names.size() ? names[k] : std::string();
+    Json o = evaluation_json(t.best_evaluation.variants[k], std::move(name));
+    if (k < rt.nominal_tuned.variants.size())
+      o["nominal_tuned"] = evaluation_json(rt.nominal_tuned.variants[k]);
+    per.push_back(std::move(o));
+  }
+  j["per_variant"] = std::move(per);
+  j["nominal_run"] = robustness_cell_json(rt.nominal_run);  // simulate() on the tracking variant
+  j["wall_seconds"] = t.wall_seconds;  // the tuning (global stage and refinement)
+  j["cpu_seconds"] = rt.cpu_seconds;   // the stage: the tuning and one evaluation, all threads
+  j["interrupted"] = t.global.interrupted;
+  return j;
+}
+
 }  // namespace
 
 std::string results_json(const Study& s) {
@@ -440,6 +502,9 @@ std::string results_json(const Study& s) {
   budget["sensitivity_population"] = b.sensitivity_population;
   budget["sensitivity_generations"] = b.sensitivity_generations;
   budget["sensitivity_refine_evaluations"] = b.sensitivity_refine_evaluations;
+  budget["robust_population"] = b.robust_population;
+  budget["robust_generations"] = b.robust_generations;
+  budget["robust_refine_evaluations"] = b.robust_refine_evaluations;
   budget["compare_population"] = b.compare_population;
   budget["compare_generations"] = b.compare_generations;
   budget["compare_seeds"] = b.compare_seeds;
@@ -498,18 +563,12 @@ std::string results_json(const Study& s) {
   Json robust;
   for (const RobustnessRow& r : s.robustness) {
     Json per;
-    for (int g = 0; g < kGainSets; ++g) {
-      const Metrics& m = r.metrics[g];
-      Json o;
-      o["itae"] = m.itae;
-      o["max_settling_time"] = m.settling_time.maxCoeff();
-      o["saturated_time"] = m.saturated_time.sum();
-      o["diverged"] = m.diverged;
-      per[kGainSetKey[g]] = std::move(o);
-    }
+    for (int g = 0; g < kGainSets; ++g) per[kGainSetKey[g]] = robustness_cell_json(r.metrics[g]);
+    if (r.has_robust_tuned) per[kRobustTunedKey] = robustness_cell_json(r.robust_tuned);
     robust[r.variant] = std::move(per);
   }
   root["robustness"] = std::move(robust);
+  root["robust_tuning"] = robust_tuning_json(s);
   return json::dump(root);
 }
 
@@ -769,6 +828,112 @@ std::string friction_text(const FrictionOptions& f) {
   return t + " (sign smoothed over " + sig(f.velocity_scale, 3) + " rad/s)";
 }
 
+// Section 6's robust tuning: the setup, the two FOPIDs' gains and worst J, per plant their J,
+// ITAE and settling (the tuner's evaluations, the same objective for both), and a sentence from
+// the robustness runs' numbers.
+void robust_tuning_section(std::ostream& r, const Study& s) {
+  const RobustTuning& rt = s.robust_tuning;
+  const Budget& b = s.options.budget;
+  r << "### Robust tuning (beyond the paper)\n\n";
+  if (!rt.tuned) {
+    r << "Not run (interrupted).\n\n";
+    return;
+  }
+  const tuner::TuneSummary& t = rt.tune;
+  const Track& track = s.tracks.back();
+  std::string plants = "the nominal plant";
+  for (const std::string& p : rt.plants) plants += ", " + p;
+  r << "The FOPID tuned again on the " << track.key
+    << " task's tracking variant for the **worst** J over " << t.robust.variants.size()
+    << " plants (" << plants << "; the plant variants of the table above, the controller keeps "
+    << "the nominal model), `robust: {aggregate: " << to_string(t.robust.aggregate)
+    << "}` in `scenarios/" << rt.scenario.key << ".yaml`: GWO " << b.robust_population
+    << " wolves × " << b.robust_generations << " iterations, seed " << s.options.seed
+    << ", then at most " << b.robust_refine_evaluations << " refinement simulations; "
+    << fixed(t.wall_seconds, 1) << " s wall, " << fixed(rt.cpu_seconds, 1) << " s CPU for the stage"
+    << (t.global.interrupted ? " (**interrupted**)" : "")
+    << ". J = ITAE + penalty as in the tuning above; the nominal-tuned FOPID is evaluated on "
+       "the same objective.\n\n";
+  std::vector<std::vector<std::string>> gains;
+  const auto gains_row = [](const char* label, const std::array<double, 5>& g, double worst) {
+    std::vector<std::string> row{label};
+    for (const std::string& c : gain_cells(g)) row.push_back(c);
+    row.push_back(sig(worst, 5));
+    return row;
+  };
+  gains.push_back(
+      gains_row("FOPID (tuned, nominal)", track.gain_values[kFopid], rt.nominal_tuned.cost));
+  gains.push_back(gains_row("FOPID (robust-tuned)", t.best_gains, t.best_evaluation.cost));
+  r << table({"gains", "kp", "ki", "kd", "λ", "μ", "worst J"}, gains) << "\n";
+  std::vector<std::vector<std::string>> rows;
+  const auto yes_no = [](const tuner::Evaluation& e) {
+    return e.diverged ? std::string("diverged") : all_settled(e.metrics) ? "yes" : "no";
+  };
+  for (std::size_t k = 0; k < t.best_evaluation.variants.size(); ++k) {
+    const tuner::Evaluation& robust = t.best_evaluation.variants[k];
+    const tuner::Evaluation& nominal = rt.nominal_tuned.variants.at(k);
+    rows.push_back({t.robust.variants.at(k).name, sig(nominal.cost, 5), sig(robust.cost, 5),
+                    sig(nominal.itae, 5), sig(robust.itae, 5), yes_no(nominal), yes_no(robust)});
+  }
+  r << table({"plant", "J nominal-tuned", "J robust-tuned", "ITAE nominal-tuned",
+              "ITAE robust-tuned", "settled nominal-tuned", "settled robust-tuned"},
+             rows)
+    << "\n";
+  // The sentence, from the table's values: the worst J (a diverged run costs the divergence
+  // penalty, so it counts), where the FOPIDs diverge, how many plants they settle on, the worst
+  // ITAE of the runs that did not diverge, and the nominal plant's ITAE (the price).
+  struct Summary {
+    double worst_j = -1.0, worst_itae = -1.0;
+    std::string worst_j_plant, worst_itae_plant, diverged;
+    int settled = 0;
+  };
+  const auto summarise = [&t](const tuner::Evaluation& e) {
+    Summary out;
+    for (std::size_t k = 0; k < e.variants.size(); ++k) {
+      const tuner::Evaluation& v = e.variants[k];
+      const std::string& plant = t.robust.variants.at(k).name;
+      if (v.cost > out.worst_j) {
+        out.worst_j = v.cost;
+        out.worst_j_plant = plant;
+      }
+      if (v.diverged) {
+        out.diverged += (out.diverged.empty() ? "" : ", ") + plant;
+      } else if (v.itae > out.worst_itae) {
+        out.worst_itae = v.itae;
+        out.worst_itae_plant = plant;
+      }
+      out.settled += all_settled(v.metrics) ? 1 : 0;
+    }
+    return out;
+  };
+  const Summary nominal = summarise(rt.nominal_tuned), robust = summarise(t.best_evaluation);
+  const std::size_t count = t.best_evaluation.variants.size();
+  const auto change = [](double from, double to) {
+    const double c = to / from - 1.0;
+    return cat(fixed(100.0 * std::abs(c), 1), " % ", c <= 0.0 ? "lower" : "higher");
+  };
+  const auto behaviour = [count](const Summary& x) {
+    return cat("diverges on ", x.diverged.empty() ? std::string("none") : x.diverged,
+               " and settles on ", std::to_string(x.settled), " of ", std::to_string(count));
+  };
+  const auto worst_itae = [](const Summary& x) {
+    return x.worst_itae < 0.0 ? std::string("none (every run diverged)")
+                              : cat(sig(x.worst_itae, 4), " (", x.worst_itae_plant, ")");
+  };
+  const tuner::Evaluation& nominal_a = rt.nominal_tuned.variants.at(0);
+  const tuner::Evaluation& nominal_b = t.best_evaluation.variants.at(0);
+  r << "Measured (the table above): over these " << count << " plants the worst J is "
+    << sig(nominal.worst_j, 5) << " (" << nominal.worst_j_plant
+    << ") for the nominal-tuned FOPID and " << sig(robust.worst_j, 5) << " ("
+    << robust.worst_j_plant << ") robust-tuned, " << change(nominal.worst_j, robust.worst_j)
+    << "; the nominal-tuned one " << behaviour(nominal) << ", the robust-tuned one "
+    << behaviour(robust) << "; the worst ITAE of the runs that did not diverge is "
+    << worst_itae(nominal) << " against " << worst_itae(robust) << "; on the "
+    << t.robust.variants.at(0).name << " plant the robust-tuned ITAE is " << sig(nominal_b.itae, 4)
+    << " against " << sig(nominal_a.itae, 4) << ", " << change(nominal_a.itae, nominal_b.itae)
+    << ".\n\n";
+}
+
 }  // namespace
 
 std::string report_markdown(const Study& s) {
@@ -931,30 +1096,34 @@ std::string report_markdown(const Study& s) {
   r << "## " << next + 2 << ". Robustness beyond the paper\n\nThe gains tuned on the "
     << s.tracks.back().key
     << " task, on its tracking variant with a different plant (the controller keeps the "
-       "nominal model) or operator method:\n\n";
+       "nominal model) or operator method"
+    << (s.robust_tuning.tuned ? ", and the FOPID robust-tuned over the plant variants (below)" : "")
+    << ":\n\n";
   {
+    const RobustTuning& rt = s.robust_tuning;
+    const auto cell = [](const Metrics& m) {
+      return m.diverged ? std::string("diverged")
+                        : sig(m.itae, 4) + " / " + fixed(m.settling_time.maxCoeff(), 2) + " s";
+    };
     std::vector<std::vector<std::string>> rows;
     for (std::size_t v = 0; v < s.robustness.size(); ++v) {
       std::vector<std::string> row{s.robustness_variants[v].key,
                                    s.robustness_variants[v].description};
-      for (int g = 0; g < kGainSets; ++g) {
-        const Metrics& m = s.robustness[v].metrics[g];
-        row.push_back(m.diverged
-                          ? "diverged"
-                          : sig(m.itae, 4) + " / " + fixed(m.settling_time.maxCoeff(), 2) + " s");
-      }
+      for (int g = 0; g < kGainSets; ++g) row.push_back(cell(s.robustness[v].metrics[g]));
+      if (s.robustness[v].has_robust_tuned) row.push_back(cell(s.robustness[v].robust_tuned));
       rows.push_back(row);
     }
     std::vector<std::string> nominal_row{"nominal", "the tracking run above"};
     for (int g = 0; g < kGainSets; ++g)
-      nominal_row.push_back(
-          sig(s.tracks.back().cases[0][g].result.metrics.itae, 4) + " / " +
-          fixed(s.tracks.back().cases[0][g].result.metrics.settling_time.maxCoeff(), 2) + " s");
+      nominal_row.push_back(cell(s.tracks.back().cases[0][g].result.metrics));
+    if (rt.tuned) nominal_row.push_back(cell(rt.nominal_run));
     rows.insert(rows.begin(), nominal_row);
-    r << table({"variant", "what", "FOPID (tuned): ITAE / settling", "IOPID (tuned)", "Table 2"},
-               rows)
-      << "\n"
+    std::vector<std::string> header{"variant", "what", "FOPID (tuned): ITAE / settling",
+                                    "IOPID (tuned)", "Table 2"};
+    if (rt.tuned) header.push_back("FOPID (robust-tuned)");
+    r << table(header, rows) << "\n"
       << figure("robustness", "ITAE of each gain set on each plant and operator variant");
+    robust_tuning_section(r, s);
   }
 
   r << "## " << next + 3 << ". Claims\n\n";
@@ -1013,6 +1182,14 @@ void write_outputs(const Study& s) {
     for (std::size_t v = 0; v < 3; ++v)
       files.push_back(
           {dir / "data" / (prefixed(t, kCaseVariantKey[v]) + ".csv"), closed_loop_csv(t, v)});
+  }
+  if (s.robust_tuning.tuned) {
+    const RobustTuning& rt = s.robust_tuning;
+    files.push_back({dir / "scenarios" / (rt.scenario.key + ".yaml"), rt.scenario.yaml});
+    const fs::path sub = dir / "tuning" / "robust-fopid";
+    make_folder(sub);
+    files.push_back({sub / "result.json", tuner::result_json(rt.options, rt.tune)});
+    files.push_back({sub / "history.csv", tuner::history_csv(rt.tune)});
   }
   files.push_back({dir / "data/feasibility.csv", feasibility_csv(s)});
   files.push_back({dir / "data/metrics.csv", metrics_csv(s)});

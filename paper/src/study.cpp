@@ -33,6 +33,10 @@ Budget quick_budget() {
   b.sensitivity_population = 6;
   b.sensitivity_generations = 2;
   b.sensitivity_refine_evaluations = 10;
+  b.robust_population = 4;
+  b.robust_generations = 2;
+  // The start, then a BOBYQA round needs 2n + 2 = 12 (5 gains; refine.cpp): fewer never refine.
+  b.robust_refine_evaluations = 16;
   return b;
 }
 
@@ -492,16 +496,92 @@ void sensitivity(Study& s) {
   }
 }
 
+// The FOPID tuned for the worst J over the nominal plant and the robustness stage's plant
+// variants (beyond the paper). The variants' `mismatch` nodes are copied from their own YAML, so
+// the robust objective and the robustness table run the same plants by construction.
+void robust_tuning(Study& s) {
+  const Budget& b = s.options.budget;
+  const Track& t = s.tracks.back();
+  RobustTuning& rt = s.robust_tuning;
+  YAML::Node variants(YAML::NodeType::Sequence);
+  YAML::Node nominal_plant;
+  nominal_plant["name"] = "nominal";
+  variants.push_back(nominal_plant);
+  rt.plants.clear();
+  for (const Variant& v : s.robustness_variants) {
+    const YAML::Node mismatch = YAML::Load(v.yaml)["mismatch"];
+    if (!mismatch) continue;  // an operator variant: the controller differs, not the plant
+    YAML::Node plant;
+    plant["name"] = v.key;
+    plant["mismatch"] = mismatch;
+    variants.push_back(plant);
+    rt.plants.push_back(v.key);
+  }
+  YAML::Node robust;
+  robust["aggregate"] = to_string(RobustAggregate::kWorst);
+  robust["variants"] = variants;
+  rt.scenario = make_variant(t.nominal, YAML::Load(t.nominal.yaml), "robust",
+                             "tracking only, tuned for the worst J over the nominal plant and " +
+                                 std::to_string(rt.plants.size()) + " plant variants",
+                             [&](YAML::Node& n) { n["robust"] = robust; });
+  std::ostringstream what;
+  what << "[5/6] robust tuning [" << t.key << " task]: FOPID for the worst J over "
+       << variants.size() << " plants (nominal";
+  for (const std::string& p : rt.plants) what << ", " << p;
+  what << "), GWO " << b.robust_population << " × " << b.robust_generations << " then at most "
+       << b.robust_refine_evaluations << " refinement simulations, seed " << s.options.seed;
+  say(s, what.str());
+  tuner::TuneOptions& o = rt.options;
+  o.global.algorithm = tuner::Algorithm::kGwo;
+  o.global.population = b.robust_population;
+  o.global.generations = b.robust_generations;
+  o.global.seed = s.options.seed;
+  o.global.threads = s.options.threads;
+  o.global.stop = s.options.stop;
+  o.problem = t.fopid_options.problem;  // the same cost, penalty and box as the nominal FOPID
+  o.refine = true;
+  o.refinement.max_evaluations = b.robust_refine_evaluations;
+  const auto scenario = std::make_shared<const Scenario>(rt.scenario.scenario);
+  const double cpu_start = process_cpu_seconds();
+  tuner::Tune(o, scenario, &rt.tune);
+  const tuner::TuningProblem problem(scenario, o.problem);
+  const std::array<double, 5>& nominal_tuned = t.gain_values[kFopid];
+  rt.nominal_tuned =
+      problem.evaluate(pagmo::vector_double(nominal_tuned.begin(), nominal_tuned.end()));
+  rt.cpu_seconds = process_cpu_seconds() - cpu_start;
+  rt.gains = to_gains(rt.tune.best_gains, s.base.scenario.dof());
+  rt.tuned = true;
+  s.interrupted = s.interrupted || rt.tune.global.interrupted;
+  say(s, "      robust FOPID: worst J " + sig(rt.tune.best_evaluation.cost, 6) +
+             " (nominal-tuned FOPID " + sig(rt.nominal_tuned.cost, 6) + ") in " +
+             sig(rt.tune.wall_seconds, 3) + " s, " + sig(rt.cpu_seconds, 3) + " s CPU");
+}
+
 void robustness(Study& s) {
-  say(s, "[5/6] robustness: " + std::to_string(s.robustness_variants.size()) +
-             " plant / operator variants × 3 gain sets");
-  s.robustness.assign(s.robustness_variants.size(), {});
+  const RobustTuning& rt = s.robust_tuning;
+  const std::size_t sets = kGainSets + (rt.tuned ? 1 : 0);  // the robust-tuned FOPID last
+  const std::size_t variants = s.robustness_variants.size();
+  say(s, "[5/6] robustness: " + std::to_string(variants) + " plant / operator variants × " +
+             std::to_string(sets) + " gain sets");
+  s.robustness.assign(variants, {});
+  for (std::size_t v = 0; v < variants; ++v) {
+    s.robustness[v].variant = s.robustness_variants[v].key;
+    s.robustness[v].has_robust_tuned = rt.tuned;
+  }
+  const Track& t = s.tracks.back();
+  // The last job, with the robust-tuned gains: the tracking variant itself (the nominal row).
   tuner::parallel_for(
-      s.robustness_variants.size() * kGainSets, s.options.threads, [&](std::size_t job) {
-        const std::size_t v = job / kGainSets, g = job % kGainSets;
-        s.robustness[v].variant = s.robustness_variants[v].key;
-        s.robustness[v].metrics[g] =
-            simulate(s.robustness_variants[v].scenario, s.tracks.back().gains[g]).metrics;
+      variants * sets + (rt.tuned ? 1 : 0), s.options.threads, [&](std::size_t job) {
+        if (job == variants * sets) {
+          s.robust_tuning.nominal_run = simulate(t.nominal.scenario, rt.gains).metrics;
+          return;
+        }
+        const std::size_t v = job / sets, g = job % sets;
+        const Scenario& sc = s.robustness_variants[v].scenario;
+        if (g < kGainSets)
+          s.robustness[v].metrics[g] = simulate(sc, t.gains[g]).metrics;
+        else
+          s.robustness[v].robust_tuned = simulate(sc, rt.gains).metrics;
       });
 }
 
@@ -533,6 +613,8 @@ void run_stages(Study& s) {
     closed_loop_runs(s, t);
   }
   if (!stopped(s)) sensitivity(s);
+  // Before the comparison (the longest stage), so a Ctrl-C there keeps it.
+  if (!stopped(s)) robust_tuning(s);
   if (!stopped(s)) compare_optimisers(s);
   robustness(s);
   s.interrupted = s.interrupted || stopped(s);

@@ -72,6 +72,25 @@ struct ComparisonRun {
 struct RobustnessRow {
   std::string variant;
   std::array<Metrics, kGainSets> metrics;
+  // The robust-tuned FOPID (RobustTuning) on the same variant; only if has_robust_tuned.
+  bool has_robust_tuned = false;
+  Metrics robust_tuned;
+};
+
+// Beyond the paper: the FOPID tuned on the last task's tracking variant for the worst J over
+// the nominal plant and the robustness stage's plant variants (their own `mismatch` nodes), a
+// `robust: {aggregate: worst, ...}` scenario (scenarios/robust.yaml), Budget::robust_*, one seed.
+struct RobustTuning {
+  bool tuned = false;               // false: skipped (stopped before the stage)
+  Variant scenario;                 // the tracking task with the `robust` key
+  std::vector<std::string> plants;  // the robustness variants it includes, in its order
+  tuner::TuneOptions options;
+  tuner::TuneSummary tune;  // tune.best_evaluation.variants: nominal, then `plants`
+  Gains gains;              // tune.best_gains on every joint
+  // The nominal-tuned FOPID (tracks.back()) on the same objective: its per-variant J.
+  tuner::Evaluation nominal_tuned;
+  double cpu_seconds = 0.0;  // process CPU time over the stage (it runs alone)
+  Metrics nominal_run;       // the robust-tuned gains on the tracking variant itself
 };
 
 // One pass of tuning and closed-loop runs on one version of the task: the scenario as given
@@ -126,6 +145,7 @@ struct Study {
   std::vector<Variant> robustness_variants;  // of the paper's task, gains of tracks[0]
   std::vector<ComparisonRun> comparison;     // on tracks[0]'s FOPID problem
   std::vector<RobustnessRow> robustness;
+  RobustTuning robust_tuning;
   std::vector<SensitivityRow> sensitivity;  // on tracks[0], one row per kSensitivityWeights
   bool interrupted = false;
   double wall_seconds = 0.0;

@@ -270,6 +270,107 @@ TEST_F(PaperQuick, MultiStartSensitivityAndBothVelocityMeasurements) {
   EXPECT_NE(report.find("Multi-start: each controller tuned from 2 seeds"), std::string::npos);
 }
 
+// The robust-tuned FOPID beside the nominal-tuned one: its report section and JSON agree, its
+// worst J is the max of its plants' J (exactly: the aggregate is a max), its objective's plants
+// are the robustness variants' own mismatch nodes, and the robustness stage ran its gains on
+// every variant.
+TEST_F(PaperQuick, RobustTuningBesideTheNominalTuning) {
+  ASSERT_EQ(exit_code(*run_), 0) << run_->output;
+  EXPECT_NE(run_->output.find("robust tuning"), std::string::npos) << run_->output;
+  const YAML::Node r = results();
+  const YAML::Node rt = r["robust_tuning"];
+  ASSERT_TRUE(rt["tuned"].as<bool>());
+  EXPECT_EQ(rt["aggregate"].as<std::string>(), "worst");
+  const auto names = rt["variants"].as<std::vector<std::string>>();
+  ASSERT_EQ(names, (std::vector<std::string>{"nominal", "payload", "mass+20", "mass-20"}));
+  EXPECT_EQ(r["budget"]["robust_population"].as<unsigned>(), 4u);  // --quick
+  EXPECT_EQ(r["budget"]["robust_generations"].as<unsigned>(), 2u);
+  EXPECT_EQ(r["budget"]["robust_refine_evaluations"].as<int>(), 16);
+  EXPECT_EQ(rt["global_fevals"].as<unsigned>(), 4u * (2u + 1u));
+  EXPECT_GT(rt["refine_simulations"].as<int>(), 12);  // the start and a BOBYQA round
+  EXPECT_LE(rt["refine_simulations"].as<int>(), 16);
+  EXPECT_GT(rt["wall_seconds"].as<double>(), 0.0);
+  EXPECT_GT(rt["cpu_seconds"].as<double>(), 0.0);
+
+  const std::string report = read(*dir_ / "report.md");
+  EXPECT_NE(report.find("### Robust tuning (beyond the paper)"), std::string::npos);
+  EXPECT_NE(report.find("| FOPID (robust-tuned) |"), std::string::npos);  // the column header
+  const YAML::Node g = rt["gains"];
+  const std::string gains_row =
+      "| FOPID (robust-tuned) | " + sig(g["kp"].as<double>(), 5) + " | " +
+      sig(g["ki"].as<double>(), 5) + " | " + sig(g["kd"].as<double>(), 5) + " | " +
+      sig(g["lambda"].as<double>(), 4) + " | " + sig(g["mu"].as<double>(), 4) + " | " +
+      sig(rt["cost"].as<double>(), 5) + " |";
+  EXPECT_NE(report.find(gains_row), std::string::npos) << gains_row;
+
+  const YAML::Node per = rt["per_variant"];
+  ASSERT_EQ(per.size(), names.size());
+  double worst = -1.0, worst_nominal_tuned = -1.0;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const YAML::Node v = per[k], n = per[k]["nominal_tuned"];
+    EXPECT_EQ(v["name"].as<std::string>(), names[k]);
+    const std::string row = "| " + names[k] + " | " + sig(n["cost"].as<double>(), 5) + " | " +
+                            sig(v["cost"].as<double>(), 5) + " | " +
+                            sig(n["itae"].as<double>(), 5) + " | " +
+                            sig(v["itae"].as<double>(), 5) + " | ";
+    EXPECT_NE(report.find(row), std::string::npos) << row;
+    worst = std::max(worst, v["cost"].as<double>());
+    worst_nominal_tuned = std::max(worst_nominal_tuned, n["cost"].as<double>());
+  }
+  EXPECT_EQ(rt["cost"].as<double>(), worst);
+  EXPECT_EQ(rt["nominal_tuned_cost"].as<double>(), worst_nominal_tuned);
+  // The tuner's own result.json: the same aggregate.
+  const YAML::Node tuned = YAML::LoadFile((*dir_ / "tuning/robust-fopid/result.json").string());
+  EXPECT_EQ(tuned["best"]["evaluation"]["cost"].as<double>(), rt["cost"].as<double>());
+  EXPECT_EQ(tuned["robust"]["value"].as<double>(), rt["cost"].as<double>());
+
+  // The objective's plants are the robustness variants' mismatch nodes, value for value.
+  const YAML::Node robust_yaml =
+      YAML::LoadFile((*dir_ / rt["scenario"].as<std::string>()).string());
+  const YAML::Node listed = robust_yaml["robust"]["variants"];
+  ASSERT_EQ(listed.size(), names.size());
+  EXPECT_FALSE(listed[0]["mismatch"]);
+  for (std::size_t k = 1; k < names.size(); ++k) {
+    const YAML::Node own = YAML::LoadFile((*dir_ / "scenarios" / (names[k] + ".yaml")).string());
+    std::vector<std::pair<std::string, std::string>> a, b;
+    scalars(listed[k]["mismatch"], "", a);
+    scalars(own["mismatch"], "", b);
+    EXPECT_FALSE(a.empty()) << names[k];
+    EXPECT_EQ(a, b) << names[k];
+  }
+
+  // Every robustness row has the robust-tuned gains beside the three sets, in the report too.
+  const YAML::Node rows = r["robustness"];
+  ASSERT_GE(rows.size(), 6u);  // payload, mass ±20, three operator methods
+  for (const auto& row : rows) {
+    for (const char* key : {"fopid", "iopid", "table2", "fopid_robust"})
+      ASSERT_TRUE(row.second[key]) << row.first << " " << key;
+    const YAML::Node m = row.second["fopid_robust"];
+    const std::string cell =
+        m["diverged"].as<bool>() ? std::string("diverged") : sig(m["itae"].as<double>(), 4) + " / ";
+    EXPECT_NE(report.find(cell), std::string::npos) << row.first << " " << cell;
+  }
+  // The tuner's per-plant ITAE and the robustness stage's run of the same gains on the same
+  // plant are one simulation each of the same scenario (measured: equal bits), for both FOPIDs.
+  const YAML::Node nominal_case = r["tracks"][rt["task"].as<std::string>()]["cases"]["nominal"];
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    const bool nominal = k == 0;
+    EXPECT_DOUBLE_EQ(nominal ? rt["nominal_run"]["itae"].as<double>()
+                             : rows[names[k]]["fopid_robust"]["itae"].as<double>(),
+                     per[k]["itae"].as<double>())
+        << names[k];
+    EXPECT_DOUBLE_EQ(nominal ? nominal_case["fopid"]["itae"].as<double>()
+                             : rows[names[k]]["fopid"]["itae"].as<double>(),
+                     per[k]["nominal_tuned"]["itae"].as<double>())
+        << names[k];
+  }
+  // The sentence is built from the table: its worst J figures are the two aggregates.
+  const std::string sentence = "Measured (the table above): over these 4 plants the worst J is " +
+                               sig(worst_nominal_tuned, 5) + " (";
+  EXPECT_NE(report.find(sentence), std::string::npos) << sentence;
+  EXPECT_NE(report.find(") robust-tuned, "), std::string::npos);
+}
+
 TEST(PaperCommand, BadScenarioExitsTwoAndWritesNothing) {
   const fs::path dir = fresh_dir("bad");
   const fs::path bad = fs::path(FOPID_TEST_DATA_DIR) / "bad_scenarios";
@@ -293,7 +394,17 @@ TEST(PaperCommand, SigintStopsEarlyAndStillWritesCompleteResults) {
   const std::string report = read(dir / "report.md");
   EXPECT_NE(report.find("**interrupted**"), std::string::npos);
   EXPECT_NE(report.find("Where this model and the paper differ"), std::string::npos);  // the end
-  EXPECT_TRUE(YAML::LoadFile((dir / "results.json").string())["interrupted"].as<bool>());
+  const YAML::Node results = YAML::LoadFile((dir / "results.json").string());
+  EXPECT_TRUE(results["interrupted"].as<bool>());
+  // Stopped before it: the robust tuning is skipped, the robustness rows have the three sets.
+  EXPECT_FALSE(results["robust_tuning"]["tuned"].as<bool>());
+  EXPECT_NE(report.find("### Robust tuning (beyond the paper)\n\nNot run (interrupted)."),
+            std::string::npos);
+  for (const auto& row : results["robustness"]) {
+    EXPECT_TRUE(row.second["fopid"]) << row.first;
+    EXPECT_FALSE(row.second["fopid_robust"]) << row.first;
+  }
+  EXPECT_FALSE(fs::exists(dir / "tuning/robust-fopid"));
   fs::remove_all(dir);
 }
 

@@ -13,14 +13,17 @@
 //   5. GWO against GA and the other pagmo baselines (Fig. 12): the same problem and the tuning
 //      budget of evaluations, ten seeds, runs one at a time, median and spread;
 //   6. robustness beyond the paper: the three gain sets on plants with a payload and ±20 %
-//      masses, and with the other fractional-operator methods.
+//      masses, and with the other fractional-operator methods; beside them a FOPID tuned for
+//      the worst case over the nominal plant and those plant variants (scenario key `robust`,
+//      a small budget: Budget::robust_*).
 //
 // What it writes in DIR (every file atomically; DIR/report.md last but for the figures):
 //   report.md            tables and the claims table (paper vs measured, with a verdict)
 //   results.json         every number of the report, budgets, seeds, versions, command
 //   data/*.csv           the data behind each figure
 //   scenarios/*.yaml     the scenario variants exactly as run
-//   tuning/{fopid,iopid}/result.json, history.csv   as `fopid tune` writes them
+//   tuning/<task>-{fopid,iopid}/, tuning/robust-fopid/: result.json, history.csv as
+//                        `fopid tune` writes them
 //   figures/*.png, *.svg by paper/plot_paper.py (system python3 with matplotlib)
 //
 // Usage (library)
@@ -61,9 +64,17 @@ struct Budget {
   unsigned sensitivity_population = 20;
   unsigned sensitivity_generations = 20;
   int sensitivity_refine_evaluations = 100;
+  // Robust tuning: the FOPID tuned once (seed PaperOptions::seed) on the last task's tracking
+  // variant for the worst J over the nominal plant and the robustness stage's plant variants.
+  // Each candidate costs one run per plant, and a plant with a mismatch runs the templated
+  // dynamics (docs/tuner.md "Robust objective"), hence the small budget.
+  unsigned robust_population = 12;
+  unsigned robust_generations = 12;
+  int robust_refine_evaluations = 60;
 };
 
-Budget quick_budget();  // 6 × 3 tuning × 2 restarts, 20 refinement simulations, 6 × 2 × 2 seeds
+// 6 × 3 tuning × 2 restarts, 20 refinement simulations, 6 × 2 × 2 seeds; robust tuning 4 × 2 + 16
+Budget quick_budget();
 
 struct PaperOptions {
   std::filesystem::path scenario = "scenarios/paper.yaml";
