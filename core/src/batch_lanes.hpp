@@ -10,10 +10,19 @@
 
 namespace fopid::detail {
 
-// One lane: a candidate's gains and its operator bank (batch_supported for both).
+// How the batched loop runs one term (I^λ or D^μ) of a lane, every joint alike
+// (batch_supported): SoeQuadratureBatch's recursion, λ = 1's trapezoidal integral, or μ = 1's
+// identity on the measured ė (the integer PID's operators, fractional.hpp).
+enum class TermForm { kSoe, kTrapezoid, kIdentity };
+
+// One lane: a candidate's gains and its operator bank (batch_supported for both), and the forms
+// of its two terms, the same on every lane of a group (the dispatcher groups by form).
 struct LaneJob {
   const Gains* gains = nullptr;
   const OperatorBank* bank = nullptr;
+  TermForm integral = TermForm::kSoe;
+  TermForm derivative = TermForm::kSoe;
+  double integral_step = 0.0;  // kTrapezoid: the integrator's h [s]
 };
 
 // One lane's metric accumulators as the batched loop keeps them (the state of a

@@ -30,15 +30,33 @@ bool cpu_runs(SimdArch arch) {
   return false;
 }
 
-// One order for all joints, a plain soe quadrature (what FopidLaw runs as a SoeQuadratureBatch:
-// the recursion the lanes reproduce).
-bool shared_soe(const std::vector<FractionalOperator>& ops, const JointVector& orders) {
-  if (ops.empty() || ops.front().bare_soe() == nullptr) return false;
+// The form the lanes run one term in, when every joint's operator is the same plain one (one
+// order for all joints: a bank builds equal orders once and copies them), else nullopt. For
+// kTrapezoid, *step receives the integrator's h.
+std::optional<detail::TermForm> term_form(const std::vector<FractionalOperator>& ops,
+                                          const JointVector& orders, double* step) {
+  if (ops.empty()) return std::nullopt;
   for (std::size_t i = 0; i < ops.size(); ++i) {
-    if (ops[i].spec().order != ops.front().spec().order) return false;
-    if (orders(static_cast<Eigen::Index>(i)) != orders(0)) return false;
+    if (ops[i].spec().order != ops.front().spec().order) return std::nullopt;
+    if (orders(static_cast<Eigen::Index>(i)) != orders(0)) return std::nullopt;
   }
-  return true;
+  const FractionalOperator& op = ops.front();
+  if (op.bare_soe() != nullptr) return detail::TermForm::kSoe;
+  if (const auto* trapezoid = op.bare<TrapezoidIntegrator>()) {
+    *step = trapezoid->step_size();
+    return detail::TermForm::kTrapezoid;
+  }
+  if (op.bare<Identity>() != nullptr) return detail::TermForm::kIdentity;
+  return std::nullopt;
+}
+
+// The lane job of a batch_supported candidate.
+detail::LaneJob lane_job(const Gains& gains, const OperatorBank& bank) {
+  detail::LaneJob job{&gains, &bank};
+  double unused = 0.0;
+  job.integral = *term_form(bank.integrals(), gains.lambda, &job.integral_step);
+  job.derivative = *term_form(bank.derivatives(), gains.mu, &unused);
+  return job;
 }
 
 void run_lanes(SimdArch arch, const Scenario& sc, const detail::LaneJob* jobs,
@@ -204,8 +222,10 @@ bool batch_supported(const Scenario& sc, const Gains& gains, const OperatorBank&
   for (const SensorNoise& s : sc.noise) {
     if (s.velocity != VelocityMeasurement::kClean) return false;
   }
-  return bank.matches(gains, sc.operators) && shared_soe(bank.integrals(), gains.lambda) &&
-         shared_soe(bank.derivatives(), gains.mu);
+  double step = 0.0;
+  return bank.matches(gains, sc.operators) &&
+         term_form(bank.integrals(), gains.lambda, &step).has_value() &&
+         term_form(bank.derivatives(), gains.mu, &step).has_value();
 }
 
 std::vector<SimulationResult> simulate_batch(const Scenario& sc, std::span<const Gains> gains,
@@ -237,7 +257,11 @@ std::vector<SimulationResult> simulate_batch(const Scenario& sc, std::span<const
   // Banks: the caller's when they match, else built here (once per candidate).
   std::vector<std::optional<OperatorBank>> own(n);
   std::vector<const OperatorBank*> banks(n, nullptr);
-  std::vector<std::size_t> lane_jobs;  // candidates for the lanes
+  // Candidates for the lanes, by the forms of their two terms (a group runs one form per
+  // term): key 3 · integral + derivative.
+  constexpr int kForms = 3;
+  std::vector<std::size_t> lane_jobs[kForms * kForms];
+  std::vector<detail::LaneJob> lane_of(n);
   for (std::size_t i = 0; i < n; ++i) {
     const OperatorBank* b = options.operators.empty() ? nullptr : options.operators[i];
     if (b == nullptr || !b->matches(gains[i], sc.operators)) {
@@ -246,7 +270,10 @@ std::vector<SimulationResult> simulate_batch(const Scenario& sc, std::span<const
     }
     banks[i] = b;
     if (arch && batch_supported(sc, gains[i], *b)) {
-      lane_jobs.push_back(i);
+      lane_of[i] = lane_job(gains[i], *b);
+      lane_jobs[kForms * static_cast<int>(lane_of[i].integral) +
+                static_cast<int>(lane_of[i].derivative)]
+          .push_back(i);
     } else {
       sim.operators = b;
       results[i] = simulate(sc, gains[i], sim);
@@ -256,27 +283,29 @@ std::vector<SimulationResult> simulate_batch(const Scenario& sc, std::span<const
   const std::size_t w = static_cast<std::size_t>(lanes);
   std::vector<detail::LaneJob> jobs(w);
   std::vector<SimulationResult> out(w);
-  sim.operators = nullptr;
-  for (std::size_t start = 0; start < lane_jobs.size(); start += w) {
-    const std::size_t count = std::min(w, lane_jobs.size() - start);
-    if (count == 1) {  // a last single candidate: the scalar loop
-      const std::size_t i = lane_jobs[start];
-      sim.operators = banks[i];
-      results[i] = simulate(sc, gains[i], sim);
-      break;
+  for (const std::vector<std::size_t>& form : lane_jobs) {
+    for (std::size_t start = 0; start < form.size(); start += w) {
+      const std::size_t count = std::min(w, form.size() - start);
+      if (count == 1) {  // a last single candidate: the scalar loop
+        const std::size_t i = form[start];
+        sim.operators = banks[i];
+        results[i] = simulate(sc, gains[i], sim);
+        break;
+      }
+      // A last partial group runs on the narrowest set that holds it, repeating its first
+      // candidate in the spare lanes (their results dropped).
+      SimdArch group_arch = *arch;
+      for (auto it = archs.rbegin(); it != archs.rend(); ++it) {
+        if (simd_lanes(*it) >= static_cast<int>(count) && simd_lanes(*it) <= lanes)
+          group_arch = *it;
+      }
+      for (std::size_t l = 0; l < static_cast<std::size_t>(simd_lanes(group_arch)); ++l) {
+        jobs[l] = lane_of[form[start + (l < count ? l : 0)]];
+      }
+      sim.operators = nullptr;
+      run_lanes(group_arch, sc, jobs.data(), sim, out.data());
+      for (std::size_t l = 0; l < count; ++l) results[form[start + l]] = std::move(out[l]);
     }
-    // A last partial group runs on the narrowest set that holds it, repeating its first
-    // candidate in the spare lanes (their results dropped).
-    SimdArch group_arch = *arch;
-    for (auto it = archs.rbegin(); it != archs.rend(); ++it) {
-      if (simd_lanes(*it) >= static_cast<int>(count) && simd_lanes(*it) <= lanes) group_arch = *it;
-    }
-    for (std::size_t l = 0; l < static_cast<std::size_t>(simd_lanes(group_arch)); ++l) {
-      const std::size_t i = lane_jobs[start + (l < count ? l : 0)];
-      jobs[l] = {&gains[i], banks[i]};
-    }
-    run_lanes(group_arch, sc, jobs.data(), sim, out.data());
-    for (std::size_t l = 0; l < count; ++l) results[lane_jobs[start + l]] = std::move(out[l]);
   }
   return results;
 }

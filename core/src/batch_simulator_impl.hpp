@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -119,6 +120,48 @@ class SoeLanes {
   B c_now_, c_prev_, sum_now_;
   std::vector<B> decay_, now_, carry_, state_;  // per mode; state Z[l][c]
   B prev_[kMaxDof];
+  bool started_ = false;
+};
+
+// One term (I^λ or D^μ) of every joint and lane in the form the group shares (LaneJob): the soe
+// recursion above, or the integer PID's operators as FractionalOperator::step runs them on
+// their core, TrapezoidIntegrator (y_0 = 0, y_n = y_{n-1} + (h/2)(x_{n-1} + x_n)) and Identity;
+// step() then adds the (zero) Riemann–Liouville term, as here.
+template <class B>
+class TermLanes {
+ public:
+  TermLanes(TermForm form, const SoeQuadrature* const* soe, double step, int channels)
+      : form_(form), channels_(channels), half_step_(0.5 * step) {
+    if (form_ == TermForm::kSoe) soe_.emplace(soe, channels);
+    for (int c = 0; c < channels; ++c) sum_[c] = prev_[c] = B(0.0);
+  }
+
+  void step(const B* x, B* y) {
+    const int n = channels_;
+    switch (form_) {
+      case TermForm::kSoe:
+        soe_->step(x, y);
+        return;
+      case TermForm::kTrapezoid:
+        for (int c = 0; c < n; ++c) {
+          sum_[c] = started_ ? sum_[c] + B(half_step_) * (prev_[c] + x[c]) : B(0.0);
+          prev_[c] = x[c];
+          y[c] = sum_[c] + B(0.0);
+        }
+        started_ = true;
+        return;
+      case TermForm::kIdentity:
+        for (int c = 0; c < n; ++c) y[c] = x[c] + B(0.0);
+        return;
+    }
+  }
+
+ private:
+  TermForm form_;
+  int channels_;
+  double half_step_;  // h/2 [s], computed as TrapezoidIntegrator does (0.5 * h)
+  std::optional<SoeLanes<B>> soe_;
+  B sum_[kMaxDof], prev_[kMaxDof];
   bool started_ = false;
 };
 
@@ -260,7 +303,8 @@ void run_batch(const Scenario& sc, const LaneJob* jobs, const SimulationOptions&
     integral_soe[l] = jobs[l].bank->integrals().front().bare_soe();
     derivative_soe[l] = jobs[l].bank->derivatives().front().bare_soe();
   }
-  SoeLanes<B> integral(integral_soe, n), derivative(derivative_soe, n);
+  TermLanes<B> integral(jobs[0].integral, integral_soe, jobs[0].integral_step, n);
+  TermLanes<B> derivative(jobs[0].derivative, derivative_soe, 0.0, n);
   const bool velocity_input = sc.operators.derivative_input == DerivativeInput::kVelocity;
 
   NoiseGenerator noise(sc.noise, n, sc.control_period, sc.seed);

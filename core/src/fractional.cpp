@@ -320,9 +320,7 @@ void FractionalOperator::reset() {
 }
 
 const SoeQuadrature* FractionalOperator::bare_soe() const {
-  const bool bare = !cond_.difference && !cond_.subtract_initial && !cond_.subtract_slope &&
-                    cond_.rl_order == 0.0;
-  return bare ? std::get_if<SoeQuadrature>(&core_) : nullptr;
+  return bare<SoeQuadrature>();
 }
 
 std::size_t FractionalOperator::modes() const {

@@ -152,8 +152,8 @@ TEST(BatchSimulator, LanesAreBitIdenticalWithScalarDynamics) {
 TEST(BatchSimulator, UnsupportedCandidatesTakeTheScalarPathInTheSameCall) {
   const Scenario sc = test::scenario_from(test::base_yaml(0.3));
   std::vector<Gains> gains = candidates(sc.dof(), 4);
-  gains[1].lambda(2) = 0.4;                                    // per-joint orders
-  gains[2] = Gains::uniform(sc.dof(), 100, 50, 80, 1.0, 0.9);  // λ = 1: trapezoidal integral
+  gains[1].lambda(2) = 0.4;  // per-joint orders
+  gains[2].mu(4) = 0.35;     // per-joint orders
   const OperatorBank b1 = OperatorBank::build(gains[1], sc.operators);
   const OperatorBank b2 = OperatorBank::build(gains[2], sc.operators);
   const OperatorBank b0 = OperatorBank::build(gains[0], sc.operators);
@@ -169,6 +169,25 @@ TEST(BatchSimulator, UnsupportedCandidatesTakeTheScalarPathInTheSameCall) {
       EXPECT_LE(rel(batch[i].metrics.itae, s.metrics.itae), kTolerance);
     }
   }
+}
+
+// The integer PID's operators on lanes: λ = 1 (the trapezoidal integral) and μ = 1 (ė itself),
+// alone and mixed with fractional ones in one call (a group runs one form per term, so the call
+// sorts the candidates into groups by form), one of them diverging.
+TEST(BatchSimulator, IntegerOrdersRunOnLanes) {
+  const Scenario sc = paper();
+  std::vector<Gains> gains;
+  const double table[][5] = {
+      {131.1, 155, 200, 1.0, 1.0}, {80, 40, 120, 1.0, 1.0}, {200, 250, 150, 1.0, 1.0},
+      {-50, 10, 20, 1.0, 1.0},     {60, 20, 90, 1.0, 0.5},  {250, 100, 280, 1.0, 0.8},
+      {120, 300, 60, 0.65, 1.0},   {30, 5, 40, 0.2, 1.0},   {150, 150, 150, 0.45, 0.3},
+      {90, 60, 110, 1.0, 1.0},     {40, 80, 200, 0.3, 1.0}, {70, 90, 100, 1.0, 0.6}};
+  for (const auto& g : table)
+    gains.push_back(Gains::uniform(sc.dof(), g[0], g[1], g[2], g[3], g[4]));
+  for (const Gains& g : gains) {
+    EXPECT_TRUE(batch_supported(sc, g, OperatorBank::build(g, sc.operators)));
+  }
+  check_all_archs(sc, gains, "integer orders");
 }
 
 TEST(BatchSimulator, CoverageRefusesOtherSizesAndMethods) {

@@ -15,10 +15,11 @@
 // Coverage (batch_supported): a candidate runs in a lane when the scenario has 6 joints (the
 // written-out LDLᵀ; other sizes use Eigen's LLT in simulate()), every joint is in at most one
 // sensor-noise channel, and the candidate's I^λ and D^μ are each one order for all joints,
-// realised as plain soe quadratures (method soe, non-integer λ, D^μ from the measured
-// velocity with μ ∉ {1}); i.e. the FopidLaw forms that run a SoeQuadratureBatch; with no
-// anti-windup and clean velocity measurements. Anything else (anti-windup, a differentiated
-// velocity, λ = 1, method direct/gl/oustaloup, per-joint orders, 2-joint arms ...) is simulated
+// realised as plain soe quadratures (method soe, D^μ from the measured velocity) or as the
+// integer PID's operators (λ = 1: the trapezoidal integral; μ = 1: ė itself); with no
+// anti-windup and clean velocity measurements. A group of lanes runs one form per term, so the
+// call sorts the candidates into groups by form. Anything else (anti-windup, a differentiated
+// velocity, method direct/gl/oustaloup, per-joint orders, 2-joint arms ...) is simulated
 // by simulate() in the same call: the results are the same either way.
 //
 // Instruction sets: the lane loop is compiled for SSE2 (the x86-64 baseline), AVX2 and

@@ -125,6 +125,10 @@ class FractionalOperator {
   // Riemann–Liouville term: step(x) is the quadrature's step(x)); else null. Lets a caller run
   // operators of one order as a SoeQuadratureBatch.
   const SoeQuadrature* bare_soe() const;
+  // The same for any core type: bare<TrapezoidIntegrator>() for λ = 1, bare<Identity>() for
+  // D^1 e on a measured ė (what the batched simulation runs on lanes besides the soe).
+  template <class CoreType>
+  const CoreType* bare() const;
   // soe: number of exponential modes; oustaloup: number of first-order sections; else 0.
   std::size_t modes() const;
   std::size_t steps_taken() const { return n_; }
@@ -161,6 +165,13 @@ class FractionalOperator {
   double u0_ = 0.0;  // first core input before subtract_initial
   double prev_input_ = 0.0;
 };
+
+template <class CoreType>
+const CoreType* FractionalOperator::bare() const {
+  const bool plain = !cond_.difference && !cond_.subtract_initial && !cond_.subtract_slope &&
+                     cond_.rl_order == 0.0;
+  return plain ? std::get_if<CoreType>(&core_) : nullptr;
+}
 
 FractionalOperator make_operator(const OperatorSpec& spec);
 

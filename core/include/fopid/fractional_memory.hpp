@@ -54,6 +54,7 @@ class Identity {
 class TrapezoidIntegrator {
  public:
   explicit TrapezoidIntegrator(double h) : h_(h) {}
+  double step_size() const { return h_; }  // h [s]
   double step(double x);
   double evaluate(double x) const;
   void reset();
