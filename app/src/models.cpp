@@ -77,6 +77,41 @@ DynamicsPtr make_jit_dynamics(const rdyn::Chain& chain, const std::string& urdf_
   return make_function_table_dynamics(table, urdf.string(), "jit", lib.header_sha256, lib.handle);
 }
 
+// The JIT-compiled dynamics of `chain` (from the file `urdf`, SHA-256 `sha`) when the options
+// allow it, else the templated algorithms; `changed`: the chain is the file's after a change
+// (a plant mismatch), so the compiled-in code never was a candidate.
+DynamicsPtr chain_dynamics(const rdyn::Chain& chain, const std::string& sha,
+                           const std::filesystem::path& urdf, const DynamicsOptions& options,
+                           bool changed) {
+  const char* what = changed ? "modified chain's dynamics" : "dynamics";
+  if (options.allow_generated && options.jit != JitMode::off && chain.dof() <= kMaxDof &&
+      chain.dof() <= rdyn::kMaxGeneratedDof) {
+    try {
+      return make_jit_dynamics(chain, sha, urdf, options);
+    } catch (const rdyn::jit::Error& e) {
+      if (options.jit == JitMode::force) {
+        throw JitFailure(urdf.string() + ": JIT compilation of the " + what +
+                         " failed: " + e.what());
+      }
+      if (options.notes != nullptr) {
+        *options.notes << "warning: " << urdf.string() << ": JIT compilation of the " << what
+                       << " failed (" << e.what() << "); using the templated algorithms, which "
+                       << "are several times slower\n";
+      }
+    }
+  } else if (options.allow_generated && options.jit == JitMode::force) {
+    throw JitFailure(urdf.string() + ": JIT forced, but the chain has " +
+                     std::to_string(chain.dof()) + " joints (at most " + std::to_string(kMaxDof) +
+                     ")");
+  } else if (options.notes != nullptr && options.allow_generated && !changed) {
+    *options.notes << "note: " << urdf.string()
+                   << " is not one of the models compiled in (stem and SHA-256) and the JIT is "
+                      "off; using the templated algorithms. Generating it (add_robot_dynamics) "
+                      "is faster.\n";
+  }
+  return make_templated_dynamics(chain);
+}
+
 }  // namespace
 
 DynamicsPtr make_dynamics(const std::filesystem::path& urdf, const DynamicsOptions& options) {
@@ -96,31 +131,13 @@ DynamicsPtr make_dynamics(const std::filesystem::path& urdf, const DynamicsOptio
       *options.notes << "warning: " << urdf.string() << ": " << w << "\n";
     }
   }
-  if (options.allow_generated && options.jit != JitMode::off && chain.dof() <= kMaxDof &&
-      chain.dof() <= rdyn::kMaxGeneratedDof) {
-    try {
-      return make_jit_dynamics(chain, sha, urdf, options);
-    } catch (const rdyn::jit::Error& e) {
-      if (options.jit == JitMode::force) {
-        throw JitFailure(urdf.string() + ": JIT compilation of the dynamics failed: " + e.what());
-      }
-      if (options.notes != nullptr) {
-        *options.notes << "warning: " << urdf.string() << ": JIT compilation of the dynamics "
-                       << "failed (" << e.what() << "); using the templated algorithms, which "
-                       << "are several times slower\n";
-      }
-    }
-  } else if (options.allow_generated && options.jit == JitMode::force) {
-    throw JitFailure(urdf.string() + ": JIT forced, but the chain has " +
-                     std::to_string(chain.dof()) + " joints (at most " + std::to_string(kMaxDof) +
-                     ")");
-  } else if (options.notes != nullptr && options.allow_generated) {
-    *options.notes << "note: " << urdf.string()
-                   << " is not one of the models compiled in (stem and SHA-256) and the JIT is "
-                      "off; using the templated algorithms. Generating it (add_robot_dynamics) "
-                      "is faster.\n";
-  }
-  return make_templated_dynamics(chain);
+  return chain_dynamics(chain, sha, urdf, options, /*changed=*/false);
+}
+
+DynamicsPtr make_chain_dynamics(const rdyn::Chain& chain, const std::filesystem::path& urdf,
+                                const DynamicsOptions& options) {
+  return chain_dynamics(chain, rdyn::sha256_hex(rdyn::read_file(urdf)), urdf, options,
+                        /*changed=*/true);
 }
 
 std::filesystem::path data_dir() {

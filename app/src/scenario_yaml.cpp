@@ -488,12 +488,15 @@ RobustSamples read_samples(const Reader& r, const YAML::Node& node) {
   return s;
 }
 
+// Drawn robust.samples JIT-compiled at most (the rest run the templated algorithms).
+constexpr std::size_t kMaxCompiledSamples = 16;
+
 // robust: {aggregate, alpha, variants: [{name, mismatch}], samples: {...}} — the tuner's
 // robust objective (fopid/scenario.hpp RobustObjective); each variant's plant is built here,
-// once. `chain` loads the nominal chain (only if some variant changes the plant).
-template <class LoadChain>
+// once: plant_of(mismatch, drawn) (drawn: a sample of robust.samples).
+template <class PlantOf>
 RobustObjective read_robust(const Reader& r, const YAML::Node& node, int n,
-                            const DynamicsPtr& model, const LoadChain& chain) {
+                            const DynamicsPtr& model, const PlantOf& plant_of) {
   r.check_map(node, "robust", {"aggregate", "alpha", "variants", "samples"});
   RobustObjective o;
   if (const YAML::Node a = node["aggregate"]) {
@@ -518,6 +521,7 @@ RobustObjective read_robust(const Reader& r, const YAML::Node& node, int n,
   }
   std::vector<std::pair<std::string, PlantMismatch>> plants;
   std::vector<YAML::Node> where;
+  std::vector<bool> drawn_plant;  // per plant: drawn from robust.samples
   std::set<std::string> names;
   if (const YAML::Node v = node["variants"]) {
     if (!v.IsSequence()) r.fail(v, "robust.variants", "expected a list of {name, mismatch}");
@@ -531,6 +535,7 @@ RobustObjective read_robust(const Reader& r, const YAML::Node& node, int n,
       if (v[k]["mismatch"]) m = read_mismatch(r, v[k]["mismatch"], n, key + ".mismatch");
       plants.emplace_back(name, m);
       where.push_back(v[k]);
+      drawn_plant.push_back(false);
     }
   }
   if (const YAML::Node s = node["samples"]) {
@@ -543,6 +548,7 @@ RobustObjective read_robust(const Reader& r, const YAML::Node& node, int n,
       }
       plants.emplace_back(name, drawn[k]);
       where.push_back(s);
+      drawn_plant.push_back(true);
     }
   }
   if (plants.empty()) {
@@ -556,7 +562,9 @@ RobustObjective read_robust(const Reader& r, const YAML::Node& node, int n,
     pv.plant = model;
     if (pv.mismatch.any()) {
       try {
-        pv.plant = make_templated_dynamics(apply_mismatch(chain(), pv.mismatch));
+        pv.plant = plant_of(pv.mismatch, drawn_plant[k]);
+      } catch (const JitFailure&) {
+        throw;  // not bad input (exit 1), as for the model
       } catch (const std::exception& e) {
         r.fail(where[k], "robust (variant '" + pv.name + "')", e.what());
       }
@@ -743,17 +751,31 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
 
   if (const YAML::Node t = root["tuning"]) sc.tuning_bounds = read_tuning(r, t);
 
+  // A plant with a mismatch runs the modified chain's generated code, JIT-compiled as for a
+  // model that is not compiled in (make_chain_dynamics: a compile of a few seconds once per
+  // plant, cached; several times faster than the templated algorithms, which remain the
+  // fallback), except robust.samples beyond kMaxCompiledSamples: those run the templated
+  // algorithms, so that thousands of drawn plants do not mean thousands of compiles.
+  std::optional<rdyn::Chain> nominal_chain;
+  const auto plant_of = [&](const PlantMismatch& mismatch, bool compile) {
+    if (!nominal_chain) nominal_chain = rdyn::load_chain(sc.model_path, dynamics.chain);
+    const rdyn::Chain changed = apply_mismatch(*nominal_chain, mismatch);
+    return compile ? make_chain_dynamics(changed, sc.model_path, dynamics)
+                   : make_templated_dynamics(changed);
+  };
   sc.plant = sc.model;
   if (const YAML::Node m = root["mismatch"]) {
     sc.mismatch = read_mismatch(r, m, n);
     if (sc.mismatch.any()) {
       try {
-        const rdyn::Chain chain = rdyn::load_chain(sc.model_path, dynamics.chain);
-        sc.plant = make_templated_dynamics(apply_mismatch(chain, sc.mismatch));
+        sc.plant = plant_of(sc.mismatch, true);
+      } catch (const JitFailure&) {
+        throw;  // not bad input (exit 1), as for the model
       } catch (const std::exception& e) {
         r.fail(m, "mismatch", e.what());
       }
-      sc.notes.push_back("plant: templated dynamics on the modified chain (mismatch)");
+      sc.notes.push_back("plant: " + sc.plant->info().code_source +
+                         " dynamics on the modified chain (mismatch)");
     }
   }
   if (const YAML::Node rb = root["robust"]) {
@@ -762,12 +784,10 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
              "cannot be combined with a top-level mismatch (each variant gives its own, from the "
              "nominal model)");
     }
-    std::optional<rdyn::Chain> chain;
-    const auto load = [&]() -> const rdyn::Chain& {
-      if (!chain) chain = rdyn::load_chain(sc.model_path, dynamics.chain);
-      return *chain;
-    };
-    sc.robust = read_robust(r, rb, n, sc.model, load);
+    std::size_t drawn = 0;
+    sc.robust = read_robust(r, rb, n, sc.model, [&](const PlantMismatch& mismatch, bool sample) {
+      return plant_of(mismatch, !sample || ++drawn <= kMaxCompiledSamples);
+    });
     sc.notes.push_back("robust objective: " + std::to_string(sc.robust.variants.size()) +
                        " plant variants, aggregate " + to_string(sc.robust.aggregate));
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -290,18 +291,48 @@ TEST(Simulator, OperatorBankReuseGivesTheSameRun) {
   EXPECT_EQ(a.metrics.itae, b.metrics.itae);
 }
 
-TEST(Simulator, PayloadMismatchUsesTheTemplatedPlant) {
-  const Scenario sc = test::scenario_from(
-      test::base_yaml(3.0) +
+// A mismatched plant runs the modified chain's generated code (JIT-compiled, as a model that is
+// not compiled in), which agrees with the templated algorithms on the same modified chain, and
+// the templated algorithms when generated code is not allowed.
+TEST(Simulator, PayloadMismatchRunsTheModifiedChainsGeneratedCode) {
+  const std::string mismatch =
       "initial_offset: 0.05\nlimits: {effort: 1.0e6}\n"
-      "mismatch: {payload_mass: 20, payload_com: [0, 0, 0.1], link_mass_scale: 1.2}\n");
-  EXPECT_EQ(sc.plant->info().implementation, "templated");
+      "mismatch: {payload_mass: 20, payload_com: [0, 0, 0.1], link_mass_scale: 1.2}\n";
+  const Scenario sc = test::scenario_from(test::base_yaml(3.0) + mismatch);
+  EXPECT_EQ(sc.plant->info().implementation, "generated");
+  EXPECT_EQ(sc.plant->info().code_source, "jit");
   EXPECT_NE(sc.plant.get(), sc.model.get());
+  PlantMismatch m;
+  m.payload_mass = 20;
+  m.payload_com = Eigen::Vector3d(0, 0, 0.1);
+  m.link_mass_scale.assign(6, 1.2);
+  const DynamicsPtr reference =
+      make_templated_dynamics(apply_mismatch(rdyn::load_chain(sc.model_path), m));
+  // Measured: 6.3e-16 relative at most over these states (M and b scaled by their largest entry).
+  double worst = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    const JointVector q = JointVector::Random(6) * 2.0, qd = JointVector::Random(6) * 3.0;
+    JointMatrix M(6, 6), Mr(6, 6);
+    JointVector b(6), br(6);
+    sc.plant->mass_and_bias(q, qd, M, b);
+    reference->mass_and_bias(q, qd, Mr, br);
+    worst = std::max({worst, (M - Mr).cwiseAbs().maxCoeff() / Mr.cwiseAbs().maxCoeff(),
+                      (b - br).cwiseAbs().maxCoeff() / br.cwiseAbs().maxCoeff()});
+  }
+  std::printf("JIT plant vs templated on the modified chain: %.3g\n", worst);
+  EXPECT_LE(worst, 3e-15);
   const SimulationResult r = simulate(sc, sc.gains);
   EXPECT_FALSE(r.metrics.diverged);
   const Scenario nominal =
       test::scenario_from(test::base_yaml(3.0) + "initial_offset: 0.05\nlimits: {effort: 1.0e6}\n");
   EXPECT_GT(r.metrics.itae, simulate(nominal, nominal.gains).metrics.itae);
+  const Scenario templated = test::scenario_from(test::base_yaml(3.0) + mismatch, false);
+  EXPECT_EQ(templated.plant->info().code_source, "templated");
+  const double itae = simulate(templated, templated.gains).metrics.itae;
+  std::printf("ITAE, JIT plant vs templated plant: %.3g relative\n",
+              std::abs(itae / r.metrics.itae - 1.0));
+  // Measured: equal (0 relative); the bound allows rounding-level differences of the two codes.
+  EXPECT_NEAR(itae, r.metrics.itae, 1e-12 * r.metrics.itae);
 }
 
 TEST(Feasibility, PaperJoint2CannotHoldTheFinalPose) {

@@ -72,6 +72,15 @@ class JitFailure : public std::runtime_error {
 // rdyn::ModelError (bad URDF), std::runtime_error (unreadable file) or JitFailure.
 DynamicsPtr make_dynamics(const std::filesystem::path& urdf, const DynamicsOptions& options = {});
 
+// The dynamics of a chain no file holds as such: the chain of `urdf` after a change (a plant
+// mismatch: payload, link masses, friction; fopid::apply_mismatch). The JIT-compiled generated
+// code as make_dynamics would give for a file that is not compiled in (options.allow_generated,
+// options.jit), else the templated algorithms. The JIT's key holds every number of the chain,
+// so each change gets its own cache entry. Throws std::runtime_error (unreadable `urdf`) or
+// JitFailure.
+DynamicsPtr make_chain_dynamics(const rdyn::Chain& chain, const std::filesystem::path& urdf,
+                                const DynamicsOptions& options = {});
+
 // The folder of the shipped data (models/, scenarios/, the plotting script): the environment
 // variable FOPID_DATA_DIR when set, else share/fopid next to the running executable's bin/
 // (<prefix>/share/fopid when installed, <build>/share/fopid in a build tree); empty when neither
