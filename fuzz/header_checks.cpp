@@ -149,4 +149,20 @@ bool parse_chain_options(std::string_view line, rdyn::ChainOptions& options) {
   return true;
 }
 
+bool parse_options_input(const std::uint8_t* data, std::size_t size, std::string& urdf,
+                         rdyn::ChainOptions& options, rdyn::Chain& chain) {
+  if (size > kMaxUrdfInput) return false;
+  const std::string input(reinterpret_cast<const char*>(data), size);
+  const std::size_t newline = input.find('\n');
+  if (newline == std::string::npos) return false;
+  urdf = input.substr(newline + 1);
+  try {
+    if (!parse_chain_options(std::string_view(input).substr(0, newline), options)) return false;
+    chain = rdyn::parse_chain(urdf, "fuzz.urdf", options);
+  } catch (const rdyn::ModelError&) {
+    return false;  // a clear refusal
+  }
+  return true;
+}
+
 }  // namespace fopid::fuzz

@@ -40,20 +40,10 @@ rdyn::GeneratorOptions generator_options() {
 }  // namespace
 
 int urdf_options(const std::uint8_t* data, std::size_t size) {
-  if (size > kMaxUrdfInput) return 0;
-  const std::string input(reinterpret_cast<const char*>(data), size);
-  const std::size_t newline = input.find('\n');
-  if (newline == std::string::npos) return 0;
-  const std::string urdf = input.substr(newline + 1);
-
+  std::string urdf;
   rdyn::ChainOptions options;
   rdyn::Chain chain;
-  try {
-    if (!parse_chain_options(std::string_view(input).substr(0, newline), options)) return 0;
-    chain = rdyn::parse_chain(urdf, "fuzz.urdf", options);
-  } catch (const rdyn::ModelError&) {
-    return 0;  // a clear refusal
-  }
+  if (!parse_options_input(data, size, urdf, options, chain)) return 0;
   if (chain.dof() < 1) fail("accepted chain without a movable joint");
   if (chain.joints.size() != chain.bodies.size()) fail("joints and bodies differ in number");
   for (const rdyn::Joint& joint : chain.joints) {
