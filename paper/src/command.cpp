@@ -65,7 +65,7 @@ void RunPaper(const PaperOptions& options, PaperSummary* summary) {
                                 " (give --plot-script, or --no-plots)");
   }
   run_stages(study);
-  if (options.progress) options.progress("[6/6] writing " + options.out_dir.string());
+  if (options.progress) options.progress("[8/8] writing " + options.out_dir.string());
   write_outputs(study);
   for (const Track& t : study.tracks)
     summary->claims.insert(summary->claims.end(), t.claims.begin(), t.claims.end());
@@ -76,7 +76,7 @@ void RunPaper(const PaperOptions& options, PaperSummary* summary) {
   summary->wall_seconds = study.wall_seconds;
   summary->report = options.out_dir / "report.md";
   if (options.plots) {
-    if (options.progress) options.progress("[6/6] figures: " + script.filename().string());
+    if (options.progress) options.progress("[8/8] figures: " + script.filename().string());
     const int code = run_plotter(options.python, script, options.out_dir);
     if (code != 0) {
       throw std::runtime_error("the plotting script " + script.string() + " exited with " +

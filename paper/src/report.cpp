@@ -908,8 +908,9 @@ void robust_tuning_section(std::ostream& r, const Study& s) {
   };
   const Summary nominal = summarise(rt.nominal_tuned), robust = summarise(t.best_evaluation);
   const std::size_t count = t.best_evaluation.variants.size();
-  const auto change = [](double from, double to) {
+  const auto change = [](double from, double to) {  // 10 times or more as a ratio
     const double c = to / from - 1.0;
+    if (to >= 10.0 * from) return cat(sig(to / from, 3), " times as high");
     return cat(fixed(100.0 * std::abs(c), 1), " % ", c <= 0.0 ? "lower" : "higher");
   };
   const auto behaviour = [count](const Summary& x) {

@@ -262,7 +262,7 @@ void tune(Study& s, Track& t) {
        << b.generations << " iterations, then " << tuner::to_string(tuner::RefineOptions{}.method)
        << ", at most " << b.refine_evaluations << " simulations), the best kept";
   const std::string task = " [" + t.key + " task]";
-  say(s, "[2/6] tuning FOPID on the tracking task" + task + ": " + what.str());
+  say(s, "[2/8] tuning FOPID on the tracking task" + task + ": " + what.str());
   t.fopid_options = tune_options(s, false, t.key + " task, FOPID tuning");
   tuner::Tune(t.fopid_options, nominal, &t.fopid_tune);
   const auto spread = [](const tuner::TuneSummary& tune) {
@@ -272,7 +272,7 @@ void tune(Study& s, Track& t) {
            sig(tune.wall_seconds, 3) + " s";
   };
   say(s, "      FOPID: " + spread(t.fopid_tune));
-  say(s, "[2/6] tuning IOPID (λ = μ = 1)" + task + ": " + what.str());
+  say(s, "[2/8] tuning IOPID (λ = μ = 1)" + task + ": " + what.str());
   t.iopid_options = tune_options(s, true, t.key + " task, IOPID tuning");
   tuner::Tune(t.iopid_options, nominal, &t.iopid_tune);
   say(s, "      IOPID: " + spread(t.iopid_tune));
@@ -379,7 +379,7 @@ NoiseResponse noise_response(const Scenario& sc, const CaseRun& noisy, const Cas
 }
 
 void closed_loop_runs(const Study& s, Track& t) {
-  say(s, "[3/6] closed-loop runs [" + t.key +
+  say(s, "[3/8] closed-loop runs [" + t.key +
              " task]: tracking, impulse, noise × FOPID, IOPID, "
              "Table 2");
   const std::array<const Scenario*, 3> variants{&t.nominal.scenario, &t.impulse.scenario,
@@ -410,7 +410,7 @@ void closed_loop_runs(const Study& s, Track& t) {
 void compare_optimisers(Study& s) {
   const Budget& b = s.options.budget;
   std::ostringstream what;
-  what << "[4/6] optimisers on the FOPID problem: " << s.options.comparison.size()
+  what << "[6/8] optimisers on the FOPID problem: " << s.options.comparison.size()
        << " algorithms × " << b.compare_seeds << " seeds, " << b.compare_population << " × ("
        << b.compare_generations
        << " + 1) evaluations each, one run at a time, its own problem, timed by CPU time";
@@ -471,7 +471,7 @@ void compare_optimisers(Study& s) {
 // how much the penalty weight, never varied in the paper, moves the gains and the trade-off.
 void sensitivity(Study& s) {
   const Budget& b = s.options.budget;
-  say(s, "[5/6] penalty-weight sensitivity: FOPID tuned with w = 1, 10, 100, GWO " +
+  say(s, "[4/8] penalty-weight sensitivity: FOPID tuned with w = 1, 10, 100, GWO " +
              std::to_string(b.sensitivity_population) + " × " +
              std::to_string(b.sensitivity_generations) + " then at most " +
              std::to_string(b.sensitivity_refine_evaluations) + " refinement simulations");
@@ -525,7 +525,7 @@ void robust_tuning(Study& s) {
                                  std::to_string(rt.plants.size()) + " plant variants",
                              [&](YAML::Node& n) { n["robust"] = robust; });
   std::ostringstream what;
-  what << "[5/6] robust tuning [" << t.key << " task]: FOPID for the worst J over "
+  what << "[5/8] robust tuning [" << t.key << " task]: FOPID for the worst J over "
        << variants.size() << " plants (nominal";
   for (const std::string& p : rt.plants) what << ", " << p;
   what << "), GWO " << b.robust_population << " × " << b.robust_generations << " then at most "
@@ -561,7 +561,7 @@ void robustness(Study& s) {
   const RobustTuning& rt = s.robust_tuning;
   const std::size_t sets = kGainSets + (rt.tuned ? 1 : 0);  // the robust-tuned FOPID last
   const std::size_t variants = s.robustness_variants.size();
-  say(s, "[5/6] robustness: " + std::to_string(variants) + " plant / operator variants × " +
+  say(s, "[7/8] robustness: " + std::to_string(variants) + " plant / operator variants × " +
              std::to_string(sets) + " gain sets");
   s.robustness.assign(variants, {});
   for (std::size_t v = 0; v < variants; ++v) {
@@ -604,7 +604,7 @@ RestartSpread restart_spread(const tuner::TuneSummary& tune) {
 void run_stages(Study& s) {
   const auto start = std::chrono::steady_clock::now();
   s.base = read_base(s.options.scenario);
-  say(s, "[1/6] feasibility of the reference under the torque limits");
+  say(s, "[1/8] feasibility of the reference under the torque limits");
   s.feasibility = check_feasibility(s.base.scenario);
   make_tracks(s);
   make_robustness_variants(s);

@@ -119,7 +119,7 @@ class PaperQuick : public ::testing::Test {
 
 TEST_F(PaperQuick, ExitsZeroWithProgressAndEveryFile) {
   ASSERT_EQ(exit_code(*run_), 0) << run_->output;
-  for (const char* stage : {"[1/6]", "[2/6]", "[3/6]", "[4/6]", "[5/6]", "[6/6]"})
+  for (const char* stage : {"[1/8]", "[2/8]", "[3/8]", "[4/8]", "[5/8]", "[6/8]", "[7/8]", "[8/8]"})
     EXPECT_NE(run_->output.find(stage), std::string::npos) << stage << "\n" << run_->output;
   for (const char* f :
        {"report.md", "results.json", "data/feasibility.csv", "data/nominal.csv", "data/impulse.csv",
@@ -388,7 +388,7 @@ TEST(PaperCommand, SigintStopsEarlyAndStillWritesCompleteResults) {
   const fs::path dir = fresh_dir("sigint");
   const ChildRun r = run_fopid(
       {"paper", "--quick", "--no-plots", "--scenario", kScenario.string(), "--out", dir.string()},
-      "[2/6] tuning FOPID", SIGINT);
+      "[2/8] tuning FOPID", SIGINT);
   ASSERT_EQ(exit_code(r), 0) << r.output;
   EXPECT_NE(r.output.find("interrupted"), std::string::npos) << r.output;
   const std::string report = read(dir / "report.md");
@@ -414,7 +414,7 @@ TEST(PaperCommand, SigkillLeavesThePreviousCompleteFiles) {
       "paper", "--quick", "--no-plots", "--scenario", kScenario.string(), "--out", dir.string()};
   ASSERT_EQ(exit_code(run_fopid(args)), 0);
   const std::string report = read(dir / "report.md"), results = read(dir / "results.json");
-  const ChildRun killed = run_fopid(args, "[3/6]", SIGKILL);
+  const ChildRun killed = run_fopid(args, "[3/8]", SIGKILL);
   ASSERT_TRUE(WIFSIGNALED(killed.status));
   EXPECT_EQ(read(dir / "report.md"), report);  // untouched: written last, atomically
   EXPECT_EQ(read(dir / "results.json"), results);
