@@ -29,9 +29,11 @@ if [ "${1:-}" = "--tsan" ]; then
   # lie inside prebuilt, uninstrumented libraries.
   export TSAN_OPTIONS="halt_on_error=1 exitcode=66 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp"
   # Only test_tuner is built: the other gtest binaries appear as <name>_NOT_BUILT placeholders;
-  # the paper's end-to-end test (a plain ctest entry) needs the fopid executable.
+  # the plain ctest entries need what is not built: the paper's end-to-end test the fopid
+  # executable, the mpirun tests of tests/mpi (mpi.*) their own executable (they run in the
+  # Release and ASan stages).
   ctest --test-dir "$dir" --output-on-failure -j "$(nproc)" \
-    -E '_NOT_BUILT$|^clang_format$|^PaperCommand\.'
+    -E '_NOT_BUILT$|^clang_format$|^PaperCommand\.|^mpi\.'
 else
   ctest --test-dir "$dir" --output-on-failure -j "$(nproc)"
 fi
