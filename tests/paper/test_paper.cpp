@@ -408,12 +408,17 @@ TEST(PaperCommand, SigintStopsEarlyAndStillWritesCompleteResults) {
   fs::remove_all(dir);
 }
 
-TEST(PaperCommand, SigkillLeavesThePreviousCompleteFiles) {
+// A run killed mid-way leaves the previous run's complete files as they were. The previous run
+// is the fixture's (the same command but for the folder and the plots), copied: one quick run
+// fewer than running it again (the longest test under the sanitizers).
+TEST_F(PaperQuick, SigkillLeavesThePreviousCompleteFiles) {
+  ASSERT_EQ(exit_code(*run_), 0) << run_->output;
   const fs::path dir = fresh_dir("sigkill");
+  fs::copy(*dir_, dir, fs::copy_options::recursive);
   const std::vector<std::string> args{
       "paper", "--quick", "--no-plots", "--scenario", kScenario.string(), "--out", dir.string()};
-  ASSERT_EQ(exit_code(run_fopid(args)), 0);
   const std::string report = read(dir / "report.md"), results = read(dir / "results.json");
+  ASSERT_FALSE(report.empty());
   const ChildRun killed = run_fopid(args, "[3/8]", SIGKILL);
   ASSERT_TRUE(WIFSIGNALED(killed.status));
   EXPECT_EQ(read(dir / "report.md"), report);  // untouched: written last, atomically
