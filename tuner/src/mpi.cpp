@@ -166,8 +166,12 @@ std::vector<double> MpiExecutor::run(std::size_t jobs, std::size_t width, std::s
   } release{comm_->busy};
   const long long call = ++comm_->calls;
   if (rank_ == abort_rank_ && call > abort_after_) {
-    std::cerr << "FOPID_TEST_MPI_ABORT_RANK: rank " << rank_ << " kills itself at batch " << call
-              << " (test hook)" << std::endl;
+    // One write(2) of the whole line: std::cerr is unbuffered and writes each piece apart, and
+    // mpirun then interleaves the pieces with another rank's progress output (seen in about 1
+    // of 5 runs of MpiTune.ARankDyingMidRunEndsTheJobWithAnError).
+    const std::string line = "FOPID_TEST_MPI_ABORT_RANK: rank " + std::to_string(rank_) +
+                             " kills itself at batch " + std::to_string(call) + " (test hook)\n";
+    [[maybe_unused]] const ssize_t written = ::write(STDERR_FILENO, line.data(), line.size());
     ::raise(SIGKILL);
   }
   if (chunk == 0) chunk = 1;
