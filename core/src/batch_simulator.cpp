@@ -31,10 +31,9 @@ bool cpu_runs(SimdArch arch) {
 }
 
 // The form the lanes run one term in, when every joint's operator is the same plain one (one
-// order for all joints: a bank builds equal orders once and copies them), else nullopt. For
-// kTrapezoid, *step receives the integrator's h.
+// order for all joints: a bank builds equal orders once and copies them), else nullopt.
 std::optional<detail::TermForm> term_form(const std::vector<FractionalOperator>& ops,
-                                          const JointVector& orders, double* step) {
+                                          const JointVector& orders) {
   if (ops.empty()) return std::nullopt;
   for (std::size_t i = 0; i < ops.size(); ++i) {
     if (ops[i].spec().order != ops.front().spec().order) return std::nullopt;
@@ -42,10 +41,7 @@ std::optional<detail::TermForm> term_form(const std::vector<FractionalOperator>&
   }
   const FractionalOperator& op = ops.front();
   if (op.bare_soe() != nullptr) return detail::TermForm::kSoe;
-  if (const auto* trapezoid = op.bare<TrapezoidIntegrator>()) {
-    *step = trapezoid->step_size();
-    return detail::TermForm::kTrapezoid;
-  }
+  if (op.bare<TrapezoidIntegrator>() != nullptr) return detail::TermForm::kTrapezoid;
   if (op.bare<Identity>() != nullptr) return detail::TermForm::kIdentity;
   return std::nullopt;
 }
@@ -53,9 +49,11 @@ std::optional<detail::TermForm> term_form(const std::vector<FractionalOperator>&
 // The lane job of a batch_supported candidate.
 detail::LaneJob lane_job(const Gains& gains, const OperatorBank& bank) {
   detail::LaneJob job{&gains, &bank};
-  double unused = 0.0;
-  job.integral = *term_form(bank.integrals(), gains.lambda, &job.integral_step);
-  job.derivative = *term_form(bank.derivatives(), gains.mu, &unused);
+  job.integral = *term_form(bank.integrals(), gains.lambda);
+  job.derivative = *term_form(bank.derivatives(), gains.mu);
+  if (job.integral == detail::TermForm::kTrapezoid) {
+    job.integral_step = bank.integrals().front().bare<TrapezoidIntegrator>()->step_size();
+  }
   return job;
 }
 
@@ -222,10 +220,8 @@ bool batch_supported(const Scenario& sc, const Gains& gains, const OperatorBank&
   for (const SensorNoise& s : sc.noise) {
     if (s.velocity != VelocityMeasurement::kClean) return false;
   }
-  double step = 0.0;
-  return bank.matches(gains, sc.operators) &&
-         term_form(bank.integrals(), gains.lambda, &step).has_value() &&
-         term_form(bank.derivatives(), gains.mu, &step).has_value();
+  return bank.matches(gains, sc.operators) && term_form(bank.integrals(), gains.lambda) &&
+         term_form(bank.derivatives(), gains.mu);
 }
 
 std::vector<SimulationResult> simulate_batch(const Scenario& sc, std::span<const Gains> gains,
