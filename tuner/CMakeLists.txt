@@ -16,6 +16,7 @@ add_library(fopid_tuner
   src/problem.cpp
   src/gwo.cpp
   src/global.cpp
+  src/side_by_side.cpp
   src/refine.cpp
   src/tune.cpp
   src/mpi.cpp)

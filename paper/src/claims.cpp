@@ -257,10 +257,19 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
     const double gwo_t = median_time_to(s, tuner::Algorithm::kGwo, target);
     const double ratio = gwo.median_cpu / std::max(ga.median_cpu, 1e-12);
     c.push_back({"4.3", "GWO has a shorter execution time than GA (Fig. 12)", "shorter",
-                 "median CPU time per run (runs one at a time, own cache) for the same "
-                 "evaluations: GWO " +
+                 std::string(s.options.serial_comparison
+                                 ? "median CPU time per run (runs one at a time, own cache) for "
+                                   "the same evaluations: GWO "
+                                 : "median CPU time per run (side by side, the same batched "
+                                   "simulation for all, own cache) for the same evaluations: "
+                                   "GWO ") +
                      num(gwo.median_cpu) + " s, GA " + num(ga.median_cpu) + " s (" + num(ratio) +
-                     "×); GWO reaches GA's median final J after " + num(gwo_t) + " s CPU and " +
+                     "×" +
+                     (s.options.serial_comparison
+                          ? std::string()
+                          : "; of it the algorithm itself GWO " + num(gwo.median_own_cpu, 3) +
+                                " s, GA " + num(ga.median_own_cpu, 3) + " s") +
+                     "); GWO reaches GA's median final J after " + num(gwo_t) + " s CPU and " +
                      num(median_evaluations_to(s, tuner::Algorithm::kGwo, target), 5) +
                      " evaluations (median)",
                  verdict::shorter_time(ratio),

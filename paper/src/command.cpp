@@ -167,8 +167,10 @@ void add_paper_command(CLI::App& parent, CommandContext& context) {
   app->add_option("--threads", options.threads, "threads, 0 = all cores (default)")
       ->check(thread_count_check());
   app->add_option("--seeds", options.budget.compare_seeds,
-                  "seeds per algorithm in the optimiser comparison (default 5)")
+                  "seeds per algorithm in the optimiser comparison (default 10)")
       ->check(CLI::Range(1u, 1000u));
+  app->add_flag("--serial-comparison", options.serial_comparison,
+                "optimiser comparison one run at a time, each timed alone (slower)");
   app->add_flag("--no-plots", p->no_plots, "write data and report only");
   app->add_option("--python", options.python, "Python with matplotlib (default /usr/bin/python3)");
   app->add_option("--plot-script", options.plot_script,

@@ -17,13 +17,14 @@ double median(std::vector<double> v) {
 
 ComparisonStats comparison_stats(const Study& s, tuner::Algorithm algorithm) {
   ComparisonStats st;
-  std::vector<double> finals, walls, cpus;
+  std::vector<double> finals, walls, cpus, own;
   for (const ComparisonRun& r : s.comparison) {
     if (r.algorithm != algorithm) continue;
     if (st.runs++ == 0) st.fevals = r.summary.fevals;
     finals.push_back(r.summary.best_f);
     walls.push_back(r.summary.wall_seconds);
     cpus.push_back(r.cpu_total);
+    own.push_back(r.own_cpu);
   }
   if (st.runs == 0) return st;
   st.median_final = median(finals);
@@ -31,6 +32,7 @@ ComparisonStats comparison_stats(const Study& s, tuner::Algorithm algorithm) {
   st.max_final = *std::max_element(finals.begin(), finals.end());
   st.median_wall = median(walls);
   st.median_cpu = median(cpus);
+  st.median_own_cpu = median(own);
   return st;
 }
 

@@ -12,8 +12,11 @@ namespace fopid::paper {
 struct ComparisonStats {
   std::size_t runs = 0;
   double median_final = 0.0, min_final = 0.0, max_final = 0.0;  // best J at the end
-  double median_wall = 0.0;       // s per run, wall clock (runs go side by side: indicative only)
-  double median_cpu = 0.0;        // s per run, the run's thread CPU time (what the time claim uses)
+  double median_wall = 0.0;  // s per run, wall clock (side by side: the whole stage's, about)
+  // s per run, CPU time (what the time claim uses): one at a time the process's over the run;
+  // side by side the run's own thread plus its share of the batches (ComparisonRun).
+  double median_cpu = 0.0;
+  double median_own_cpu = 0.0;    // s per run, the algorithm's own thread (side by side; else 0)
   unsigned long long fevals = 0;  // per run (the first run's)
 };
 

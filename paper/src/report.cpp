@@ -534,6 +534,7 @@ std::string results_json(const Study& s) {
     c["max_final_cost"] = st.max_final;
     c["median_wall_seconds"] = st.median_wall;
     c["median_cpu_seconds"] = st.median_cpu;
+    if (!s.options.serial_comparison) c["median_algorithm_cpu_seconds"] = st.median_own_cpu;
     const ComparisonStats ga = comparison_stats(s, tuner::Algorithm::kSga);
     if (ga.runs > 0) {
       const double e = median_evaluations_to(s, a, ga.median_final);
@@ -546,6 +547,14 @@ std::string results_json(const Study& s) {
     comparison[tuner::to_string(a)] = std::move(c);
   }
   root["comparison"] = std::move(comparison);
+  Json timing;
+  timing["runs"] = s.options.serial_comparison ? "one at a time" : "side by side";
+  timing["wall_seconds"] = s.comparison_wall;
+  if (!s.options.serial_comparison) {
+    timing["batches"] = s.comparison_rounds;
+    timing["candidates"] = s.comparison_candidates;
+  }
+  root["comparison_timing"] = std::move(timing);
   Json sensitivity = Json::array();
   for (const SensitivityRow& row : s.sensitivity) {
     Json o;
@@ -1053,18 +1062,39 @@ std::string report_markdown(const Study& s) {
                       sig(st.median_final, 5), sig(st.min_final, 5), sig(st.max_final, 5),
                       fixed(st.median_cpu, 2), std::isfinite(evals) ? sig(evals, 5) : "never",
                       std::isfinite(evals) ? fixed(median_time_to(s, a, target), 2) : "never"});
+      if (!s.options.serial_comparison)
+        rows.back().insert(rows.back().begin() + 7, fixed(st.median_own_cpu, 3));
     }
     r << "The FOPID tuning problem, the same evaluation budget for every algorithm, seeds 1–"
-      << b.compare_seeds
-      << ". The runs go one at a time, each with its own copy of the problem (no operator "
-         "cache shared between runs), timed by the process's CPU time over the run (all the "
-         "threads of its batched evaluations: GWO and PSO evaluate a generation in batches, "
-         "sga, de and cmaes one candidate at a time inside pagmo). Target: "
+      << b.compare_seeds << ". ";
+    if (s.options.serial_comparison) {
+      r << "The runs go one at a time, each with its own copy of the problem (no operator "
+           "cache shared between runs), timed by the process's CPU time over the run (all the "
+           "threads of its batched evaluations: GWO and PSO evaluate a generation in batches, "
+           "sga, de and cmaes one candidate at a time inside pagmo). ";
+    } else {
+      r << "Every run goes side by side with the others, each with its own copy of the problem "
+           "(no operator cache shared between runs): what the runs ask to have evaluated (a "
+           "generation for GWO and PSO, one candidate for sga, de and cmaes, which evaluate one "
+           "at a time inside pagmo) is simulated together, "
+        << s.comparison_candidates << " candidates in " << s.comparison_rounds
+        << " batches, so every algorithm gets the same batched simulation. A run's CPU time is "
+           "its own thread (the algorithm) plus its share of each batch's CPU time, by its "
+           "candidates; the stage took "
+        << fixed(s.comparison_wall, 1) << " s wall. ";
+    }
+    r << "Target: "
       << (std::isfinite(target) ? "GA's median final J, " + sig(target, 5) : std::string("none"))
       << " (median over seeds of the evaluations and CPU time at which a run first reached it; "
          "\"never\" when at least half the runs did not):\n\n"
-      << table({"algorithm", "seeds", "evaluations per run", "median final J", "best", "worst",
-                "median CPU [s]", "evaluations to target", "CPU to target [s]"},
+      << table(s.options.serial_comparison
+                   ? std::vector<std::string>{"algorithm", "seeds", "evaluations per run",
+                                              "median final J", "best", "worst", "median CPU [s]",
+                                              "evaluations to target", "CPU to target [s]"}
+                   : std::vector<std::string>{"algorithm", "seeds", "evaluations per run",
+                                              "median final J", "best", "worst", "median CPU [s]",
+                                              "of it the algorithm [s]", "evaluations to target",
+                                              "CPU to target [s]"},
                rows)
       << "\n"
       << figure("fig12_optimisers",

@@ -17,6 +17,7 @@
 
 #include "fopid/progress.hpp"
 #include "fopid/tuner/parallel.hpp"
+#include "fopid/tuner/side_by_side.hpp"
 #include "study.hpp"
 
 namespace fopid::paper {
@@ -49,8 +50,9 @@ std::string sig(double v, int digits) {
   return buffer;
 }
 
-// CPU time of the whole process (every thread), s: the comparison's runs go one at a time, so
-// while one runs this is its time alone, however many threads its batches use.
+// CPU time of the whole process (every thread), s: with the comparison's runs one at a time
+// (--serial-comparison), while one runs this is its time alone, however many threads its
+// batches use.
 double process_cpu_seconds() {
   timespec t{};
   ::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
@@ -407,29 +409,72 @@ void closed_loop_runs(const Study& s, Track& t) {
   }
 }
 
-void compare_optimisers(Study& s) {
+// The runs side by side (the default): every algorithm on every seed at once, each run on its
+// own fresh copy of the problem, the candidates of a round simulated in one batch
+// (fopid/tuner/side_by_side.hpp); CPU time per run = its own thread + its share of the rounds.
+void compare_side_by_side(Study& s, const std::shared_ptr<const Scenario>& nominal) {
   const Budget& b = s.options.budget;
-  std::ostringstream what;
-  what << "[6/8] optimisers on the FOPID problem: " << s.options.comparison.size()
-       << " algorithms × " << b.compare_seeds << " seeds, " << b.compare_population << " × ("
-       << b.compare_generations
-       << " + 1) evaluations each, one run at a time, its own problem, timed by CPU time";
-  say(s, what.str());
-  const auto nominal = std::make_shared<const Scenario>(s.tracks[0].nominal.scenario);
-  s.comparison.clear();
-  // Seed by seed, every algorithm on each: a run stopped early (Ctrl-C) still compares the
-  // algorithms on the same seeds.
-  for (unsigned seed = 1; seed <= b.compare_seeds; ++seed)
-    for (const tuner::Algorithm a : s.options.comparison)
-      s.comparison.push_back({a, seed, {}, {}, 0.0});
+  std::vector<tuner::GlobalOptions> runs;
+  for (const ComparisonRun& run : s.comparison) {
+    tuner::GlobalOptions o;
+    o.algorithm = run.algorithm;
+    o.population = b.compare_population;
+    o.generations = b.compare_generations;
+    o.seed = run.seed;
+    runs.push_back(o);
+  }
+  // Progress: the runs advance together, so the share of evaluations done over every run.
+  std::optional<DecileProgress> deciles;
+  if (!s.options.status && s.options.progress_log != nullptr)
+    deciles.emplace(*s.options.progress_log, "optimiser comparison, evaluations");
+  const unsigned long long total = static_cast<unsigned long long>(runs.size()) *
+                                   b.compare_population * (b.compare_generations + 1);
+  unsigned long long done = 0;
+  std::vector<unsigned long long> seen(runs.size(), 0);
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    runs[k].progress = [&, k](const tuner::HistoryPoint& h) {  // called one at a time
+      done += h.fevals - seen[k];
+      seen[k] = h.fevals;
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (s.options.status) {
+        s.options.status("comparison: " + std::to_string(std::min(done, total)) + "/" +
+                         std::to_string(total) + " evaluations");
+      } else if (deciles) {
+        deciles->update(std::min(done, total), total, wall);
+      }
+    };
+  }
+  tuner::SideBySideOptions options;
+  options.threads = s.options.threads;
+  options.stop = s.options.stop;
+  tuner::SideBySideSummary summary;
+  tuner::SolveSideBySide(options, tuner::TuningProblem(nominal, s.tracks[0].fopid_options.problem),
+                         runs, &summary);
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    ComparisonRun& run = s.comparison[k];
+    tuner::SideBySideRun& out = summary.runs[k];
+    run.summary = std::move(out.global);
+    run.cpu_seconds = std::move(out.cpu_seconds);
+    run.cpu_total = out.cpu_total;
+    run.own_cpu = out.own_cpu_seconds;
+  }
+  s.comparison_rounds = summary.rounds;
+  s.comparison_candidates = summary.candidates;
+  s.comparison_wall = summary.wall_seconds;
+}
+
+// One run at a time (--serial-comparison), so that no run shares the machine with another: the
+// process's CPU time over the run is the run's (all the threads of its batched evaluations,
+// which GWO and PSO use and sga, de and cmaes, serial inside pagmo, do not), and its wall time
+// is not confounded by a neighbour.
+void compare_one_at_a_time(Study& s, const std::shared_ptr<const Scenario>& nominal) {
+  const Budget& b = s.options.budget;
   std::optional<DecileProgress> deciles;
   if (!s.options.status && s.options.progress_log != nullptr)
     deciles.emplace(*s.options.progress_log, "optimiser comparison, runs");
   const auto start = std::chrono::steady_clock::now();
-  // One run at a time, so that no run shares the machine with another: the process's CPU time
-  // over the run is the run's (all the threads of its batched evaluations, which GWO and PSO
-  // use and sga, de and cmaes, serial inside pagmo, do not), and its wall time is not
-  // confounded by a neighbour. The time claim is judged on the CPU time.
   for (std::size_t i = 0; i < s.comparison.size() && !stopped(s); ++i) {
     ComparisonRun& run = s.comparison[i];
     // Its own problem: the operator-bank cache is not shared with the other runs.
@@ -455,6 +500,31 @@ void compare_optimisers(Study& s) {
           i + 1, s.comparison.size(),
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
     }
+  }
+  s.comparison_wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+void compare_optimisers(Study& s) {
+  const Budget& b = s.options.budget;
+  std::ostringstream what;
+  what << "[6/8] optimisers on the FOPID problem: " << s.options.comparison.size()
+       << " algorithms × " << b.compare_seeds << " seeds, " << b.compare_population << " × ("
+       << b.compare_generations << " + 1) evaluations each, "
+       << (s.options.serial_comparison ? "one run at a time" : "every run side by side")
+       << ", its own problem, timed by CPU time";
+  say(s, what.str());
+  const auto nominal = std::make_shared<const Scenario>(s.tracks[0].nominal.scenario);
+  s.comparison.clear();
+  // Seed by seed, every algorithm on each: a run stopped early (Ctrl-C) one at a time still
+  // compares the algorithms on the same seeds.
+  for (unsigned seed = 1; seed <= b.compare_seeds; ++seed)
+    for (const tuner::Algorithm a : s.options.comparison)
+      s.comparison.push_back({a, seed, {}, {}, 0.0, 0.0});
+  if (s.options.serial_comparison) {
+    compare_one_at_a_time(s, nominal);
+  } else {
+    compare_side_by_side(s, nominal);
   }
   // Ctrl-C: runs not started and the run cut short are dropped (a shorter run would bias its
   // algorithm's statistics); the study is marked interrupted.

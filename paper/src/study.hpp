@@ -67,6 +67,9 @@ struct ComparisonRun {
   tuner::GlobalSummary summary;
   std::vector<double> cpu_seconds;  // per summary.history point: CPU time since the start
   double cpu_total = 0.0;           // s, the whole run
+  // s, the algorithm's own thread (side by side only; 0 one at a time, where the process's
+  // CPU time cannot tell the algorithm from its simulations).
+  double own_cpu = 0.0;
 };
 
 struct RobustnessRow {
@@ -142,8 +145,11 @@ struct Study {
   Variant base;
   FeasibilityReport feasibility;
   std::vector<Track> tracks;  // [0] the paper's task; [1] the feasible one, if needed
-  std::vector<Variant> robustness_variants;  // of the paper's task, gains of tracks[0]
-  std::vector<ComparisonRun> comparison;     // on tracks[0]'s FOPID problem
+  std::vector<Variant> robustness_variants;      // of the paper's task, gains of tracks[0]
+  std::vector<ComparisonRun> comparison;         // on tracks[0]'s FOPID problem
+  unsigned long long comparison_rounds = 0;      // side by side: batches evaluated
+  unsigned long long comparison_candidates = 0;  // side by side: candidates over the rounds
+  double comparison_wall = 0.0;                  // s, the whole comparison stage
   std::vector<RobustnessRow> robustness;
   RobustTuning robust_tuning;
   std::vector<SensitivityRow> sensitivity;  // on tracks[0], one row per kSensitivityWeights

@@ -6,3 +6,5 @@ fopid_add_gtest(test_tuner SOURCES test_tuner.cpp LIBS fopid_tuner rdyn)
 fopid_add_gtest(test_batch_tune SOURCES test_batch_tune.cpp LIBS fopid_tuner)
 # The robust objective (scenario key `robust`): aggregates, samples, threads and batch width.
 fopid_add_gtest(test_robust SOURCES test_robust.cpp LIBS fopid_tuner rdyn)
+# Optimiser runs side by side (SolveSideBySide): as alone, thread-count independent, CPU shares.
+fopid_add_gtest(test_side_by_side SOURCES test_side_by_side.cpp LIBS fopid_tuner)

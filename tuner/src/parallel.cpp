@@ -4,6 +4,7 @@
 #include "fopid/batch_simulator.hpp"
 #include "fopid/tuner/executor.hpp"
 #include "fopid/tuner/problem.hpp"
+#include "side_by_side_problem.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -53,6 +54,9 @@ pagmo::vector_double ParallelBfe::operator()(const pagmo::problem& problem,
   const std::size_t n = nx == 0 ? 0 : decision_vectors.size() / nx;
   pagmo::vector_double out(n * nf);
   const bool concurrent = problem.get_thread_safety() >= pagmo::thread_safety::constant;
+  // A run of SolveSideBySide: the whole batch is one request to its round.
+  if (const auto* side = problem.extract<detail::SideBySideProblem>(); side != nullptr && nf == 1)
+    return side->evaluate(decision_vectors);
   // A tuning problem: one Executor::run() of (candidate × variant) jobs (TuningProblem::
   // evaluate_batch), on the problem's executor or, without one, on `threads` threads. Every
   // result is stored at its index, so the output depends on neither threads nor ranks.

@@ -252,12 +252,44 @@ std::vector<Evaluation> TuningProblem::evaluate_batch(const std::vector<pagmo::v
   return run_jobs(xs, /*scalar=*/false, executor);
 }
 
+TuningProblem TuningProblem::fresh_copy() const {
+  TuningProblem copy = *this;
+  if (options_.bank_cache_size > 0)
+    copy.cache_ = std::make_shared<BankCache>(options_.bank_cache_size);
+  return copy;
+}
+
+std::vector<Evaluation> TuningProblem::evaluate_batch(const std::vector<pagmo::vector_double>& xs,
+                                                      std::span<const TuningProblem* const> owners,
+                                                      const Executor& executor) const {
+  if (owners.size() != xs.size()) {
+    throw std::invalid_argument("TuningProblem::evaluate_batch: " + std::to_string(xs.size()) +
+                                " candidates but " + std::to_string(owners.size()) + " owners");
+  }
+  for (const TuningProblem* owner : owners) {
+    // A copy has the same scenario object, plants and options; only its cache may differ.
+    const bool copy =
+        owner != nullptr && owner->scenario_ == scenario_ && owner->plants_ == plants_ &&
+        owner->options_.iopid == options_.iopid && owner->options_.penalty == options_.penalty &&
+        owner->options_.penalty_weight == options_.penalty_weight &&
+        owner->options_.death_cost == options_.death_cost &&
+        owner->options_.batch_lanes == options_.batch_lanes &&
+        owner->options_.lower == options_.lower && owner->options_.upper == options_.upper;
+    if (!copy) {
+      throw std::invalid_argument(
+          "TuningProblem::evaluate_batch: an owner is not a copy of this problem");
+    }
+  }
+  return run_jobs(xs, /*scalar=*/false, executor, owners);
+}
+
 std::size_t evaluation_job_width(int dof) {
   return kJobScalars + kJobJointVectors * static_cast<std::size_t>(std::max(dof, 0));
 }
 
-std::vector<Evaluation> TuningProblem::run_jobs(const std::vector<pagmo::vector_double>& xs,
-                                                bool scalar, const Executor& executor) const {
+std::vector<Evaluation> TuningProblem::run_jobs(
+    const std::vector<pagmo::vector_double>& xs, bool scalar, const Executor& executor,
+    std::span<const TuningProblem* const> owners) const {
   const std::size_t n = xs.size(), nv = plants_.size();
   const int dof = scenario_->dof();
   const std::size_t width = evaluation_job_width(dof);
@@ -295,7 +327,8 @@ std::vector<Evaluation> TuningProblem::run_jobs(const std::vector<pagmo::vector_
         std::vector<const OperatorBank*> banks;
         for (std::size_t c : candidates) {
           g.push_back(gains[c]);
-          cached.push_back(cache_ ? cache_->get(g.back(), scenario_->operators) : nullptr);
+          const std::shared_ptr<BankCache>& cache = owners.empty() ? cache_ : owners[c]->cache_;
+          cached.push_back(cache ? cache->get(g.back(), scenario_->operators) : nullptr);
           banks.push_back(cached.back().get());
         }
         BatchOptions options;

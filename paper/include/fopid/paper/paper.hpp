@@ -11,7 +11,8 @@
 //   4. the impulse at t = 5 s (Figs. 8–9) and the sensor noise on joint 1, 5–7 s (Figs. 10–11),
 //      each alone, so its effect is the difference from the nominal run;
 //   5. GWO against GA and the other pagmo baselines (Fig. 12): the same problem and the tuning
-//      budget of evaluations, ten seeds, runs one at a time, median and spread;
+//      budget of evaluations, ten seeds, every run side by side (or one at a time), median and
+//      spread;
 //   6. robustness beyond the paper: the three gain sets on plants with a payload and ±20 %
 //      masses, and with the other fractional-operator methods; beside them a FOPID tuned for
 //      the worst case over the nominal plant and those plant variants (scenario key `robust`,
@@ -86,6 +87,12 @@ struct PaperOptions {
   std::vector<tuner::Algorithm> comparison{tuner::Algorithm::kGwo, tuner::Algorithm::kSga,
                                            tuner::Algorithm::kPso, tuner::Algorithm::kDe,
                                            tuner::Algorithm::kCmaes};
+  // The comparison's runs one at a time (each timed alone by the process's CPU clock) instead
+  // of side by side (fopid/tuner/side_by_side.hpp: every run at once, their candidates in one
+  // batch; CPU time per run = its own thread + its share of the batches). Side by side is
+  // about 5× faster on 2 cores (docs/paper.md); one at a time, sga, de and cmaes simulate one
+  // candidate at a time.
+  bool serial_comparison = false;
   bool plots = true;                                  // run the plotting script at the end
   std::filesystem::path python = "/usr/bin/python3";  // Debian's, where python3-matplotlib is
   std::filesystem::path plot_script;                  // empty: next to the executable (see below)

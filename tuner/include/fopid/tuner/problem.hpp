@@ -31,6 +31,7 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -127,6 +128,17 @@ class TuningProblem {
   // The same on `executor` instead of executor() (ParallelBfe without ProblemOptions::executor).
   std::vector<Evaluation> evaluate_batch(const std::vector<pagmo::vector_double>& xs,
                                          const Executor& executor) const;
+  // The same problem (scenario, options, executor) with an operator-bank cache of its own, as
+  // if built anew: what a run that must not share a cache with other runs starts from.
+  TuningProblem fresh_copy() const;
+  // evaluate_batch(xs, executor) for candidates of several copies of this problem (fresh_copy()
+  // or plain copies): candidate c is xs[c] taking its operator banks from owners[c]'s cache, so
+  // independent runs are simulated in one batch and still share no cache. Every owner must be
+  // a copy of this problem (the same scenario object and options; std::invalid_argument
+  // otherwise); owners.size() == xs.size().
+  std::vector<Evaluation> evaluate_batch(const std::vector<pagmo::vector_double>& xs,
+                                         std::span<const TuningProblem* const> owners,
+                                         const Executor& executor) const;
   // The gains x stands for (uniform over the joints, clamped into the valid range).
   Gains gains(const pagmo::vector_double& x) const;
   // Five-vector (kp, ki, kd, λ, μ) of x.
@@ -147,8 +159,10 @@ class TuningProblem {
   Evaluation evaluation_of(const SimulationResult& r, const Scenario& plant) const;
   // The Evaluation of candidate rows[0 .. variants() · width) (one row per variant).
   Evaluation combine(const double* rows) const;
+  // owners: empty = this problem's cache for every candidate, else one problem per candidate.
   std::vector<Evaluation> run_jobs(const std::vector<pagmo::vector_double>& xs, bool scalar,
-                                   const Executor& executor) const;
+                                   const Executor& executor,
+                                   std::span<const TuningProblem* const> owners = {}) const;
 
   std::shared_ptr<const Scenario> scenario_;
   ProblemOptions options_;
