@@ -172,7 +172,12 @@ TEST(SideBySide, CandidatesOfCopiesOnlyGoInOneBatch) {
   const std::vector<Evaluation> together = problem.evaluate_batch(xs, owners, executor);
   const std::vector<Evaluation> alone = problem.evaluate_batch(xs, executor);
   ASSERT_EQ(together.size(), 2u);
-  for (std::size_t c = 0; c < 2; ++c) EXPECT_EQ(together[c].cost, alone[c].cost);
+  for (std::size_t c = 0; c < 2; ++c) {
+    EXPECT_EQ(together[c].cost, alone[c].cost);
+    // Both in one batch of lanes: each carries half its CPU time.
+    EXPECT_GT(together[c].cpu_seconds, 0.0);
+  }
+  EXPECT_EQ(together[0].cpu_seconds, together[1].cpu_seconds);
   // Another problem on the same scenario with other options is not a copy.
   ProblemOptions other;
   other.penalty_weight = 1.0;

@@ -10,6 +10,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include <time.h>
+
 namespace fopid::tuner {
 
 namespace {
@@ -23,7 +25,7 @@ constexpr std::pair<Penalty, const char*> kPenaltyNames[] = {{Penalty::kExcess, 
 // An Evaluation as the doubles of one job (evaluation_job_width): scalars, then the joint
 // vectors one after another. Every evaluation goes through these, on one process or many, so
 // the result is the same whichever process simulated it.
-constexpr std::size_t kJobScalars = 14;
+constexpr std::size_t kJobScalars = 15;
 constexpr std::size_t kJobJointVectors = 7;
 
 // The simulator's divergence reasons (simulator.cpp, batch_simulator_impl.hpp), sent by index;
@@ -32,6 +34,13 @@ constexpr const char* kReasons[] = {"", "state not finite", "|e| above the diver
                                     "commanded torque not finite",
                                     "plant mass matrix not positive definite"};
 
+// CPU time of the calling thread, s.
+double thread_cpu_seconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 void pack(const Evaluation& e, int dof, double* out) {
   const Metrics& m = e.metrics;
   double reason = m.divergence_reason.empty() ? 0.0 : -1.0;
@@ -39,9 +48,9 @@ void pack(const Evaluation& e, int dof, double* out) {
     if (m.divergence_reason == kReasons[k]) reason = static_cast<double>(k);
   }
   const double scalars[kJobScalars] = {
-      e.cost, e.itae, e.penalty, e.excess, e.diverged ? 1.0 : 0.0, m.itae,
-      m.iae,  m.ise,  m.itse,    m.energy, m.diverged ? 1.0 : 0.0, m.divergence_time,
-      m.cost, reason};
+      e.cost, e.itae, e.penalty,    e.excess, e.diverged ? 1.0 : 0.0, m.itae,
+      m.iae,  m.ise,  m.itse,       m.energy, m.diverged ? 1.0 : 0.0, m.divergence_time,
+      m.cost, reason, e.cpu_seconds};
   std::copy(std::begin(scalars), std::end(scalars), out);
   double* v = out + kJobScalars;
   const JointVector* vectors[] = {&m.max_abs_error,         &m.settling_time,
@@ -72,6 +81,7 @@ Evaluation unpack(const double* in, int dof) {
   m.divergence_time = in[11];
   m.cost = in[12];
   const double reason = in[13];
+  e.cpu_seconds = in[14];
   const double* v = in + kJobScalars;
   for (JointVector* x : {&m.max_abs_error, &m.settling_time, &m.peak_torque_commanded,
                          &m.peak_torque_applied, &m.saturated_time, &m.torque_excess}) {
@@ -238,8 +248,11 @@ Evaluation TuningProblem::evaluate(const pagmo::vector_double& x, const Operator
   // recorded because the caller asks for it.
   sim.record = true;
   sim.decimation = 1;
+  const double cpu_start = thread_cpu_seconds();
   *result = simulate(*scenario_, g, sim);
-  return evaluation_of(*result, *scenario_);
+  Evaluation e = evaluation_of(*result, *scenario_);
+  e.cpu_seconds = thread_cpu_seconds() - cpu_start;
+  return e;
 }
 
 std::vector<Evaluation> TuningProblem::evaluate_batch(
@@ -322,6 +335,7 @@ std::vector<Evaluation> TuningProblem::run_jobs(
           if (c < n) candidates.push_back(c);
         }
         if (candidates.empty()) return;
+        const double cpu_start = thread_cpu_seconds();
         std::vector<Gains> g;
         std::vector<std::shared_ptr<const OperatorBank>> cached;
         std::vector<const OperatorBank*> banks;
@@ -337,9 +351,13 @@ std::vector<Evaluation> TuningProblem::run_jobs(
         options.decimation = 1;
         const Scenario& plant = *plants_[v];
         const std::vector<SimulationResult> results = simulate_batch(plant, g, options);
+        // The batch's CPU time, shared equally by its candidates (its lanes).
+        const double cpu_each =
+            (thread_cpu_seconds() - cpu_start) / static_cast<double>(candidates.size());
         for (std::size_t i = 0; i < candidates.size(); ++i) {
-          pack(evaluation_of(results[i], plant), dof,
-               rows + (job_of(candidates[i], v) - begin) * width);
+          Evaluation e = evaluation_of(results[i], plant);
+          e.cpu_seconds = cpu_each;
+          pack(e, dof, rows + (job_of(candidates[i], v) - begin) * width);
         }
       });
   std::vector<Evaluation> evaluations;
@@ -371,6 +389,7 @@ Evaluation TuningProblem::combine(const double* rows) const {
     e.penalty += ev.penalty;
     e.excess += ev.excess;
     e.diverged = e.diverged || ev.diverged;
+    e.cpu_seconds += ev.cpu_seconds;
   }
   const double count = static_cast<double>(plants_.size());
   e.itae /= count;

@@ -84,6 +84,12 @@ class Rendezvous {
         failure = std::current_exception();
       }
       const double cpu = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - cpu_start;
+      // Each candidate carries its batch's CPU time per lane (Evaluation::cpu_seconds); what
+      // the round spent besides (threads, gathering, the caller) is shared by candidate count.
+      double simulated = 0.0;
+      for (const Evaluation& e : evaluations) simulated += e.cpu_seconds;
+      const double overhead_each =
+          xs.empty() ? 0.0 : (cpu - simulated) / static_cast<double>(xs.size());
       lock.lock();
       std::size_t next = 0;
       for (Slot& slot : slots_) {
@@ -93,9 +99,10 @@ class Rendezvous {
         if (failure) {
           slot.failed = true;
         } else {
-          for (std::size_t i = 0; i < n; ++i) slot.costs.push_back(evaluations[next + i].cost);
-          slot.cpu_share +=
-              xs.empty() ? 0.0 : cpu * static_cast<double>(n) / static_cast<double>(xs.size());
+          for (std::size_t i = 0; i < n; ++i) {
+            slot.costs.push_back(evaluations[next + i].cost);
+            slot.cpu_share += evaluations[next + i].cpu_seconds + overhead_each;
+          }
         }
         next += n;
         slot.pending = false;

@@ -90,6 +90,11 @@ struct Evaluation {
   double excess = 0.0;   // Σ_i ∫ max(0, |τ_cmd,i| − L_i) / L_i dt, s
   bool diverged = false;
   Metrics metrics;  // the simulator's metrics (saturated time, peaks, ...)
+  // s: the CPU time of the simulation behind it, on the thread that ran it: its batched
+  // simulation's (operator banks included) divided by the candidates in that batch, summed over
+  // the plant variants. What an evaluation cost, for accounting (SolveSideBySide); not part of
+  // the result.
+  double cpu_seconds = 0.0;
   // A robust objective (Scenario::robust): one evaluation per plant variant, in the scenario's
   // order; empty for the nominal objective. Then `cost` is the aggregate (robust_aggregate,
   // fopid/scenario.hpp), itae, penalty and excess are the means over the variants, `diverged`

@@ -24,9 +24,11 @@
 // results do not depend on their neighbours; tests/tuner/test_side_by_side.cpp).
 //
 // CPU time per run: the run's own thread (the algorithm: pagmo's or GWO's bookkeeping, sorting,
-// random numbers) plus its share of every round's simulation CPU time, in proportion to the
-// candidates it put in the round. The rounds' CPU time is the process's over the evaluation,
-// while every run's thread waits, so nothing else is counted in it.
+// random numbers) plus its share of every round's CPU time: for each of its candidates, the
+// CPU time of the batched simulation it was in divided by that batch's candidates
+// (Evaluation::cpu_seconds), plus an equal part of what the round spent besides (starting
+// threads, gathering). The rounds' CPU time is the process's over the evaluation, while every
+// run's thread waits, so nothing else is counted in it, and the shares add up to it.
 //
 // Usage
 //   fopid::tuner::TuningProblem problem(scenario, {});
