@@ -3,15 +3,21 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
+#include <functional>
 #include <limits>
 #include <new>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <system_error>
+#include <thread>
 #include <utility>
+#include <vector>
 
 #include "rdyn/io.hpp"
 #include "rdyn/urdf_chain.hpp"
@@ -494,9 +500,15 @@ constexpr std::size_t kMaxCompiledSamples = 16;
 // robust: {aggregate, alpha, variants: [{name, mismatch}], samples: {...}} — the tuner's
 // robust objective (fopid/scenario.hpp RobustObjective); each variant's plant is built here,
 // once: plant_of(mismatch, drawn) (drawn: a sample of robust.samples).
+// A plant to build: the dynamics of a modified chain, its notes (the JIT's "compiling" line,
+// fallbacks) written to the stream given.
+using PlantBuild = std::function<DynamicsPtr(std::ostream* notes)>;
+
+// plant_of(mismatch, drawn) -> PlantBuild; notes_out: where the builds' notes go (may be null).
 template <class PlantOf>
 RobustObjective read_robust(const Reader& r, const YAML::Node& node, int n,
-                            const DynamicsPtr& model, const PlantOf& plant_of) {
+                            const DynamicsPtr& model, const PlantOf& plant_of,
+                            std::ostream* notes_out) {
   r.check_map(node, "robust", {"aggregate", "alpha", "variants", "samples"});
   RobustObjective o;
   if (const YAML::Node a = node["aggregate"]) {
@@ -555,14 +567,53 @@ RobustObjective read_robust(const Reader& r, const YAML::Node& node, int n,
     r.fail(node["variants"] ? node["variants"] : node, "robust.variants",
            "empty: give at least one variant or robust.samples");
   }
+  // The plants with a mismatch are built concurrently, one per core: each JIT-compiles its
+  // modified chain, a compiler process of about a second (2 DoF) to a few (6 DoF), and ten
+  // plants one after another kept a user waiting 15 s before the first simulation. plant_of
+  // is called here in the variants' order (it decides which samples are compiled); the builds
+  // it returns run in parallel, each writing its notes to its own buffer; notes and errors are
+  // then reported in the variants' order, as if the plants had been built one after another.
+  std::vector<PlantBuild> builds(plants.size());
+  for (std::size_t k = 0; k < plants.size(); ++k) {
+    if (!plants[k].second.any()) continue;
+    try {
+      builds[k] = plant_of(plants[k].second, drawn_plant[k]);
+    } catch (const std::exception& e) {
+      r.fail(where[k], "robust (variant '" + plants[k].first + "')", e.what());
+    }
+  }
+  std::vector<DynamicsPtr> built(plants.size());
+  std::vector<std::exception_ptr> failed(plants.size());
+  std::vector<std::ostringstream> notes(plants.size());
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t k = next++; k < plants.size(); k = next++) {
+      if (!builds[k]) continue;
+      try {
+        built[k] = builds[k](&notes[k]);
+      } catch (...) {
+        failed[k] = std::current_exception();
+      }
+    }
+  };
+  const std::size_t workers = std::min<std::size_t>(
+      std::max(1u, std::thread::hardware_concurrency()),
+      static_cast<std::size_t>(std::count_if(builds.begin(), builds.end(),
+                                             [](const PlantBuild& b) { return bool(b); })));
+  std::vector<std::thread> pool;
+  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
   for (std::size_t k = 0; k < plants.size(); ++k) {
     PlantVariant pv;
     pv.name = plants[k].first;
     pv.mismatch = plants[k].second;
     pv.plant = model;
-    if (pv.mismatch.any()) {
+    if (builds[k]) {
+      if (notes_out != nullptr) *notes_out << notes[k].str();
       try {
-        pv.plant = plant_of(pv.mismatch, drawn_plant[k]);
+        if (failed[k]) std::rethrow_exception(failed[k]);
+        pv.plant = built[k];
       } catch (const JitFailure&) {
         throw;  // not bad input (exit 1), as for the model
       } catch (const std::exception& e) {
@@ -785,9 +836,18 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
              "nominal model)");
     }
     std::size_t drawn = 0;
-    sc.robust = read_robust(r, rb, n, sc.model, [&](const PlantMismatch& mismatch, bool sample) {
-      return plant_of(mismatch, !sample || ++drawn <= kMaxCompiledSamples);
-    });
+    const auto build_of = [&](const PlantMismatch& mismatch, bool sample) -> PlantBuild {
+      if (!nominal_chain) nominal_chain = rdyn::load_chain(sc.model_path, dynamics.chain);
+      const bool compile = !sample || ++drawn <= kMaxCompiledSamples;
+      return [changed = apply_mismatch(*nominal_chain, mismatch), compile, &sc,
+              &dynamics](std::ostream* notes) {
+        DynamicsOptions own = dynamics;
+        own.notes = notes;
+        return compile ? make_chain_dynamics(changed, sc.model_path, own)
+                       : make_templated_dynamics(changed);
+      };
+    };
+    sc.robust = read_robust(r, rb, n, sc.model, build_of, dynamics.notes);
     sc.notes.push_back("robust objective: " + std::to_string(sc.robust.variants.size()) +
                        " plant variants, aggregate " + to_string(sc.robust.aggregate));
   }

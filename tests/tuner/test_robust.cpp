@@ -18,11 +18,13 @@
 #include <pagmo/problem.hpp>
 
 #include "fopid/batch_simulator.hpp"
+#include "fopid/models.hpp"
 #include "fopid/scenario_yaml.hpp"
 #include "fopid/tuner/global.hpp"
 #include "fopid/tuner/problem.hpp"
 #include "fopid/tuner/tune.hpp"
 #include "rdyn/io.hpp"
+#include "rdyn/urdf_chain.hpp"
 
 namespace fs = std::filesystem;
 using namespace fopid;
@@ -121,6 +123,42 @@ TEST(RobustScenario, ParsesVariantsAndSamples) {
     for (double s : m.link_mass_scale) EXPECT_TRUE(s >= 0.8 && s < 1.2) << s;
     for (double s : m.friction_scale) EXPECT_TRUE(s >= 0.5 && s < 2.0) << s;
   }
+}
+
+// The mismatched plants are built concurrently (one JIT compile per plant, in parallel): each
+// variant still gets its own plant, the one a build of its modified chain alone gives, and the
+// notes come in the variants' order.
+TEST(RobustScenario, PlantsBuiltConcurrentlyEachGetsItsOwn) {
+  const fs::path cache = fs::path(::testing::TempDir()) / "robust_concurrent_jit";
+  fs::remove_all(cache);
+  std::ostringstream notes;
+  LoadOptions load;
+  load.dynamics.notes = &notes;
+  load.dynamics.cache_dir = cache;
+  const Scenario sc = load_scenario(scenario_path("robust_quick.yaml"), load);
+  ASSERT_EQ(sc.robust.variants.size(), 7u);
+  const rdyn::Chain nominal = rdyn::load_chain(sc.model_path, {});
+  std::size_t compiled = 0;
+  for (std::size_t k = 1; k < sc.robust.variants.size(); ++k) {
+    const PlantVariant& v = sc.robust.variants[k];
+    SCOPED_TRACE(v.name);
+    ASSERT_EQ(v.plant->info().code_source, "jit");
+    // Built alone, from the cache the concurrent builds filled: the same header.
+    const DynamicsPtr alone = make_chain_dynamics(apply_mismatch(nominal, v.mismatch),
+                                                  sc.model_path, {.cache_dir = cache});
+    EXPECT_EQ(v.plant->info().header_sha256, alone->info().header_sha256);
+    for (std::size_t j = 1; j < k; ++j)
+      EXPECT_NE(v.plant->info().header_sha256, sc.robust.variants[j].plant->info().header_sha256);
+    ++compiled;
+  }
+  // One "compiling" note per mismatched plant, whole lines (not interleaved).
+  std::istringstream lines(notes.str());
+  std::size_t compiling = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("note: compiling the generated dynamics", 0) == 0) ++compiling;
+  }
+  EXPECT_EQ(compiling, compiled);
+  fs::remove_all(cache);
 }
 
 TEST(RobustScenario, SamplesAreReproducibleFromTheSeed) {
