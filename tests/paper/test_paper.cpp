@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -382,6 +383,49 @@ TEST(PaperCommand, BadScenarioExitsTwoAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir));
   const ChildRun usage = run_fopid({"paper", "--no-such-option"});
   EXPECT_EQ(exit_code(usage), 2);
+}
+
+// The optimiser comparison side by side (the fixture's run, the default) and one run at a time
+// (--serial-comparison, one seed): the same runs. GWO and PSO evaluate on lanes either way and
+// end bit for bit where they end side by side; sga, de and cmaes alone simulate on the scalar
+// path, whose costs agree with the lanes' within 3e-13 relative (tests/tuner/
+// test_side_by_side.cpp; on this budget no comparison between two such costs flips).
+TEST_F(PaperQuick, ComparisonSideBySideEqualsOneAtATime) {
+  ASSERT_EQ(exit_code(*run_), 0) << run_->output;
+  const YAML::Node side = results();
+  EXPECT_EQ(side["comparison_timing"]["runs"].as<std::string>(), "side by side");
+  // 5 algorithms × 2 seeds × 6 × (2 + 1) evaluations, in 1 + 2 · 6 batches (the initial
+  // populations, then the serial algorithms' one candidate at a time).
+  EXPECT_EQ(side["comparison_timing"]["candidates"].as<int>(), 180);
+  EXPECT_EQ(side["comparison_timing"]["batches"].as<int>(), 13);
+  const std::string side_report = read(*dir_ / "report.md");
+  EXPECT_NE(side_report.find("Every run goes side by side"), std::string::npos);
+  EXPECT_NE(side_report.find("of it the algorithm [s]"), std::string::npos);
+
+  const fs::path dir = fresh_dir("serial");
+  const ChildRun serial =
+      run_fopid({"paper", "--quick", "--no-plots", "--seeds", "1", "--serial-comparison",
+                 "--scenario", kScenario.string(), "--out", dir.string()});
+  ASSERT_EQ(exit_code(serial), 0) << serial.output;
+  const YAML::Node one = YAML::LoadFile((dir / "results.json").string());
+  EXPECT_EQ(one["comparison_timing"]["runs"].as<std::string>(), "one at a time");
+  EXPECT_FALSE(one["comparison_timing"]["batches"]);
+  const std::string report = read(dir / "report.md");
+  EXPECT_NE(report.find("The runs go one at a time"), std::string::npos);
+  EXPECT_EQ(report.find("of it the algorithm [s]"), std::string::npos);
+  for (const char* a : {"gwo", "sga", "pso", "de", "cmaes"}) {
+    SCOPED_TRACE(a);
+    ASSERT_EQ(one["comparison"][a]["runs"].as<int>(), 1);
+    EXPECT_GT(one["comparison"][a]["median_cpu_seconds"].as<double>(), 0.0);
+    const double alone = one["comparison"][a]["final_cost"][0].as<double>();
+    const double together = side["comparison"][a]["final_cost"][0].as<double>();  // seed 1
+    if (std::string(a) == "gwo" || std::string(a) == "pso") {
+      EXPECT_EQ(alone, together);
+    } else {
+      EXPECT_LE(std::abs(alone - together), 3e-13 * std::abs(alone));
+    }
+  }
+  fs::remove_all(dir);
 }
 
 TEST(PaperCommand, SigintStopsEarlyAndStillWritesCompleteResults) {
