@@ -4,10 +4,11 @@
 // M-710iC/70 (models/, the checked-in header) and a general 7-DoF chain (synthetic_chain.py 7
 // --seed 1: axes about ±x/±y/±z, non-trivial origins, full inertia tensors).
 //
-// Before timing, main() checks that every library computes the same M, C·q̇ + G (and C, for
-// Pinocchio) as the generated code on 64 states, prints the largest relative difference and
-// exits 1 if one exceeds 1e-9 (1e-7 for MuJoCo, see tolerance()). After the benchmarks it prints
-// the ratios peer / generated computed from this run's medians (or means, or single runs).
+// Before timing, main() checks that every library computes the same M, C·q̇ + G (and C and the
+// forward dynamics (ABA), for Pinocchio) as the generated code on 64 states, prints the largest
+// relative difference and exits 1 if one exceeds 1e-9 (1e-7 for MuJoCo, see tolerance()). After the
+// benchmarks it prints the ratios peer / generated computed from this run's medians (or means, or
+// single runs).
 //
 //   build/bin/bench_dynamics --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -38,6 +39,7 @@
 #if FOPID_BENCH_PINOCCHIO
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wunused-parameter"
+#include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 #include <pinocchio/multibody/data.hpp>
@@ -67,6 +69,9 @@ struct Fanuc {
   static void MB(const double* q, const double* qd, double* m, double* b) {
     fanuc_m710ic70::mass_matrix_and_bias(q, qd, m, b);
   }
+  static void FD(const double* q, const double* qd, const double* tau, double* qdd) {
+    fanuc_m710ic70::forward_dynamics(q, qd, tau, qdd);
+  }
 };
 struct Synthetic {
   static constexpr int kN = synthetic_7dof::kDof;
@@ -83,6 +88,9 @@ struct Synthetic {
   }
   static void MB(const double* q, const double* qd, double* m, double* b) {
     synthetic_7dof::mass_matrix_and_bias(q, qd, m, b);
+  }
+  static void FD(const double* q, const double* qd, const double* tau, double* qdd) {
+    synthetic_7dof::forward_dynamics(q, qd, tau, qdd);
   }
 };
 
@@ -200,6 +208,20 @@ void Generated_ForwardDynamicsLdlt(benchmark::State& st) {
     R::MB(states<R>().q[k].data(), states<R>().qd[k].data(), m.data(), b.data());
     ldlt.compute(m);
     qdd = ldlt.solve(tau - b);
+    benchmark::DoNotOptimize(qdd);
+    k = (k + 1) % kStates;
+  }
+}
+
+// The generated forward dynamics (M = L·D·Lᵀ and the solves in closed form, docs/codegen.md),
+// for the same τ as Generated_ForwardDynamicsLdlt.
+template <class R>
+void Generated_ForwardDynamics(benchmark::State& st) {
+  const Eigen::Matrix<double, R::kN, 1> tau = Eigen::Matrix<double, R::kN, 1>::Constant(10.0);
+  double qdd[R::kN];
+  int k = 0;
+  for (auto _ : st) {
+    R::FD(states<R>().q[k].data(), states<R>().qd[k].data(), tau.data(), qdd);
     benchmark::DoNotOptimize(qdd);
     k = (k + 1) % kStates;
   }
@@ -467,6 +489,17 @@ void Pinocchio_C(benchmark::State& st) {
   }
 }
 template <class R>
+void Pinocchio_ForwardDynamics(benchmark::State& st) {  // ABA, the same τ
+  Pinocchio& p = pin<R>();
+  const Eigen::VectorXd tau = Eigen::VectorXd::Constant(R::kN, 10.0);
+  int k = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(
+        pinocchio::aba(p.model, *p.data, states<R>().q[k], states<R>().qd[k], tau));
+    k = (k + 1) % kStates;
+  }
+}
+template <class R>
 void Pinocchio_MassPlusBias(benchmark::State& st) {
   Pinocchio& p = pin<R>();
   int k = 0;
@@ -493,6 +526,7 @@ void register_model() {
   reg("Generated_MassPlusBias", Generated_MassPlusBias<R>);
   reg("Generated_MassAndBiasFused", Generated_MassAndBiasFused<R>);
   reg("Generated_ForwardDynamicsLdlt", Generated_ForwardDynamicsLdlt<R>);
+  reg("Generated_ForwardDynamics", Generated_ForwardDynamics<R>);
   reg("Templated_M", Templated_M<R>);
   reg("Templated_Bias", Templated_Bias<R>);
   reg("Templated_InverseDynamics", Templated_InverseDynamics<R>);
@@ -512,6 +546,7 @@ void register_model() {
   reg("Pinocchio_Bias", Pinocchio_Bias<R>);
   reg("Pinocchio_C", Pinocchio_C<R>);
   reg("Pinocchio_MassPlusBias", Pinocchio_MassPlusBias<R>);
+  reg("Pinocchio_ForwardDynamics", Pinocchio_ForwardDynamics<R>);
 #endif
 }
 
@@ -542,11 +577,18 @@ bool check_model() {
     R::C(q.data(), qd.data(), c.data());
     R::B(q.data(), qd.data(), b.data());
     const Eigen::MatrixXd M = m, C = c, B = b;
+    // Forward dynamics for τ = 10 N·m on every joint: the closed form against Eigen's LDLᵀ.
+    const Eigen::Matrix<double, n, 1> tau = Eigen::Matrix<double, n, 1>::Constant(10.0);
+    Eigen::Matrix<double, n, 1> qdd;
+    R::FD(q.data(), qd.data(), tau.data(), qdd.data());
+    const Eigen::VectorXd Qdd = qdd;
     auto note = [&](const std::string& what, double e) { worst[what] = std::max(worst[what], e); };
     const Eigen::VectorXd qx = q, qdx = qd;
     note("templated M", relative(rdyn::crba(model<R>(), qx), M));
     note("templated C.qd + G", relative(rdyn::bias_torque(model<R>(), qx, qdx), B));
     note("templated C", relative(rdyn::coriolis_matrix(model<R>(), qx, qdx), C));
+    note("M, C.qd + G + LDLT",
+         relative(Eigen::MatrixXd(M).ldlt().solve(Eigen::VectorXd(tau) - B), Qdd));
     Kdl& d = kdl<R>();
     d.q.data = q;
     d.qd.data = qd;
@@ -580,6 +622,7 @@ bool check_model() {
     note("Pinocchio M", relative(pm, M));
     note("Pinocchio C.qd + G", relative(pinocchio::nonLinearEffects(p.model, *p.data, qx, qdx), B));
     note("Pinocchio C", relative(pinocchio::computeCoriolisMatrix(p.model, *p.data, qx, qdx), C));
+    note("Pinocchio ABA", relative(pinocchio::aba(p.model, *p.data, qx, qdx, tau), Qdd));
 #endif
   }
   bool ok = true;
@@ -681,6 +724,10 @@ void print_ratios(const RatioReporter& rep) {
       {"Templated_C", "Generated_C", "C matrix: templated / generated", 0.0, 0.0},
       {"Generated_MassPlusBias", "Generated_MassAndBiasFused", "generated: separate calls / fused",
        0.0, 0.0},
+      {"Generated_ForwardDynamicsLdlt", "Generated_ForwardDynamics",
+       "forward dynamics: fused + LDLT / generated", 0.0, 0.0},
+      {"Pinocchio_ForwardDynamics", "Generated_ForwardDynamics",
+       "forward dynamics: Pinocchio ABA / generated", 0.0, 0.0},
   };
   std::fprintf(out,
                "\nRatios from this run (time of the first / time of the second; > 1 means "
