@@ -10,8 +10,8 @@
 // simulate_batch with W lanes (2 = SSE2, 4 = AVX2, 8 = AVX-512), alternately in every
 // iteration, on one core; counters: ms per candidate of each and `speedup`, the median over
 // the iterations of the per-iteration ratio scalar / batched (candidate-simulations per
-// second per core, batched over scalar, same run). BatchedOverScalar/8/4: half the candidates
-// diverge early (kp < 0).
+// second per core, batched over scalar, same run). BatchedOverScalar/8/4 and /8/6: 4 and 6 of
+// the 8 candidates diverge early (kp < 0).
 //   build/bin/bench_simulator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //   build/bin/bench_simulator --benchmark_filter=BatchedOverScalar
 #include <benchmark/benchmark.h>
@@ -200,6 +200,7 @@ BENCHMARK(BatchedOverScalar)
     ->Args({4, 0})
     ->Args({8, 0})
     ->Args({8, 4})
+    ->Args({8, 6})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
 BENCHMARK(Simulate_Generated)->Unit(benchmark::kMillisecond);
