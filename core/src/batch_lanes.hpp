@@ -25,13 +25,49 @@ struct LaneJob {
   double integral_step = 0.0;  // kTrapezoid: the integrator's h [s]
 };
 
+// The widest group of lanes (AVX-512: 8 doubles).
+constexpr int kMaxLanes = 8;
+
 // One lane's metric accumulators as the batched loop keeps them (the state of a
-// MetricsAccumulator, metrics.cpp), handed over when the lane ends.
+// MetricsAccumulator, metrics.cpp), handed over when the lane ends or moves to another group.
 struct LaneMetrics {
   double itae, iae, ise, itse, energy;
   double max_abs_error[kMaxDof], last_outside[kMaxDof], outside_now[kMaxDof];
   double peak_commanded[kMaxDof], peak_applied[kMaxDof], saturated_time[kMaxDof];
   double torque_excess[kMaxDof];
+  double previous_abs, previous_sq;  // Σ|e_i|, Σe_i² at the previous sample (trapezoid rule)
+};
+
+// Compaction: when at most half of a group's lanes still run, the loop stops between two
+// control steps and the dispatcher (batch_simulator.cpp) restarts the running lanes on the
+// narrowest instruction set that holds them, so that ended lanes stop costing. What crosses
+// from one instruction set's loop to another's is in plain arrays (the types below): a batch
+// type is the loop's own.
+
+// One term (I^λ or D^μ) of one lane: the input at the previous step (soe and trapezoid), the
+// trapezoid's running sum, and the soe state Z[mode][channel] over the lane's own modes (the
+// zero modes a group appends to shorter kernels stay zero; storage: the dispatcher's).
+struct TermCarry {
+  double prev[kMaxDof];
+  double sum[kMaxDof];
+  double* z = nullptr;
+};
+
+// One candidate's loop state between two control steps.
+struct LaneCarry {
+  double q[kMaxDof], qd[kMaxDof];
+  TermCarry integral, derivative;
+  LaneMetrics metrics;
+  bool running = false;  // the lane had not ended when its loop stopped to compact
+};
+
+// What the lanes of a group share between two control steps.
+struct GroupCarry {
+  bool resumed = false;  // false: step 0 from the scenario's initial state
+  long k = 0;            // in: the step to resume at; out: the step at which the loop stopped
+  bool integral_started = false, derivative_started = false;
+  bool metrics_started = false;  // a previous sample exists (MetricsAccumulator)
+  double metrics_previous_t = 0.0;
 };
 
 // The results side of the batched loop (lane ends, log rows) in plain double arrays,
@@ -41,7 +77,10 @@ struct LaneMetrics {
 // library work on results lives here, behind a pointer.
 class LaneBook {
  public:
-  LaneBook(const Scenario& sc, const SimulationOptions& options, int lanes, SimulationResult* out);
+  // out[l]: where lane l's result goes (a result as default-constructed, or one a previous
+  // group of the same run filled so far); null for a padding lane, ended from the start.
+  LaneBook(const Scenario& sc, const SimulationOptions& options, int lanes,
+           SimulationResult* const* out);
   ~LaneBook();
   LaneBook(const LaneBook&) = delete;
   LaneBook& operator=(const LaneBook&) = delete;
@@ -62,12 +101,27 @@ class LaneBook {
   std::unique_ptr<Impl> impl_;
 };
 
-// simd_lanes(arch) jobs in, as many results out (each lane: simulate()'s result for its job).
-void run_batch_sse2(const Scenario& sc, const LaneJob* jobs, const SimulationOptions& options,
-                    SimulationResult* out);
-void run_batch_avx2(const Scenario& sc, const LaneJob* jobs, const SimulationOptions& options,
-                    SimulationResult* out);
-void run_batch_avx512(const Scenario& sc, const LaneJob* jobs, const SimulationOptions& options,
-                      SimulationResult* out);
+// One call of a lane loop, W = simd_lanes(arch) lanes; each array has W entries.
+struct LaneGroup {
+  const LaneJob* jobs;
+  // Where each lane's result goes; null for a padding lane (a copy of a running lane's job and
+  // state that fills the width, its results dropped).
+  SimulationResult* const* out;
+  // Each lane's state: read when at->resumed, written for the running lanes when the loop
+  // stops to compact.
+  LaneCarry* const* carry;
+  GroupCarry* at;
+  NoiseGenerator* noise;  // the run's sensor noise, sequential: it goes on from group to group
+  // The loop stops to compact when at most this many lanes run (0: never): the width of the
+  // next narrower instruction set the processor runs.
+  int compact_at = 0;
+};
+
+// The loop for W lanes: each lane's result as simulate()'s for its job. True if it stopped to
+// compact (the running lanes' state in their carry, *at where to resume), false when every lane
+// has ended.
+bool run_batch_sse2(const Scenario& sc, const LaneGroup& group, const SimulationOptions& options);
+bool run_batch_avx2(const Scenario& sc, const LaneGroup& group, const SimulationOptions& options);
+bool run_batch_avx512(const Scenario& sc, const LaneGroup& group, const SimulationOptions& options);
 
 }  // namespace fopid::detail

@@ -57,15 +57,99 @@ detail::LaneJob lane_job(const Gains& gains, const OperatorBank& bank) {
   return job;
 }
 
-void run_lanes(SimdArch arch, const Scenario& sc, const detail::LaneJob* jobs,
-               const SimulationOptions& options, SimulationResult* out) {
+bool run_lanes(SimdArch arch, const Scenario& sc, const detail::LaneGroup& group,
+               const SimulationOptions& options) {
   switch (arch) {
     case SimdArch::kSse2:
-      return detail::run_batch_sse2(sc, jobs, options, out);
+      return detail::run_batch_sse2(sc, group, options);
     case SimdArch::kAvx2:
-      return detail::run_batch_avx2(sc, jobs, options, out);
+      return detail::run_batch_avx2(sc, group, options);
     case SimdArch::kAvx512:
-      return detail::run_batch_avx512(sc, jobs, options, out);
+      return detail::run_batch_avx512(sc, group, options);
+  }
+  return false;
+}
+
+// The narrowest of `archs` (narrowest first) that holds `count` lanes and is at most `widest`
+// lanes wide (count <= widest, which one of them is).
+SimdArch narrowest_holding(const std::vector<SimdArch>& archs, std::size_t count, int widest) {
+  for (SimdArch a : archs) {
+    if (simd_lanes(a) >= static_cast<int>(count) && simd_lanes(a) <= widest) return a;
+  }
+  throw std::logic_error("narrowest_holding: no instruction set holds the lanes");
+}
+
+// The width of the widest of `archs` narrower than `arch` (0: none).
+int next_narrower(const std::vector<SimdArch>& archs, SimdArch arch) {
+  int width = 0;
+  for (SimdArch a : archs) {
+    if (simd_lanes(a) < simd_lanes(arch)) width = std::max(width, simd_lanes(a));
+  }
+  return width;
+}
+
+// The soe modes of a lane's term (none for the integer PID's operators).
+std::size_t soe_modes(detail::TermForm form, const std::vector<FractionalOperator>& ops) {
+  return form == detail::TermForm::kSoe ? ops.front().bare_soe()->modes() : 0;
+}
+
+// One group of 2 to `widest` candidates through the lane loops, on the narrowest set that holds
+// them. Whenever at most the next narrower set's width of lanes still runs, the loop stops and
+// the running lanes go on together on the narrowest set that holds them (compaction): a
+// diverged lane then stops costing. Lanes beyond the candidates repeat the first running one
+// (padding: ended from the start, results dropped). Every lane performs the same operations
+// whatever group it is in, so compaction leaves the results as they were up to the
+// instruction sets' sin and cos (docs/simulator.md, "Batched simulation").
+void run_group(const Scenario& sc, const std::vector<SimdArch>& archs, int widest,
+               const std::vector<const detail::LaneJob*>& jobs,
+               const std::vector<SimulationResult*>& results, const SimulationOptions& options,
+               BatchStats* stats) {
+  const std::size_t count = jobs.size();
+  const std::size_t channels = static_cast<std::size_t>(sc.dof());
+  // The candidates' loop states, for the moves: each soe term's state over its own modes.
+  std::vector<detail::LaneCarry> carry(count);
+  std::vector<std::size_t> z_at(count);
+  std::size_t z_size = 0;
+  for (std::size_t c = 0; c < count; ++c) {
+    z_at[c] = z_size;
+    z_size += channels * (soe_modes(jobs[c]->integral, jobs[c]->bank->integrals()) +
+                          soe_modes(jobs[c]->derivative, jobs[c]->bank->derivatives()));
+  }
+  std::vector<double> z(z_size);
+  for (std::size_t c = 0; c < count; ++c) {
+    carry[c].integral.z = z.data() + z_at[c];
+    carry[c].derivative.z =
+        carry[c].integral.z + channels * soe_modes(jobs[c]->integral, jobs[c]->bank->integrals());
+  }
+  NoiseGenerator noise(sc.noise, sc.dof(), sc.control_period, sc.seed);
+  detail::GroupCarry at;
+  std::vector<std::size_t> running(count);  // the candidates in the lanes
+  for (std::size_t c = 0; c < count; ++c) running[c] = c;
+  SimdArch arch = narrowest_holding(archs, count, widest);
+  if (stats != nullptr) ++stats->groups;
+  for (;;) {
+    const std::size_t w = static_cast<std::size_t>(simd_lanes(arch));
+    detail::LaneJob lane_jobs[detail::kMaxLanes];
+    SimulationResult* out[detail::kMaxLanes];
+    detail::LaneCarry* lane_carry[detail::kMaxLanes];
+    for (std::size_t l = 0; l < w; ++l) {
+      const bool padding = l >= running.size();
+      const std::size_t c = running[padding ? 0 : l];
+      lane_jobs[l] = *jobs[c];
+      out[l] = padding ? nullptr : results[c];
+      lane_carry[l] = &carry[c];
+    }
+    const long first_step = at.k;
+    const bool compacted = run_lanes(
+        arch, sc, {lane_jobs, out, lane_carry, &at, &noise, next_narrower(archs, arch)}, options);
+    if (stats != nullptr) {
+      // Lanes × control steps begun (the last one whole: the loop ended in it).
+      stats->lane_steps += static_cast<long>(w) * (at.k - first_step + (compacted ? 0 : 1));
+    }
+    if (!compacted) return;
+    std::erase_if(running, [&](std::size_t c) { return !carry[c].running; });
+    arch = narrowest_holding(archs, running.size(), static_cast<int>(w));
+    if (stats != nullptr) ++stats->compactions;
   }
 }
 
@@ -77,7 +161,7 @@ struct LaneBook::Impl {
   const Scenario& sc;
   int w, n, decimation;
   bool record;
-  SimulationResult* out;
+  SimulationResult* const* out;  // per lane; null: padding
   std::vector<bool> done;
   int active;
 
@@ -89,11 +173,14 @@ struct LaneBook::Impl {
 };
 
 LaneBook::LaneBook(const Scenario& sc, const SimulationOptions& options, int lanes,
-                   SimulationResult* out)
+                   SimulationResult* const* out)
     : impl_(new Impl{sc, lanes, sc.dof(),
                      options.decimation > 0 ? options.decimation : sc.output_decimation,
-                     options.record, out, std::vector<bool>(lanes, false), lanes}) {
-  for (int l = 0; l < lanes; ++l) out[l] = SimulationResult{};
+                     options.record, out, std::vector<bool>(lanes, false), 0}) {
+  for (int l = 0; l < lanes; ++l) {
+    impl_->done[l] = out[l] == nullptr;  // padding
+    impl_->active += !impl_->done[l];
+  }
 }
 
 LaneBook::~LaneBook() = default;
@@ -114,7 +201,7 @@ void LaneBook::finish(int lane, double end_time, const char* reason, const LaneM
   // MetricsAccumulator::finish on the lane's accumulators (metrics.cpp: the same rules).
   const int n = m.n;
   const bool diverged = reason != nullptr;
-  Metrics& out = m.out[lane].metrics;
+  Metrics& out = m.out[lane]->metrics;
   out = Metrics{};
   out.itae = a.itae;
   out.iae = a.iae;
@@ -156,16 +243,16 @@ void LaneBook::log(long k, double t, const double* q, const double* qd, const do
   for (int i = 0; i < m.n; ++i) desired(i) = q_desired[i];
   for (int l = 0; l < m.w; ++l) {
     if (m.done[l]) continue;
-    m.out[l].log.push_back({t, m.lane(q, l), m.lane(qd, l), desired, m.lane(e, l),
-                            m.lane(tau_cmd, l), m.lane(tau, l), m.lane(qm, l),
-                            m.lane(qd, l)});  // a lane's velocity is measured clean
+    m.out[l]->log.push_back({t, m.lane(q, l), m.lane(qd, l), desired, m.lane(e, l),
+                             m.lane(tau_cmd, l), m.lane(tau, l), m.lane(qm, l),
+                             m.lane(qd, l)});  // a lane's velocity is measured clean
   }
 }
 
 void LaneBook::plant_done(long k) {
   Impl& m = *impl_;
   for (int l = 0; l < m.w; ++l) {
-    if (!m.done[l]) m.out[l].steps = k + 1;
+    if (!m.done[l]) m.out[l]->steps = k + 1;
   }
 }
 
@@ -244,6 +331,7 @@ std::vector<SimulationResult> simulate_batch(const Scenario& sc, std::span<const
     throw std::invalid_argument("lanes: " + std::to_string(lanes) +
                                 " is not 1 or the width of a supported instruction set");
   }
+  if (options.stats != nullptr) *options.stats = BatchStats{};
   SimulationOptions sim;
   sim.record = options.record;
   sim.decimation = options.decimation;
@@ -277,8 +365,6 @@ std::vector<SimulationResult> simulate_batch(const Scenario& sc, std::span<const
   }
   if (!arch) return results;
   const std::size_t w = static_cast<std::size_t>(lanes);
-  std::vector<detail::LaneJob> jobs(w);
-  std::vector<SimulationResult> out(w);
   for (const std::vector<std::size_t>& form : lane_jobs) {
     for (std::size_t start = 0; start < form.size(); start += w) {
       const std::size_t count = std::min(w, form.size() - start);
@@ -288,19 +374,14 @@ std::vector<SimulationResult> simulate_batch(const Scenario& sc, std::span<const
         results[i] = simulate(sc, gains[i], sim);
         break;
       }
-      // A last partial group runs on the narrowest set that holds it, repeating its first
-      // candidate in the spare lanes (their results dropped).
-      SimdArch group_arch = *arch;
-      for (auto it = archs.rbegin(); it != archs.rend(); ++it) {
-        if (simd_lanes(*it) >= static_cast<int>(count) && simd_lanes(*it) <= lanes)
-          group_arch = *it;
-      }
-      for (std::size_t l = 0; l < static_cast<std::size_t>(simd_lanes(group_arch)); ++l) {
-        jobs[l] = lane_of[form[start + (l < count ? l : 0)]];
+      std::vector<const detail::LaneJob*> jobs(count);
+      std::vector<SimulationResult*> out(count);
+      for (std::size_t l = 0; l < count; ++l) {
+        jobs[l] = &lane_of[form[start + l]];
+        out[l] = &results[form[start + l]];
       }
       sim.operators = nullptr;
-      run_lanes(group_arch, sc, jobs.data(), sim, out.data());
-      for (std::size_t l = 0; l < count; ++l) results[form[start + l]] = std::move(out[l]);
+      run_group(sc, archs, lanes, jobs, out, sim, options.stats);
     }
   }
   return results;

@@ -3,9 +3,8 @@
 
 namespace fopid::detail {
 
-void run_batch_avx2(const Scenario& sc, const LaneJob* jobs, const SimulationOptions& options,
-                    SimulationResult* out) {
-  run_batch<xsimd::avx2>(sc, jobs, options, out);
+bool run_batch_avx2(const Scenario& sc, const LaneGroup& group, const SimulationOptions& options) {
+  return run_batch<xsimd::avx2>(sc, group, options);
 }
 
 }  // namespace fopid::detail

@@ -3,9 +3,9 @@
 
 namespace fopid::detail {
 
-void run_batch_avx512(const Scenario& sc, const LaneJob* jobs, const SimulationOptions& options,
-                      SimulationResult* out) {
-  run_batch<xsimd::avx512f>(sc, jobs, options, out);
+bool run_batch_avx512(const Scenario& sc, const LaneGroup& group,
+                      const SimulationOptions& options) {
+  return run_batch<xsimd::avx512f>(sc, group, options);
 }
 
 }  // namespace fopid::detail

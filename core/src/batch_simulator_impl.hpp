@@ -55,7 +55,10 @@ class SoeLanes {
 
   SoeLanes(const SoeQuadrature* const* lanes, int channels) : channels_(channels) {
     std::size_t modes = 0;
-    for (std::size_t l = 0; l < W; ++l) modes = std::max(modes, lanes[l]->modes());
+    for (std::size_t l = 0; l < W; ++l) {
+      lane_modes_[l] = lanes[l]->modes();
+      modes = std::max(modes, lane_modes_[l]);
+    }
     modes_ = modes;
     decay_.assign(modes, B(0.0));
     now_.assign(modes, B(0.0));
@@ -114,9 +117,47 @@ class SoeLanes {
     }
   }
 
+  // The state of every lane from its carry (compaction); a lane's appended zero modes start at
+  // zero, where they stay.
+  void load(const TermCarry* const* lanes, bool started) {
+    const int n = channels_;
+    alignas(64) double v[W];
+    started_ = started;
+    if (!started) return;  // no state yet
+    for (int c = 0; c < n; ++c) {
+      for (std::size_t l = 0; l < W; ++l) v[l] = lanes[l]->prev[c];
+      prev_[c] = B::load_aligned(v);
+    }
+    for (std::size_t m = 0; m < modes_; ++m) {
+      for (int c = 0; c < n; ++c) {
+        const std::size_t at = m * static_cast<std::size_t>(n) + static_cast<std::size_t>(c);
+        for (std::size_t l = 0; l < W; ++l) v[l] = m < lane_modes_[l] ? lanes[l]->z[at] : 0.0;
+        state_[at] = B::load_aligned(v);
+      }
+    }
+  }
+
+  // Lane l's state into its carry (its own modes).
+  void save(std::size_t l, TermCarry& to) const {
+    if (!started_) return;  // no state yet
+    const int n = channels_;
+    alignas(64) double v[W];
+    for (int c = 0; c < n; ++c) {
+      prev_[c].store_aligned(v);
+      to.prev[c] = v[l];
+    }
+    for (std::size_t at = 0; at < lane_modes_[l] * static_cast<std::size_t>(n); ++at) {
+      state_[at].store_aligned(v);
+      to.z[at] = v[l];
+    }
+  }
+
+  bool started() const { return started_; }
+
  private:
   int channels_;
   std::size_t modes_ = 0;
+  std::size_t lane_modes_[W];  // each lane's own kernel size
   B c_now_, c_prev_, sum_now_;
   std::vector<B> decay_, now_, carry_, state_;  // per mode; state Z[l][c]
   B prev_[kMaxDof];
@@ -130,6 +171,8 @@ class SoeLanes {
 template <class B>
 class TermLanes {
  public:
+  static constexpr std::size_t W = B::size;
+
   TermLanes(TermForm form, const SoeQuadrature* const* soe, double step, int channels)
       : form_(form), channels_(channels), half_step_(0.5 * step) {
     if (form_ == TermForm::kSoe) soe_.emplace(soe, channels);
@@ -155,6 +198,33 @@ class TermLanes {
         return;
     }
   }
+
+  // Every lane's state from its carry (compaction), `started` as the group's.
+  void load(const TermCarry* const* lanes, bool started) {
+    if (form_ == TermForm::kSoe) return soe_->load(lanes, started);
+    alignas(64) double v[W];
+    started_ = started;
+    for (int c = 0; c < channels_; ++c) {
+      for (std::size_t l = 0; l < W; ++l) v[l] = lanes[l]->prev[c];
+      prev_[c] = B::load_aligned(v);
+      for (std::size_t l = 0; l < W; ++l) v[l] = lanes[l]->sum[c];
+      sum_[c] = B::load_aligned(v);
+    }
+  }
+
+  // Lane l's state into its carry.
+  void save(std::size_t l, TermCarry& to) const {
+    if (form_ == TermForm::kSoe) return soe_->save(l, to);
+    alignas(64) double v[W];
+    for (int c = 0; c < channels_; ++c) {
+      prev_[c].store_aligned(v);
+      to.prev[c] = v[l];
+      sum_[c].store_aligned(v);
+      to.sum[c] = v[l];
+    }
+  }
+
+  bool started() const { return form_ == TermForm::kSoe ? soe_->started() : started_; }
 
  private:
   TermForm form_;
@@ -244,8 +314,41 @@ class SimdMetrics {
       m.saturated_time[i] = pick(sat_[i], l);
       m.torque_excess[i] = pick(excess_[i], l);
     }
+    m.previous_abs = pick(previous_abs_, l);
+    m.previous_sq = pick(previous_sq_, l);
     return m;
   }
+
+  // Every lane's accumulators from its carry (compaction); `started`, `previous_t` as the
+  // group's (have_previous, the previous sample's time).
+  void load(const LaneMetrics* const* lanes, bool started, double previous_t) {
+    alignas(64) double v[W];
+    auto gather = [&](auto get) {
+      for (std::size_t l = 0; l < W; ++l) v[l] = get(*lanes[l]);
+      return B::load_aligned(v);
+    };
+    have_previous_ = started;
+    previous_t_ = previous_t;
+    itae_ = gather([](const LaneMetrics& m) { return m.itae; });
+    iae_ = gather([](const LaneMetrics& m) { return m.iae; });
+    ise_ = gather([](const LaneMetrics& m) { return m.ise; });
+    itse_ = gather([](const LaneMetrics& m) { return m.itse; });
+    energy_ = gather([](const LaneMetrics& m) { return m.energy; });
+    previous_abs_ = gather([](const LaneMetrics& m) { return m.previous_abs; });
+    previous_sq_ = gather([](const LaneMetrics& m) { return m.previous_sq; });
+    for (int i = 0; i < n_; ++i) {
+      max_abs_[i] = gather([i](const LaneMetrics& m) { return m.max_abs_error[i]; });
+      last_outside_[i] = gather([i](const LaneMetrics& m) { return m.last_outside[i]; });
+      outside_now_[i] = gather([i](const LaneMetrics& m) { return m.outside_now[i]; });
+      peak_c_[i] = gather([i](const LaneMetrics& m) { return m.peak_commanded[i]; });
+      peak_a_[i] = gather([i](const LaneMetrics& m) { return m.peak_applied[i]; });
+      sat_[i] = gather([i](const LaneMetrics& m) { return m.saturated_time[i]; });
+      excess_[i] = gather([i](const LaneMetrics& m) { return m.torque_excess[i]; });
+    }
+  }
+
+  bool started() const { return have_previous_; }
+  double previous_t() const { return previous_t_; }
 
  private:
   static double pick(const B& x, std::size_t l) {
@@ -273,17 +376,23 @@ class SimdMetrics {
   B previous_abs_ = B(0.0), previous_sq_ = B(0.0);
 };
 
-// The loop of simulate() (simulator.cpp, run<6>) for W lanes; lanes[l] = (gains, bank) of lane
-// l, all of them batch_supported. out[l] receives lane l's result.
+// The loop of simulate() (simulator.cpp, run<6>) for W lanes (batch_lanes.hpp, LaneGroup):
+// group.jobs[l] = (gains, bank) of lane l, all of them batch_supported, from step 0 or from
+// where an earlier group of the same run stopped (group.at->resumed). Lane l's result goes to
+// group.out[l]. When at most group.compact_at lanes still run, the loop stops at the top of a
+// control step (before the step's work, after its divergence checks: the next loop redoes them
+// on the running lanes and they pass again), hands each running lane's state over and returns
+// true.
 template <class A>
-void run_batch(const Scenario& sc, const LaneJob* jobs, const SimulationOptions& options,
-               SimulationResult* out) {
+bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptions& options) {
   using B = xsimd::batch<double, A>;
   constexpr int N = 6;
   constexpr std::size_t W = B::size;
   using Vec = LaneVector<B>;
   using Mat = LaneMatrix<B>;
   const int n = N;
+  const LaneJob* jobs = group.jobs;
+  GroupCarry& at = *group.at;
 
   // Per-lane gains and operators.
   alignas(64) double tmp[W];
@@ -307,7 +416,7 @@ void run_batch(const Scenario& sc, const LaneJob* jobs, const SimulationOptions&
   TermLanes<B> derivative(jobs[0].derivative, derivative_soe, 0.0, n);
   const bool velocity_input = sc.operators.derivative_input == DerivativeInput::kVelocity;
 
-  NoiseGenerator noise(sc.noise, n, sc.control_period, sc.seed);
+  NoiseGenerator& noise = *group.noise;
   bool noisy[kMaxDof] = {};
   for (const SensorNoise& s : sc.noise) {
     for (int j : s.joints) noisy[j] = true;
@@ -323,18 +432,64 @@ void run_batch(const Scenario& sc, const LaneJob* jobs, const SimulationOptions&
   const double dt = h / substeps;
 
   ReferenceSample ref;
-  sc.reference.evaluate(0.0, ref);
   Vec q, qd, qm, e, e_dot, v, tau_cmd, tau, tau_total, qdd0, iv, dv, f;
-  for (int i = 0; i < n; ++i) {
-    q(i) = B(ref.position(i) + sc.initial_offset(i));
-    qd(i) = B(sc.initial_velocity(i));
-  }
   Mat Mh;
   Vec bh;
   JointVector tau_d(n), nz(n);
 
-  LaneBook book(sc, options, static_cast<int>(W), out);
+  LaneBook book(sc, options, static_cast<int>(W), group.out);
   SimdMetrics<B> metrics(settling_band(sc.reference), sc.effort_limit, h, n);
+  if (at.resumed) {
+    const TermCarry* integral_carry[W];
+    const TermCarry* derivative_carry[W];
+    const LaneMetrics* metrics_carry[W];
+    for (std::size_t l = 0; l < W; ++l) {
+      integral_carry[l] = &group.carry[l]->integral;
+      derivative_carry[l] = &group.carry[l]->derivative;
+      metrics_carry[l] = &group.carry[l]->metrics;
+    }
+    for (int i = 0; i < n; ++i) {
+      q(i) = gather([&](std::size_t l) { return group.carry[l]->q[i]; });
+      qd(i) = gather([&](std::size_t l) { return group.carry[l]->qd[i]; });
+    }
+    integral.load(integral_carry, at.integral_started);
+    derivative.load(derivative_carry, at.derivative_started);
+    metrics.load(metrics_carry, at.metrics_started, at.metrics_previous_t);
+  } else {
+    sc.reference.evaluate(0.0, ref);
+    for (int i = 0; i < n; ++i) {
+      q(i) = B(ref.position(i) + sc.initial_offset(i));
+      qd(i) = B(sc.initial_velocity(i));
+    }
+  }
+  // Hands the running lanes over at the top of step k (compaction).
+  auto stop_to_compact = [&](long k) {
+    at.resumed = true;
+    at.k = k;
+    at.integral_started = integral.started();
+    at.derivative_started = derivative.started();
+    at.metrics_started = metrics.started();
+    at.metrics_previous_t = metrics.previous_t();
+    alignas(64) double x[kMaxDof][W], xd[kMaxDof][W];
+    for (int i = 0; i < n; ++i) {
+      q(i).store_aligned(x[i]);
+      qd(i).store_aligned(xd[i]);
+    }
+    for (std::size_t l = 0; l < W; ++l) {
+      if (group.out[l] == nullptr) continue;  // padding: its carry is a running lane's
+      LaneCarry& c = *group.carry[l];
+      c.running = !book.done(static_cast<int>(l));
+      if (!c.running) continue;
+      for (int i = 0; i < n; ++i) {
+        c.q[i] = x[i][l];
+        c.qd[i] = xd[i][l];
+      }
+      integral.save(l, c.integral);
+      derivative.save(l, c.derivative);
+      c.metrics = metrics.lane(l);
+    }
+  };
+
   alignas(64) double sq[kMaxDof][W], sqd[kMaxDof][W], se[kMaxDof][W], sc_[kMaxDof][W],
       st[kMaxDof][W], sqm[kMaxDof][W];
   auto store = [&](const Vec& x, double(*dst)[W]) {
@@ -351,7 +506,8 @@ void run_batch(const Scenario& sc, const LaneJob* jobs, const SimulationOptions&
     }
   };
 
-  for (long k = 0;; ++k) {
+  long k = at.resumed ? at.k : 0;
+  for (;; ++k) {
     const double t = static_cast<double>(k) * h;
     sc.reference.evaluate(t, ref);
     LaneMask<B> not_finite(false), too_far(false);
@@ -364,6 +520,10 @@ void run_batch(const Scenario& sc, const LaneJob* jobs, const SimulationOptions&
     finish(not_finite, t, "state not finite");
     finish(too_far, t, "|e| above the divergence bound");
     if (book.active() == 0) break;
+    if (book.active() <= group.compact_at) {
+      stop_to_compact(k);
+      return true;
+    }
     metrics.add_error(t, e.data());
     if (options.record) {
       store(q, sq);
@@ -438,6 +598,8 @@ void run_batch(const Scenario& sc, const LaneJob* jobs, const SimulationOptions&
     book.plant_done(k);
     finish(failed, t + h, "plant mass matrix not positive definite");
   }
+  at.k = k;
+  return false;
 }
 
 }  // namespace fopid::detail

@@ -1,12 +1,14 @@
 // Batched simulation (fopid/batch_simulator.hpp): every lane's result against simulate()'s for
 // the same candidate, on the paper scenario and a short one, with lanes of different (λ, μ) and
-// one lane diverging, on every instruction set the processor runs; the coverage predicate; the
+// one lane diverging, on every instruction set the processor runs; compaction (the survivors of
+// a group in which most lanes diverge go on on a narrower set); the coverage predicate; the
 // batched dynamics against the scalar call.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 
 #include "fopid/batch_simulator.hpp"
@@ -100,6 +102,46 @@ void check_all_archs(const Scenario& sc, const std::vector<Gains>& gains, const 
   for (const SimulationResult& r : scalar) diverged += r.metrics.diverged;
   EXPECT_GE(diverged, 1) << "a lane must diverge";
   EXPECT_LT(diverged, static_cast<int>(gains.size()));
+}
+
+// A candidate that leaves the error bound within the first tens of control steps (a huge
+// negative kp: the saturated torque drives the error away), of orders (λ, μ) that give it a
+// kernel size of its own.
+Gains runaway(int dof, double lambda, double mu) {
+  return Gains::uniform(dof, -1e7, 10, 20, lambda, mu);
+}
+Gains stable(int dof, int row) {
+  return candidates(dof, 9)[static_cast<std::size_t>(row)];  // rows 0, 1, 2, 4 stay bounded
+}
+
+// Compaction: every lane's result against simulate()'s (with and without the log) on every
+// instruction set, and the number of compactions each width gives the candidates' layout
+// (`compactions(W)`), which shows the survivors did move. Returns the largest difference.
+double check_compaction(const Scenario& sc, const std::vector<Gains>& gains, const char* name,
+                        const std::function<int(int)>& compactions) {
+  g_worst = 0.0;
+  std::vector<SimulationResult> scalar, logged;
+  for (const Gains& g : gains) {
+    scalar.push_back(simulate(sc, g));
+    logged.push_back(simulate(sc, g, {.record = true, .decimation = 1}));
+  }
+  for (SimdArch arch : supported_simd_archs()) {
+    const int w = simd_lanes(arch);
+    for (const bool record : {false, true}) {
+      BatchStats stats;
+      const auto batch = simulate_batch(
+          sc, gains, {.lanes = w, .record = record, .decimation = record ? 1 : 0, .stats = &stats});
+      EXPECT_EQ(batch.size(), gains.size());
+      for (std::size_t i = 0; i < gains.size() && i < batch.size(); ++i) {
+        const std::string what = std::string(name) + " " + std::string(to_string(arch)) +
+                                 (record ? " logged" : "") + " lane " + std::to_string(i);
+        compare(batch[i], record ? logged[i] : scalar[i], what.c_str());
+      }
+      EXPECT_EQ(stats.compactions, compactions(w)) << name << " " << to_string(arch);
+    }
+  }
+  std::printf("%s: compacted lanes vs scalar runs, max relative difference %.3g\n", name, g_worst);
+  return g_worst;
 }
 
 }  // namespace
@@ -280,5 +322,82 @@ TEST(BatchSimulator, AntiWindupAndDifferentiatedVelocityTakeTheScalarPath) {
   batch = simulate_batch(sensed, gains);
   for (std::size_t i = 0; i < gains.size(); ++i) {
     EXPECT_EQ(batch[i].metrics.itae, simulate(sensed, gains[i]).metrics.itae) << i;
+  }
+}
+
+// 5 of 8 lanes diverge within the first control steps: the 3 survivors go on in a group of 4
+// (AVX2, one padding lane); in groups of 4 (lanes 0-3, 4-7) 1 and 2 survive and go on in
+// groups of 2 (SSE2). The paper scenario's noise (5-7 s) comes after the compaction, so the
+// noise stream goes on across it.
+TEST(BatchSimulator, SurvivorsOfEarlyDivergenceMoveToANarrowerSet) {
+  const Scenario sc = paper();
+  const int n = sc.dof();
+  const std::vector<Gains> gains = {
+      stable(n, 0), runaway(n, 0.3, 0.7), runaway(n, 0.9, 0.2), runaway(n, 0.05, 0.95),
+      stable(n, 1), runaway(n, 0.6, 0.4), runaway(n, 0.5, 0.5), stable(n, 4)};
+  for (const std::size_t i : {1, 2, 3, 5, 6}) {
+    const SimulationResult r = simulate(sc, gains[i]);
+    ASSERT_TRUE(r.metrics.diverged) << i;
+    EXPECT_LT(r.metrics.divergence_time, 0.05) << i;
+  }
+  check_compaction(sc, gains, "5 of 8 diverging", [](int w) {
+    return w == 8 ? 1 : w == 4 ? 2 : 0;
+  });
+}
+
+// A group of 4 in which 3 lanes diverge early: the survivor goes on in a group of 2 (SSE2,
+// one padding lane), also when 8 lanes were asked for (4 candidates run on AVX2).
+TEST(BatchSimulator, LastSurvivorOfAGroupOfFourMovesToSse2) {
+  const Scenario sc = paper();
+  const int n = sc.dof();
+  const std::vector<Gains> gains = {runaway(n, 0.3, 0.7), stable(n, 2), runaway(n, 0.9, 0.2),
+                                    runaway(n, 0.05, 0.95)};
+  check_compaction(sc, gains, "3 of 4 diverging", [](int w) { return w >= 4 ? 1 : 0; });
+}
+
+// Two waves of divergence, during the sensor noise: 4 of 8 lanes within the first steps, 2 more
+// later; with 8 lanes the group goes 8 → 4 → 2 (two compactions), in groups of 4 each group
+// goes 4 → 2 after the first wave. With the templated dynamics (each lane through the scalar
+// mass_and_bias) the lanes must give simulate()'s bits exactly, before and after each move.
+TEST(BatchSimulator, LanesDyingInTwoWavesCompactTwice) {
+  for (const bool generated : {true, false}) {
+    const Scenario sc = test::scenario_from(
+        test::base_yaml(1.0, "{plant: true, compensate: true, velocity_scale: 0.05}") +
+            "armature: [1, 1, 0.5, 0.2, 0.2, 0.1]\n"
+            "noise: [{joints: [1, 3], std: 0.002, start: 0.0, end: 1.0}]\n"
+            "disturbances: [{type: pulse, start: 0.5, width: 0.02, torque: [100, 50, 20, 0, 0, "
+            "0]}]\n"
+            "initial_offset: 0.05\ndivergence: {error_bound: 0.3, penalty: 1.0e6}\n",
+        generated);
+    const int n = sc.dof();
+    // kp < 0 with these kd: |e| reaches the bound (0.3) after some 0.3 s.
+    const Gains late = Gains::uniform(n, -500, 10, 200, 0.35, 0.65);
+    const Gains later = Gains::uniform(n, -100, 10, 20, 0.9, 0.4);
+    const std::vector<Gains> gains = {runaway(n, 0.3, 0.7), stable(n, 0),           late,
+                                      runaway(n, 0.9, 0.2), runaway(n, 0.05, 0.95), later,
+                                      stable(n, 4),         runaway(n, 0.6, 0.4)};
+    double first_wave = 0.0, second_wave = 1e9;
+    for (const std::size_t i : {0, 3, 4, 7}) {
+      const SimulationResult r = simulate(sc, gains[i]);
+      ASSERT_TRUE(r.metrics.diverged) << i;
+      first_wave = std::max(first_wave, r.metrics.divergence_time);
+    }
+    for (const std::size_t i : {2, 5}) {
+      const SimulationResult r = simulate(sc, gains[i]);
+      ASSERT_TRUE(r.metrics.diverged) << i;
+      second_wave = std::min(second_wave, r.metrics.divergence_time);
+    }
+    EXPECT_LT(first_wave, 0.05);
+    EXPECT_GT(second_wave, first_wave + 0.05);
+    EXPECT_LT(second_wave, 0.9);
+    for (const std::size_t i : {1, 6}) {
+      EXPECT_FALSE(simulate(sc, gains[i]).metrics.diverged) << i;
+    }
+    const double worst =
+        check_compaction(sc, gains, generated ? "two waves" : "two waves, templated",
+                         [](int w) { return w >= 4 ? 2 : 0; });
+    if (!generated) {
+      EXPECT_EQ(worst, 0.0) << "the scalar dynamics in the lanes: the same bits";
+    }
   }
 }

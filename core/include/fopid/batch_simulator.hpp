@@ -8,9 +8,11 @@
 //   (RobotDynamics::mass_and_bias_batch), the soe operators of each lane run with that lane's
 //   kernel (lanes with fewer modes padded with zero modes), and saturation, divergence,
 //   settling and the metrics are per lane (a lane that has diverged is finished and masked; the
-//   batch stops when every lane has). Each lane performs the scalar loop's operations in the
-//   same order, so its results are simulate()'s up to the SIMD sin/cos of the dynamics
-//   (measured: docs/simulator.md, "Batched simulation").
+//   batch stops when every lane has). Compaction: when at most half of a group's lanes still
+//   run, they go on together on the next narrower instruction set (8 → 4 → 2 lanes), so that
+//   ended lanes stop costing. Each lane performs the scalar loop's operations in the same
+//   order, so its results are simulate()'s up to the SIMD sin/cos of the dynamics (measured:
+//   docs/simulator.md, "Batched simulation").
 //
 // Coverage (batch_supported): a candidate runs in a lane when the scenario has 6 joints (the
 // written-out LDLᵀ; other sizes use Eigen's LLT in simulate()), every joint is in at most one
@@ -48,6 +50,13 @@
 
 namespace fopid {
 
+// What a simulate_batch call did with its lanes (tests, benchmarks).
+struct BatchStats {
+  int groups = 0;       // groups of lanes started (a compaction continues its group)
+  int compactions = 0;  // times a group's running lanes moved to a narrower instruction set
+  long lane_steps = 0;  // Σ over the lane loops of lanes × control steps, ended lanes included
+};
+
 struct BatchOptions {
   // Lanes per batch: 0 = the widest the processor supports (default_batch_lanes()); 1 = every
   // candidate through simulate(); 2, 4, 8 = SSE2, AVX2, AVX-512 (std::invalid_argument if the
@@ -56,8 +65,9 @@ struct BatchOptions {
   // Prebuilt banks, one per candidate (or empty); an entry that is null or does not match its
   // candidate is rebuilt, as in simulate().
   std::span<const OperatorBank* const> operators{};
-  bool record = false;  // fill SimulationResult::log
-  int decimation = 0;   // log every n-th sample; 0 = scenario's choice
+  bool record = false;          // fill SimulationResult::log
+  int decimation = 0;           // log every n-th sample; 0 = scenario's choice
+  BatchStats* stats = nullptr;  // when set, receives what the call did
 };
 
 // One result per candidate, in order, each equal to simulate(scenario, gains[i], ...)'s (see
