@@ -11,7 +11,8 @@
 // iteration, on one core; counters: ms per candidate of each and `speedup`, the median over
 // the iterations of the per-iteration ratio scalar / batched (candidate-simulations per
 // second per core, batched over scalar, same run). BatchedOverScalar/8/4 and /8/6: 4 and 6 of
-// the 8 candidates diverge early (kp < 0).
+// the 8 candidates diverge early (kp < 0); counter `compactions`: how often the survivors moved
+// to a narrower instruction set.
 //   build/bin/bench_simulator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //   build/bin/bench_simulator --benchmark_filter=BatchedOverScalar
 #include <benchmark/benchmark.h>
@@ -164,6 +165,7 @@ void BatchedOverScalar(benchmark::State& state) {
   using clock = std::chrono::steady_clock;
   std::vector<double> scalar_ms, batched_ms, ratio;
   double diverged = 0.0;
+  fopid::BatchStats stats;
   for (auto _ : state) {
     const auto t0 = clock::now();
     for (std::size_t i = 0; i < gains.size(); ++i) {
@@ -171,7 +173,8 @@ void BatchedOverScalar(benchmark::State& state) {
           fopid::simulate(sc, gains[i], {.operators = &banks[i]}).metrics.itae);
     }
     const auto t1 = clock::now();
-    const auto r = fopid::simulate_batch(sc, gains, {.lanes = lanes, .operators = bank_ptrs});
+    const auto r =
+        fopid::simulate_batch(sc, gains, {.lanes = lanes, .operators = bank_ptrs, .stats = &stats});
     const auto t2 = clock::now();
     benchmark::DoNotOptimize(r.front().metrics.itae);
     diverged = 0.0;
@@ -186,6 +189,7 @@ void BatchedOverScalar(benchmark::State& state) {
   state.counters["batched_ms_per_candidate"] = median(batched_ms);
   state.counters["speedup"] = median(ratio);
   state.counters["diverged"] = diverged;
+  state.counters["compactions"] = stats.compactions;
   state.SetLabel(std::string(fopid::to_string(lanes == 8   ? fopid::SimdArch::kAvx512
                                               : lanes == 4 ? fopid::SimdArch::kAvx2
                                                            : fopid::SimdArch::kSse2)));
@@ -193,8 +197,9 @@ void BatchedOverScalar(benchmark::State& state) {
 
 }  // namespace
 
-// Args: lanes, how many of the 8 candidates diverge (a diverged lane still occupies its lane
-// until the batch ends; the scalar runs stop at the divergence).
+// Args: lanes, how many of the 8 candidates diverge (a diverged lane occupies its lane until at
+// most half of the group's lanes run, then the survivors go on on a narrower instruction set;
+// the scalar runs stop at the divergence).
 BENCHMARK(BatchedOverScalar)
     ->Args({2, 0})
     ->Args({4, 0})
