@@ -106,8 +106,9 @@ void run_group(const Scenario& sc, const std::vector<SimdArch>& archs, int wides
                BatchStats* stats) {
   const std::size_t count = jobs.size();
   const std::size_t channels = static_cast<std::size_t>(sc.dof());
-  // The candidates' loop states, for the moves: each soe term's state over its own modes.
-  std::vector<detail::LaneCarry> carry(count);
+  // The candidates' loop states, for the moves (count <= widest <= kMaxLanes); the soe states
+  // over each term's own modes in z.
+  detail::LaneCarry carry[detail::kMaxLanes];
   std::vector<std::size_t> z_at(count);
   std::size_t z_size = 0;
   for (std::size_t c = 0; c < count; ++c) {
