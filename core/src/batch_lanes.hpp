@@ -42,7 +42,7 @@ struct LaneMetrics {
 // control steps and the dispatcher (batch_simulator.cpp) restarts the running lanes on the
 // narrowest instruction set that holds them, so that ended lanes stop costing. What crosses
 // from one instruction set's loop to another's is in plain arrays (the types below): a batch
-// type is the loop's own.
+// type exists only in its own instruction set's file.
 
 // One term (I^λ or D^μ) of one lane: the input at the previous step (soe and trapezoid), the
 // trapezoid's running sum, and the soe state Z[mode][channel] over the lane's own modes (the
