@@ -80,8 +80,8 @@ TEST(SideBySide, EveryRunEndsWhereItEndsAlone) {
     candidates += t.fevals;
     ASSERT_EQ(t.history.size(), alone.history.size());
     if (algorithm_info(runs[k].algorithm).batch) {
-      // Batched alone too: the lanes' results do not depend on their neighbours (no group of
-      // this short run compacts, which could change a cost in the last bit).
+      // Batched alone too: a lane's result does not depend on its neighbours (only a
+      // compaction could move a cost by an ulp, docs/tuner.md; asserted equal here).
       EXPECT_EQ(t.best_x, alone.best_x);
       EXPECT_EQ(t.best_f, alone.best_f);
       for (std::size_t h = 0; h < t.history.size(); ++h)
