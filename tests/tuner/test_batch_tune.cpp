@@ -8,6 +8,7 @@
 
 #include <pagmo/problem.hpp>
 
+#include "../common/short_paper.hpp"
 #include "fopid/batch_simulator.hpp"
 #include "fopid/scenario_yaml.hpp"
 #include "fopid/tuner/global.hpp"
@@ -18,15 +19,7 @@ using namespace fopid::tuner;
 
 namespace {
 
-// The paper scenario cut to 1 s (6 joints: the batched path covers it).
-std::shared_ptr<const Scenario> short_paper() {
-  LoadOptions load;
-  load.models_dir = FOPID_MODELS_DIR;
-  Scenario sc = load_scenario(std::string(FOPID_SOURCE_DIR) + "/scenarios/paper.yaml", load);
-  sc.horizon = 1.0;
-  sc.operators.horizon = 1.0;
-  return std::make_shared<const Scenario>(std::move(sc));
-}
+using fopid_test::short_paper;
 
 GlobalSummary gwo(std::shared_ptr<const Scenario> sc, int lanes, int threads) {
   ProblemOptions po;
