@@ -4,8 +4,9 @@
 // Why: pagmo's sga, de and cmaes (2.18) evaluate one candidate at a time inside evolve(), so a
 // run alone gets nothing from the batched simulation (SIMD lanes, threads: fopid/batch_simulator
 // .hpp); GWO and pso_gen evaluate a generation at a time, 30 candidates, which fills few lanes
-// and threads. Ten seeds of five optimisers side by side hand the simulator batches of 50 to
-// 630 candidates instead.
+// and threads. Ten seeds of five optimisers side by side hand the simulator batches of 30 (the
+// serial runs' one candidate each) to 630 (with a generation of each GWO and PSO run)
+// candidates instead.
 //
 // How: every run executes SolveGlobal on a thread of its own, on a problem whose fitness and
 // batch evaluation hand the decision vectors to a shared rendezvous and wait. When every run
