@@ -1,6 +1,7 @@
 // See fopid/tuner/problem.hpp.
 #include "fopid/tuner/problem.hpp"
 
+#include "cpu_time.hpp"
 #include "fopid/batch_simulator.hpp"
 
 #include <algorithm>
@@ -9,8 +10,6 @@
 #include <iterator>
 #include <mutex>
 #include <stdexcept>
-
-#include <time.h>
 
 namespace fopid::tuner {
 
@@ -34,12 +33,7 @@ constexpr const char* kReasons[] = {"", "state not finite", "|e| above the diver
                                     "commanded torque not finite",
                                     "plant mass matrix not positive definite"};
 
-// CPU time of the calling thread, s.
-double thread_cpu_seconds() {
-  timespec t{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
+using detail::thread_cpu_seconds;
 
 void pack(const Evaluation& e, int dof, double* out) {
   const Metrics& m = e.metrics;

@@ -1,8 +1,6 @@
 // See fopid/tuner/side_by_side.hpp.
 #include "fopid/tuner/side_by_side.hpp"
 
-#include <time.h>
-
 #include <chrono>
 #include <condition_variable>
 #include <exception>
@@ -11,20 +9,11 @@
 #include <string>
 #include <thread>
 
+#include "cpu_time.hpp"
 #include "fopid/tuner/parallel.hpp"
 #include "side_by_side_problem.hpp"
 
 namespace fopid::tuner {
-
-namespace {
-
-double cpu_seconds(clockid_t clock) {
-  timespec t{};
-  ::clock_gettime(clock, &t);
-  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-}  // namespace
 
 namespace detail {
 
@@ -75,7 +64,7 @@ class Rendezvous {
       }
       lock.unlock();
       // Every run's thread waits: the process's CPU time over the evaluation is the round's.
-      const double cpu_start = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
+      const double cpu_start = process_cpu_seconds();
       std::vector<Evaluation> evaluations;
       std::exception_ptr failure;
       try {
@@ -83,7 +72,7 @@ class Rendezvous {
       } catch (...) {
         failure = std::current_exception();
       }
-      const double cpu = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - cpu_start;
+      const double cpu = process_cpu_seconds() - cpu_start;
       // Each candidate carries its batch's CPU time per lane (Evaluation::cpu_seconds); what
       // the round spent besides (threads, gathering, the caller) is shared by candidate count.
       double simulated = 0.0;
@@ -203,15 +192,14 @@ void SolveSideBySide(const SideBySideOptions& options, const TuningProblem& prob
         o.threads = 1;
         o.progress = [&, k, user = runs[k].progress](const HistoryPoint& h) {
           const std::lock_guard<std::mutex> lock(progress_mutex);
-          out.cpu_seconds.push_back(cpu_seconds(CLOCK_THREAD_CPUTIME_ID) +
-                                    rendezvous->cpu_share(k));
+          out.cpu_seconds.push_back(detail::thread_cpu_seconds() + rendezvous->cpu_share(k));
           if (user) user(h);
         };
         const auto [lower, upper] = problem.get_bounds();
         const pagmo::problem udp{
             detail::SideBySideProblem{rendezvous, k, {lower, upper}, problem.get_name()}};
         SolveGlobal(o, udp, &out.global);
-        out.own_cpu_seconds = cpu_seconds(CLOCK_THREAD_CPUTIME_ID);
+        out.own_cpu_seconds = detail::thread_cpu_seconds();
         out.cpu_total = out.own_cpu_seconds + rendezvous->cpu_share(k);
       } catch (...) {
         failures[k] = std::current_exception();
