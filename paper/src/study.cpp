@@ -409,6 +409,16 @@ void closed_loop_runs(const Study& s, Track& t) {
   }
 }
 
+// A comparison run's optimiser, budget and seed.
+tuner::GlobalOptions comparison_options(const Budget& b, const ComparisonRun& run) {
+  tuner::GlobalOptions o;
+  o.algorithm = run.algorithm;
+  o.population = b.compare_population;
+  o.generations = b.compare_generations;
+  o.seed = run.seed;
+  return o;
+}
+
 // The runs side by side (the default): every algorithm on every seed at once, each run on its
 // own fresh copy of the problem, the candidates of a round simulated in one batch
 // (fopid/tuner/side_by_side.hpp); CPU time per run = its own thread + its share of the rounds.
@@ -416,12 +426,7 @@ void compare_side_by_side(Study& s, const std::shared_ptr<const Scenario>& nomin
   const Budget& b = s.options.budget;
   std::vector<tuner::GlobalOptions> runs;
   for (const ComparisonRun& run : s.comparison) {
-    tuner::GlobalOptions o;
-    o.algorithm = run.algorithm;
-    o.population = b.compare_population;
-    o.generations = b.compare_generations;
-    o.seed = run.seed;
-    runs.push_back(o);
+    runs.push_back(comparison_options(b, run));
   }
   // Progress: the runs advance together, so the share of evaluations done over every run.
   std::optional<DecileProgress> deciles;
@@ -479,11 +484,7 @@ void compare_one_at_a_time(Study& s, const std::shared_ptr<const Scenario>& nomi
     ComparisonRun& run = s.comparison[i];
     // Its own problem: the operator-bank cache is not shared with the other runs.
     const pagmo::problem problem{tuner::TuningProblem(nominal, s.tracks[0].fopid_options.problem)};
-    tuner::GlobalOptions o;
-    o.algorithm = run.algorithm;
-    o.population = b.compare_population;
-    o.generations = b.compare_generations;
-    o.seed = run.seed;
+    tuner::GlobalOptions o = comparison_options(b, run);
     o.threads = s.options.threads;
     o.stop = s.options.stop;
     const double cpu_start = process_cpu_seconds();
