@@ -574,8 +574,10 @@ RobustObjective read_robust(const Reader& r, const YAML::Node& node, int n,
   // it returns run in parallel, each writing its notes to its own buffer; notes and errors are
   // then reported in the variants' order, as if the plants had been built one after another.
   std::vector<PlantBuild> builds(plants.size());
+  std::size_t to_build = 0;
   for (std::size_t k = 0; k < plants.size(); ++k) {
     if (!plants[k].second.any()) continue;
+    ++to_build;
     try {
       builds[k] = plant_of(plants[k].second, drawn_plant[k]);
     } catch (const std::exception& e) {
@@ -596,10 +598,8 @@ RobustObjective read_robust(const Reader& r, const YAML::Node& node, int n,
       }
     }
   };
-  const std::size_t workers = std::min<std::size_t>(
-      std::max(1u, std::thread::hardware_concurrency()),
-      static_cast<std::size_t>(std::count_if(builds.begin(), builds.end(),
-                                             [](const PlantBuild& b) { return bool(b); })));
+  const std::size_t workers =
+      std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), to_build);
   std::vector<std::thread> pool;
   for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
   work();

@@ -101,16 +101,21 @@ std::optional<Algorithm> parse_algorithm(const std::string& name) {
   return std::nullopt;
 }
 
+void check_population(const GlobalOptions& options, std::string_view caller) {
+  const AlgorithmInfo& info = algorithm_info(options.algorithm);
+  if (options.population < info.min_population) {
+    throw std::invalid_argument(std::string(caller) + ": " + std::string(info.name) +
+                                " needs a population of at least " +
+                                std::to_string(info.min_population));
+  }
+}
+
 void SolveGlobal(const GlobalOptions& options, const pagmo::problem& problem,
                  GlobalSummary* summary) {
   if (summary == nullptr) throw std::invalid_argument("SolveGlobal: null summary");
   *summary = {};
+  check_population(options, "SolveGlobal");
   const AlgorithmInfo& info = algorithm_info(options.algorithm);
-  if (options.population < info.min_population) {
-    throw std::invalid_argument("SolveGlobal: " + std::string(info.name) +
-                                " needs a population of at least " +
-                                std::to_string(info.min_population));
-  }
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };

@@ -123,8 +123,6 @@ class Rendezvous {
     return slots_[run].cpu_share;
   }
 
-  std::size_t dimension() const { return problems_.front().dimension(); }
-
  private:
   struct Slot {
     std::vector<pagmo::vector_double> xs;  // the request; emptied when the round takes it
@@ -165,14 +163,7 @@ void SolveSideBySide(const SideBySideOptions& options, const TuningProblem& prob
                      std::span<const GlobalOptions> runs, SideBySideSummary* summary) {
   if (summary == nullptr) throw std::invalid_argument("SolveSideBySide: null summary");
   *summary = {};
-  for (const GlobalOptions& o : runs) {
-    const AlgorithmInfo& info = algorithm_info(o.algorithm);
-    if (o.population < info.min_population) {
-      throw std::invalid_argument("SolveSideBySide: " + std::string(info.name) +
-                                  " needs a population of at least " +
-                                  std::to_string(info.min_population));
-    }
-  }
+  for (const GlobalOptions& o : runs) check_population(o, "SolveSideBySide");
   summary->runs.resize(runs.size());
   if (runs.empty()) return;
   const auto start = std::chrono::steady_clock::now();

@@ -102,6 +102,10 @@ const AlgorithmInfo& algorithm_info(Algorithm algorithm);
 // The registered names joined by `separator`: "gwo, sga, pso, de, cmaes".
 std::string algorithm_names(std::string_view separator = ", ");
 
+// std::invalid_argument "<caller>: <optimiser> needs a population of at least N" when
+// options.population is below the optimiser's minimum (SolveGlobal, SolveSideBySide).
+void check_population(const GlobalOptions& options, std::string_view caller);
+
 // Throws std::invalid_argument for a null summary or a population below the optimiser's
 // minimum.
 void SolveGlobal(const GlobalOptions& options, const pagmo::problem& problem,
