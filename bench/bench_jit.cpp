@@ -3,7 +3,10 @@
 //   * first use: make_dynamics on a fresh cache (generate + compile + load) vs the compiled-in
 //     load, and the second (cached) load;
 //   * ns per mass_and_bias at random states;
-//   * ms per 10 s simulation of scenarios/paper.yaml (controller and plant on the model).
+//   * ms per 10 s simulation of scenarios/paper.yaml (controller and plant on the model);
+//   * ms per candidate of a batched simulation (simulate_batch, the widest lanes, 8 candidates
+//     per call), where the JIT's own SIMD kernels run (the compiled-in model's are built with
+//     the project).
 // Prints medians and the ratio JIT / compiled-in for each. Writes only to a temporary folder
 // (its own cache; removed at the end).
 //   build/bin/bench_jit [rounds]       (default 7)
@@ -19,6 +22,7 @@
 
 #include <unistd.h>
 
+#include "fopid/batch_simulator.hpp"
 #include "fopid/models.hpp"
 #include "fopid/scenario_yaml.hpp"
 #include "fopid/simulator.hpp"
@@ -70,6 +74,23 @@ double ms_per_simulation(const fopid::Scenario& sc) {
   const fopid::SimulationResult r = fopid::simulate(sc, sc.gains, {.operators = &bank});
   if (r.metrics.diverged) std::puts("diverged?");
   return seconds_since(t0) * 1e3;
+}
+
+// ms per candidate of simulate_batch over 8 candidates (the widest lanes of the processor).
+double ms_per_batched_candidate(const fopid::Scenario& sc) {
+  std::vector<fopid::Gains> gains;
+  for (int i = 0; i < 8; ++i) {
+    fopid::Gains g = sc.gains;
+    g.kp *= 1.0 + 0.01 * i;  // distinct candidates, one (lambda, mu)
+    gains.push_back(g);
+  }
+  const fopid::OperatorBank bank = fopid::OperatorBank::build(sc.gains, sc.operators);
+  const std::vector<const fopid::OperatorBank*> banks(gains.size(), &bank);
+  const auto t0 = Clock::now();
+  const std::vector<fopid::SimulationResult> r =
+      fopid::simulate_batch(sc, gains, {.operators = banks});
+  if (r.front().metrics.diverged) std::puts("diverged?");
+  return seconds_since(t0) * 1e3 / static_cast<double>(gains.size());
 }
 
 }  // namespace
@@ -137,6 +158,18 @@ int main(int argc, char** argv) {
       "10 s simulation, compiled-in: %7.2f ms   JIT: %7.2f ms   JIT/compiled-in %.3f "
       "(medians of %d)\n",
       median(ms_c), median(ms_j), median(ms_j) / median(ms_c), rounds);
+
+  // Batched, alternating.
+  std::vector<double> bc, bj;
+  for (int r = 0; r < rounds; ++r) {
+    bc.push_back(ms_per_batched_candidate(sc_c));
+    bj.push_back(ms_per_batched_candidate(sc_j));
+  }
+  std::printf(
+      "batched, %d lanes, per candidate, compiled-in: %6.2f ms   JIT: %6.2f ms   JIT/compiled-in "
+      "%.3f (medians of %d; JIT SIMD kernel: %s)\n",
+      fopid::default_batch_lanes(), median(bc), median(bj), median(bj) / median(bc), rounds,
+      sc_j.model->has_batch_kernel(fopid::supported_simd_archs().back()) ? "yes" : "no");
   fs::remove_all(tmp);
   return 0;
 }

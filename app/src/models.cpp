@@ -8,6 +8,8 @@
 #include <ostream>
 #include <system_error>
 
+#include "fopid/batch_simulator.hpp"  // supported_simd_archs
+#include "jit_batch.hpp"
 #include "rdyn/generator.hpp"
 #include "rdyn/io.hpp"
 #include "rdyn/jit.hpp"
@@ -42,13 +44,81 @@ std::string compiled_header_sha256(const std::string& bytes, const std::string& 
   return sha;
 }
 
+// The JIT's extra sources for the batched simulation: the model's mass_matrix_and_bias on SIMD
+// batches (fopid/batch_dynamics.hpp), one source per instruction set this processor runs, each
+// compiled with that set's flags and, as the core's batched files, without FMA contraction (a
+// lane rounds as the scalar code does). Exported as fopid_jit_mass_matrix_and_bias_<set>.
+struct BatchKernelSources {
+  std::vector<rdyn::jit::ExtraSource> sources;
+  std::vector<std::string> symbols;
+  std::vector<SimdArch> archs;
+};
+
+BatchKernelSources batch_kernel_sources(const std::string& header) {
+  BatchKernelSources out;
+  for (SimdArch arch : supported_simd_archs()) {
+    const char* name =
+        arch == SimdArch::kAvx512 ? "avx512" : (arch == SimdArch::kAvx2 ? "avx2" : "sse2");
+    const char* xsimd_arch =
+        arch == SimdArch::kAvx512 ? "avx512f" : (arch == SimdArch::kAvx2 ? "avx2" : "sse2");
+    std::vector<std::string> flags = detail::kXsimdFlags;
+    if (arch == SimdArch::kAvx2) flags.push_back("-mavx2");
+    if (arch == SimdArch::kAvx512)
+      flags.insert(flags.end(), detail::kAvx512Flags.begin(), detail::kAvx512Flags.end());
+    flags.push_back("-ffp-contract=off");
+    const std::string symbol = std::string("fopid_jit_mass_matrix_and_bias_") + name;
+    std::string text = detail::kBatchDynamicsText;
+    text += "\n" + header;
+    text +=
+        "\n// The C ABI of the batched simulation's kernel (fopid/dynamics.hpp, "
+        "BatchMassAndBias).\n";
+    text += "extern \"C\" __attribute__((visibility(\"default\"))) void " + symbol +
+            "(const double* q, const double* qd, double* M, double* b) {\n"
+            "  fopid::batch_mass_and_bias<xsimd::" +
+            xsimd_arch + ", ::" + rdyn::jit::kNamespace +
+            "::kDof>(\n"
+            "      [](const auto* q, const auto* qd, auto* M, auto* b) {\n"
+            "        ::" +
+            rdyn::jit::kNamespace +
+            "::mass_matrix_and_bias(q, qd, M, b);\n"
+            "      },\n"
+            "      q, qd, M, b);\n"
+            "}\n";
+    out.sources.push_back({std::move(text), std::move(flags)});
+    out.symbols.push_back(symbol);
+    out.archs.push_back(arch);
+  }
+  return out;
+}
+
 DynamicsPtr make_jit_dynamics(const rdyn::Chain& chain, const std::string& urdf_sha,
                               const std::filesystem::path& urdf, const DynamicsOptions& options) {
   rdyn::jit::Options jit_options;
   jit_options.cache_dir = options.cache_dir;
   jit_options.compiler = options.compiler;
   jit_options.notes = options.notes;
-  const rdyn::jit::Library lib = rdyn::jit::load(chain, urdf_sha, jit_options);
+  const std::string header = rdyn::jit::generate_jit_header(chain, urdf_sha);
+  const std::string tu = rdyn::jit::translation_unit(header);
+  const std::string header_sha = rdyn::sha256_hex(header);
+  BatchKernelSources batch = batch_kernel_sources(header);
+  jit_options.extra_sources = batch.sources;
+  jit_options.extra_symbols = batch.symbols;
+  rdyn::jit::Library lib;
+  try {
+    lib = rdyn::jit::load_translation_unit(tu, header_sha, chain.dof(), jit_options);
+  } catch (const rdyn::jit::Error& e) {
+    // The SIMD kernels are a speed-up: when they alone fail, the scalar code still serves.
+    if (e.kind() != rdyn::jit::Error::Kind::compile_failed || batch.sources.empty()) throw;
+    jit_options.extra_sources.clear();
+    jit_options.extra_symbols.clear();
+    lib = rdyn::jit::load_translation_unit(tu, header_sha, chain.dof(), jit_options);
+    if (options.notes != nullptr) {
+      *options.notes << "warning: " << urdf.string()
+                     << ": the SIMD kernels of the JIT-compiled dynamics did not compile ("
+                     << e.what() << "); the batched simulation runs its lanes one by one\n";
+    }
+    batch = {};
+  }
   DynamicsFunctionTable table;
   table.dof = reinterpret_cast<rdyn::jit::IntFn>(lib.symbol(rdyn::jit::kDofSymbol))();
   table.joint_names =
@@ -69,6 +139,11 @@ DynamicsPtr make_jit_dynamics(const rdyn::Chain& chain, const std::string& urdf_
   table.gravity = reinterpret_cast<rdyn::jit::GravityFn>(lib.symbol(rdyn::jit::kGravity));
   table.coriolis_matrix =
       reinterpret_cast<rdyn::jit::CoriolisFn>(lib.symbol(rdyn::jit::kCoriolisMatrix));
+  for (std::size_t k = 0; k < batch.archs.size(); ++k) {
+    table.batch.push_back(
+        {batch.archs[k], reinterpret_cast<void (*)(const double*, const double*, double*, double*)>(
+                             lib.symbol(batch.symbols[k].c_str()))});
+  }
   if (table.dof != chain.dof()) {
     throw rdyn::jit::Error(rdyn::jit::Error::Kind::load_failed,
                            lib.path.string() + ": DoF " + std::to_string(table.dof) +

@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <future>
 #include <ostream>
 #include <sstream>
 #include <system_error>
@@ -62,8 +63,9 @@ std::string trim(std::string s) {
   return s;
 }
 
-// dlopen + the ABI check; null handle (and `why`) on failure.
-std::shared_ptr<void> open_library(const std::string& path, std::string& why) {
+// dlopen + the ABI check (and the caller's further symbols); null handle (and `why`) on failure.
+std::shared_ptr<void> open_library(const std::string& path, const std::vector<std::string>& extra,
+                                   std::string& why) {
   void* raw = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (raw == nullptr) {
     const char* e = ::dlerror();
@@ -77,6 +79,12 @@ std::shared_ptr<void> open_library(const std::string& path, std::string& why) {
         kCoulombSymbol, kMassAndBias, kInverseDynamics, kGravity, kCoriolisMatrix}) {
     if (::dlsym(raw, name) == nullptr) {
       why = std::string("symbol ") + name + " missing";
+      return nullptr;
+    }
+  }
+  for (const std::string& name : extra) {
+    if (::dlsym(raw, name.c_str()) == nullptr) {
+      why = "symbol " + name + " missing";
       return nullptr;
     }
   }
@@ -151,7 +159,7 @@ std::string recorded_compiler() {
 }
 
 std::vector<std::string> compiler_flags() {
-  return {"-std=c++20", "-O2", "-fPIC", "-shared", "-fvisibility=hidden"};
+  return {"-std=c++20", "-O2", "-fPIC", "-fvisibility=hidden"};
 }
 
 std::string translation_unit(const std::string& header_text, const std::string& header_namespace) {
@@ -215,7 +223,13 @@ Library load_translation_unit(const std::string& tu, const std::string& header_s
   key_text << "fopid-jit abi " << kAbiVersion << "\ngenerator " << kGeneratorVersion
            << "\ncompiler " << compiler_identity(compiler) << "\nflags";
   for (const std::string& f : flags) key_text << " " << f;
-  key_text << "\n" << tu;
+  key_text << "\nlink -shared\n" << tu;
+  for (const ExtraSource& x : options.extra_sources) {
+    key_text << "\nsource of " << x.text.size() << " bytes, flags";
+    for (const std::string& f : x.flags) key_text << " " << f;
+    key_text << "\n" << x.text;
+  }
+  for (const std::string& name : options.extra_symbols) key_text << "\nsymbol " << name;
   const std::string key = sha256_hex(key_text.str());
 
   std::filesystem::path dir = options.cache_dir.empty() ? default_cache_dir() : options.cache_dir;
@@ -242,7 +256,7 @@ Library load_translation_unit(const std::string& tu, const std::string& header_s
     std::string why;
     try {
       if (sha256_hex(read_file(so)) == trim(read_file(marker))) {
-        lib.handle = open_library(so.string(), why);
+        lib.handle = open_library(so.string(), options.extra_symbols, why);
       } else {
         why = "checksum mismatch";
       }
@@ -259,26 +273,50 @@ Library load_translation_unit(const std::string& tu, const std::string& header_s
     }
   }
 
-  // Miss: compile to temporaries in the cache folder, load, rename into place.
-  Temporary src = make_temporary(dir, ".cpp");
+  // Miss: compile every source to an object in the cache folder (all at once, one compiler each),
+  // link, load, rename into place.
+  std::vector<std::pair<const std::string*, const std::vector<std::string>*>> sources;
+  const std::vector<std::string> no_flags;
+  sources.emplace_back(&tu, &no_flags);
+  for (const ExtraSource& x : options.extra_sources) sources.emplace_back(&x.text, &x.flags);
+  const std::size_t parts = sources.size();
+  std::vector<Temporary> srcs(parts), objs(parts), logs(parts);
   Temporary out;
   Temporary log_tmp;
   auto cleanup = [&] {
-    for (Temporary* t : {&src, &out, &log_tmp}) {
-      if (t->fd >= 0) ::close(t->fd);
-      t->fd = -1;
-      if (!t->path.empty()) ::unlink(t->path.c_str());
-      t->path.clear();
+    auto drop = [](Temporary& t) {
+      if (t.fd >= 0) ::close(t.fd);
+      t.fd = -1;
+      if (!t.path.empty()) ::unlink(t.path.c_str());
+      t.path.clear();
+    };
+    for (std::vector<Temporary>* v : {&srcs, &objs, &logs}) {
+      for (Temporary& t : *v) drop(t);
     }
+    drop(out);
+    drop(log_tmp);
+  };
+  // The compiler's output (the failed parts' logs, in source order) into `<key>.log`.
+  auto keep_log = [&](const std::vector<std::size_t>& failed) {
+    std::string text;
+    for (std::size_t i : failed) text += read_file(logs[i].path);
+    if (!log_tmp.path.empty()) text += read_file(log_tmp.path);
+    write_file_atomically(log, text);
   };
   try {
-    write_all(src.fd, tu, src.path);
-    ::close(src.fd);
-    src.fd = -1;
+    for (std::size_t i = 0; i < parts; ++i) {
+      srcs[i] = make_temporary(dir, ".cpp");
+      write_all(srcs[i].fd, *sources[i].first, srcs[i].path);
+      ::close(srcs[i].fd);
+      srcs[i].fd = -1;
+      objs[i] = make_temporary(dir, ".o");
+      ::close(objs[i].fd);
+      objs[i].fd = -1;
+      logs[i] = make_temporary(dir, ".log");
+    }
     out = make_temporary(dir, ".so");
     ::close(out.fd);
     out.fd = -1;
-    log_tmp = make_temporary(dir, ".log");
 
     if (options.notes != nullptr) {
       *options.notes << "note: compiling the generated dynamics (" << dof
@@ -286,19 +324,50 @@ Library load_translation_unit(const std::string& tu, const std::string& header_s
                      << " (once per model and compiler)\n";
       options.notes->flush();
     }
-    std::vector<std::string> args{compiler};
-    args.insert(args.end(), flags.begin(), flags.end());
-    args.insert(args.end(), {"-o", out.path, src.path});
-    const int status = run_compiler(args, log_tmp.fd);
-    if (status < 0) {
-      throw Error(Error::Kind::no_compiler,
-                  "cannot run the C++ compiler '" + compiler + "': " + std::strerror(errno));
+    // Status of one compiler run: -1 (errno) if it did not start, else the wait status.
+    auto failed_run = [](int status) {
+      return status < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0;
+    };
+    auto not_run = [](int status) {
+      return status < 0 || (WIFEXITED(status) && WEXITSTATUS(status) == 127);
+    };
+    std::vector<std::future<std::pair<int, int>>> runs;
+    for (std::size_t i = 0; i < parts; ++i) {
+      std::vector<std::string> args{compiler};
+      args.insert(args.end(), flags.begin(), flags.end());
+      args.insert(args.end(), sources[i].second->begin(), sources[i].second->end());
+      args.insert(args.end(), {"-c", "-o", objs[i].path, srcs[i].path});
+      runs.push_back(std::async(std::launch::async, [args = std::move(args), fd = logs[i].fd] {
+        const int status = run_compiler(args, fd);
+        return std::pair<int, int>(status, status < 0 ? errno : 0);
+      }));
     }
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-      ::close(log_tmp.fd);
-      log_tmp.fd = -1;
-      const bool exec_failed = WIFEXITED(status) && WEXITSTATUS(status) == 127;
-      if (std::rename(log_tmp.path.c_str(), log.c_str()) == 0) log_tmp.path.clear();
+    std::vector<int> statuses(parts);
+    int start_errno = 0;
+    for (std::size_t i = 0; i < parts; ++i) {
+      const auto [status, error] = runs[i].get();
+      statuses[i] = status;
+      if (status < 0 && start_errno == 0) start_errno = error;
+    }
+    std::vector<std::size_t> failed;
+    for (std::size_t i = 0; i < parts; ++i) {
+      if (failed_run(statuses[i])) failed.push_back(i);
+    }
+    int status = 0;
+    if (failed.empty()) {  // link
+      log_tmp = make_temporary(dir, ".log");
+      std::vector<std::string> args{compiler, "-shared", "-o", out.path};
+      for (const Temporary& o : objs) args.push_back(o.path);
+      status = run_compiler(args, log_tmp.fd);
+      if (status < 0) start_errno = errno;
+    }
+    if (status < 0 || (!failed.empty() && statuses[failed.front()] < 0)) {
+      throw Error(Error::Kind::no_compiler,
+                  "cannot run the C++ compiler '" + compiler + "': " + std::strerror(start_errno));
+    }
+    if (!failed.empty() || failed_run(status)) {
+      const bool exec_failed = failed.empty() ? not_run(status) : not_run(statuses[failed.front()]);
+      keep_log(failed);
       cleanup();
       if (exec_failed) {
         throw Error(Error::Kind::no_compiler,
@@ -313,7 +382,7 @@ Library load_translation_unit(const std::string& tu, const std::string& header_s
                   log);
     }
     std::string why;
-    lib.handle = open_library(out.path, why);
+    lib.handle = open_library(out.path, options.extra_symbols, why);
     if (!lib.handle) {
       throw Error(Error::Kind::load_failed, "the JIT-compiled dynamics do not load: " + why);
     }

@@ -44,6 +44,10 @@ void RobotDynamics::mass_and_bias_batch(SimdArch arch, const double* q, const do
   }
 }
 
+bool RobotDynamics::has_batch_kernel(SimdArch) const {
+  return false;
+}
+
 void RobotDynamics::gravity(const JointVector& q, JointVector& g) const {
   JointMatrix M;
   mass_and_bias(q, JointVector::Zero(dof()), M, g);
@@ -143,6 +147,21 @@ class FunctionTableDynamics final : public RobotDynamics {
     M.resize(table_.dof, table_.dof);
     b.resize(table_.dof);
     table_.mass_matrix_and_bias(q.data(), qd.data(), M.data(), b.data());
+  }
+
+  void mass_and_bias_batch(SimdArch arch, const double* q, const double* qd, double* M,
+                           double* b) const override {
+    for (const BatchMassAndBias& k : table_.batch) {
+      if (k.arch == arch && k.function != nullptr) return k.function(q, qd, M, b);
+    }
+    RobotDynamics::mass_and_bias_batch(arch, q, qd, M, b);
+  }
+
+  bool has_batch_kernel(SimdArch arch) const override {
+    for (const BatchMassAndBias& k : table_.batch) {
+      if (k.arch == arch && k.function != nullptr) return true;
+    }
+    return false;
   }
 
   void inverse_dynamics(const JointVector& q, const JointVector& qd, const JointVector& qdd,

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -13,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "fopid/batch_simulator.hpp"
 #include "fopid/dynamics.hpp"
 #include "fopid/models.hpp"
 #include "fopid/scenario_yaml.hpp"
@@ -127,11 +129,15 @@ TEST(Jit, SecondLoadIsACacheHit) {
   EXPECT_EQ(d->info().code_source, "jit");
   EXPECT_EQ(second.str(), "");  // no compile, no note
   EXPECT_EQ(fs::last_write_time(so), mtime);
+  // rdyn::jit::load alone compiles no SIMD kernels: an entry of its own, a hit the second time.
   const rdyn::Chain chain = rdyn::load_chain(kArm7);
-  const rdyn::jit::Library lib =
-      rdyn::jit::load(chain, rdyn::sha256_hex(rdyn::read_file(kArm7)), {.cache_dir = cache});
+  const std::string urdf_sha = rdyn::sha256_hex(rdyn::read_file(kArm7));
+  const rdyn::jit::Library scalar_only = rdyn::jit::load(chain, urdf_sha, {.cache_dir = cache});
+  EXPECT_FALSE(scalar_only.cached);
+  EXPECT_NE(scalar_only.path, so);
+  const rdyn::jit::Library lib = rdyn::jit::load(chain, urdf_sha, {.cache_dir = cache});
   EXPECT_TRUE(lib.cached);
-  EXPECT_EQ(lib.path, so);
+  EXPECT_EQ(lib.path, scalar_only.path);
   // Entries are named by the key only.
   for (const auto& e : fs::directory_iterator(cache)) {
     EXPECT_TRUE(
@@ -309,7 +315,7 @@ TEST(Jit, HostileNamesReachTheCompilerOnlyInsideAFile) {
   const fs::path wrapper = root / "c++";
   {
     std::ofstream script(wrapper);
-    script << "#!/bin/sh\nprintf '%s\\n' \"$@\" > '" << argument_log.string() << "'\nexec '"
+    script << "#!/bin/sh\nprintf '%s\\n' \"$@\" >> '" << argument_log.string() << "'\nexec '"
            << rdyn::jit::recorded_compiler() << "' \"$@\"\n";
   }
   fs::permissions(wrapper, fs::perms::owner_all);
@@ -326,16 +332,23 @@ TEST(Jit, HostileNamesReachTheCompilerOnlyInsideAFile) {
   std::vector<std::string> arguments;
   for (std::string line; std::getline(log, line);) arguments.push_back(line);
   ASSERT_FALSE(arguments.empty()) << "the wrapper did not run";
-  const std::vector<std::string> flags = rdyn::jit::compiler_flags();
+  // Every run (one compile per source, the SIMD kernels' with their instruction set's flags,
+  // then the link): fixed flags and the cache's temporaries only.
+  std::vector<std::string> flags = rdyn::jit::compiler_flags();
+  flags.insert(flags.end(),
+               {"-c", "-o", "-shared", "-ffp-contract=off", "-mavx2", "-mavx512f", "-mfma"});
   for (const std::string& a : arguments) {
     const bool flag = std::find(flags.begin(), flags.end(), a) != flags.end();
     std::error_code error;  // (a flag has no parent folder)
     const bool cache_file =
         fs::equivalent(fs::path(a).parent_path(), cache, error) &&
         std::regex_match(fs::path(a).filename().string(),
-                         std::regex("\\.fopid-jit\\.tmp\\.[A-Za-z0-9]{6}\\.(cpp|so)"));
-    EXPECT_TRUE(flag || cache_file || a == "-o") << "unexpected compiler argument: " << a;
+                         std::regex("\\.fopid-jit\\.tmp\\.[A-Za-z0-9]{6}\\.(cpp|o|so)"));
+    EXPECT_TRUE(flag || cache_file) << "unexpected compiler argument: " << a;
   }
+  EXPECT_EQ(std::count(arguments.begin(), arguments.end(), "-c"),
+            1 + static_cast<long>(supported_simd_archs().size()));  // scalar + one per set
+  EXPECT_EQ(std::count(arguments.begin(), arguments.end(), "-shared"), 1);
   std::vector<std::string> names = {chain.root_link, chain.tip_link};
   for (const rdyn::Joint& j : chain.joints) names.insert(names.end(), {j.name, j.child_link});
   for (const std::string& name : names) {
@@ -346,5 +359,98 @@ TEST(Jit, HostileNamesReachTheCompilerOnlyInsideAFile) {
     EXPECT_TRUE(
         std::regex_match(e.path().filename().string(), std::regex("[0-9a-f]{64}\\.(so|sha256)")))
         << e.path();
+  }
+}
+
+// The JIT compiles the model's mass_matrix_and_bias on SIMD lanes for every instruction set the
+// processor runs, into the same library: a copy of the Fanuc URDF under another name (so not the
+// compiled-in model) gets kernels that give, bit for bit, what the compiled-in model's kernels
+// give (the same generated code and flags), and a 7-DoF arm's lanes agree with its scalar
+// function up to the instruction set's sin and cos.
+TEST(Jit, SimdKernelsForEveryInstructionSetOfTheProcessor) {
+  const fs::path dir = scratch("simd");
+  fs::copy_file(fs::path(FOPID_MODELS_DIR) / "fanuc_m710ic70.urdf", dir / "my_arm.urdf");
+  const DynamicsPtr jit = make_dynamics(dir / "my_arm.urdf", {.cache_dir = dir / "cache"});
+  const DynamicsPtr compiled = make_dynamics(fs::path(FOPID_MODELS_DIR) / "fanuc_m710ic70.urdf");
+  ASSERT_EQ(jit->info().code_source, "jit");
+  ASSERT_EQ(compiled->info().code_source, "compiled-in");
+  const DynamicsPtr arm7 = make_dynamics(kArm7, {.cache_dir = dir / "cache"});
+  ASSERT_EQ(arm7->info().code_source, "jit");
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  const std::vector<SimdArch> archs = supported_simd_archs();
+  ASSERT_FALSE(archs.empty());
+  for (SimdArch arch : archs) {
+    SCOPED_TRACE(simd_lanes(arch));
+    EXPECT_TRUE(jit->has_batch_kernel(arch));
+    EXPECT_TRUE(arm7->has_batch_kernel(arch));
+    const int w = simd_lanes(arch);
+    for (const DynamicsPtr& d : {jit, arm7}) {
+      const int n = d->dof();
+      std::vector<double> q(n * w), qd(n * w), M(n * n * w), b(n * w), M2(M.size()), b2(b.size());
+      double worst = 0.0;
+      for (int k = 0; k < 50; ++k) {
+        for (double& x : q) x = u(rng);
+        for (double& x : qd) x = u(rng);
+        d->mass_and_bias_batch(arch, q.data(), qd.data(), M.data(), b.data());
+        if (d == jit) {
+          compiled->mass_and_bias_batch(arch, q.data(), qd.data(), M2.data(), b2.data());
+          EXPECT_EQ(std::memcmp(M.data(), M2.data(), M.size() * sizeof(double)), 0);
+          EXPECT_EQ(std::memcmp(b.data(), b2.data(), b.size() * sizeof(double)), 0);
+          continue;
+        }
+        for (int l = 0; l < w; ++l) {  // each lane against the scalar function
+          JointVector ql(n), qdl(n), bl;
+          JointMatrix Ml;
+          for (int i = 0; i < n; ++i) {
+            ql(i) = q[i * w + l];
+            qdl(i) = qd[i * w + l];
+          }
+          d->mass_and_bias(ql, qdl, Ml, bl);
+          for (int i = 0; i < n; ++i) {
+            worst = std::max(worst, std::abs(b[i * w + l] - bl(i)) / (1.0 + std::abs(bl(i))));
+            for (int j = 0; j < n; ++j) {
+              worst = std::max(
+                  worst, std::abs(M[(i * n + j) * w + l] - Ml(i, j)) / (1.0 + std::abs(Ml(i, j))));
+            }
+          }
+        }
+      }
+      EXPECT_LT(worst, 1e-13);
+    }
+  }
+}
+
+// The batched simulation of a JIT-compiled model runs on its kernels: a scenario on the copy of
+// the Fanuc gives the compiled-in model's results bit for bit, on lanes as on the scalar loop.
+TEST(Jit, BatchedSimulationOfAJitModelEqualsTheCompiledIn) {
+  const fs::path dir = scratch("simd_simulation");
+  fs::copy_file(fs::path(FOPID_MODELS_DIR) / "fanuc_m710ic70.urdf", dir / "my_arm.urdf");
+  LoadOptions options;
+  options.models_dir = FOPID_MODELS_DIR;
+  Scenario compiled =
+      load_scenario(fs::path(FOPID_SOURCE_DIR) / "scenarios" / "paper.yaml", options);
+  compiled.horizon = 2.0;
+  Scenario jit = compiled;
+  jit.model = make_dynamics(dir / "my_arm.urdf", {.cache_dir = dir / "cache"});
+  jit.plant = jit.model;
+  ASSERT_EQ(jit.model->info().code_source, "jit");
+  std::vector<Gains> gains;
+  const double table[][5] = {{131.1, 155, 200, 0.106, 0.99},
+                             {80, 40, 120, 0.5, 0.7},
+                             {200, 250, 150, 0.3, 0.95},
+                             {60, 20, 90, 0.8, 0.5}};
+  for (int i = 0; i < 8; ++i) {
+    const double* g = table[i % 4];
+    gains.push_back(Gains::uniform(6, g[0] + i, g[1], g[2], g[3], g[4]));
+  }
+  for (SimdArch arch : supported_simd_archs()) {
+    const int w = simd_lanes(arch);
+    const std::vector<SimulationResult> a = simulate_batch(jit, gains, {.lanes = w});
+    const std::vector<SimulationResult> b = simulate_batch(compiled, gains, {.lanes = w});
+    for (std::size_t i = 0; i < gains.size(); ++i) {
+      EXPECT_EQ(a[i].metrics.cost, b[i].metrics.cost) << w << " lanes, candidate " << i;
+      EXPECT_EQ(a[i].steps, b[i].steps);
+    }
   }
 }

@@ -7,11 +7,14 @@
 // What happens: the header is generated in-process (rdyn::generate_header, namespace
 // kNamespace: no name from the URDF becomes code), a fixed C-ABI wrapper is appended
 // (translation_unit), and the whole is compiled with the C++ compiler recorded when the project
-// was configured and fixed flags (compiler_flags(): -O2 -fPIC -shared -std=c++20, nothing
-// machine-specific) into `<cache>/<key>.so`, then dlopen'ed. The key is the SHA-256 of the
-// translation unit (which holds the URDF's SHA-256, the generator version and every number of
-// the chain, so the chain options and the gravity are covered), the ABI version, the compiler's
-// path, size and modification time, and the flags. File names in the cache are the key only.
+// was configured and fixed flags (compiler_flags(): -std=c++20 -O2 -fPIC, nothing
+// machine-specific), beside any further sources of the caller's (Options::extra_sources, each
+// with flags of its own, e.g. SIMD kernels for one instruction set; all compiled at once, one
+// compiler process each), and linked (-shared) into `<cache>/<key>.so`, then dlopen'ed. The key
+// is the SHA-256 of the sources (the translation unit holds the URDF's SHA-256, the generator
+// version and every number of the chain, so the chain options and the gravity are covered),
+// the ABI version, the compiler's path, size and modification time, and every flag. File names
+// in the cache are the key only.
 //
 // Cache folder: options.cache_dir, else $FOPID_CACHE_DIR, else $XDG_CACHE_HOME/fopid, else
 // $HOME/.cache/fopid. Entry: `<key>.so` and `<key>.sha256` (the SHA-256 of the .so, written
@@ -69,10 +72,19 @@ using InverseDynamicsFn = void (*)(const double* q, const double* qd, const doub
 using GravityFn = void (*)(const double* q, double* g);
 using CoriolisFn = void (*)(const double* q, const double* qd, double* C);
 
+// A further source compiled into the same shared object, with flags of its own after
+// compiler_flags() (e.g. -mavx2 for kernels on one instruction set).
+struct ExtraSource {
+  std::string text;
+  std::vector<std::string> flags;
+};
+
 struct Options {
-  std::filesystem::path cache_dir{};  // empty: default_cache_dir()
-  std::string compiler{};             // empty: $FOPID_JIT_COMPILER, else recorded_compiler()
-  std::ostream* notes = nullptr;      // the one line while compiling; null = silent
+  std::filesystem::path cache_dir{};         // empty: default_cache_dir()
+  std::string compiler{};                    // empty: $FOPID_JIT_COMPILER, else recorded_compiler()
+  std::ostream* notes = nullptr;             // the one line while compiling; null = silent
+  std::vector<ExtraSource> extra_sources{};  // compiled beside the translation unit
+  std::vector<std::string> extra_symbols{};  // they export: checked at load as the ABI's are
 };
 
 class Error : public std::runtime_error {
@@ -108,7 +120,7 @@ std::filesystem::path default_cache_dir();
 // The C++ compiler recorded at configure time (CMAKE_CXX_COMPILER).
 std::string recorded_compiler();
 
-// The fixed flags, without the output and input file arguments.
+// The fixed compile flags, without -c and the file arguments (the link adds -shared).
 std::vector<std::string> compiler_flags();
 
 // The generated header text followed by the extern "C" wrappers over the functions of

@@ -98,6 +98,10 @@ class RobotDynamics {
   virtual void mass_and_bias_batch(SimdArch arch, const double* q, const double* qd, double* M,
                                    double* b) const;
 
+  // True when mass_and_bias_batch runs compiled SIMD code for `arch` (else it goes lane by
+  // lane through mass_and_bias, correct but without the speed-up).
+  virtual bool has_batch_kernel(SimdArch arch) const;
+
   // τ = M(q) q̈ + C(q, q̇) q̇ + G(q), N·m; friction not included.
   virtual void inverse_dynamics(const JointVector& q, const JointVector& qd, const JointVector& qdd,
                                 JointVector& tau) const = 0;
@@ -169,6 +173,13 @@ class GeneratedDynamics final : public RobotDynamics {
     RobotDynamics::mass_and_bias_batch(arch, q, qd, M, b);
   }
 
+  bool has_batch_kernel(SimdArch arch) const override {
+    for (const BatchMassAndBias& k : batch_) {
+      if (k.arch == arch && k.function != nullptr) return true;
+    }
+    return false;
+  }
+
   void inverse_dynamics(const JointVector& q, const JointVector& qd, const JointVector& qdd,
                         JointVector& tau) const override {
     tau.resize(Robot::kDof);
@@ -221,7 +232,9 @@ class GeneratedDynamics final : public RobotDynamics {
 
 // Generated dynamics behind plain function pointers (e.g. from a shared object compiled at run
 // time, rdyn/jit.hpp): the same functions as a urdf2dyn header's for double, and its constants
-// (arrays of `dof` entries; matrices row-major). Every pointer must be non-null.
+// (arrays of `dof` entries; matrices row-major). Every pointer must be non-null, except in
+// `batch`: mass_matrix_and_bias on SIMD batches, for the instruction sets it has (as
+// GeneratedDynamics takes them).
 struct DynamicsFunctionTable {
   int dof = 0;
   const char* const* joint_names = nullptr;
@@ -236,6 +249,7 @@ struct DynamicsFunctionTable {
                            double* tau) = nullptr;
   void (*gravity)(const double* q, double* g) = nullptr;
   void (*coriolis_matrix)(const double* q, const double* qd, double* C) = nullptr;
+  std::vector<BatchMassAndBias> batch{};
 };
 
 // A RobotDynamics over `table` (implementation "generated"). `keep_alive` owns whatever the
