@@ -294,7 +294,7 @@ int default_batch_lanes() {
 }
 
 bool batch_supported(const Scenario& sc, const Gains& gains, const OperatorBank& bank) {
-  if (sc.dof() != 6 || gains.dof() != 6) return false;
+  if (sc.dof() > kMaxDof || gains.dof() != sc.dof()) return false;
   bool seen[kMaxDof] = {};
   for (const SensorNoise& s : sc.noise) {
     for (int j : s.joints) {

@@ -17,6 +17,7 @@
 #include "batch_lanes.hpp"
 #include "fopid/batch_simulator.hpp"
 #include "fopid/simulator.hpp"
+#include "joint_sum.hpp"
 #include "plant.hpp"
 
 namespace fopid::detail {
@@ -235,9 +236,8 @@ class TermLanes {
   bool started_ = false;
 };
 
-// MetricsAccumulator (metrics.cpp) on lanes: the same operations in the same order, e.g. the
-// sums over joints in the pairwise order of Eigen's vectorised redux of a 6-vector,
-// ((x0 + x2) + x4) + ((x1 + x3) + x5). A lane that has ended is handed to LaneBook::finish
+// MetricsAccumulator (metrics.cpp) on lanes: the same operations in the same order (the sums
+// over joints by joint_sum, as there). A lane that has ended is handed to LaneBook::finish
 // first; what its accumulators do afterwards does not matter.
 template <class B>
 class SimdMetrics {
@@ -260,7 +260,7 @@ class SimdMetrics {
       a[i] = xsimd::abs(e[i]);
       q[i] = e[i] * e[i];
     }
-    const B abs_sum = sum(a), sq_sum = sum(q);
+    const B abs_sum = joint_sum(a, n_), sq_sum = joint_sum(q, n_);
     if (have_previous_) {
       const double dt = t - previous_t_;
       iae_ += 0.5 * dt * (previous_abs_ + abs_sum);
@@ -356,15 +356,6 @@ class SimdMetrics {
     x.store_aligned(v);
     return v[l];
   }
-  // Σ_i x_i in the order of Eigen's redux over a JointVector of n entries (packets of 2 from
-  // an aligned start, two packet accumulators, then the leftover entry).
-  B sum(const B* x) const {
-    if (n_ == 6) return ((x[0] + x[2]) + x[4]) + ((x[1] + x[3]) + x[5]);
-    B s = x[0];
-    for (int i = 1; i < n_; ++i) s = s + x[i];
-    return s;
-  }
-
   int n_;
   double h_;
   double band_[kMaxDof], limit_[kMaxDof];
@@ -376,21 +367,21 @@ class SimdMetrics {
   B previous_abs_ = B(0.0), previous_sq_ = B(0.0);
 };
 
-// The loop of simulate() (simulator.cpp, run<6>) for W lanes (batch_lanes.hpp, LaneGroup):
+// The loop of simulate() (simulator.cpp, run<N>: N = 6, or Eigen::Dynamic for any other number of
+// joints, as there) for W lanes (batch_lanes.hpp, LaneGroup):
 // group.jobs[l] = (gains, bank) of lane l, all of them batch_supported, from step 0 or from
 // where an earlier group of the same run stopped (group.at->resumed). Lane l's result goes to
 // group.out[l]. When at most group.compact_at lanes still run, the loop stops at the top of a
 // control step (before the step's work, after its divergence checks: the next loop redoes them
 // on the running lanes and they pass again), hands each running lane's state over and returns
 // true.
-template <class A>
+template <class A, int N>
 bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptions& options) {
   using B = xsimd::batch<double, A>;
-  constexpr int N = 6;
   constexpr std::size_t W = B::size;
   using Vec = LaneVector<B>;
   using Mat = LaneMatrix<B>;
-  const int n = N;
+  const int n = N == Eigen::Dynamic ? sc.dof() : N;
   const LaneJob* jobs = group.jobs;
   GroupCarry& at = *group.at;
 
@@ -546,7 +537,7 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
     }
     DynamicsCall<B>::mass_and_bias(model, qm, qd, Mh, bh);
     for (int i = 0; i < n; ++i) Mh.m[i + i * n] += sc.armature(i);
-    for (int i = 0; i < n; ++i) {  // Eigen's fixed 6×6 product: Σ_k in order, then + b
+    for (int i = 0; i < n; ++i) {  // as detail::multiply_add: Σ_k in order, then + b
       B s = Mh.m[i] * v(0);
       for (int c = 1; c < n; ++c) s = Mh.m[i + c * n] * v(c) + s;
       tau_cmd(i) = s + bh(i);
@@ -600,6 +591,17 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
   }
   at.k = k;
   return false;
+}
+
+}  // namespace fopid::detail
+
+namespace fopid::detail {
+
+// The loop for one instruction set: unrolled for 6 joints, sized at run time otherwise.
+template <class A>
+bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptions& options) {
+  if (sc.dof() == 6) return run_batch<A, 6>(sc, group, options);
+  return run_batch<A, Eigen::Dynamic>(sc, group, options);
 }
 
 }  // namespace fopid::detail

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "joint_sum.hpp"
+
 namespace fopid {
 
 MetricsAccumulator::MetricsAccumulator(const JointVector& settling_band,
@@ -20,8 +22,15 @@ MetricsAccumulator::MetricsAccumulator(const JointVector& settling_band,
 }
 
 void MetricsAccumulator::add_error(double t, const JointVector& e) {
-  const double abs_sum = e.cwiseAbs().sum();
-  const double sq_sum = e.squaredNorm();
+  const int n = static_cast<int>(e.size());
+  double abs_e[kMaxDof], sq_e[kMaxDof];
+  for (int i = 0; i < n; ++i) {
+    abs_e[i] = std::abs(e(i));
+    sq_e[i] = e(i) * e(i);
+  }
+  // |e|₁ and |e|² (the integrands of IAE/ITAE and ISE/ITSE) in the batched loop's order.
+  const double abs_sum = detail::joint_sum(abs_e, n);
+  const double sq_sum = detail::joint_sum(sq_e, n);
   if (have_previous_) {
     const double dt = t - previous_t_;
     m_.iae += 0.5 * dt * (previous_abs_ + abs_sum);

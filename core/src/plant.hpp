@@ -8,7 +8,7 @@
 // do (docs/simulator.md, "Batched simulation").
 #pragma once
 
-#include <Eigen/Cholesky>
+#include <Eigen/Core>
 #include <type_traits>
 
 #include "fopid/dynamics.hpp"
@@ -53,76 +53,70 @@ struct DynamicsCall<double> {
   }
 };
 
-// Solve M x = rhs for symmetric positive definite M (lower triangle read). N = 6: a
-// fixed-size LDLᵀ factorisation written out, M = L D Lᵀ with L unit lower triangular, and the
-// reciprocals 1/D_j kept: one division per column and no square root. The simulator's RK4
-// stages are a serial chain (M → q̈ → the next stage's state → M), so the solve's latency, not
-// its throughput, is what counts, and the square roots and divisions of L Lᵀ are the long
-// links of that chain. Other sizes (double only): Eigen's fixed-max-size LLT. False (for a
-// batch: the lane's bit of the returned mask set) if M is not positive definite (a pivot
-// D_j <= 0; Eigen's LLT: a pivot <= 0 as well). A failed lane's x is garbage; the other lanes'
-// are unaffected.
+// Solve M x = rhs for symmetric positive definite M (lower triangle read): M = L D Lᵀ with L
+// unit lower triangular, written out and the reciprocals 1/D_j kept: one division per column
+// and no square root. The simulator's RK4 stages are a serial chain (M → q̈ → the next stage's
+// state → M), so the solve's latency, not its throughput, is what counts, and the square roots
+// and divisions of L Lᵀ are the long links of that chain. N: the size at compile time (6,
+// unrolled), or Eigen::Dynamic (the size given at construction, at most kMaxDof): the same
+// operations in the same order either way, on double and on batches. False (for a batch: the
+// lane's bit of the returned mask set) if M is not positive definite (a pivot D_j <= 0). A
+// failed lane's x is garbage; the other lanes' are unaffected.
 template <int N, class T = double>
 class SpdSolver {
  public:
-  static_assert(N != Eigen::Dynamic || std::is_same_v<T, double>, "batches: fixed sizes only");
+  explicit SpdSolver(int n) : n_(N == Eigen::Dynamic ? n : N) {}
 
   // Returns the lanes that failed (double: true = failed).
   LaneMask<T> solve(const PlantMatrix<T>& M, const PlantVector<T>& rhs, PlantVector<T>& x) {
-    if constexpr (N == Eigen::Dynamic) {
-      x.resize(rhs.size());
-      llt_.compute(M);
-      if (llt_.info() != Eigen::Success) return true;
-      x = llt_.solve(rhs);
-      return false;
-    } else {
-      if constexpr (std::is_same_v<T, double>) x.resize(N);
-      const T* a = M.data();  // compact column-major, leading dimension N
-      T l[N][N];              // l[i][k] = L(i, k), k < i
-      T ld[N][N];             // ld[i][k] = L(i, k) D_k
-      T inv_d[N];             // 1 / D_j
-      LaneMask<T> failed(false);
+    constexpr int C = N == Eigen::Dynamic ? kMaxDof : N;  // storage
+    const int n = N == Eigen::Dynamic ? n_ : N;
+    if constexpr (std::is_same_v<T, double>) x.resize(n);
+    const T* a = M.data();  // compact column-major, leading dimension n
+    T l[C][C];              // l[i][k] = L(i, k), k < i
+    T ld[C][C];             // ld[i][k] = L(i, k) D_k
+    T inv_d[C];             // 1 / D_j
+    LaneMask<T> failed(false);
 #pragma GCC unroll 6
-      for (int j = 0; j < N; ++j) {
-        T d = a[j + j * N];
+    for (int j = 0; j < n; ++j) {
+      T d = a[j + j * n];
 #pragma GCC unroll 6
-        for (int k = 0; k < j; ++k) d -= l[j][k] * ld[j][k];
-        if constexpr (std::is_same_v<T, double>) {
-          if (d <= 0.0) return true;
-        } else {
-          failed = failed | (d <= T(0.0));
-        }
-        inv_d[j] = 1.0 / d;
-#pragma GCC unroll 6
-        for (int i = j + 1; i < N; ++i) {
-          T v = a[i + j * N];
-#pragma GCC unroll 6
-          for (int k = 0; k < j; ++k) v -= l[i][k] * ld[j][k];
-          ld[i][j] = v;  // L(i, j) D_j
-          l[i][j] = v * inv_d[j];
-        }
+      for (int k = 0; k < j; ++k) d -= l[j][k] * ld[j][k];
+      if constexpr (std::is_same_v<T, double>) {
+        if (d <= 0.0) return true;
+      } else {
+        failed = failed | (d <= T(0.0));
       }
-      T y[N];
+      inv_d[j] = 1.0 / d;
 #pragma GCC unroll 6
-      for (int i = 0; i < N; ++i) {  // L y = rhs
-        T v = rhs(i);
+      for (int i = j + 1; i < n; ++i) {
+        T v = a[i + j * n];
 #pragma GCC unroll 6
-        for (int k = 0; k < i; ++k) v -= l[i][k] * y[k];
-        y[i] = v;
+        for (int k = 0; k < j; ++k) v -= l[i][k] * ld[j][k];
+        ld[i][j] = v;  // L(i, j) D_j
+        l[i][j] = v * inv_d[j];
       }
-#pragma GCC unroll 6
-      for (int i = N - 1; i >= 0; --i) {  // D Lᵀ x = y
-        T v = y[i] * inv_d[i];
-#pragma GCC unroll 6
-        for (int k = i + 1; k < N; ++k) v -= l[k][i] * x(k);
-        x(i) = v;
-      }
-      return failed;
     }
+    T y[C];
+#pragma GCC unroll 6
+    for (int i = 0; i < n; ++i) {  // L y = rhs
+      T v = rhs(i);
+#pragma GCC unroll 6
+      for (int k = 0; k < i; ++k) v -= l[i][k] * y[k];
+      y[i] = v;
+    }
+#pragma GCC unroll 6
+    for (int i = n - 1; i >= 0; --i) {  // D Lᵀ x = y
+      T v = y[i] * inv_d[i];
+#pragma GCC unroll 6
+      for (int k = i + 1; k < n; ++k) v -= l[k][i] * x(k);
+      x(i) = v;
+    }
+    return failed;
   }
 
  private:
-  std::conditional_t<N == Eigen::Dynamic, Eigen::LLT<JointMatrix>, char> llt_{};
+  int n_;
 };
 
 // F(q̇) = damping q̇ + coulomb sign(q̇) (RobotDynamics::friction) for every lane: the batch
@@ -154,7 +148,7 @@ inline JointVector settling_band(const Reference& reference) {
 }
 
 // The plant of eq. (1) with RK4; state (q, q̇). N = the number of joints when known at compile
-// time (6), else Eigen::Dynamic (double only). Each RK4 step is written per element in the
+// time (6), else Eigen::Dynamic. Each RK4 step is written per element in the
 // order Eigen evaluated it when this was Eigen vector algebra (the scalar results are
 // unchanged by the extraction: tests/simulator's golden comparisons).
 template <int N, class T = double>
@@ -165,8 +159,11 @@ class Plant {
   using Mask = LaneMask<T>;
 
   Plant(const RobotDynamics& dynamics, const FrictionOptions& friction, const JointVector& armature)
-      : dynamics_(dynamics), friction_(friction), armature_(armature), n_(N) {
-    if constexpr (N == Eigen::Dynamic) n_ = static_cast<int>(armature.size());
+      : dynamics_(dynamics),
+        friction_(friction),
+        armature_(armature),
+        n_(N == Eigen::Dynamic ? static_cast<int>(armature.size()) : N),
+        solver_(n_) {
     if constexpr (std::is_same_v<T, double>) {
       for (JointVector* v :
            {&b_, &rhs_, &a1_, &a2_, &a3_, &a4_, &q2_, &q3_, &q4_, &v2_, &v3_, &v4_}) {

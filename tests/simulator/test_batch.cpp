@@ -22,8 +22,12 @@ namespace {
 
 // Measured (docs/simulator.md, "Batched simulation"): the lanes differ from the scalar runs only
 // through the SIMD sin/cos of the dynamics (8.9e-14 at most; check_all_archs prints it; the
-// templated dynamics give the same bits). The bound is a few times that.
+// templated dynamics give the same bits). The bound is a few times that. The planar 2R and the
+// 7-joint arm differ by more (5.9e-13 and 4.2e-13 at most, in their trajectories): there, the
+// issue's bound of 1e-12 (kOtherArmsTolerance).
 constexpr double kTolerance = 3e-13;
+constexpr double kOtherArmsTolerance = 1e-12;
+double g_tolerance = kTolerance;  // of the comparisons running now
 
 Scenario paper() {
   LoadOptions options;
@@ -79,7 +83,7 @@ void compare(const SimulationResult& batch, const SimulationResult& scalar, cons
         {worst, rel_vec(x.q, y.q), rel_vec(x.qd, y.qd), rel_vec(x.tau_applied, y.tau_applied),
          rel_vec(x.tau_commanded, y.tau_commanded), rel_vec(x.q_measured, y.q_measured)});
   }
-  EXPECT_LE(worst, kTolerance);
+  EXPECT_LE(worst, g_tolerance);
   g_worst = std::max(g_worst, worst);
 }
 
@@ -232,20 +236,100 @@ TEST(BatchSimulator, IntegerOrdersRunOnLanes) {
   check_all_archs(sc, gains, "integer orders");
 }
 
-TEST(BatchSimulator, CoverageRefusesOtherSizesAndMethods) {
-  LoadOptions options;
-  options.models_dir = FOPID_MODELS_DIR;
-  const Scenario two =
-      load_scenario(std::string(FOPID_SOURCE_DIR) + "/scenarios/tune_quick.yaml", options);
-  const OperatorBank bank = OperatorBank::build(two.gains, two.operators);
-  EXPECT_FALSE(batch_supported(two, two.gains, bank));  // 2 joints: Eigen's LLT in simulate()
+TEST(BatchSimulator, CoverageRefusesOtherMethods) {
   Scenario direct = test::scenario_from(test::base_yaml(0.1));
   direct.operators.method = Method::kDirect;
   const OperatorBank db = OperatorBank::build(direct.gains, direct.operators);
   EXPECT_FALSE(batch_supported(direct, direct.gains, db));
-  // The 2-joint scenario still runs through simulate_batch (scalar), exactly.
-  const auto r = simulate_batch(two, std::vector<Gains>{two.gains, two.gains});
-  EXPECT_EQ(r[1].metrics.itae, simulate(two, two.gains).metrics.itae);
+  // Such candidates still run through simulate_batch (scalar), exactly.
+  const auto r = simulate_batch(direct, std::vector<Gains>{direct.gains, direct.gains});
+  EXPECT_EQ(r[1].metrics.itae, simulate(direct, direct.gains).metrics.itae);
+}
+
+// A 7-joint arm (models/arm_7dof.urdf) on a short rest-to-rest move with torque limits that the
+// larger gains hit; `allow_generated` false: the templated algorithms.
+Scenario seven_joints(bool allow_generated) {
+  LoadOptions options;
+  options.models_dir = FOPID_MODELS_DIR;
+  options.dynamics.allow_generated = allow_generated;
+  const std::string yaml = R"(name: seven_joints
+model: arm_7dof.urdf
+trajectory:
+  q_init: [0.0, 0.2, 0.0, -0.5, 0.0, 0.3, 0.0]
+  q_fin: [0.6, 0.5, -0.4, -0.1, 0.3, 0.6, 0.5]
+  duration: 0.8
+initial_offset: 0.03
+horizon: 1.0
+control_period: 0.001
+integration_step: 0.001
+limits:
+  effort: [40, 40, 30, 30, 10, 10, 5]
+gains: {kp: 131.1, ki: 155, kd: 200, lambda: 0.106, mu: 0.99}
+operator: {method: soe, definition: caputo, derivative_input: velocity}
+friction: {plant: true, compensate: true, velocity_scale: 0.05}
+armature: [0.1, 0.1, 0.05, 0.05, 0.02, 0.02, 0.01]
+noise: [{joints: [1, 5], std: 0.001, start: 0.2, end: 0.5}]
+seed: 7
+divergence: {error_bound: 1.0, penalty: 1.0e6}
+)";
+  return parse_scenario(yaml, "seven_joints.yaml", FOPID_MODELS_DIR, options);
+}
+
+// Any number of joints runs on lanes (the loop unrolled for 6, sized at run time otherwise, as
+// simulate()'s): the planar 2R arm (compiled in, with SIMD kernels) and the 7-joint arm
+// (JIT-compiled, with the JIT's SIMD kernels), lanes against simulate() with the log, on every
+// instruction set, with compaction.
+TEST(BatchSimulator, OtherNumbersOfJointsRunOnLanes) {
+  LoadOptions options;
+  options.models_dir = FOPID_MODELS_DIR;
+  const Scenario two =
+      load_scenario(std::string(FOPID_SOURCE_DIR) + "/scenarios/tune_quick.yaml", options);
+  const Scenario seven = seven_joints(true);
+  ASSERT_EQ(two.dof(), 2);
+  ASSERT_EQ(seven.dof(), 7);
+  for (const Scenario* sc : {&two, &seven}) {
+    for (SimdArch arch : supported_simd_archs()) {
+      EXPECT_TRUE(sc->model->has_batch_kernel(arch)) << sc->name << " " << to_string(arch);
+    }
+    for (const Gains& g : candidates(sc->dof(), 9)) {
+      EXPECT_TRUE(batch_supported(*sc, g, OperatorBank::build(g, sc->operators)));
+    }
+  }
+  g_tolerance = kOtherArmsTolerance;
+  check_all_archs(two, candidates(2, 9), "2 joints");
+  check_all_archs(seven, candidates(7, 9), "7 joints");
+  // 4 of 8 diverging early: 8 lanes compact once (to 4), 4 lanes twice (each group of 4 holds
+  // two of them, to 2), 2 lanes never (no narrower set); the survivors' results are still
+  // simulate()'s.
+  std::vector<Gains> gains = {stable(7, 0),         runaway(7, 0.3, 0.5), stable(7, 1),
+                              runaway(7, 0.7, 0.2), stable(7, 2),         stable(7, 4),
+                              runaway(7, 0.5, 0.9), runaway(7, 0.2, 0.6)};
+  check_compaction(seven, gains, "7 joints, half diverging",
+                   [](int w) { return w == 8 ? 1 : (w == 4 ? 2 : 0); });
+  g_tolerance = kTolerance;
+}
+
+// The templated 7-joint dynamics have no SIMD kernel: lane by lane through the scalar call, so
+// the lanes give simulate()'s bits exactly for a size the loop does not unroll.
+TEST(BatchSimulator, SevenJointLanesAreBitIdenticalWithScalarDynamics) {
+  const Scenario sc = seven_joints(false);
+  ASSERT_EQ(sc.model->info().implementation, "templated");
+  const std::vector<Gains> gains = candidates(sc.dof(), 5);
+  for (SimdArch arch : supported_simd_archs()) {
+    const auto batch = simulate_batch(sc, gains, {.lanes = simd_lanes(arch), .record = true});
+    for (std::size_t i = 0; i < gains.size(); ++i) {
+      const SimulationResult s = simulate(sc, gains[i], {.record = true});
+      EXPECT_EQ(batch[i].metrics.itae, s.metrics.itae) << to_string(arch) << " lane " << i;
+      EXPECT_EQ(batch[i].metrics.cost, s.metrics.cost);
+      EXPECT_EQ(batch[i].metrics.diverged, s.metrics.diverged);
+      ASSERT_EQ(batch[i].log.size(), s.log.size());
+      for (std::size_t k = 0; k < s.log.size(); ++k) {
+        ASSERT_EQ(batch[i].log[k].q, s.log[k].q)
+            << to_string(arch) << " lane " << i << " row " << k;
+        ASSERT_EQ(batch[i].log[k].tau_commanded, s.log[k].tau_commanded);
+      }
+    }
+  }
 }
 
 TEST(BatchSimulator, BadLanesAndSizesAreRefused) {

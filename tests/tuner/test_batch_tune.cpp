@@ -51,6 +51,24 @@ TEST(BatchTuning, ResultDoesNotDependOnTheBatchWidth) {
   EXPECT_EQ(widest.best_x, scalar.best_x);
 }
 
+// The same for an arm of another number of joints (the planar 2R of tune_quick.yaml), whose
+// lanes run the loop sized at run time.
+TEST(BatchTuning, ResultDoesNotDependOnTheBatchWidthOnTwoJoints) {
+  LoadOptions options;
+  options.models_dir = FOPID_MODELS_DIR;
+  const auto sc = std::make_shared<const Scenario>(
+      load_scenario(std::string(FOPID_SOURCE_DIR) + "/scenarios/tune_quick.yaml", options));
+  ASSERT_EQ(sc->dof(), 2);
+  const GlobalSummary scalar = gwo(sc, 1, 2);
+  for (SimdArch arch : supported_simd_archs()) {
+    const GlobalSummary batched = gwo(sc, simd_lanes(arch), 2);
+    EXPECT_EQ(batched.best_x, scalar.best_x) << to_string(arch);
+    // Within the 2R arm's lane tolerance (tests/simulator/test_batch.cpp, 1e-12).
+    EXPECT_LE(std::abs(batched.best_f - scalar.best_f), 1e-12 * std::abs(scalar.best_f));
+    EXPECT_EQ(batched.fevals, scalar.fevals);
+  }
+}
+
 TEST(BatchTuning, EvaluateBatchEqualsEvaluate) {
   const auto sc = short_paper();
   const TuningProblem udp(sc, {});

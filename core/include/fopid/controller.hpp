@@ -199,15 +199,27 @@ void saturate(const JointVector& tau_commanded, const JointVector& limit, JointV
 namespace detail {
 
 // tau = M v + b with M, v, b seen as compile-time N-sized (6: Eigen unrolls the product) or
-// runtime-sized; the simulator's results depend on this exact evaluation order.
+// runtime-sized; the simulator's results depend on this exact evaluation order, which the
+// batched loop repeats on its lanes: per row, Σ_k M_ik v_k in order of k, then + b_i (Eigen's
+// unrolled 6×6 product sums so; for other sizes the loop is written out, as Eigen's dynamic
+// product sums in blocks).
 template <int N>
 inline void multiply_add(const JointMatrix& M, const JointVector& v, const JointVector& b,
                          JointVector& tau) {
   tau.resize(v.size());
-  const Eigen::Map<const Eigen::Matrix<double, N, N>> m(M.data(), M.rows(), M.cols());
-  Eigen::Map<Eigen::Matrix<double, N, 1>> t(tau.data(), tau.size());
-  t.noalias() = m * Eigen::Map<const Eigen::Matrix<double, N, 1>>(v.data(), v.size());
-  t += Eigen::Map<const Eigen::Matrix<double, N, 1>>(b.data(), b.size());
+  if constexpr (N == Eigen::Dynamic) {
+    const int n = static_cast<int>(v.size());
+    for (int i = 0; i < n; ++i) {
+      double s = M(i, 0) * v(0);
+      for (int k = 1; k < n; ++k) s = M(i, k) * v(k) + s;
+      tau(i) = s + b(i);
+    }
+  } else {
+    const Eigen::Map<const Eigen::Matrix<double, N, N>> m(M.data(), M.rows(), M.cols());
+    Eigen::Map<Eigen::Matrix<double, N, 1>> t(tau.data(), tau.size());
+    t.noalias() = m * Eigen::Map<const Eigen::Matrix<double, N, 1>>(v.data(), v.size());
+    t += Eigen::Map<const Eigen::Matrix<double, N, 1>>(b.data(), b.size());
+  }
 }
 
 }  // namespace detail
