@@ -303,8 +303,7 @@ bool batch_supported(const Scenario& sc, const Gains& gains, const OperatorBank&
     }
   }
   if (sc.operators.derivative_input != DerivativeInput::kVelocity) return false;
-  // Anti-windup and a differentiated velocity measurement are the scalar loop's alone (yet).
-  if (sc.anti_windup.method != AntiWindupMethod::kNone) return false;
+  // A differentiated velocity measurement is the scalar loop's alone (yet).
   for (const SensorNoise& s : sc.noise) {
     if (s.velocity != VelocityMeasurement::kClean) return false;
   }

@@ -406,6 +406,20 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
   TermLanes<B> integral(jobs[0].integral, integral_soe, jobs[0].integral_step, n);
   TermLanes<B> derivative(jobs[0].derivative, derivative_soe, 0.0, n);
   const bool velocity_input = sc.operators.derivative_input == DerivativeInput::kVelocity;
+  // Anti-windup (FopidLaw's): each lane's integrator input from the previous step's clamp, by
+  // the registry's own function, lane by lane (a few calls per step beside the dynamics).
+  const AntiWindupInput windup_input = anti_windup_input(sc.anti_windup.method);
+  alignas(64) double ki_lane[kMaxDof][W] = {}, tracking_gain[kMaxDof][W] = {};
+  alignas(64) double excess_torque[kMaxDof][W] = {}, excess_accel[kMaxDof][W] = {};
+  if (windup_input != nullptr) {
+    for (int i = 0; i < n; ++i) {
+      for (std::size_t l = 0; l < W; ++l) {
+        ki_lane[i][l] = jobs[l].gains->ki(i);
+        tracking_gain[i][l] =
+            anti_windup_tracking_gain(sc.anti_windup, ki_lane[i][l], jobs[l].gains->lambda(i));
+      }
+    }
+  }
 
   NoiseGenerator& noise = *group.noise;
   bool noisy[kMaxDof] = {};
@@ -423,7 +437,7 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
   const double dt = h / substeps;
 
   ReferenceSample ref;
-  Vec q, qd, qm, e, e_dot, v, tau_cmd, tau, tau_total, qdd0, iv, dv, f;
+  Vec q, qd, qm, e, e_dot, v, tau_cmd, tau, tau_total, qdd0, iv, dv, f, iw;
   Mat Mh;
   Vec bh;
   JointVector tau_d(n), nz(n);
@@ -442,6 +456,10 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
     for (int i = 0; i < n; ++i) {
       q(i) = gather([&](std::size_t l) { return group.carry[l]->q[i]; });
       qd(i) = gather([&](std::size_t l) { return group.carry[l]->qd[i]; });
+      for (std::size_t l = 0; l < W; ++l) {
+        excess_torque[i][l] = group.carry[l]->excess_torque[i];
+        excess_accel[i][l] = group.carry[l]->excess_accel[i];
+      }
     }
     integral.load(integral_carry, at.integral_started);
     derivative.load(derivative_carry, at.derivative_started);
@@ -474,6 +492,8 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
       for (int i = 0; i < n; ++i) {
         c.q[i] = x[i][l];
         c.qd[i] = xd[i][l];
+        c.excess_torque[i] = excess_torque[i][l];
+        c.excess_accel[i] = excess_accel[i][l];
       }
       integral.save(l, c.integral);
       derivative.save(l, c.derivative);
@@ -530,7 +550,20 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
       e(i) = ref.position(i) - qm(i);
       e_dot(i) = ref.velocity(i) - qd(i);
     }
-    integral.step(e.data(), iv.data());
+    const B* integral_input = e.data();  // I^λ e, or I^λ x with anti-windup
+    if (windup_input != nullptr) {
+      alignas(64) double ev[W], xv[W];
+      for (int i = 0; i < n; ++i) {
+        e(i).store_aligned(ev);
+        for (std::size_t l = 0; l < W; ++l) {
+          xv[l] = windup_input(ev[l], ki_lane[i][l], excess_torque[i][l], excess_accel[i][l],
+                               tracking_gain[i][l]);
+        }
+        iw(i) = B::load_aligned(xv);
+      }
+      integral_input = iw.data();
+    }
+    integral.step(integral_input, iv.data());
     derivative.step(velocity_input ? e_dot.data() : e.data(), dv.data());
     for (int i = 0; i < n; ++i) {
       v(i) = ref.acceleration(i) + kp(i) * e(i) + ki(i) * iv(i) + kd(i) * dv(i);
@@ -552,6 +585,17 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
       tau(i) = (lim > 0.0 && std::isfinite(lim))
                    ? xsimd::select(c < B(-lim), B(-lim), xsimd::select(B(lim) < c, B(lim), c))
                    : c;
+    }
+    // Anti-windup: this step's clamp, for the next step's integrator input
+    // (FopidLaw::saturation_feedback: Δv_i = −(τ_cmd,i − τ_i) / M̂_ii, both 0 if not finite).
+    if (windup_input != nullptr) {
+      for (int i = 0; i < n; ++i) {
+        const B excess = tau_cmd(i) - tau(i);
+        const B accel = -excess / Mh.m[i + i * n];
+        const auto finite = xsimd::isfinite(excess) & xsimd::isfinite(accel);
+        xsimd::select(finite, excess, B(0.0)).store_aligned(excess_torque[i]);
+        xsimd::select(finite, accel, B(0.0)).store_aligned(excess_accel[i]);
+      }
     }
     disturbance_torque(sc.disturbances, k, h, tau_d);
 

@@ -1,6 +1,8 @@
 // FOPID law (eq. (11)) and computed torque (eq. (12)).
 #include "fopid/controller.hpp"
 
+#include "batch_lanes.hpp"  // detail::anti_windup_input, anti_windup_tracking_gain
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -95,6 +97,23 @@ const AntiWindupRow* find_row(AntiWindupMethod method) {
 }
 
 }  // namespace
+
+namespace detail {
+
+AntiWindupInput anti_windup_input(AntiWindupMethod method) {
+  return find_row(method)->input;
+}
+
+double anti_windup_tracking_gain(const AntiWindup& anti_windup, double ki, double lambda) {
+  // ki I^λ (Δv / (ki T_t^λ)) = I^λ Δv / T_t^λ, so that while clamped the integral term
+  // relaxes like 1 / (1 + (s T_t)^λ), a (fractional) first-order lag of time constant T_t;
+  // for λ = 1 exactly Åström & Hägglund's d/dt (ki I e) = ki e + Δv / T_t. Units: Δv rad/s²,
+  // ki 1/s^(2+λ), T_t^λ s^λ, so the correction is in rad like e.
+  if (anti_windup.method != AntiWindupMethod::kBackCalculation || ki == 0.0) return 0.0;
+  return 1.0 / (ki * std::pow(anti_windup.tracking_time, lambda));
+}
+
+}  // namespace detail
 
 std::span<const AntiWindupDescription> registered_anti_windup() {
   static const auto descriptions = [] {
@@ -273,18 +292,11 @@ FopidLaw::FopidLaw(const Gains& gains, const OperatorBank& bank, const AntiWindu
     : gains_(checked(gains, bank)),
       velocity_input_(bank.options().derivative_input == DerivativeInput::kVelocity),
       anti_windup_(checked(anti_windup)),
-      integrator_input_(find_row(anti_windup_.method)->input) {
+      integrator_input_(detail::anti_windup_input(anti_windup_.method)) {
   const int n = gains.dof();
-  if (anti_windup_.method == AntiWindupMethod::kBackCalculation) {
-    // ki I^λ (Δv / (ki T_t^λ)) = I^λ Δv / T_t^λ, so that while clamped the integral term
-    // relaxes like 1 / (1 + (s T_t)^λ), a (fractional) first-order lag of time constant T_t;
-    // for λ = 1 exactly Åström & Hägglund's d/dt (ki I e) = ki e + Δv / T_t. Units: Δv rad/s²,
-    // ki 1/s^(2+λ), T_t^λ s^λ, so the correction is in rad like e.
-    for (int i = 0; i < n; ++i) {
-      const double ki = gains.ki(i);
-      tracking_gain_[i] =
-          ki == 0.0 ? 0.0 : 1.0 / (ki * std::pow(anti_windup_.tracking_time, gains.lambda(i)));
-    }
+  for (int i = 0; i < n; ++i) {  // back-calculation's 1 / (ki T_t^λ), else 0
+    tracking_gain_[i] =
+        detail::anti_windup_tracking_gain(anti_windup_, gains.ki(i), gains.lambda(i));
   }
   if (const SoeQuadrature* soe = shared_soe(bank.integrals())) {
     integral_batch_.emplace(*soe, n);

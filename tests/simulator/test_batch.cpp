@@ -382,18 +382,48 @@ TEST(BatchDynamics, SimdKernelsMatchTheScalarCall) {
 
 // Anti-windup and a differentiated velocity measurement run on the scalar loop, through
 // simulate_batch: the results are simulate()'s exactly.
-TEST(BatchSimulator, AntiWindupAndDifferentiatedVelocityTakeTheScalarPath) {
-  Scenario windup = paper();
-  windup.horizon = 2.0;  // joint 2 saturates from 1.2 s
-  windup.anti_windup.method = AntiWindupMethod::kBackCalculation;
-  windup.anti_windup.tracking_time = 0.1;
-  std::vector<Gains> gains = candidates(windup.dof(), 3);
-  const OperatorBank bank = OperatorBank::build(gains[0], windup.operators);
-  EXPECT_FALSE(batch_supported(windup, gains[0], bank));
-  auto batch = simulate_batch(windup, gains);
-  for (std::size_t i = 0; i < gains.size(); ++i) {
-    EXPECT_EQ(batch[i].metrics.itae, simulate(windup, gains[i]).metrics.itae) << i;
+// Anti-windup runs on lanes: both methods, with candidates that saturate (joint 2 from 1.2 s),
+// one diverging, every instruction set, with the log; with the templated dynamics the lanes
+// give simulate()'s bits; and 4 of 8 diverging early, with compaction (the lanes' last clamp
+// crosses to the narrower set with them).
+TEST(BatchSimulator, AntiWindupRunsOnLanes) {
+  for (const AntiWindupMethod method :
+       {AntiWindupMethod::kConditional, AntiWindupMethod::kBackCalculation}) {
+    Scenario windup = paper();
+    windup.horizon = 2.0;
+    windup.anti_windup.method = method;
+    windup.anti_windup.tracking_time = 0.1;
+    const std::vector<Gains> gains = candidates(windup.dof(), 9);
+    for (const Gains& g : gains) {
+      EXPECT_TRUE(batch_supported(windup, g, OperatorBank::build(g, windup.operators)));
+    }
+    const std::string name = std::string("anti-windup ") + std::string(to_string(method));
+    check_all_archs(windup, gains, name.c_str());
+    // The clamp does act: the same candidates without anti-windup end elsewhere.
+    Scenario plain = windup;
+    plain.anti_windup = {};
+    EXPECT_NE(simulate(windup, gains[0]).metrics.itae, simulate(plain, gains[0]).metrics.itae);
+    const int n = windup.dof();
+    const std::vector<Gains> dying = {
+        stable(n, 0), runaway(n, 0.3, 0.7),   stable(n, 1), runaway(n, 0.9, 0.2),
+        stable(n, 2), runaway(n, 0.05, 0.95), stable(n, 4), runaway(n, 0.6, 0.4)};
+    check_compaction(windup, dying, (name + ", half diverging").c_str(),
+                     [](int w) { return w == 8 ? 1 : (w == 4 ? 2 : 0); });
   }
+  Scenario templated = test::scenario_from(test::base_yaml(1.5), /*allow_generated=*/false);
+  templated.anti_windup.method = AntiWindupMethod::kBackCalculation;
+  templated.anti_windup.tracking_time = 0.05;
+  const std::vector<Gains> gains = candidates(templated.dof(), 4);
+  for (SimdArch arch : supported_simd_archs()) {
+    const auto batch = simulate_batch(templated, gains, {.lanes = simd_lanes(arch)});
+    for (std::size_t i = 0; i < gains.size(); ++i) {
+      EXPECT_EQ(batch[i].metrics.itae, simulate(templated, gains[i]).metrics.itae)
+          << to_string(arch) << " lane " << i;
+    }
+  }
+}
+
+TEST(BatchSimulator, DifferentiatedVelocityTakesTheScalarPath) {
   Scenario sensed = test::scenario_from(test::base_yaml(0.3));
   SensorNoise encoder;
   encoder.joints = {0};
@@ -401,9 +431,9 @@ TEST(BatchSimulator, AntiWindupAndDifferentiatedVelocityTakeTheScalarPath) {
   encoder.start = 0.0;
   encoder.velocity = VelocityMeasurement::kDifferentiated;
   sensed.noise.push_back(encoder);
-  gains = candidates(sensed.dof(), 2);
+  const std::vector<Gains> gains = candidates(sensed.dof(), 2);
   EXPECT_FALSE(batch_supported(sensed, gains[0], OperatorBank::build(gains[0], sensed.operators)));
-  batch = simulate_batch(sensed, gains);
+  const auto batch = simulate_batch(sensed, gains);
   for (std::size_t i = 0; i < gains.size(); ++i) {
     EXPECT_EQ(batch[i].metrics.itae, simulate(sensed, gains[i]).metrics.itae) << i;
   }
