@@ -65,7 +65,8 @@ struct TermCarry {
 struct LaneCarry {
   double q[kMaxDof], qd[kMaxDof];
   TermCarry integral, derivative;
-  double excess_torque[kMaxDof], excess_accel[kMaxDof];  // anti-windup: the last step's clamp
+  double excess_torque[kMaxDof], excess_accel[kMaxDof];        // anti-windup: the last step's clamp
+  double velocity_previous[kMaxDof], velocity_state[kMaxDof];  // per VelocityFilters entry
   LaneMetrics metrics;
   bool running = false;  // the lane had not ended when its loop stopped to compact
 };
@@ -77,6 +78,16 @@ struct GroupCarry {
   bool integral_started = false, derivative_started = false;
   bool metrics_started = false;  // a previous sample exists (MetricsAccumulator)
   double metrics_previous_t = 0.0;
+  bool velocity_started = false;  // the velocity filters have their first sample
+};
+
+// The differentiated velocity measurements of the scenario (VelocitySensor::filters), in plain
+// arrays for the lane loops: q̇_m,j = the filtered backward difference of q_m,j.
+struct VelocityFilters {
+  int count = 0;
+  int joint[kMaxDof] = {};
+  double alpha[kMaxDof] = {};
+  double h = 0.0;  // s, the control period
 };
 
 // The results side of the batched loop (lane ends, log rows) in plain double arrays,
@@ -101,7 +112,8 @@ class LaneBook {
   void finish(int lane, double end_time, const char* reason, const LaneMetrics& m);
   // A log row per running lane when the options record step k.
   void log(long k, double t, const double* q, const double* qd, const double* q_desired,
-           const double* e, const double* tau_cmd, const double* tau, const double* qm);
+           const double* e, const double* tau_cmd, const double* tau, const double* qm,
+           const double* qdm);
   // After the plant step of step k: steps = k + 1 for the running lanes.
   void plant_done(long k);
 
@@ -121,6 +133,7 @@ struct LaneGroup {
   LaneCarry* const* carry;
   GroupCarry* at;
   NoiseGenerator* noise;  // the run's sensor noise, sequential: it goes on from group to group
+  const VelocityFilters* velocity;
   // The loop stops to compact when at most this many lanes run (0: never): the width of the
   // next narrower instruction set the processor runs.
   int compact_at = 0;

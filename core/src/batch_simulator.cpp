@@ -123,6 +123,13 @@ void run_group(const Scenario& sc, const std::vector<SimdArch>& archs, int wides
         carry[c].integral.z + channels * soe_modes(jobs[c]->integral, jobs[c]->bank->integrals());
   }
   NoiseGenerator noise(sc.noise, sc.dof(), sc.control_period, sc.seed);
+  detail::VelocityFilters velocity;
+  const VelocitySensor sensor(sc.noise, sc.dof(), sc.control_period);
+  for (const VelocitySensor::Filter& f : sensor.filters()) {
+    velocity.joint[velocity.count] = f.joint;
+    velocity.alpha[velocity.count++] = f.alpha;
+  }
+  velocity.h = sensor.control_period();
   detail::GroupCarry at;
   std::vector<std::size_t> running(count);  // the candidates in the lanes
   for (std::size_t c = 0; c < count; ++c) running[c] = c;
@@ -142,7 +149,8 @@ void run_group(const Scenario& sc, const std::vector<SimdArch>& archs, int wides
     }
     const long first_step = at.k;
     const bool compacted = run_lanes(
-        arch, sc, {lane_jobs, out, lane_carry, &at, &noise, next_narrower(archs, arch)}, options);
+        arch, sc, {lane_jobs, out, lane_carry, &at, &noise, &velocity, next_narrower(archs, arch)},
+        options);
     if (stats != nullptr) {
       // Lanes × control steps begun (the last one whole: the loop ended in it).
       stats->lane_steps += static_cast<long>(w) * (at.k - first_step + (compacted ? 0 : 1));
@@ -237,7 +245,8 @@ void LaneBook::finish(int lane, double end_time, const char* reason, const LaneM
 }
 
 void LaneBook::log(long k, double t, const double* q, const double* qd, const double* q_desired,
-                   const double* e, const double* tau_cmd, const double* tau, const double* qm) {
+                   const double* e, const double* tau_cmd, const double* tau, const double* qm,
+                   const double* qdm) {
   Impl& m = *impl_;
   if (!m.record || k % m.decimation != 0) return;
   JointVector desired(m.n);
@@ -245,8 +254,7 @@ void LaneBook::log(long k, double t, const double* q, const double* qd, const do
   for (int l = 0; l < m.w; ++l) {
     if (m.done[l]) continue;
     m.out[l]->log.push_back({t, m.lane(q, l), m.lane(qd, l), desired, m.lane(e, l),
-                             m.lane(tau_cmd, l), m.lane(tau, l), m.lane(qm, l),
-                             m.lane(qd, l)});  // a lane's velocity is measured clean
+                             m.lane(tau_cmd, l), m.lane(tau, l), m.lane(qm, l), m.lane(qdm, l)});
   }
 }
 
@@ -303,10 +311,6 @@ bool batch_supported(const Scenario& sc, const Gains& gains, const OperatorBank&
     }
   }
   if (sc.operators.derivative_input != DerivativeInput::kVelocity) return false;
-  // A differentiated velocity measurement is the scalar loop's alone (yet).
-  for (const SensorNoise& s : sc.noise) {
-    if (s.velocity != VelocityMeasurement::kClean) return false;
-  }
   return bank.matches(gains, sc.operators) && term_form(bank.integrals(), gains.lambda) &&
          term_form(bank.derivatives(), gains.mu);
 }

@@ -422,6 +422,11 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
   }
 
   NoiseGenerator& noise = *group.noise;
+  // Differentiated velocity measurements (VelocitySensor::measure on lanes): per filter the
+  // previous q_m and the filter's output of every lane.
+  const VelocityFilters& velocity = *group.velocity;
+  B velocity_previous[kMaxDof], velocity_state[kMaxDof];
+  bool velocity_started = at.resumed && at.velocity_started;
   bool noisy[kMaxDof] = {};
   for (const SensorNoise& s : sc.noise) {
     for (int j : s.joints) noisy[j] = true;
@@ -437,7 +442,7 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
   const double dt = h / substeps;
 
   ReferenceSample ref;
-  Vec q, qd, qm, e, e_dot, v, tau_cmd, tau, tau_total, qdd0, iv, dv, f, iw;
+  Vec q, qd, qm, qdm, e, e_dot, v, tau_cmd, tau, tau_total, qdd0, iv, dv, f, iw;
   Mat Mh;
   Vec bh;
   JointVector tau_d(n), nz(n);
@@ -461,6 +466,11 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
         excess_accel[i][l] = group.carry[l]->excess_accel[i];
       }
     }
+    for (int c = 0; c < velocity.count; ++c) {
+      velocity_previous[c] =
+          gather([&](std::size_t l) { return group.carry[l]->velocity_previous[c]; });
+      velocity_state[c] = gather([&](std::size_t l) { return group.carry[l]->velocity_state[c]; });
+    }
     integral.load(integral_carry, at.integral_started);
     derivative.load(derivative_carry, at.derivative_started);
     metrics.load(metrics_carry, at.metrics_started, at.metrics_previous_t);
@@ -479,10 +489,15 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
     at.derivative_started = derivative.started();
     at.metrics_started = metrics.started();
     at.metrics_previous_t = metrics.previous_t();
-    alignas(64) double x[kMaxDof][W], xd[kMaxDof][W];
+    at.velocity_started = velocity_started;
+    alignas(64) double x[kMaxDof][W], xd[kMaxDof][W], vp[kMaxDof][W], vs[kMaxDof][W];
     for (int i = 0; i < n; ++i) {
       q(i).store_aligned(x[i]);
       qd(i).store_aligned(xd[i]);
+    }
+    for (int c = 0; c < velocity.count; ++c) {
+      velocity_previous[c].store_aligned(vp[c]);
+      velocity_state[c].store_aligned(vs[c]);
     }
     for (std::size_t l = 0; l < W; ++l) {
       if (group.out[l] == nullptr) continue;  // padding: its carry is a running lane's
@@ -495,6 +510,10 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
         c.excess_torque[i] = excess_torque[i][l];
         c.excess_accel[i] = excess_accel[i][l];
       }
+      for (int f = 0; f < velocity.count; ++f) {
+        c.velocity_previous[f] = vp[f][l];
+        c.velocity_state[f] = vs[f][l];
+      }
       integral.save(l, c.integral);
       derivative.save(l, c.derivative);
       c.metrics = metrics.lane(l);
@@ -502,7 +521,7 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
   };
 
   alignas(64) double sq[kMaxDof][W], sqd[kMaxDof][W], se[kMaxDof][W], sc_[kMaxDof][W],
-      st[kMaxDof][W], sqm[kMaxDof][W];
+      st[kMaxDof][W], sqm[kMaxDof][W], sqdm[kMaxDof][W];
   auto store = [&](const Vec& x, double(*dst)[W]) {
     for (int i = 0; i < n; ++i) x(i).store_aligned(dst[i]);
   };
@@ -546,9 +565,22 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
     nz.setZero();
     noise.add(k, nz);
     for (int i = 0; i < n; ++i) qm(i) = noisy[i] ? q(i) + nz(i) : q(i);
+    // q̇_m: q̇, or on the differentiated joints y_k = y_{k−1} + α (Δq_m / h − y_{k−1}), y_0 = q̇(0).
+    for (int i = 0; i < n; ++i) qdm(i) = qd(i);
+    for (int c = 0; c < velocity.count; ++c) {
+      const int j = velocity.joint[c];
+      velocity_state[c] =
+          velocity_started ? velocity_state[c] +
+                                 velocity.alpha[c] * ((qm(j) - velocity_previous[c]) / velocity.h -
+                                                      velocity_state[c])
+                           : qd(j);
+      velocity_previous[c] = qm(j);
+      qdm(j) = velocity_state[c];
+    }
+    velocity_started = true;
     for (int i = 0; i < n; ++i) {
       e(i) = ref.position(i) - qm(i);
-      e_dot(i) = ref.velocity(i) - qd(i);
+      e_dot(i) = ref.velocity(i) - qdm(i);
     }
     const B* integral_input = e.data();  // I^λ e, or I^λ x with anti-windup
     if (windup_input != nullptr) {
@@ -568,7 +600,7 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
     for (int i = 0; i < n; ++i) {
       v(i) = ref.acceleration(i) + kp(i) * e(i) + ki(i) * iv(i) + kd(i) * dv(i);
     }
-    DynamicsCall<B>::mass_and_bias(model, qm, qd, Mh, bh);
+    DynamicsCall<B>::mass_and_bias(model, qm, qdm, Mh, bh);
     for (int i = 0; i < n; ++i) Mh.m[i + i * n] += sc.armature(i);
     for (int i = 0; i < n; ++i) {  // as detail::multiply_add: Σ_k in order, then + b
       B s = Mh.m[i] * v(0);
@@ -576,7 +608,7 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
       tau_cmd(i) = s + bh(i);
     }
     if (friction_scale >= 0.0) {
-      friction_lanes<B>(model, qd, n, friction_scale, f);
+      friction_lanes<B>(model, qdm, n, friction_scale, f);
       for (int i = 0; i < n; ++i) tau_cmd(i) += f(i);
     }
     for (int i = 0; i < n; ++i) {  // saturate(): NaN → 0, clamp to ±limit
@@ -604,8 +636,9 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
       store(tau_cmd, sc_);
       store(tau, st);
       store(qm, sqm);
+      store(qdm, sqdm);
       book.log(k, t, &sq[0][0], &sqd[0][0], ref.position.data(), &se[0][0], &sc_[0][0], &st[0][0],
-               &sqm[0][0]);
+               &sqm[0][0], &sqdm[0][0]);
     }
     if (k == last_step) {
       finish(LaneMask<B>(true), t, nullptr);
@@ -620,7 +653,8 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
     // Plant (eq. (1)), zero-order hold on τ + τ_d.
     for (int i = 0; i < n; ++i) tau_total(i) = tau(i) + tau_d(i);
     bool reuse = shared_model;  // M̂, b̂ are the plant's at the true state (all lanes)
-    for (int i = 0; i < n && reuse; ++i) reuse = xsimd::all(qm(i) == q(i));
+    for (int i = 0; i < n && reuse; ++i)
+      reuse = xsimd::all(qm(i) == q(i)) && xsimd::all(qdm(i) == qd(i));
     LaneMask<B> failed(false);
     for (int s = 0; s < substeps; ++s) {
       const Vec* first = nullptr;

@@ -149,6 +149,12 @@ VelocitySensor::VelocitySensor(const std::vector<SensorNoise>& specs, int dof,
   }
 }
 
+std::vector<VelocitySensor::Filter> VelocitySensor::filters() const {
+  std::vector<Filter> out;
+  for (const Channel& c : channels_) out.push_back({c.joint, c.alpha});
+  return out;
+}
+
 void VelocitySensor::measure(const JointVector& q_measured, const JointVector& qd_true,
                              JointVector& qd_measured) {
   qd_measured = qd_true;

@@ -12,6 +12,7 @@
 #include <random>
 
 #include "fopid/batch_simulator.hpp"
+#include "fopid/disturbance.hpp"
 #include "fopid/scenario_yaml.hpp"
 #include "fopid/simulator.hpp"
 #include "sim_test_util.hpp"
@@ -79,9 +80,10 @@ void compare(const SimulationResult& batch, const SimulationResult& scalar, cons
     const LogRow& x = batch.log[k];
     const LogRow& y = scalar.log[k];
     ASSERT_EQ(x.t, y.t);
-    worst = std::max(
-        {worst, rel_vec(x.q, y.q), rel_vec(x.qd, y.qd), rel_vec(x.tau_applied, y.tau_applied),
-         rel_vec(x.tau_commanded, y.tau_commanded), rel_vec(x.q_measured, y.q_measured)});
+    worst =
+        std::max({worst, rel_vec(x.q, y.q), rel_vec(x.qd, y.qd),
+                  rel_vec(x.tau_applied, y.tau_applied), rel_vec(x.tau_commanded, y.tau_commanded),
+                  rel_vec(x.q_measured, y.q_measured), rel_vec(x.qd_measured, y.qd_measured)});
   }
   EXPECT_LE(worst, g_tolerance);
   g_worst = std::max(g_worst, worst);
@@ -423,19 +425,46 @@ TEST(BatchSimulator, AntiWindupRunsOnLanes) {
   }
 }
 
-TEST(BatchSimulator, DifferentiatedVelocityTakesTheScalarPath) {
-  Scenario sensed = test::scenario_from(test::base_yaml(0.3));
-  SensorNoise encoder;
-  encoder.joints = {0};
-  encoder.std_dev = JointVector::Constant(sensed.dof(), 1e-4);
-  encoder.start = 0.0;
-  encoder.velocity = VelocityMeasurement::kDifferentiated;
-  sensed.noise.push_back(encoder);
-  const std::vector<Gains> gains = candidates(sensed.dof(), 2);
-  EXPECT_FALSE(batch_supported(sensed, gains[0], OperatorBank::build(gains[0], sensed.operators)));
-  const auto batch = simulate_batch(sensed, gains);
-  for (std::size_t i = 0; i < gains.size(); ++i) {
-    EXPECT_EQ(batch[i].metrics.itae, simulate(sensed, gains[i]).metrics.itae) << i;
+// Differentiated velocity measurements run on lanes (VelocitySensor's filter): two joints of
+// three noisy ones differentiated, every instruction set with the log (q̇_m compared too);
+// compaction, 4 of 8 diverging; the templated dynamics bit for bit.
+TEST(BatchSimulator, DifferentiatedVelocityRunsOnLanes) {
+  const std::string noise =
+      "noise: [{joints: [1, 3], std: 0.0005, start: 0.1, end: 0.4, velocity: differentiated},\n"
+      "        {joints: [5], std: 0.001, start: 0.2, velocity: clean}]\n"
+      "initial_offset: 0.05\ndivergence: {error_bound: 0.3, penalty: 1.0e6}\n";
+  Scenario sensed = test::scenario_from(test::base_yaml(1.0) + noise);
+  ASSERT_EQ(VelocitySensor(sensed.noise, sensed.dof(), sensed.control_period).filters().size(), 2u);
+  const std::vector<Gains> gains = candidates(sensed.dof(), 9);
+  for (const Gains& g : gains) {
+    EXPECT_TRUE(batch_supported(sensed, g, OperatorBank::build(g, sensed.operators)));
+  }
+  check_all_archs(sensed, gains, "differentiated velocity");
+  const int n = sensed.dof();
+  const std::vector<Gains> dying = {
+      stable(n, 0), runaway(n, 0.3, 0.7),   stable(n, 1), runaway(n, 0.9, 0.2),
+      stable(n, 2), runaway(n, 0.05, 0.95), stable(n, 4), runaway(n, 0.6, 0.4)};
+  check_compaction(sensed, dying, "differentiated velocity, half diverging",
+                   [](int w) { return w == 8 ? 1 : (w == 4 ? 2 : 0); });
+  const Scenario templated =
+      test::scenario_from(test::base_yaml(0.5) + noise, /*allow_generated=*/false);
+  // The filter acts: joint 1's measured velocity is not the true one.
+  const SimulationResult probe = simulate(templated, gains[0], {.record = true, .decimation = 1});
+  int filtered = 0;
+  for (const LogRow& row : probe.log) filtered += row.qd_measured(0) != row.qd(0);
+  EXPECT_GT(filtered, 100);
+  for (SimdArch arch : supported_simd_archs()) {
+    const auto batch =
+        simulate_batch(templated, gains, {.lanes = simd_lanes(arch), .record = true});
+    for (std::size_t i = 0; i < gains.size(); ++i) {
+      const SimulationResult s = simulate(templated, gains[i], {.record = true});
+      EXPECT_EQ(batch[i].metrics.itae, s.metrics.itae) << to_string(arch) << " lane " << i;
+      ASSERT_EQ(batch[i].log.size(), s.log.size());
+      for (std::size_t k = 0; k < s.log.size(); ++k) {
+        ASSERT_EQ(batch[i].log[k].qd_measured, s.log[k].qd_measured)
+            << to_string(arch) << " lane " << i << " row " << k;
+      }
+    }
   }
 }
 

@@ -129,6 +129,15 @@ class VelocitySensor {
   // q̇_m at the next control step from q_m (noise included) and the true q̇.
   void measure(const JointVector& q_measured, const JointVector& qd_true, JointVector& qd_measured);
 
+  // The differentiated joints in the order measure() filters them, with their filter
+  // coefficient α = 1 − e^(−2π f_c h) (the batched simulation runs the same filter on lanes).
+  struct Filter {
+    int joint = 0;
+    double alpha = 1.0;
+  };
+  std::vector<Filter> filters() const;
+  double control_period() const { return h_; }
+
  private:
   struct Channel {
     int joint = 0;
