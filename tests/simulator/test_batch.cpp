@@ -150,6 +150,27 @@ double check_compaction(const Scenario& sc, const std::vector<Gains>& gains, con
   return g_worst;
 }
 
+// Lanes with scalar dynamics (no SIMD kernel: each lane through the scalar call) against
+// simulate(), on every instruction set: the same bits, metrics and every logged row.
+void expect_bit_identical(const Scenario& sc, const std::vector<Gains>& gains) {
+  for (SimdArch arch : supported_simd_archs()) {
+    const auto batch = simulate_batch(sc, gains, {.lanes = simd_lanes(arch), .record = true});
+    for (std::size_t i = 0; i < gains.size(); ++i) {
+      SCOPED_TRACE(std::string(to_string(arch)) + " lane " + std::to_string(i));
+      const SimulationResult s = simulate(sc, gains[i], {.record = true});
+      EXPECT_EQ(batch[i].metrics.itae, s.metrics.itae);
+      EXPECT_EQ(batch[i].metrics.cost, s.metrics.cost);
+      EXPECT_EQ(batch[i].metrics.diverged, s.metrics.diverged);
+      ASSERT_EQ(batch[i].log.size(), s.log.size());
+      for (std::size_t k = 0; k < s.log.size(); ++k) {
+        ASSERT_EQ(batch[i].log[k].q, s.log[k].q) << "row " << k;
+        ASSERT_EQ(batch[i].log[k].tau_commanded, s.log[k].tau_commanded) << "row " << k;
+        ASSERT_EQ(batch[i].log[k].qd_measured, s.log[k].qd_measured) << "row " << k;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 TEST(BatchSimulator, PaperScenarioLanesEqualScalarRuns) {
@@ -180,21 +201,7 @@ TEST(BatchSimulator, LanesAreBitIdenticalWithScalarDynamics) {
                           /*allow_generated=*/false);
   ASSERT_EQ(sc.model->info().implementation, "templated");
   const std::vector<Gains> gains = candidates(sc.dof(), 4);
-  for (SimdArch arch : supported_simd_archs()) {
-    const auto batch = simulate_batch(sc, gains, {.lanes = simd_lanes(arch), .record = true});
-    for (std::size_t i = 0; i < gains.size(); ++i) {
-      const SimulationResult s = simulate(sc, gains[i], {.record = true});
-      EXPECT_EQ(batch[i].metrics.itae, s.metrics.itae) << to_string(arch) << " lane " << i;
-      EXPECT_EQ(batch[i].metrics.cost, s.metrics.cost);
-      EXPECT_EQ(batch[i].metrics.diverged, s.metrics.diverged);
-      ASSERT_EQ(batch[i].log.size(), s.log.size());
-      for (std::size_t k = 0; k < s.log.size(); ++k) {
-        ASSERT_EQ(batch[i].log[k].q, s.log[k].q)
-            << to_string(arch) << " lane " << i << " row " << k;
-        ASSERT_EQ(batch[i].log[k].tau_commanded, s.log[k].tau_commanded);
-      }
-    }
-  }
+  expect_bit_identical(sc, gains);
 }
 
 TEST(BatchSimulator, UnsupportedCandidatesTakeTheScalarPathInTheSameCall) {
@@ -317,21 +324,7 @@ TEST(BatchSimulator, SevenJointLanesAreBitIdenticalWithScalarDynamics) {
   const Scenario sc = seven_joints(false);
   ASSERT_EQ(sc.model->info().implementation, "templated");
   const std::vector<Gains> gains = candidates(sc.dof(), 5);
-  for (SimdArch arch : supported_simd_archs()) {
-    const auto batch = simulate_batch(sc, gains, {.lanes = simd_lanes(arch), .record = true});
-    for (std::size_t i = 0; i < gains.size(); ++i) {
-      const SimulationResult s = simulate(sc, gains[i], {.record = true});
-      EXPECT_EQ(batch[i].metrics.itae, s.metrics.itae) << to_string(arch) << " lane " << i;
-      EXPECT_EQ(batch[i].metrics.cost, s.metrics.cost);
-      EXPECT_EQ(batch[i].metrics.diverged, s.metrics.diverged);
-      ASSERT_EQ(batch[i].log.size(), s.log.size());
-      for (std::size_t k = 0; k < s.log.size(); ++k) {
-        ASSERT_EQ(batch[i].log[k].q, s.log[k].q)
-            << to_string(arch) << " lane " << i << " row " << k;
-        ASSERT_EQ(batch[i].log[k].tau_commanded, s.log[k].tau_commanded);
-      }
-    }
-  }
+  expect_bit_identical(sc, gains);
 }
 
 TEST(BatchSimulator, BadLanesAndSizesAreRefused) {
@@ -415,14 +408,7 @@ TEST(BatchSimulator, AntiWindupRunsOnLanes) {
   Scenario templated = test::scenario_from(test::base_yaml(1.5), /*allow_generated=*/false);
   templated.anti_windup.method = AntiWindupMethod::kBackCalculation;
   templated.anti_windup.tracking_time = 0.05;
-  const std::vector<Gains> gains = candidates(templated.dof(), 4);
-  for (SimdArch arch : supported_simd_archs()) {
-    const auto batch = simulate_batch(templated, gains, {.lanes = simd_lanes(arch)});
-    for (std::size_t i = 0; i < gains.size(); ++i) {
-      EXPECT_EQ(batch[i].metrics.itae, simulate(templated, gains[i]).metrics.itae)
-          << to_string(arch) << " lane " << i;
-    }
-  }
+  expect_bit_identical(templated, candidates(templated.dof(), 4));
 }
 
 // Differentiated velocity measurements run on lanes (VelocitySensor's filter): two joints of
@@ -453,19 +439,7 @@ TEST(BatchSimulator, DifferentiatedVelocityRunsOnLanes) {
   int filtered = 0;
   for (const LogRow& row : probe.log) filtered += row.qd_measured(0) != row.qd(0);
   EXPECT_GT(filtered, 100);
-  for (SimdArch arch : supported_simd_archs()) {
-    const auto batch =
-        simulate_batch(templated, gains, {.lanes = simd_lanes(arch), .record = true});
-    for (std::size_t i = 0; i < gains.size(); ++i) {
-      const SimulationResult s = simulate(templated, gains[i], {.record = true});
-      EXPECT_EQ(batch[i].metrics.itae, s.metrics.itae) << to_string(arch) << " lane " << i;
-      ASSERT_EQ(batch[i].log.size(), s.log.size());
-      for (std::size_t k = 0; k < s.log.size(); ++k) {
-        ASSERT_EQ(batch[i].log[k].qd_measured, s.log[k].qd_measured)
-            << to_string(arch) << " lane " << i << " row " << k;
-      }
-    }
-  }
+  expect_bit_identical(templated, gains);
 }
 
 // 5 of 8 lanes diverge within the first control steps: the 3 survivors go on in a group of 4
