@@ -44,10 +44,13 @@ std::string compiled_header_sha256(const std::string& bytes, const std::string& 
   return sha;
 }
 
-// The JIT's extra sources for the batched simulation: the model's mass_matrix_and_bias on SIMD
-// batches (fopid/batch_dynamics.hpp), one source per instruction set this processor runs, each
-// compiled with that set's flags and, as the core's batched files, without FMA contraction (a
-// lane rounds as the scalar code does). Exported as fopid_jit_mass_matrix_and_bias_<set>.
+// The JIT's extra source for the batched simulation: the model's mass_matrix_and_bias on SIMD
+// batches (fopid/batch_dynamics.hpp) for every instruction set this processor runs, exported as
+// fopid_jit_mass_matrix_and_bias_<set>. One source for all of them, compiled with the widest
+// set's flags (it is compiled for this processor only: the flags are in the cache key; a
+// narrower set's kernel then may use the wider set's encodings of the same operations), which
+// costs one parse of xsimd's headers instead of one per set; as the core's batched files, without
+// FMA contraction, so that a lane rounds as the scalar code does.
 struct BatchKernelSources {
   std::vector<rdyn::jit::ExtraSource> sources;
   std::vector<std::string> symbols;
@@ -56,38 +59,42 @@ struct BatchKernelSources {
 
 BatchKernelSources batch_kernel_sources(const std::string& header) {
   BatchKernelSources out;
-  for (SimdArch arch : supported_simd_archs()) {
+  const std::vector<SimdArch> archs = supported_simd_archs();  // narrowest first
+  if (archs.empty()) return out;
+  std::vector<std::string> flags = detail::kXsimdFlags;
+  if (archs.back() == SimdArch::kAvx2) flags.push_back("-mavx2");
+  if (archs.back() == SimdArch::kAvx512) {
+    flags.insert(flags.end(), detail::kAvx512Flags.begin(), detail::kAvx512Flags.end());
+  }
+  flags.push_back("-ffp-contract=off");
+  std::string text = detail::kBatchDynamicsText;
+  text += "\n" + header;
+  text +=
+      "\n// The C ABI of the batched simulation's kernels (fopid/dynamics.hpp, "
+      "BatchMassAndBias).\n";
+  const std::string ns = std::string("::") + rdyn::jit::kNamespace;
+  for (SimdArch arch : archs) {
     const char* name =
         arch == SimdArch::kAvx512 ? "avx512" : (arch == SimdArch::kAvx2 ? "avx2" : "sse2");
     const char* xsimd_arch =
         arch == SimdArch::kAvx512 ? "avx512f" : (arch == SimdArch::kAvx2 ? "avx2" : "sse2");
-    std::vector<std::string> flags = detail::kXsimdFlags;
-    if (arch == SimdArch::kAvx2) flags.push_back("-mavx2");
-    if (arch == SimdArch::kAvx512)
-      flags.insert(flags.end(), detail::kAvx512Flags.begin(), detail::kAvx512Flags.end());
-    flags.push_back("-ffp-contract=off");
     const std::string symbol = std::string("fopid_jit_mass_matrix_and_bias_") + name;
-    std::string text = detail::kBatchDynamicsText;
-    text += "\n" + header;
-    text +=
-        "\n// The C ABI of the batched simulation's kernel (fopid/dynamics.hpp, "
-        "BatchMassAndBias).\n";
     text += "extern \"C\" __attribute__((visibility(\"default\"))) void " + symbol +
             "(const double* q, const double* qd, double* M, double* b) {\n"
             "  fopid::batch_mass_and_bias<xsimd::" +
-            xsimd_arch + ", ::" + rdyn::jit::kNamespace +
+            xsimd_arch + ", " + ns +
             "::kDof>(\n"
             "      [](const auto* q, const auto* qd, auto* M, auto* b) {\n"
-            "        ::" +
-            rdyn::jit::kNamespace +
+            "        " +
+            ns +
             "::mass_matrix_and_bias(q, qd, M, b);\n"
             "      },\n"
             "      q, qd, M, b);\n"
             "}\n";
-    out.sources.push_back({std::move(text), std::move(flags)});
     out.symbols.push_back(symbol);
     out.archs.push_back(arch);
   }
+  out.sources.push_back({std::move(text), std::move(flags)});
   return out;
 }
 

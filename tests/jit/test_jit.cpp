@@ -332,8 +332,8 @@ TEST(Jit, HostileNamesReachTheCompilerOnlyInsideAFile) {
   std::vector<std::string> arguments;
   for (std::string line; std::getline(log, line);) arguments.push_back(line);
   ASSERT_FALSE(arguments.empty()) << "the wrapper did not run";
-  // Every run (one compile per source, the SIMD kernels' with their instruction set's flags,
-  // then the link): fixed flags and the cache's temporaries only.
+  // Every run (one compile per source, the SIMD kernels' with the widest instruction set's
+  // flags, then the link): fixed flags and the cache's temporaries only.
   std::vector<std::string> flags = rdyn::jit::compiler_flags();
   flags.insert(flags.end(),
                {"-c", "-o", "-shared", "-ffp-contract=off", "-mavx2", "-mavx512f", "-mfma"});
@@ -346,8 +346,7 @@ TEST(Jit, HostileNamesReachTheCompilerOnlyInsideAFile) {
                          std::regex("\\.fopid-jit\\.tmp\\.[A-Za-z0-9]{6}\\.(cpp|o|so)"));
     EXPECT_TRUE(flag || cache_file) << "unexpected compiler argument: " << a;
   }
-  EXPECT_EQ(std::count(arguments.begin(), arguments.end(), "-c"),
-            1 + static_cast<long>(supported_simd_archs().size()));  // scalar + one per set
+  EXPECT_EQ(std::count(arguments.begin(), arguments.end(), "-c"), 2);  // scalar, SIMD kernels
   EXPECT_EQ(std::count(arguments.begin(), arguments.end(), "-shared"), 1);
   std::vector<std::string> names = {chain.root_link, chain.tip_link};
   for (const rdyn::Joint& j : chain.joints) names.insert(names.end(), {j.name, j.child_link});
