@@ -25,14 +25,6 @@ struct LaneJob {
   double integral_step = 0.0;  // kTrapezoid: the integrator's h [s]
 };
 
-// Anti-windup (controller.hpp) as FopidLaw runs it, for the batched loop to run lane by lane with
-// the very same functions: the registry's integrator input x_i(e_i, ki_i, τ_cmd,i − τ_i, Δv_i,
-// tracking gain) (null: x_i = e_i), and back-calculation's tracking gain 1 / (ki_i T_t^λ_i).
-using AntiWindupInput = double (*)(double e, double ki, double excess_torque, double excess_accel,
-                                   double tracking_gain);
-AntiWindupInput anti_windup_input(AntiWindupMethod method);
-double anti_windup_tracking_gain(const AntiWindup& anti_windup, double ki, double lambda);
-
 // The widest group of lanes (AVX-512: 8 doubles).
 constexpr int kMaxLanes = 8;
 

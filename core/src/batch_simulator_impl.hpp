@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "anti_windup_input.hpp"
 #include "batch_lanes.hpp"
 #include "fopid/batch_simulator.hpp"
 #include "fopid/simulator.hpp"

@@ -1,7 +1,7 @@
 // FOPID law (eq. (11)) and computed torque (eq. (12)).
 #include "fopid/controller.hpp"
 
-#include "batch_lanes.hpp"  // detail::anti_windup_input, anti_windup_tracking_gain
+#include "anti_windup_input.hpp"
 
 #include <algorithm>
 #include <array>
