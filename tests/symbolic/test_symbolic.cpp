@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -148,10 +149,15 @@ TEST(Simplify, Signs) {
   EXPECT_TRUE(identical((-x) - (-y), y - x));
   EXPECT_TRUE(identical((-x) + (-y), -(x + y)));
   EXPECT_TRUE(identical(-(x - y), y - x));
-  // x - y and y - x share one Sub node (smaller id first), the other is its negation.
-  EXPECT_EQ(node_of(x - y).op, Op::kSub);
-  EXPECT_EQ(node_of(y - x).op, Op::kNeg);
-  EXPECT_EQ(node_of(y - x).a, (x - y).id());
+  // x - y and y - x share one Sub node (the structurally smaller operand first), the other is
+  // its negation.
+  const bool x_first = g.precedes(x.id(), y.id());
+  EXPECT_NE(x_first, g.precedes(y.id(), x.id()));
+  const Expr sub = x_first ? x - y : y - x;
+  const Expr negated = x_first ? y - x : x - y;
+  EXPECT_EQ(node_of(sub).op, Op::kSub);
+  EXPECT_EQ(node_of(negated).op, Op::kNeg);
+  EXPECT_EQ(node_of(negated).a, sub.id());
   EXPECT_TRUE(identical(-(1.0 - x), x - 1.0));
   EXPECT_TRUE(identical(-(x - 1.0), 1.0 - x));
   EXPECT_TRUE(identical((-x) * (-y), x * y));
@@ -187,8 +193,7 @@ TEST(Simplify, ConstantFactorsCombineAndArePositive) {
   const Expr three_y = 3.0 * y;
   const Node& p = node_of(two_x * three_y);
   EXPECT_EQ(p.op, Op::kMul);
-  EXPECT_EQ(p.a, two_x.id());
-  EXPECT_EQ(p.b, three_y.id());
+  EXPECT_EQ(std::minmax(p.a, p.b), std::minmax(two_x.id(), three_y.id()));
   EXPECT_TRUE(identical(-2.0 * x, -(2.0 * x)));
   EXPECT_TRUE(identical(2.0 * (-x), -(2.0 * x)));
   EXPECT_TRUE(identical(-2.0 * (-3.0 * x), six_x));
@@ -666,7 +671,7 @@ TEST(Emit, DepthFirstOrderReadsInputsFirstAndStoresOutputsEarly) {
             "  const T t0 = 1.0 + i_x0;\n"
             "  const T t1 = i_x0 - i_y0;\n"
             "  const T t2 = t0 * t1;\n"
-            "  const T t3 = t2 * s_x0;\n"
+            "  const T t3 = s_x0 * t2;\n"
             "  const T t4 = i_y0 * i_y0;\n"
             "  out[1] = t4;\n"
             "  const T t5 = t4 + t3;\n"
@@ -790,6 +795,114 @@ TEST(Emit, IsDeterministic) {
   const Expr x = g.variable(0);
   const std::vector<Expr> outputs{sin(x) * x + 1.0};
   EXPECT_EQ(emit(g, outputs, {"x[0]"}), emit(g, outputs, {"x[0]"}));
+}
+
+// C++ leaves the order in which the operands of `a*b + c*d` are evaluated to the compiler, so
+// the generator built by g++ and by clang creates the same nodes in different orders. The graph
+// and the emitted text must not depend on it: the same random expressions built in two
+// different creation orders (variables created backwards, each expression's arguments built in
+// a random topological order, the second operand of a pair first) give the same text, with the
+// sin/cos batch, negated differences and constant factors in play.
+TEST(Emit, DoesNotDependOnTheOrderNodesWereCreatedIn) {
+  struct Recipe {
+    int op;  // 0 +, 1 -, 2 *, 3 /, 4 neg, 5 sin, 6 cos, 7 constant times
+    int a, b;
+    double constant;
+  };
+  constexpr int kVariables = 5;
+  std::mt19937 random(11);
+  std::vector<Recipe> recipes;  // recipe k refers to earlier ones; 0..kVariables-1: variables
+  for (int k = 0; k < kVariables; ++k) recipes.push_back({-1, k, 0, 0.0});
+  for (int k = kVariables; k < 400; ++k) {
+    const int op = std::uniform_int_distribution<int>(0, 7)(random);
+    // sin and cos of inputs only (the emitter's batch), otherwise any earlier recipe.
+    const int limit = (op == 5 || op == 6) ? kVariables - 1 : k - 1;
+    const int a = std::uniform_int_distribution<int>(0, limit)(random);
+    const int b = std::uniform_int_distribution<int>(0, k - 1)(random);
+    const double constant = std::uniform_int_distribution<int>(-3, 3)(random) * 0.75 + 0.5;
+    recipes.push_back({op, a, b, constant});
+  }
+  const auto build = [&recipes](Graph& g, bool shuffled, std::uint32_t seed) {
+    std::vector<Expr> value(recipes.size());
+    std::vector<bool> done(recipes.size(), false);
+    std::mt19937 order(seed);
+    if (shuffled) {
+      for (int k = kVariables; k-- > 0;) value[k] = g.variable(k);
+    } else {
+      for (int k = 0; k < kVariables; ++k) value[k] = g.variable(k);
+    }
+    for (int k = 0; k < kVariables; ++k) done[k] = true;
+    // Depth first from every recipe, visiting the two arguments in a random order.
+    const auto make = [&](int root) {
+      std::vector<std::pair<int, bool>> stack{{root, false}};
+      while (!stack.empty()) {
+        const auto [k, expanded] = stack.back();
+        if (done[k]) {
+          stack.pop_back();
+          continue;
+        }
+        const Recipe& r = recipes[k];
+        if (!expanded) {
+          stack.back().second = true;
+          int first = r.a, second = r.b;
+          if (shuffled && order() % 2) std::swap(first, second);
+          stack.push_back({second, false});
+          stack.push_back({first, false});
+          continue;
+        }
+        stack.pop_back();
+        const Expr x = value[r.a], y = value[r.b];
+        switch (r.op) {
+          case 0:
+            value[k] = x + y;
+            break;
+          case 1:
+            value[k] = x - y;
+            break;
+          case 2:
+            value[k] = x * y;
+            break;
+          case 3:
+            value[k] = x / (y * y + 1.0);
+            break;
+          case 4:
+            value[k] = -x;
+            break;
+          case 5:
+            value[k] = sin(x);
+            break;
+          case 6:
+            value[k] = cos(x);
+            break;
+          default:
+            value[k] = r.constant * x;
+            break;
+        }
+        done[k] = true;
+      }
+    };
+    std::vector<int> roots(recipes.size());
+    for (std::size_t k = 0; k < roots.size(); ++k) roots[k] = static_cast<int>(k);
+    if (shuffled) std::shuffle(roots.begin(), roots.end(), order);
+    for (const int k : roots) make(k);
+    return std::vector<Expr>(value.end() - 40, value.end());  // the last 40 as outputs
+  };
+  rdyn::sym::EmitOptions options;
+  options.order = rdyn::sym::EmitOrder::kDepthFirst;
+  options.sin_cos_function = "detail::sin_cos";
+  rdyn::sym::InputNames names;
+  for (int k = 0; k < kVariables; ++k) names.push_back("q[" + std::to_string(k) + "]");
+  const std::vector<double> point = random_values(kVariables, 5);
+  Graph reference_graph;
+  const std::vector<Expr> reference = build(reference_graph, false, 0);
+  const std::string reference_text = emit(reference_graph, reference, names, nullptr, options);
+  const std::vector<double> reference_values = reference_graph.evaluate(reference, point);
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    Graph g;
+    const std::vector<Expr> outputs = build(g, true, seed);
+    EXPECT_EQ(emit(g, outputs, names, nullptr, options), reference_text) << "seed " << seed;
+    EXPECT_EQ(g.evaluate(outputs, point), reference_values) << "seed " << seed;
+  }
 }
 
 TEST(Emit, RejectsBadNamesAndMismatchedOutputs) {

@@ -191,6 +191,22 @@ void check_options(const EmitOptions& options) {
   }
 }
 
+// The live calls of an input (sin q0, cos q0, sqrt q1, ...), by input index, then operation:
+// an order of structure, not of node ids, which follow creation order (expr.hpp).
+std::vector<NodeId> input_calls(std::span<const Node> nodes, const std::vector<bool>& live) {
+  std::vector<NodeId> calls;
+  for (NodeId id = 0; id < nodes.size(); ++id) {
+    if (live[id] && is_call(nodes[id].op) && nodes[nodes[id].a].op == Op::kVariable) {
+      calls.push_back(id);
+    }
+  }
+  const auto key = [nodes](NodeId id) {
+    return std::pair{nodes[nodes[id].a].variable_index(), nodes[id].op};
+  };
+  std::sort(calls.begin(), calls.end(), [&key](NodeId x, NodeId y) { return key(x) < key(y); });
+  return calls;
+}
+
 // The live nodes in the order they are printed. kCreation: id order. kDepthFirst: for each
 // output in turn, its not yet printed arguments depth first (post-order), so that a value is
 // computed close to where it is used and outputs can be stored as soon as they are known;
@@ -216,13 +232,11 @@ std::vector<NodeId> emission_order(std::span<const Node> nodes, const std::vecto
   std::vector<bool> done(nodes.size(), false);
   // Function calls of an input (sin q0, cos q0, ...) come first: a call clobbers every
   // floating-point register, so it is cheapest while nothing else is live.
-  for (NodeId id = 0; id < nodes.size(); ++id) {
-    const Node& n = nodes[id];
-    if (live[id] && is_call(n.op) && nodes[n.a].op == Op::kVariable) {
-      done[id] = done[n.a] = true;
-      order.push_back(n.a);
-      order.push_back(id);
-    }
+  for (const NodeId id : input_calls(nodes, live)) {
+    const NodeId angle = nodes[id].a;
+    if (!done[angle]) order.push_back(angle);
+    done[id] = done[angle] = true;
+    order.push_back(id);
   }
   std::vector<std::pair<NodeId, bool>> stack;  // (node, arguments already pushed)
   for (const Expr e : outputs) {
@@ -371,8 +385,19 @@ class Lister {
   // (kDepthFirst): then every input is read before the first output is written, so outputs
   // may alias inputs and the compiler need not reload inputs after each store.
   void name_leaves() {
+    // Inputs in index order, whatever order their variables were created in.
+    std::vector<NodeId> leaves;
     for (NodeId id = 0; id < nodes_.size(); ++id) {
-      if (!live_[id]) continue;
+      if (live_[id] && arity(nodes_[id].op) == 0) leaves.push_back(id);
+    }
+    std::stable_partition(leaves.begin(), leaves.end(),
+                          [this](NodeId id) { return nodes_[id].op == Op::kConstant; });
+    std::sort(std::find_if(leaves.begin(), leaves.end(),
+                           [this](NodeId id) { return nodes_[id].op == Op::kVariable; }),
+              leaves.end(), [this](NodeId x, NodeId y) {
+                return nodes_[x].variable_index() < nodes_[y].variable_index();
+              });
+    for (const NodeId id : leaves) {
       const Node& n = nodes_[id];
       std::string& name = listing_.names[id];
       if (n.op == Op::kConstant) name = constant_operand(n.value);
@@ -396,10 +421,9 @@ class Lister {
     std::vector<NodeId> calls;
     std::vector<std::pair<int, NodeId>> angles;  // (variable index, variable node)
     std::vector<std::size_t> slot(nodes_.size(), 0);
-    for (NodeId id = 0; id < nodes_.size(); ++id) {
+    for (const NodeId id : input_calls(nodes_, live_)) {
       const Node& n = nodes_[id];
-      if (!live_[id] || (n.op != Op::kSin && n.op != Op::kCos)) continue;
-      if (nodes_[n.a].op != Op::kVariable) continue;
+      if (n.op != Op::kSin && n.op != Op::kCos) continue;
       calls.push_back(id);
       const std::pair<int, NodeId> angle{nodes_[n.a].variable_index(), n.a};
       if (std::find(angles.begin(), angles.end(), angle) == angles.end()) angles.push_back(angle);

@@ -1,5 +1,6 @@
 #include "rdyn/symbolic/expr.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <ostream>
@@ -24,6 +25,17 @@ std::uint64_t hash_key(const Node& n) {
   std::uint64_t h = bits(n.value) ^ ((std::uint64_t{n.a} << 32 | n.b) * 0x9E3779B97F4A7C15ull) ^
                     (static_cast<std::uint64_t>(n.op) * 0xC2B2AE3D27D4EB4Full);
   // MurmurHash3's 64-bit finaliser.
+  h ^= h >> 33;
+  h *= 0xFF51AFD7ED558CCDull;
+  h ^= h >> 33;
+  h *= 0xC4CEB9FE1A85EC53ull;
+  h ^= h >> 33;
+  return h;
+}
+
+// A 64-bit mix of two words (the finaliser of MurmurHash3 over a multiply-xor combination).
+std::uint64_t mix(std::uint64_t h, std::uint64_t word) {
+  h ^= word + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
   h ^= h >> 33;
   h *= 0xFF51AFD7ED558CCDull;
   h ^= h >> 33;
@@ -119,6 +131,8 @@ double apply(Op op, double x) noexcept {
 
 Graph::Graph() {
   nodes_.reserve(kInitialTableSize / 2);
+  shapes_.reserve(kInitialTableSize / 2);
+  heights_.reserve(kInitialTableSize / 2);
   table_.assign(kInitialTableSize, Slot{});
 }
 
@@ -146,7 +160,19 @@ NodeId Graph::intern(const Node& key) {
     if (entry.id == kNoNode) {
       if (nodes_.size() >= kNoNode) throw std::length_error("rdyn::sym::Graph: too many nodes");
       const auto fresh = static_cast<NodeId>(nodes_.size());
+      // The node's height and structural hash: of its operation and leaf data, then of its
+      // arguments' hashes (never of their ids, which follow creation order).
+      const int k = arity(key.op);
+      std::uint64_t shape = mix(static_cast<std::uint64_t>(key.op) + 1, bits(key.value));
+      if (key.op == Op::kVariable) shape = mix(shape, key.a);
+      if (k >= 1) shape = mix(shape, shapes_[key.a]);
+      if (k == 2) shape = mix(shape, shapes_[key.b]);
       nodes_.push_back(key);
+      shapes_.push_back(shape);
+      std::uint32_t height = 0;
+      if (k >= 1) height = heights_[key.a] + 1;
+      if (k == 2) height = std::max(height, heights_[key.b] + 1);
+      heights_.push_back(height);
       table_[slot] = Slot{fresh, tag};
       return fresh;
     }
@@ -175,10 +201,35 @@ Expr Graph::make(Op op, Expr x, Expr y) {
   return Expr(this, intern(Node{op, a, b, 0.0}));
 }
 
-// Constant first, otherwise the smaller id first.
+// Constant first, otherwise the structurally smaller node first.
 Expr Graph::make_commutative(Op op, Expr x, Expr y) {
-  const bool swap = y.is_constant() || (!x.is_constant() && y.id_ < x.id_);
+  const bool swap = y.is_constant() || (!x.is_constant() && precedes(y.id_, x.id_));
   return swap ? make(op, y, x) : make(op, x, y);
+}
+
+bool Graph::precedes(NodeId x, NodeId y) const {
+  return compare_structure(x, y) < 0;
+}
+
+// -1, 0, 1. Descends only while the hashes of different subexpressions collide, i.e.
+// practically never; two hash-consed nodes with equal operation, leaf data and arguments are
+// one node, so different nodes never compare 0.
+int Graph::compare_structure(NodeId x, NodeId y) const {
+  if (x == y) return 0;
+  if (heights_[x] != heights_[y]) return heights_[x] < heights_[y] ? -1 : 1;
+  const Node& nx = nodes_[x];
+  const Node& ny = nodes_[y];
+  if (heights_[x] == 0 && nx.op == ny.op) {  // two constants by value, two variables by index
+    if (nx.op == Op::kVariable) return nx.a < ny.a ? -1 : 1;
+    return bits(nx.value) < bits(ny.value) ? -1 : 1;
+  }
+  if (shapes_[x] != shapes_[y]) return shapes_[x] < shapes_[y] ? -1 : 1;
+  if (nx.op != ny.op) return nx.op < ny.op ? -1 : 1;
+  if (bits(nx.value) != bits(ny.value)) return bits(nx.value) < bits(ny.value) ? -1 : 1;
+  const int k = arity(nx.op);
+  if (k == 0) return nx.a == ny.a ? 0 : (nx.a < ny.a ? -1 : 1);  // variables: by index
+  if (const int first = compare_structure(nx.a, ny.a); first != 0 || k == 1) return first;
+  return compare_structure(nx.b, ny.b);
 }
 
 void Graph::check_owned(Expr x) const {
@@ -223,11 +274,11 @@ Expr Graph::signed_sum(Signed x, Signed y) {
   const auto sum = [this](Expr a, Expr b) {
     return identical(a, b) ? mul(Expr(2.0), a) : make_commutative(Op::kAdd, a, b);
   };
-  // a - b between two nodes is kept as Sub(smaller id, larger id), b - a being its negation,
+  // a - b between two nodes is kept as Sub(smaller, larger) (precedes), b - a its negation,
   // so both never exist (the negation usually disappears into the next sum or product).
   const auto difference = [this](Expr a, Expr b) {
     if (identical(a, b)) return Expr(0.0);
-    if (!a.is_constant() && !b.is_constant() && b.id_ < a.id_) {
+    if (!a.is_constant() && !b.is_constant() && precedes(b.id_, a.id_)) {
       return make(Op::kNeg, make(Op::kSub, b, a));
     }
     return make(Op::kSub, a, b);

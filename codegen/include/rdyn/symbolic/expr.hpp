@@ -20,6 +20,14 @@
 // so common subexpressions are shared by construction and ids increase in creation order (id
 // order is a topological order: arguments always have smaller ids than their users).
 //
+// The graph's shape does not depend on the order in which nodes are created. C++ leaves the
+// evaluation order of most operands unspecified (in `a*b + c*d` a compiler may build c*d
+// first), so creation order differs between compilers; every rule below that has to pick an
+// order between two nodes therefore compares their structure (`Graph::precedes`: a hash of
+// the whole subexpression, ties broken by comparing the subexpressions), never their ids.
+// The emitter orders by structure as well, so a generator built by any compiler prints the
+// same code.
+//
 // Construction simplifies, exactly: no rule changes a result beyond the rounding of the one
 // reassociation c1·(c2·x), except that x-x = 0, x·0 = 0 and 0/x = 0 assume a finite x and the
 // sign of a zero may differ:
@@ -30,10 +38,10 @@
 //   0/x = 0;  x/2^k = 2^-k·x;  (-x)/y = x/(-y) = -(x/y).
 // Canonical forms: a product's constant factor is positive and comes first (a negative one
 // becomes an outer negation); for + and · the constant operand comes first, otherwise the
-// smaller id; a difference of two nodes is Sub(smaller id, larger id) or its negation; so a·b
-// and b·a, x-2y and x+(-2)·y, -(2x) and (-2)·x, x-y and -(y-x) are each one node. Constant
-// factors are not pulled out of products of two nodes ((2a)·b stays as written), so a shared
-// 2a is never recomputed.
+// structurally smaller one (`precedes`); a difference of two nodes is Sub(smaller, larger) or
+// its negation; so a·b and b·a, x-2y and x+(-2)·y, -(2x) and (-2)·x, x-y and -(y-x) are each
+// one node. Constant factors are not pulled out of products of two nodes ((2a)·b stays as
+// written), so a shared 2a is never recomputed.
 //
 // Symbolic values cannot be compared: there are no ordering operators, so code that branches on
 // a scalar's value does not compile with S = Expr; == and != (which Eigen needs) throw
@@ -218,6 +226,14 @@ class Graph {
   // root itself). Size size(). Throws std::invalid_argument for roots from another graph.
   std::vector<bool> reachable(std::span<const Expr> roots) const;
 
+  // A strict total order on nodes by structure alone, the same whatever order they were created
+  // in: by height (the longest path down to a leaf; the lower node first, which is what creation
+  // order mostly gave and keeps the op counts of the generated code where they were); two
+  // variables by index; otherwise by a 64-bit hash of the whole subexpression (operation,
+  // constant bits, variable index, the arguments' hashes), ties between different nodes broken
+  // by comparing operation, constant, then the arguments in turn. False for x == y.
+  bool precedes(NodeId x, NodeId y) const;
+
  private:
   friend Expr detail::add(Expr, Expr);
   friend Expr detail::sub(Expr, Expr);
@@ -265,10 +281,13 @@ class Graph {
   NodeId intern(const Node& key);
   void grow_table();
   void check_owned(Expr x) const;
+  int compare_structure(NodeId x, NodeId y) const;
   Expr differentiate(NodeId id, const Node& n, const DerivativeCache& cache, NodeId wrt);
 
   std::vector<Node> nodes_;
-  std::vector<Slot> table_;  // hash set of node ids: open addressing, linear probing
+  std::vector<std::uint64_t> shapes_;
+  std::vector<std::uint32_t> heights_;  // per node: structural hash (precedes)
+  std::vector<Slot> table_;             // hash set of node ids: open addressing, linear probing
   std::unordered_map<NodeId, DerivativeCache> derivatives_;  // by variable node id
 };
 
