@@ -6,7 +6,8 @@ add_executable(test_paper test_paper.cpp)
 target_link_libraries(test_paper PRIVATE GTest::gtest_main yaml-cpp)
 target_compile_definitions(test_paper PRIVATE
   FOPID_TEST_DATA_DIR="${FOPID_TEST_DATA_DIR}" FOPID_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  FOPID_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  FOPID_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  FOPID_TEST_SANITIZED=$<BOOL:${FOPID_SANITIZE}>)
 fopid_project_warnings(test_paper)
 add_dependencies(test_paper fopid)
 add_test(NAME PaperCommand.QuickRunEndToEnd COMMAND test_paper)

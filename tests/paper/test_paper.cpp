@@ -402,6 +402,14 @@ TEST_F(PaperQuick, ComparisonSideBySideEqualsOneAtATime) {
   EXPECT_NE(side_report.find("Every run goes side by side"), std::string::npos);
   EXPECT_NE(side_report.find("of it the algorithm [s]"), std::string::npos);
 
+  // The one-at-a-time run is a second whole quick study, and under ASan + UBSan this binary is
+  // the long pole of CI (965 s of the stage's 16 minutes in a fresh-clone run). There, the same
+  // comparison of the runs alone and side by side is the library's (tests/tuner/
+  // test_side_by_side.cpp, SideBySide.EveryRunEndsWhereItEndsAlone, also under the
+  // sanitizers); what this adds, the command line and the report's wording, is not memory work.
+  if (FOPID_TEST_SANITIZED) {
+    GTEST_SKIP() << "the --serial-comparison run is left to the Release build";
+  }
   const fs::path dir = fresh_dir("serial");
   const ChildRun serial =
       run_fopid({"paper", "--quick", "--no-plots", "--seeds", "1", "--serial-comparison",
