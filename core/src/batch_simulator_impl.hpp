@@ -20,6 +20,7 @@
 #include "fopid/simulator.hpp"
 #include "joint_sum.hpp"
 #include "plant.hpp"
+#include "step_formulas.hpp"
 
 namespace fopid::detail {
 
@@ -570,11 +571,10 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
     for (int i = 0; i < n; ++i) qdm(i) = qd(i);
     for (int c = 0; c < velocity.count; ++c) {
       const int j = velocity.joint[c];
-      velocity_state[c] =
-          velocity_started ? velocity_state[c] +
-                                 velocity.alpha[c] * ((qm(j) - velocity_previous[c]) / velocity.h -
-                                                      velocity_state[c])
-                           : qd(j);
+      velocity_state[c] = velocity_started
+                              ? filtered_velocity(velocity_state[c], qm(j), velocity_previous[c],
+                                                  velocity.alpha[c], velocity.h)
+                              : qd(j);
       velocity_previous[c] = qm(j);
       qdm(j) = velocity_state[c];
     }
@@ -623,11 +623,10 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
     // (FopidLaw::saturation_feedback: Δv_i = −(τ_cmd,i − τ_i) / M̂_ii, both 0 if not finite).
     if (windup_input != nullptr) {
       for (int i = 0; i < n; ++i) {
-        const B excess = tau_cmd(i) - tau(i);
-        const B accel = -excess / Mh.m[i + i * n];
-        const auto finite = xsimd::isfinite(excess) & xsimd::isfinite(accel);
-        xsimd::select(finite, excess, B(0.0)).store_aligned(excess_torque[i]);
-        xsimd::select(finite, accel, B(0.0)).store_aligned(excess_accel[i]);
+        B torque, accel;
+        clamp_feedback(tau_cmd(i), tau(i), Mh.m[i + i * n], torque, accel);
+        torque.store_aligned(excess_torque[i]);
+        accel.store_aligned(excess_accel[i]);
       }
     }
     disturbance_torque(sc.disturbances, k, h, tau_d);

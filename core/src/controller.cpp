@@ -2,6 +2,7 @@
 #include "fopid/controller.hpp"
 
 #include "anti_windup_input.hpp"
+#include "step_formulas.hpp"
 
 #include <algorithm>
 #include <array>
@@ -342,15 +343,12 @@ void FopidLaw::saturation_feedback(const JointVector& tau_commanded, const Joint
                                    const JointMatrix& model_mass) {
   if (integrator_input_ == nullptr) return;
   const int n = gains_.dof();
+  // Δv_i = −Δτ_i / M̂_ii: the change of v_i alone that brings τ_cmd,i = Σ_j M̂_ij v_j + N̂_i to
+  // the limit (∂τ_cmd,i/∂v_i = M̂_ii > 0: M̂ is positive definite). Zero on joints within the
+  // limits, so back-calculation leaves them alone.
   for (int i = 0; i < n; ++i) {
-    const double excess = tau_commanded(i) - tau_applied(i);
-    // Δv_i = Δτ_i / M̂_ii: the change of v_i alone that brings τ_cmd,i = Σ_j M̂_ij v_j + N̂_i to
-    // the limit (∂τ_cmd,i/∂v_i = M̂_ii > 0: M̂ is positive definite). Zero on joints within the
-    // limits, so back-calculation leaves them alone.
-    const double accel = -excess / model_mass(i, i);
-    const bool finite = std::isfinite(excess) && std::isfinite(accel);
-    excess_torque_[i] = finite ? excess : 0.0;
-    excess_accel_[i] = finite ? accel : 0.0;
+    detail::clamp_feedback(tau_commanded(i), tau_applied(i), model_mass(i, i), excess_torque_[i],
+                           excess_accel_[i]);
   }
 }
 

@@ -1,6 +1,8 @@
 // Torque disturbances and reproducible sensor noise.
 #include "fopid/disturbance.hpp"
 
+#include "step_formulas.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -163,7 +165,7 @@ void VelocitySensor::measure(const JointVector& q_measured, const JointVector& q
     if (!started_) {
       c.state = qd_true(c.joint);  // settled before the run: y_0 = q̇(0)
     } else {
-      c.state += c.alpha * ((q - c.previous) / h_ - c.state);  // d_k = Δq_m / h
+      c.state = detail::filtered_velocity(c.state, q, c.previous, c.alpha, h_);
     }
     c.previous = q;
     qd_measured(c.joint) = c.state;
