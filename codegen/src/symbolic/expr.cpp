@@ -21,10 +21,8 @@ bool same_key(const Node& x, const Node& y) {
   return x.op == y.op && x.a == y.a && x.b == y.b && bits(x.value) == bits(y.value);
 }
 
-std::uint64_t hash_key(const Node& n) {
-  std::uint64_t h = bits(n.value) ^ ((std::uint64_t{n.a} << 32 | n.b) * 0x9E3779B97F4A7C15ull) ^
-                    (static_cast<std::uint64_t>(n.op) * 0xC2B2AE3D27D4EB4Full);
-  // MurmurHash3's 64-bit finaliser.
+// MurmurHash3's 64-bit finaliser.
+std::uint64_t finalise(std::uint64_t h) {
   h ^= h >> 33;
   h *= 0xFF51AFD7ED558CCDull;
   h ^= h >> 33;
@@ -33,15 +31,14 @@ std::uint64_t hash_key(const Node& n) {
   return h;
 }
 
-// A 64-bit mix of two words (the finaliser of MurmurHash3 over a multiply-xor combination).
+std::uint64_t hash_key(const Node& n) {
+  return finalise(bits(n.value) ^ ((std::uint64_t{n.a} << 32 | n.b) * 0x9E3779B97F4A7C15ull) ^
+                  (static_cast<std::uint64_t>(n.op) * 0xC2B2AE3D27D4EB4Full));
+}
+
+// A 64-bit mix of a hash and a word (for the structural hash of Graph::precedes).
 std::uint64_t mix(std::uint64_t h, std::uint64_t word) {
-  h ^= word + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-  h ^= h >> 33;
-  h *= 0xFF51AFD7ED558CCDull;
-  h ^= h >> 33;
-  h *= 0xC4CEB9FE1A85EC53ull;
-  h ^= h >> 33;
-  return h;
+  return finalise(h ^ (word + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2)));
 }
 
 bool is_zero(Expr x) {
