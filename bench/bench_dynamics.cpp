@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "fanuc_m710ic70/fanuc_m710ic70.hpp"
+#include "plant.hpp"  // the simulator's LDLT (internal to the core)
 #include "rdyn/algorithm/coriolis.hpp"
 #include "rdyn/algorithm/crba.hpp"
 #include "rdyn/algorithm/rnea.hpp"
@@ -209,6 +210,23 @@ void Generated_ForwardDynamicsLdlt(benchmark::State& st) {
     ldlt.compute(m);
     qdd = ldlt.solve(tau - b);
     benchmark::DoNotOptimize(qdd);
+    k = (k + 1) % kStates;
+  }
+}
+
+// What the simulator's plant does (core/src/plant.hpp): the fused call, then its own LDLᵀ
+// (written out, unrolled, no pivoting, the reciprocals of D kept) and the solves, same τ.
+template <class R>
+void Generated_ForwardDynamicsPlant(benchmark::State& st) {
+  fopid::JointMatrix m(R::kN, R::kN);
+  fopid::JointVector b(R::kN), rhs(R::kN), qdd(R::kN);
+  fopid::detail::SpdSolver<R::kN> solver(R::kN);
+  int k = 0;
+  for (auto _ : st) {
+    R::MB(states<R>().q[k].data(), states<R>().qd[k].data(), m.data(), b.data());
+    for (int i = 0; i < R::kN; ++i) rhs(i) = 10.0 - b(i);
+    solver.solve(m, rhs, qdd);
+    benchmark::DoNotOptimize(qdd.data());
     k = (k + 1) % kStates;
   }
 }
@@ -526,6 +544,7 @@ void register_model() {
   reg("Generated_MassPlusBias", Generated_MassPlusBias<R>);
   reg("Generated_MassAndBiasFused", Generated_MassAndBiasFused<R>);
   reg("Generated_ForwardDynamicsLdlt", Generated_ForwardDynamicsLdlt<R>);
+  reg("Generated_ForwardDynamicsPlant", Generated_ForwardDynamicsPlant<R>);
   reg("Generated_ForwardDynamics", Generated_ForwardDynamics<R>);
   reg("Templated_M", Templated_M<R>);
   reg("Templated_Bias", Templated_Bias<R>);
@@ -589,6 +608,14 @@ bool check_model() {
     note("templated C", relative(rdyn::coriolis_matrix(model<R>(), qx, qdx), C));
     note("M, C.qd + G + LDLT",
          relative(Eigen::MatrixXd(M).ldlt().solve(Eigen::VectorXd(tau) - B), Qdd));
+    {
+      fopid::JointMatrix mb(n, n);
+      fopid::JointVector bias(n), rhs(n), x(n);
+      R::MB(q.data(), qd.data(), mb.data(), bias.data());
+      for (int i = 0; i < n; ++i) rhs(i) = tau(i) - bias(i);
+      fopid::detail::SpdSolver<n>(n).solve(mb, rhs, x);
+      note("fused + the plant's LDLT", relative(Eigen::VectorXd(x), Qdd));
+    }
     Kdl& d = kdl<R>();
     d.q.data = q;
     d.qd.data = qd;
@@ -726,6 +753,8 @@ void print_ratios(const RatioReporter& rep) {
        0.0, 0.0},
       {"Generated_ForwardDynamicsLdlt", "Generated_ForwardDynamics",
        "forward dynamics: fused + LDLT / generated", 0.0, 0.0},
+      {"Generated_ForwardDynamicsPlant", "Generated_ForwardDynamics",
+       "forward dynamics: fused + the plant's LDLT / generated", 0.0, 0.0},
       {"Pinocchio_ForwardDynamics", "Generated_ForwardDynamics",
        "forward dynamics: Pinocchio ABA / generated", 0.0, 0.0},
   };

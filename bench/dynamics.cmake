@@ -24,7 +24,10 @@ target_link_libraries(bench_dynamics PRIVATE rdyn fanuc_m710ic70_dynamics
                       bench_synthetic_7dof_dynamics benchmark::benchmark
                       ${KDL_PARSER_LIBRARY_BENCH} ${orocos_kdl_LIBRARIES} urdfdom::urdfdom_model
                       tinyxml2::tinyxml2)
-target_include_directories(bench_dynamics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+# core/src: the simulator's own LDLᵀ (plant.hpp), timed beside the generated forward dynamics.
+target_link_libraries(bench_dynamics PRIVATE fopid_core)
+target_include_directories(bench_dynamics PRIVATE ${orocos_kdl_INCLUDE_DIRS}
+                           ${PROJECT_SOURCE_DIR}/core/src)
 target_compile_definitions(bench_dynamics PRIVATE
                            FOPID_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
                            FOPID_SYNTHETIC_URDF="${bench_synthetic_urdf}")
