@@ -801,7 +801,8 @@ PYBIND11_MODULE(_fopid, m) {
            "allow_nonphysical_inertia=True accepts tensors that violate the triangle "
            "inequality. Uses the compiled-in generated code when the file is one of the models "
            "built in (file stem and SHA-256) and the chain is its default one (no lock), else "
-           "the templated algorithms; templated=True forces the latter.")
+           "the generated code JIT-compiled on first use (cached), else (no compiler) the "
+           "templated algorithms; templated=True forces the latter.")
       .def_property_readonly("dof", &Model::dof, "number of joints")
       .def_property_readonly(
           "joint_names", [](const Model& self) { return self.info().joint_names; },

@@ -6,10 +6,13 @@
 //   G and C separately, friction, inverse dynamics). The providers:
 //     * GeneratedDynamics<Robot>: wraps a urdf2dyn header (straight-line closed form; fastest),
 //       for a header generated at build time (add_robot_dynamics) and compiled in;
+//     * a table of C functions (DynamicsFunctionTable, make_function_table_dynamics): the same
+//       generated code, JIT-compiled and loaded at run time (rdyn::jit);
 //     * the templated `double` algorithms (rdyn::crba, rdyn::bias_torque) on an rdyn::Chain
 //       (any chain; make_templated_dynamics).
 //   The application layer's model registry (fopid/models.hpp, make_dynamics(path)) picks the
-//   compiled-in provider for a URDF file when one matches it, else the templated one.
+//   compiled-in provider for a URDF file when one matches it, else the JIT-compiled one, else
+//   (no compiler, or the JIT off) the templated one.
 //
 // Usage
 //   #include "my_arm/my_arm.hpp"              // from add_robot_dynamics(... NAME my_arm)
