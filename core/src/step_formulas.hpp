@@ -34,7 +34,9 @@ void clamp_feedback(const T& commanded, const T& applied, const T& mass_diagonal
   using std::isfinite;
   const T excess = commanded - applied;
   const T accel = -excess / mass_diagonal;
-  const auto finite = isfinite(excess) & isfinite(accel);
+  const auto excess_finite = isfinite(excess);  // bool, or a batch's mask
+  const auto accel_finite = isfinite(accel);
+  const auto finite = excess_finite & accel_finite;
   excess_torque = select(finite, excess, T(0.0));
   excess_accel = select(finite, accel, T(0.0));
 }

@@ -181,8 +181,10 @@ std::vector<double> MpiExecutor::run(std::size_t jobs, std::size_t width, std::s
   std::vector<double> out(jobs * width);
   std::exception_ptr failure;
   try {
+    // The lambda captures `start`, not the structured binding (which clang 14 cannot capture).
+    const std::size_t start = first;
     parallel_for(last - first, threads_, [&](std::size_t k) {
-      const std::size_t begin = (first + k) * chunk;
+      const std::size_t begin = (start + k) * chunk;
       const std::size_t end = std::min(jobs, begin + chunk);
       body(begin, end, out.data() + begin * width);
     });
