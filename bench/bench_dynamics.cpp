@@ -196,8 +196,8 @@ void Generated_MassAndBiasFused(benchmark::State& st) {
     k = (k + 1) % kStates;
   }
 }
-// Forward dynamics as the plant does it today (core/src/simulator.cpp): the fused call, then
-// an LDLᵀ factorisation of M and a solve, q̈ = M⁻¹(τ − C·q̇ − G).
+// Forward dynamics through Eigen: the fused call, then Eigen's LDLᵀ factorisation of M and a
+// solve, q̈ = M⁻¹(τ − C·q̇ − G).
 template <class R>
 void Generated_ForwardDynamicsLdlt(benchmark::State& st) {
   Eigen::Matrix<double, R::kN, R::kN, Eigen::RowMajor> m;
