@@ -385,23 +385,19 @@ class Lister {
   // (kDepthFirst): then every input is read before the first output is written, so outputs
   // may alias inputs and the compiler need not reload inputs after each store.
   void name_leaves() {
-    // Inputs in index order, whatever order their variables were created in.
-    std::vector<NodeId> leaves;
+    std::vector<NodeId> variables;
     for (NodeId id = 0; id < nodes_.size(); ++id) {
-      if (live_[id] && arity(nodes_[id].op) == 0) leaves.push_back(id);
+      if (!live_[id]) continue;
+      if (nodes_[id].op == Op::kConstant) listing_.names[id] = constant_operand(nodes_[id].value);
+      if (nodes_[id].op == Op::kVariable) variables.push_back(id);
     }
-    std::stable_partition(leaves.begin(), leaves.end(),
-                          [this](NodeId id) { return nodes_[id].op == Op::kConstant; });
-    std::sort(std::find_if(leaves.begin(), leaves.end(),
-                           [this](NodeId id) { return nodes_[id].op == Op::kVariable; }),
-              leaves.end(), [this](NodeId x, NodeId y) {
-                return nodes_[x].variable_index() < nodes_[y].variable_index();
-              });
-    for (const NodeId id : leaves) {
+    // By input index, whatever order the variables were created in.
+    std::sort(variables.begin(), variables.end(), [this](NodeId x, NodeId y) {
+      return nodes_[x].variable_index() < nodes_[y].variable_index();
+    });
+    for (const NodeId id : variables) {
       const Node& n = nodes_[id];
       std::string& name = listing_.names[id];
-      if (n.op == Op::kConstant) name = constant_operand(n.value);
-      if (n.op != Op::kVariable) continue;
       if (!scheduled_) {
         name = input_name(n);
         continue;
