@@ -222,9 +222,8 @@ int Graph::compare_structure(NodeId x, NodeId y) const {
   }
   if (shapes_[x] != shapes_[y]) return shapes_[x] < shapes_[y] ? -1 : 1;
   if (nx.op != ny.op) return nx.op < ny.op ? -1 : 1;
-  if (bits(nx.value) != bits(ny.value)) return bits(nx.value) < bits(ny.value) ? -1 : 1;
+  // Two operations of one kind (leaves were ordered above) whose hashes collide: by arguments.
   const int k = arity(nx.op);
-  if (k == 0) return nx.a == ny.a ? 0 : (nx.a < ny.a ? -1 : 1);  // variables: by index
   if (const int first = compare_structure(nx.a, ny.a); first != 0 || k == 1) return first;
   return compare_structure(nx.b, ny.b);
 }
