@@ -12,7 +12,9 @@
 // the iterations of the per-iteration ratio scalar / batched (candidate-simulations per
 // second per core, batched over scalar, same run). BatchedOverScalar/8/4 and /8/6: 4 and 6 of
 // the 8 candidates diverge early (kp < 0); counter `compactions`: how often the survivors moved
-// to a narrower instruction set.
+// to a narrower instruction set; `bank_ms_per_candidate`: building the candidate's operators
+// (two soe kernels; microseconds for the Oustaloup filters). batched_over_scalar/oustaloup/W and
+// /refined_oustaloup/W: the same with the Oustaloup methods' IIR cascades on the lanes.
 //   build/bin/bench_simulator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //   build/bin/bench_simulator --benchmark_filter=BatchedOverScalar
 #include <benchmark/benchmark.h>
@@ -140,7 +142,7 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-void BatchedOverScalar(benchmark::State& state) {
+void batched_over_scalar(benchmark::State& state, fopid::Method method) {
   const int lanes = static_cast<int>(state.range(0));
   bool supported = false;
   for (fopid::SimdArch a : fopid::supported_simd_archs())
@@ -149,7 +151,8 @@ void BatchedOverScalar(benchmark::State& state) {
     state.SkipWithError("instruction set not supported here");
     return;
   }
-  const fopid::Scenario sc = load(true);
+  fopid::Scenario sc = load(true);
+  sc.operators.method = method;
   std::vector<fopid::Gains> gains;
   const int diverging = static_cast<int>(state.range(1));
   for (int i = 0; i < 8; ++i) {
@@ -158,15 +161,19 @@ void BatchedOverScalar(benchmark::State& state) {
     gains.push_back(
         fopid::Gains::uniform(sc.dof(), kp, 155, 200, 0.106 + 0.05 * i, 0.99 - 0.04 * i));
   }
-  std::vector<fopid::OperatorBank> banks;
-  std::vector<const fopid::OperatorBank*> bank_ptrs;
-  for (const fopid::Gains& g : gains) banks.push_back(fopid::OperatorBank::build(g, sc.operators));
-  for (const fopid::OperatorBank& b : banks) bank_ptrs.push_back(&b);
   using clock = std::chrono::steady_clock;
-  std::vector<double> scalar_ms, batched_ms, ratio;
+  std::vector<double> scalar_ms, batched_ms, ratio, bank_ms;
   double diverged = 0.0;
   fopid::BatchStats stats;
   for (auto _ : state) {
+    // The candidates' operators, built before either run and timed apart: a tuner builds them
+    // once per new (λ, μ), for whichever path simulates it.
+    const auto tb = clock::now();
+    std::vector<fopid::OperatorBank> banks;
+    for (const fopid::Gains& g : gains)
+      banks.push_back(fopid::OperatorBank::build(g, sc.operators));
+    std::vector<const fopid::OperatorBank*> bank_ptrs;
+    for (const fopid::OperatorBank& b : banks) bank_ptrs.push_back(&b);
     const auto t0 = clock::now();
     for (std::size_t i = 0; i < gains.size(); ++i) {
       benchmark::DoNotOptimize(
@@ -183,16 +190,22 @@ void BatchedOverScalar(benchmark::State& state) {
     const double b = std::chrono::duration<double, std::milli>(t2 - t1).count() / 8.0;
     scalar_ms.push_back(s);
     batched_ms.push_back(b);
+    bank_ms.push_back(std::chrono::duration<double, std::milli>(t0 - tb).count() / 8.0);
     ratio.push_back(s / b);
   }
   state.counters["scalar_ms_per_candidate"] = median(scalar_ms);
   state.counters["batched_ms_per_candidate"] = median(batched_ms);
   state.counters["speedup"] = median(ratio);
+  state.counters["bank_ms_per_candidate"] = median(bank_ms);
   state.counters["diverged"] = diverged;
   state.counters["compactions"] = stats.compactions;
   state.SetLabel(std::string(fopid::to_string(lanes == 8   ? fopid::SimdArch::kAvx512
                                               : lanes == 4 ? fopid::SimdArch::kAvx2
                                                            : fopid::SimdArch::kSse2)));
+}
+
+void BatchedOverScalar(benchmark::State& state) {
+  batched_over_scalar(state, fopid::Method::kSoe);
 }
 
 }  // namespace
@@ -206,6 +219,18 @@ BENCHMARK(BatchedOverScalar)
     ->Args({8, 0})
     ->Args({8, 4})
     ->Args({8, 6})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+// The same with the operators as Oustaloup IIR cascades (operator.method oustaloup or
+// refined-oustaloup), whose lanes need no kernel construction.
+BENCHMARK_CAPTURE(batched_over_scalar, oustaloup, fopid::Method::kOustaloup)
+    ->Args({4, 0})
+    ->Args({8, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
+BENCHMARK_CAPTURE(batched_over_scalar, refined_oustaloup, fopid::Method::kRefinedOustaloup)
+    ->Args({4, 0})
+    ->Args({8, 0})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
 BENCHMARK(Simulate_Generated)->Unit(benchmark::kMillisecond);

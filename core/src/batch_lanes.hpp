@@ -11,9 +11,11 @@
 namespace fopid::detail {
 
 // How the batched loop runs one term (I^λ or D^μ) of a lane, every joint alike
-// (batch_supported): SoeQuadratureBatch's recursion, λ = 1's trapezoidal integral, or μ = 1's
-// identity on the measured ė (the integer PID's operators, fractional.hpp).
-enum class TermForm { kSoe, kTrapezoid, kIdentity };
+// (batch_supported): SoeQuadratureBatch's recursion, λ = 1's trapezoidal integral, μ = 1's
+// identity on the measured ė (the integer PID's operators, fractional.hpp), or the Oustaloup
+// methods' IIR cascade (fractional_oustaloup.hpp).
+enum class TermForm { kSoe, kTrapezoid, kIdentity, kIir };
+inline constexpr int kTermForms = 4;
 
 // One lane: a candidate's gains and its operator bank (batch_supported for both), and the forms
 // of its two terms, the same on every lane of a group (the dispatcher groups by form).
@@ -45,8 +47,9 @@ struct LaneMetrics {
 // type exists only in its own instruction set's file.
 
 // One term (I^λ or D^μ) of one lane: the input at the previous step (soe and trapezoid), the
-// trapezoid's running sum, and the soe state Z[mode][channel] over the lane's own modes (the
-// zero modes a group appends to shorter kernels stay zero; storage: the dispatcher's).
+// trapezoid's running sum, and in z (storage: the dispatcher's) the soe state Z[mode][channel]
+// over the lane's own modes (the zero modes a group appends to shorter kernels stay zero) or
+// the IIR cascade's state [section][channel][x1, x2, y1, y2].
 struct TermCarry {
   double prev[kMaxDof];
   double sum[kMaxDof];

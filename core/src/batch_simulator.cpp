@@ -43,6 +43,7 @@ std::optional<detail::TermForm> term_form(const std::vector<FractionalOperator>&
   if (op.bare_soe() != nullptr) return detail::TermForm::kSoe;
   if (op.bare<TrapezoidIntegrator>() != nullptr) return detail::TermForm::kTrapezoid;
   if (op.bare<Identity>() != nullptr) return detail::TermForm::kIdentity;
+  if (op.bare<IirCascade>() != nullptr) return detail::TermForm::kIir;
   return std::nullopt;
 }
 
@@ -88,9 +89,19 @@ int next_narrower(const std::vector<SimdArch>& archs, SimdArch arch) {
   return width;
 }
 
-// The soe modes of a lane's term (none for the integer PID's operators).
-std::size_t soe_modes(detail::TermForm form, const std::vector<FractionalOperator>& ops) {
-  return form == detail::TermForm::kSoe ? ops.front().bare_soe()->modes() : 0;
+// The doubles of state per channel that a lane's term carries in TermCarry::z: the soe modes,
+// the IIR cascade's four per section; none for the integer PID's operators.
+std::size_t carried_state(detail::TermForm form, const std::vector<FractionalOperator>& ops) {
+  switch (form) {
+    case detail::TermForm::kSoe:
+      return ops.front().bare_soe()->modes();
+    case detail::TermForm::kIir:
+      return 4 * ops.front().bare<IirCascade>()->sections();
+    case detail::TermForm::kTrapezoid:
+    case detail::TermForm::kIdentity:
+      return 0;
+  }
+  return 0;
 }
 
 // One group of 2 to `widest` candidates through the lane loops, on the narrowest set that holds
@@ -106,21 +117,21 @@ void run_group(const Scenario& sc, const std::vector<SimdArch>& archs, int wides
                BatchStats* stats) {
   const std::size_t count = jobs.size();
   const std::size_t channels = static_cast<std::size_t>(sc.dof());
-  // The candidates' loop states, for the moves (count <= widest <= kMaxLanes); the soe states
-  // over each term's own modes in z.
+  // The candidates' loop states, for the moves (count <= widest <= kMaxLanes); the soe and IIR
+  // states of each term in z.
   detail::LaneCarry carry[detail::kMaxLanes];
   std::vector<std::size_t> z_at(count);
   std::size_t z_size = 0;
   for (std::size_t c = 0; c < count; ++c) {
     z_at[c] = z_size;
-    z_size += channels * (soe_modes(jobs[c]->integral, jobs[c]->bank->integrals()) +
-                          soe_modes(jobs[c]->derivative, jobs[c]->bank->derivatives()));
+    z_size += channels * (carried_state(jobs[c]->integral, jobs[c]->bank->integrals()) +
+                          carried_state(jobs[c]->derivative, jobs[c]->bank->derivatives()));
   }
   std::vector<double> z(z_size);
   for (std::size_t c = 0; c < count; ++c) {
     carry[c].integral.z = z.data() + z_at[c];
-    carry[c].derivative.z =
-        carry[c].integral.z + channels * soe_modes(jobs[c]->integral, jobs[c]->bank->integrals());
+    carry[c].derivative.z = carry[c].integral.z +
+                            channels * carried_state(jobs[c]->integral, jobs[c]->bank->integrals());
   }
   NoiseGenerator noise(sc.noise, sc.dof(), sc.control_period, sc.seed);
   detail::VelocityFilters velocity;
@@ -346,8 +357,8 @@ std::vector<SimulationResult> simulate_batch(const Scenario& sc, std::span<const
   std::vector<std::optional<OperatorBank>> own(n);
   std::vector<const OperatorBank*> banks(n, nullptr);
   // Candidates for the lanes, by the forms of their two terms (a group runs one form per
-  // term): key 3 · integral + derivative.
-  constexpr int kForms = 3;
+  // term): key kForms · integral + derivative.
+  constexpr int kForms = detail::kTermForms;
   std::vector<std::size_t> lane_jobs[kForms * kForms];
   std::vector<detail::LaneJob> lane_of(n);
   for (std::size_t i = 0; i < n; ++i) {

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstddef>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -167,18 +168,110 @@ class SoeLanes {
   bool started_ = false;
 };
 
+// One term's IIR cascades (the Oustaloup methods) of every joint and lane: IirCascade::step's
+// operations in its order, y = b0 v + b1 x1 + b2 x2 − a1 y1 − a2 y2 section after section, with
+// per-lane coefficients. Every lane has the same sections (one method and band per scenario);
+// the channels of a section run together, the sections of a channel one after the other.
+template <class B>
+class IirLanes {
+ public:
+  static constexpr std::size_t W = B::size;
+  static constexpr std::size_t kStatePerSection = 4;  // x1, x2, y1, y2
+
+  IirLanes(const IirCascade* const* lanes, int channels)
+      : channels_(channels), sections_(lanes[0]->sections()) {
+    alignas(64) double v[W];
+    for (std::size_t l = 0; l < W; ++l) {
+      if (lanes[l]->sections() != sections_) {
+        throw std::logic_error("IirLanes: the lanes' cascades differ in their sections");
+      }
+      v[l] = lanes[l]->gain();
+    }
+    gain_ = B::load_aligned(v);
+    coefficients_.resize(5 * sections_);
+    for (std::size_t s = 0; s < sections_; ++s) {
+      const auto gather = [&](double Biquad::*k) {
+        for (std::size_t l = 0; l < W; ++l) v[l] = lanes[l]->section_coefficients()[s].*k;
+        return B::load_aligned(v);
+      };
+      coefficients_[5 * s + 0] = gather(&Biquad::b0);
+      coefficients_[5 * s + 1] = gather(&Biquad::b1);
+      coefficients_[5 * s + 2] = gather(&Biquad::b2);
+      coefficients_[5 * s + 3] = gather(&Biquad::a1);
+      coefficients_[5 * s + 4] = gather(&Biquad::a2);
+    }
+    state_.assign(state_size(), B(0.0));
+  }
+
+  // Doubles of state per lane: [section][channel][x1, x2, y1, y2].
+  std::size_t state_size() const {
+    return kStatePerSection * sections_ * static_cast<std::size_t>(channels_);
+  }
+
+  void step(const B* x, B* y) {
+    const int n = channels_;
+    B v[kMaxDof];
+    for (int c = 0; c < n; ++c) v[c] = gain_ * x[c];
+    B* st = state_.data();
+    for (std::size_t s = 0; s < sections_; ++s) {
+      const B* k = &coefficients_[5 * s];
+      for (int c = 0; c < n; ++c, st += kStatePerSection) {
+        const B out = k[0] * v[c] + k[1] * st[0] + k[2] * st[1] - k[3] * st[2] - k[4] * st[3];
+        st[1] = st[0];
+        st[0] = v[c];
+        st[3] = st[2];
+        st[2] = out;
+        v[c] = out;
+      }
+    }
+    for (int c = 0; c < n; ++c) y[c] = v[c] + B(0.0);  // + the (zero) Riemann–Liouville term
+  }
+
+  void load(const TermCarry* const* lanes) {
+    alignas(64) double v[W];
+    for (std::size_t at = 0; at < state_.size(); ++at) {
+      for (std::size_t l = 0; l < W; ++l) v[l] = lanes[l]->z[at];
+      state_[at] = B::load_aligned(v);
+    }
+  }
+
+  void save(std::size_t l, TermCarry& to) const {
+    alignas(64) double v[W];
+    for (std::size_t at = 0; at < state_.size(); ++at) {
+      state_[at].store_aligned(v);
+      to.z[at] = v[l];
+    }
+  }
+
+ private:
+  int channels_;
+  std::size_t sections_;
+  B gain_;
+  std::vector<B> coefficients_;  // per section: b0, b1, b2, a1, a2
+  std::vector<B> state_;
+};
+
 // One term (I^λ or D^μ) of every joint and lane in the form the group shares (LaneJob): the soe
-// recursion above, or the integer PID's operators as FractionalOperator::step runs them on
-// their core, TrapezoidIntegrator (y_0 = 0, y_n = y_{n-1} + (h/2)(x_{n-1} + x_n)) and Identity;
-// step() then adds the (zero) Riemann–Liouville term, as here.
+// recursion or the IIR cascade above, or the integer PID's operators as FractionalOperator::step
+// runs them on their core, TrapezoidIntegrator (y_0 = 0, y_n = y_{n-1} + (h/2)(x_{n-1} + x_n))
+// and Identity; step() then adds the (zero) Riemann–Liouville term, as here. `lanes[l]` is lane
+// l's operator of the term (every joint's is the same).
 template <class B>
 class TermLanes {
  public:
   static constexpr std::size_t W = B::size;
 
-  TermLanes(TermForm form, const SoeQuadrature* const* soe, double step, int channels)
+  TermLanes(TermForm form, const FractionalOperator* const* lanes, double step, int channels)
       : form_(form), channels_(channels), half_step_(0.5 * step) {
-    if (form_ == TermForm::kSoe) soe_.emplace(soe, channels);
+    if (form_ == TermForm::kSoe) {
+      const SoeQuadrature* soe[W];
+      for (std::size_t l = 0; l < W; ++l) soe[l] = lanes[l]->bare_soe();
+      soe_.emplace(soe, channels);
+    } else if (form_ == TermForm::kIir) {
+      const IirCascade* iir[W];
+      for (std::size_t l = 0; l < W; ++l) iir[l] = lanes[l]->bare<IirCascade>();
+      iir_.emplace(iir, channels);
+    }
     for (int c = 0; c < channels; ++c) sum_[c] = prev_[c] = B(0.0);
   }
 
@@ -187,6 +280,9 @@ class TermLanes {
     switch (form_) {
       case TermForm::kSoe:
         soe_->step(x, y);
+        return;
+      case TermForm::kIir:
+        iir_->step(x, y);
         return;
       case TermForm::kTrapezoid:
         for (int c = 0; c < n; ++c) {
@@ -205,6 +301,7 @@ class TermLanes {
   // Every lane's state from its carry (compaction), `started` as the group's.
   void load(const TermCarry* const* lanes, bool started) {
     if (form_ == TermForm::kSoe) return soe_->load(lanes, started);
+    if (form_ == TermForm::kIir) return iir_->load(lanes);  // no first-step case
     alignas(64) double v[W];
     started_ = started;
     for (int c = 0; c < channels_; ++c) {
@@ -218,6 +315,7 @@ class TermLanes {
   // Lane l's state into its carry.
   void save(std::size_t l, TermCarry& to) const {
     if (form_ == TermForm::kSoe) return soe_->save(l, to);
+    if (form_ == TermForm::kIir) return iir_->save(l, to);
     alignas(64) double v[W];
     for (int c = 0; c < channels_; ++c) {
       prev_[c].store_aligned(v);
@@ -234,6 +332,7 @@ class TermLanes {
   int channels_;
   double half_step_;  // h/2 [s], computed as TrapezoidIntegrator does (0.5 * h)
   std::optional<SoeLanes<B>> soe_;
+  std::optional<IirLanes<B>> iir_;
   B sum_[kMaxDof], prev_[kMaxDof];
   bool started_ = false;
 };
@@ -399,14 +498,14 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
     ki(i) = gather([&](std::size_t l) { return jobs[l].gains->ki(i); });
     kd(i) = gather([&](std::size_t l) { return jobs[l].gains->kd(i); });
   }
-  const SoeQuadrature* integral_soe[W];
-  const SoeQuadrature* derivative_soe[W];
+  const FractionalOperator* integral_op[W];
+  const FractionalOperator* derivative_op[W];
   for (std::size_t l = 0; l < W; ++l) {
-    integral_soe[l] = jobs[l].bank->integrals().front().bare_soe();
-    derivative_soe[l] = jobs[l].bank->derivatives().front().bare_soe();
+    integral_op[l] = &jobs[l].bank->integrals().front();
+    derivative_op[l] = &jobs[l].bank->derivatives().front();
   }
-  TermLanes<B> integral(jobs[0].integral, integral_soe, jobs[0].integral_step, n);
-  TermLanes<B> derivative(jobs[0].derivative, derivative_soe, 0.0, n);
+  TermLanes<B> integral(jobs[0].integral, integral_op, jobs[0].integral_step, n);
+  TermLanes<B> derivative(jobs[0].derivative, derivative_op, 0.0, n);
   const bool velocity_input = sc.operators.derivative_input == DerivativeInput::kVelocity;
   // Anti-windup (FopidLaw's): each lane's integrator input from the previous step's clamp, by
   // the registry's own function, lane by lane (a few calls per step beside the dynamics).

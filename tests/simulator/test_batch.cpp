@@ -28,6 +28,12 @@ namespace {
 // issue's bound of 1e-12 (kOtherArmsTolerance).
 constexpr double kTolerance = 3e-13;
 constexpr double kOtherArmsTolerance = 1e-12;
+// The Oustaloup methods on the Fanuc (OustaloupMethodsRunOnLanes): the same ulps of sin and cos
+// through a filter of high gain at high frequency. Measured: classic 3.6e-13 (logged q̇), refined
+// 1.5e-11 (logged torque; its q̇ 1.6e-12, its metrics 4e-14). With the templated dynamics both
+// give simulate()'s bits.
+constexpr double kOustaloupTolerance = 1e-12;
+constexpr double kRefinedOustaloupTolerance = 5e-11;
 double g_tolerance = kTolerance;  // of the comparisons running now
 
 Scenario paper() {
@@ -253,6 +259,51 @@ TEST(BatchSimulator, CoverageRefusesOtherMethods) {
   // Such candidates still run through simulate_batch (scalar), exactly.
   const auto r = simulate_batch(direct, std::vector<Gains>{direct.gains, direct.gains});
   EXPECT_EQ(r[1].metrics.itae, simulate(direct, direct.gains).metrics.itae);
+  // D^μ of the signal e (Caputo conditioning of the raw input), and an Oustaloup D^μ of order
+  // above 1 from ė (the initial value subtracted): not on lanes either.
+  Scenario signal = test::scenario_from(test::base_yaml(0.1));
+  signal.operators.derivative_input = DerivativeInput::kSignal;
+  EXPECT_FALSE(
+      batch_supported(signal, signal.gains, OperatorBank::build(signal.gains, signal.operators)));
+  Scenario high = test::scenario_from(test::base_yaml(0.1));
+  high.operators.method = Method::kOustaloup;
+  const Gains above_one = Gains::uniform(high.dof(), 100, 50, 80, 0.5, 1.3);
+  EXPECT_FALSE(batch_supported(high, above_one, OperatorBank::build(above_one, high.operators)));
+}
+
+// The Oustaloup methods' IIR cascades on lanes (each lane its own (λ, μ), so its own
+// coefficients; the integer orders of the table's candidates none here): the paper scenario with
+// each method, every instruction set, one lane diverging; with the templated dynamics the same
+// bits as simulate(); and compaction, the cascades' state crossing to the narrower set.
+TEST(BatchSimulator, OustaloupMethodsRunOnLanes) {
+  for (const Method method : {Method::kOustaloup, Method::kRefinedOustaloup}) {
+    const std::string name(to_string(method));
+    g_tolerance = method == Method::kOustaloup ? kOustaloupTolerance : kRefinedOustaloupTolerance;
+    Scenario sc = paper();
+    sc.operators.method = method;
+    const std::vector<Gains> gains = candidates(sc.dof(), 9);
+    for (const Gains& g : gains) {
+      EXPECT_TRUE(batch_supported(sc, g, OperatorBank::build(g, sc.operators))) << name;
+    }
+    check_all_archs(sc, gains, name.c_str());
+
+    Scenario templated = test::scenario_from(
+        test::base_yaml(0.5) +
+            "initial_offset: 0.05\nnoise: [{joints: [2], std: 0.002, start: 0.1, end: 0.3}]\n"
+            "divergence: {error_bound: 0.2, penalty: 1.0e6}\n",
+        /*allow_generated=*/false);
+    templated.operators.method = method;
+    expect_bit_identical(templated, candidates(templated.dof(), 4));
+
+    const int n = sc.dof();
+    const std::vector<Gains> dying = {
+        stable(n, 0), runaway(n, 0.3, 0.7), runaway(n, 0.9, 0.2), runaway(n, 0.05, 0.95),
+        stable(n, 1), runaway(n, 0.6, 0.4), runaway(n, 0.5, 0.5), stable(n, 4)};
+    check_compaction(sc, dying, (name + ", 5 of 8 diverging").c_str(), [](int w) {
+      return w == 8 ? 1 : w == 4 ? 2 : 0;
+    });
+  }
+  g_tolerance = kTolerance;
 }
 
 // A 7-joint arm (models/arm_7dof.urdf) on a short rest-to-rest move with torque limits that the

@@ -5,8 +5,8 @@
 // What it is
 //   The loop of simulate() (simulator.hpp) on xsimd batches: the plant (RK4, LDLᵀ) is the same
 //   template as the scalar one (core/src/plant.hpp), the generated dynamics run on batches
-//   (RobotDynamics::mass_and_bias_batch), the soe operators of each lane run with that lane's
-//   kernel (lanes with fewer modes padded with zero modes), and saturation, divergence,
+//   (RobotDynamics::mass_and_bias_batch), the operators of each lane run with that lane's
+//   coefficients (soe kernels with fewer modes padded with zero modes), and saturation, divergence,
 //   settling and the metrics are per lane (a lane that has diverged is finished and masked; the
 //   batch stops when every lane has). Compaction: when at most half of a group's lanes still
 //   run, they go on together on the next narrower instruction set (8 → 4 → 2 lanes), so that
@@ -19,11 +19,12 @@
 // (each lane's integrator input by the registry's own function), with clean or differentiated
 // velocity measurements (VelocitySensor's filter on lanes), when every joint is in at most one
 // sensor-noise channel and the candidate's I^λ and D^μ are each one order for all joints, realised
-// as plain soe quadratures (method soe, D^μ from the measured velocity) or as the integer PID's
-// operators (λ = 1: the trapezoidal integral; μ = 1: ė itself). A group of lanes runs one form per
-// term, so the call sorts the candidates into groups by form. Anything else (method
-// direct/gl/oustaloup, per-joint orders
-// ...) is simulated by simulate() in the same call: the results are the same either way.
+// as plain soe quadratures or IIR cascades (methods soe, oustaloup and refined-oustaloup, D^μ
+// from the measured velocity) or as the integer PID's operators (λ = 1: the trapezoidal
+// integral; μ = 1: ė itself). A group of lanes runs one form per term, so the call sorts the
+// candidates into groups by form. Anything else (methods direct and gl, D^μ of the signal e,
+// per-joint orders ...) is simulated by simulate() in the same call: the results are the same
+// either way.
 //
 // Instruction sets: the lane loop is compiled for SSE2 (the x86-64 baseline), AVX2 and
 // AVX-512F, and chosen at run time among those the processor supports

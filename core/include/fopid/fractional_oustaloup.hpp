@@ -50,6 +50,10 @@ class IirCascade {
   void reset();
   std::complex<double> frequency_response(double omega) const;  // H(e^{jωh}), ω in rad/s
   std::size_t sections() const { return sections_.size(); }
+  // What step() applies, in order: the input gain, then each section (the batched simulation
+  // runs these coefficients on SIMD lanes with the same operations).
+  double gain() const { return gain_; }
+  const std::vector<Biquad>& section_coefficients() const { return sections_; }
 
  private:
   struct State {
