@@ -12,10 +12,10 @@ namespace fopid::detail {
 
 // How the batched loop runs one term (I^λ or D^μ) of a lane, every joint alike
 // (batch_supported): SoeQuadratureBatch's recursion, λ = 1's trapezoidal integral, μ = 1's
-// identity on the measured ė (the integer PID's operators, fractional.hpp), or the Oustaloup
-// methods' IIR cascade (fractional_oustaloup.hpp).
-enum class TermForm { kSoe, kTrapezoid, kIdentity, kIir };
-inline constexpr int kTermForms = 4;
+// identity on the measured ė or backward difference of e (the integer PID's operators,
+// fractional.hpp), or the Oustaloup methods' IIR cascade (fractional_oustaloup.hpp).
+enum class TermForm { kSoe, kTrapezoid, kIdentity, kDifference, kIir };
+inline constexpr int kTermForms = 5;
 
 // One lane: a candidate's gains and its operator bank (batch_supported for both), and the forms
 // of its two terms, the same on every lane of a group (the dispatcher groups by form).
@@ -24,7 +24,8 @@ struct LaneJob {
   const OperatorBank* bank = nullptr;
   TermForm integral = TermForm::kSoe;
   TermForm derivative = TermForm::kSoe;
-  double integral_step = 0.0;  // kTrapezoid: the integrator's h [s]
+  double integral_step = 0.0;    // kTrapezoid: the integrator's h [s]
+  double derivative_step = 0.0;  // kDifference: the difference's h [s]
 };
 
 // The widest group of lanes (AVX-512: 8 doubles).
@@ -46,7 +47,8 @@ struct LaneMetrics {
 // from one instruction set's loop to another's is in plain arrays (the types below): a batch
 // type exists only in its own instruction set's file.
 
-// One term (I^λ or D^μ) of one lane: the input at the previous step (soe and trapezoid), the
+// One term (I^λ or D^μ) of one lane: the input at the previous step (soe, trapezoid and
+// backward difference), the
 // trapezoid's running sum, and in z (storage: the dispatcher's) the soe state Z[mode][channel]
 // over the lane's own modes (the zero modes a group appends to shorter kernels stay zero) or
 // the IIR cascade's state [section][channel][x1, x2, y1, y2].

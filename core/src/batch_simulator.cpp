@@ -43,6 +43,7 @@ std::optional<detail::TermForm> term_form(const std::vector<FractionalOperator>&
   if (op.bare_soe() != nullptr) return detail::TermForm::kSoe;
   if (op.bare<TrapezoidIntegrator>() != nullptr) return detail::TermForm::kTrapezoid;
   if (op.bare<Identity>() != nullptr) return detail::TermForm::kIdentity;
+  if (op.bare<BackwardDifference>() != nullptr) return detail::TermForm::kDifference;
   if (op.bare<IirCascade>() != nullptr) return detail::TermForm::kIir;
   return std::nullopt;
 }
@@ -54,6 +55,9 @@ detail::LaneJob lane_job(const Gains& gains, const OperatorBank& bank) {
   job.derivative = *term_form(bank.derivatives(), gains.mu);
   if (job.integral == detail::TermForm::kTrapezoid) {
     job.integral_step = bank.integrals().front().bare<TrapezoidIntegrator>()->step_size();
+  }
+  if (job.derivative == detail::TermForm::kDifference) {
+    job.derivative_step = bank.derivatives().front().bare<BackwardDifference>()->step_size();
   }
   return job;
 }
@@ -99,6 +103,7 @@ std::size_t carried_state(detail::TermForm form, const std::vector<FractionalOpe
       return 4 * ops.front().bare<IirCascade>()->sections();
     case detail::TermForm::kTrapezoid:
     case detail::TermForm::kIdentity:
+    case detail::TermForm::kDifference:
       return 0;
   }
   return 0;
@@ -321,7 +326,6 @@ bool batch_supported(const Scenario& sc, const Gains& gains, const OperatorBank&
       seen[j] = true;
     }
   }
-  if (sc.operators.derivative_input != DerivativeInput::kVelocity) return false;
   return bank.matches(gains, sc.operators) && term_form(bank.integrals(), gains.lambda) &&
          term_form(bank.derivatives(), gains.mu);
 }

@@ -253,16 +253,18 @@ class IirLanes {
 
 // One term (I^λ or D^μ) of every joint and lane in the form the group shares (LaneJob): the soe
 // recursion or the IIR cascade above, or the integer PID's operators as FractionalOperator::step
-// runs them on their core, TrapezoidIntegrator (y_0 = 0, y_n = y_{n-1} + (h/2)(x_{n-1} + x_n))
-// and Identity; step() then adds the (zero) Riemann–Liouville term, as here. `lanes[l]` is lane
+// runs them on their core, TrapezoidIntegrator (y_0 = 0, y_n = y_{n-1} + (h/2)(x_{n-1} + x_n)),
+// Identity and BackwardDifference (y_0 = 0, y_n = (x_n − x_{n-1})/h); step() then adds the
+// (zero) Riemann–Liouville term, as here. `lanes[l]` is lane
 // l's operator of the term (every joint's is the same).
 template <class B>
 class TermLanes {
  public:
   static constexpr std::size_t W = B::size;
 
+  // step: the trapezoid's or the difference's h [s].
   TermLanes(TermForm form, const FractionalOperator* const* lanes, double step, int channels)
-      : form_(form), channels_(channels), half_step_(0.5 * step) {
+      : form_(form), channels_(channels), step_(step), half_step_(0.5 * step) {
     if (form_ == TermForm::kSoe) {
       const SoeQuadrature* soe[W];
       for (std::size_t l = 0; l < W; ++l) soe[l] = lanes[l]->bare_soe();
@@ -294,6 +296,13 @@ class TermLanes {
         return;
       case TermForm::kIdentity:
         for (int c = 0; c < n; ++c) y[c] = x[c] + B(0.0);
+        return;
+      case TermForm::kDifference:
+        for (int c = 0; c < n; ++c) {
+          y[c] = (started_ ? (x[c] - prev_[c]) / B(step_) : B(0.0)) + B(0.0);
+          prev_[c] = x[c];
+        }
+        started_ = true;
         return;
     }
   }
@@ -330,6 +339,7 @@ class TermLanes {
  private:
   TermForm form_;
   int channels_;
+  double step_;       // h [s]
   double half_step_;  // h/2 [s], computed as TrapezoidIntegrator does (0.5 * h)
   std::optional<SoeLanes<B>> soe_;
   std::optional<IirLanes<B>> iir_;
@@ -505,7 +515,7 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
     derivative_op[l] = &jobs[l].bank->derivatives().front();
   }
   TermLanes<B> integral(jobs[0].integral, integral_op, jobs[0].integral_step, n);
-  TermLanes<B> derivative(jobs[0].derivative, derivative_op, 0.0, n);
+  TermLanes<B> derivative(jobs[0].derivative, derivative_op, jobs[0].derivative_step, n);
   const bool velocity_input = sc.operators.derivative_input == DerivativeInput::kVelocity;
   // Anti-windup (FopidLaw's): each lane's integrator input from the previous step's clamp, by
   // the registry's own function, lane by lane (a few calls per step beside the dynamics).

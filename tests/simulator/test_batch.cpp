@@ -34,6 +34,10 @@ constexpr double kOtherArmsTolerance = 1e-12;
 // give simulate()'s bits.
 constexpr double kOustaloupTolerance = 1e-12;
 constexpr double kRefinedOustaloupTolerance = 5e-11;
+// D^μ of the signal e (SignalDerivativeRunsOnLanes): the L1 difference and the backward difference
+// divide the ulps by h. Measured: 6.2e-11 (logged torque of an integer PID on e; q̇ 1.0e-11, q
+// 7.5e-13, the metrics 1.3e-13).
+constexpr double kSignalDerivativeTolerance = 2e-10;
 double g_tolerance = kTolerance;  // of the comparisons running now
 
 Scenario paper() {
@@ -259,16 +263,66 @@ TEST(BatchSimulator, CoverageRefusesOtherMethods) {
   // Such candidates still run through simulate_batch (scalar), exactly.
   const auto r = simulate_batch(direct, std::vector<Gains>{direct.gains, direct.gains});
   EXPECT_EQ(r[1].metrics.itae, simulate(direct, direct.gains).metrics.itae);
-  // D^μ of the signal e (Caputo conditioning of the raw input), and an Oustaloup D^μ of order
-  // above 1 from ė (the initial value subtracted): not on lanes either.
-  Scenario signal = test::scenario_from(test::base_yaml(0.1));
-  signal.operators.derivative_input = DerivativeInput::kSignal;
-  EXPECT_FALSE(
-      batch_supported(signal, signal.gains, OperatorBank::build(signal.gains, signal.operators)));
+  // What needs conditioning of its input or output is not on lanes: D^μ of the signal e by an
+  // Oustaloup filter (its initial value subtracted) or as a Riemann–Liouville derivative (the
+  // x_0 t^-μ term added), and an Oustaloup D^μ of order above 1 from ė (the initial value
+  // subtracted).
+  for (const Method method : {Method::kOustaloup, Method::kSoe}) {
+    Scenario signal = test::scenario_from(test::base_yaml(0.1));
+    signal.operators.derivative_input = DerivativeInput::kSignal;
+    signal.operators.method = method;
+    if (method == Method::kSoe) signal.operators.definition = Definition::kRiemannLiouville;
+    EXPECT_FALSE(
+        batch_supported(signal, signal.gains, OperatorBank::build(signal.gains, signal.operators)))
+        << to_string(method);
+  }
   Scenario high = test::scenario_from(test::base_yaml(0.1));
   high.operators.method = Method::kOustaloup;
   const Gains above_one = Gains::uniform(high.dof(), 100, 50, 80, 0.5, 1.3);
   EXPECT_FALSE(batch_supported(high, above_one, OperatorBank::build(above_one, high.operators)));
+}
+
+// D^μ of the signal e itself (operator.derivative_input: signal, Caputo) on lanes: the soe L1
+// quadrature for μ < 1 and the backward difference for μ = 1 (the integer PID's derivative on
+// e), mixed in one call with λ = 1 and fractional integrals; every instruction set, one lane
+// diverging; the same bits as simulate() with the templated dynamics; compaction.
+TEST(BatchSimulator, SignalDerivativeRunsOnLanes) {
+  g_tolerance = kSignalDerivativeTolerance;
+  Scenario sc = paper();
+  sc.operators.derivative_input = DerivativeInput::kSignal;
+  std::vector<Gains> gains = candidates(sc.dof(), 9);
+  // Two of each pair of forms (a group of one runs simulate() itself).
+  const double integer[][5] = {{131.1, 155, 200, 1.0, 1.0}, {80, 40, 120, 1.0, 1.0},
+                               {90, 60, 110, 0.4, 1.0},     {40, 80, 200, 0.3, 1.0},
+                               {70, 90, 100, 1.0, 0.6},     {60, 20, 90, 1.0, 0.5}};
+  for (const auto& g : integer) {
+    gains.push_back(Gains::uniform(sc.dof(), g[0], g[1], g[2], g[3], g[4]));
+  }
+  for (const Gains& g : gains) {
+    EXPECT_TRUE(batch_supported(sc, g, OperatorBank::build(g, sc.operators)));
+  }
+  check_all_archs(sc, gains, "signal derivative");
+
+  Scenario templated = test::scenario_from(
+      test::base_yaml(0.5) +
+          "initial_offset: 0.05\nnoise: [{joints: [2], std: 0.002, start: 0.1, end: 0.3}]\n"
+          "divergence: {error_bound: 0.2, penalty: 1.0e6}\n",
+      /*allow_generated=*/false);
+  templated.operators.derivative_input = DerivativeInput::kSignal;
+  std::vector<Gains> few = candidates(templated.dof(), 4);
+  for (const auto& g : integer) {
+    few.push_back(Gains::uniform(templated.dof(), g[0], g[1], g[2], g[3], g[4]));
+  }
+  expect_bit_identical(templated, few);
+
+  const int n = sc.dof();
+  const std::vector<Gains> dying = {
+      stable(n, 0), runaway(n, 0.3, 0.7), runaway(n, 0.9, 0.2), runaway(n, 0.05, 0.95),
+      stable(n, 1), runaway(n, 0.6, 0.4), runaway(n, 0.5, 0.5), stable(n, 4)};
+  check_compaction(sc, dying, "signal derivative, 5 of 8 diverging", [](int w) {
+    return w == 8 ? 1 : w == 4 ? 2 : 0;
+  });
+  g_tolerance = kTolerance;
 }
 
 // The Oustaloup methods' IIR cascades on lanes (each lane its own (λ, μ), so its own

@@ -18,13 +18,15 @@
 // unrolled for 6 and sized at run time otherwise, as simulate()'s), with or without anti-windup
 // (each lane's integrator input by the registry's own function), with clean or differentiated
 // velocity measurements (VelocitySensor's filter on lanes), when every joint is in at most one
-// sensor-noise channel and the candidate's I^λ and D^μ are each one order for all joints, realised
-// as plain soe quadratures or IIR cascades (methods soe, oustaloup and refined-oustaloup, D^μ
-// from the measured velocity) or as the integer PID's operators (λ = 1: the trapezoidal
-// integral; μ = 1: ė itself). A group of lanes runs one form per term, so the call sorts the
-// candidates into groups by form. Anything else (methods direct and gl, D^μ of the signal e,
-// per-joint orders ...) is simulated by simulate() in the same call: the results are the same
-// either way.
+// sensor-noise channel and the candidate's I^λ and D^μ are each one order for all joints,
+// realised as plain soe quadratures or IIR cascades (methods soe, oustaloup and
+// refined-oustaloup) or as the integer PID's operators (λ = 1: the trapezoidal integral; μ = 1:
+// ė itself, or the backward difference of e), with D^μ from the measured velocity or, Caputo,
+// soe and μ <= 1, from the signal e. A group of lanes runs one form per term, so the call sorts
+// the candidates into groups by form. Anything else (methods direct and gl, what needs its input
+// or output conditioned: Riemann–Liouville derivatives of e, Oustaloup filters on e or of
+// orders μ > 1, per-joint orders ...) is simulated by simulate() in the same call: the results
+// are the same either way.
 //
 // Instruction sets: the lane loop is compiled for SSE2 (the x86-64 baseline), AVX2 and
 // AVX-512F, and chosen at run time among those the processor supports

@@ -70,6 +70,7 @@ class TrapezoidIntegrator {
 class BackwardDifference {
  public:
   explicit BackwardDifference(double h) : h_(h) {}
+  double step_size() const { return h_; }  // h [s]
   double step(double x);
   double evaluate(double x) const;
   void reset();
