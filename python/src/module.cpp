@@ -769,6 +769,70 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
   return d;
 }
 
+// evaluate(candidates=): decision vectors x = (kp, ki, kd, λ, μ), or (kp, ki, kd) with iopid,
+// the same for every joint; each checked as gains, so that a bad one is refused by its index.
+std::vector<pagmo::vector_double> candidates_of(const py::handle& obj, bool iopid, int dof) {
+  const std::size_t dimension = iopid ? 3 : 5;
+  const std::string form = iopid ? "(kp, ki, kd)" : "(kp, ki, kd, lambda, mu)";
+  const py::array_t<double> a = real_array(obj, "candidates");
+  if (a.ndim() != 2 || a.shape(1) != static_cast<py::ssize_t>(dimension)) {
+    throw py::value_error("candidates: expected shape (n, " + std::to_string(dimension) +
+                          "), one row " + form + " per candidate, got " + shape_text(a));
+  }
+  std::vector<pagmo::vector_double> xs;
+  for (py::ssize_t i = 0; i < a.shape(0); ++i) {
+    const double* row = a.data() + i * a.shape(1);
+    pagmo::vector_double x(row, row + dimension);
+    const std::array<double, 5> g = full(x);
+    try {
+      fopid::validate(fopid::Gains::uniform(dof, g[0], g[1], g[2], g[3], g[4]), dof);
+    } catch (const std::invalid_argument& e) {
+      throw py::value_error("candidates[" + std::to_string(i) + "]: " + e.what());
+    }
+    xs.push_back(std::move(x));
+  }
+  return xs;
+}
+
+// The tuner's objective J (eq. 22 plus the torque penalty) of many candidates: batched on SIMD
+// lanes and spread over threads as a tuning run's evaluations are. Between blocks of candidates
+// the GIL is taken to let Ctrl-C through (KeyboardInterrupt).
+py::list evaluate(const py::handle& scenario, const py::handle& candidates, bool iopid,
+                  const std::string& penalty, long long threads, long long batch, bool templated) {
+  namespace t = fopid::tuner;
+  const std::optional<t::Penalty> p = t::parse_penalty(penalty);
+  if (!p) throw py::value_error("penalty: unknown '" + penalty + "' (excess, time, death, none)");
+  if (threads < 0 || threads > 4096) throw py::value_error("threads: must be >= 0 (0 = all cores)");
+  if (batch != 0 && batch != 1 && batch != 2 && batch != 4 && batch != 8) {
+    throw py::value_error("batch: must be 0 (the widest the processor runs), 1, 2, 4 or 8");
+  }
+  auto sc = std::make_shared<const fopid::Scenario>(load_with_gil(scenario, templated));
+  const std::vector<pagmo::vector_double> xs = candidates_of(candidates, iopid, sc->dof());
+  t::ProblemOptions options;
+  options.iopid = iopid;
+  options.penalty = *p;
+  options.batch_lanes = static_cast<int>(batch);
+  options.executor = std::make_shared<const t::ThreadExecutor>(static_cast<int>(threads));
+  const t::TuningProblem problem(sc, options);
+  // Blocks of a multiple of 8 candidates: the groups of lanes are those of one call.
+  constexpr std::size_t kBlock = 256;
+  std::vector<t::Evaluation> evaluations;
+  evaluations.reserve(xs.size());
+  for (std::size_t begin = 0; begin < xs.size(); begin += kBlock) {
+    const std::vector<pagmo::vector_double> block(
+        xs.begin() + static_cast<std::ptrdiff_t>(begin),
+        xs.begin() + static_cast<std::ptrdiff_t>(std::min(xs.size(), begin + kBlock)));
+    {
+      py::gil_scoped_release release;
+      for (t::Evaluation& e : problem.evaluate_batch(block)) evaluations.push_back(std::move(e));
+    }
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+  py::list out;
+  for (const t::Evaluation& e : evaluations) out.append(evaluation_dict(e));
+  return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_fopid, m) {
@@ -870,6 +934,17 @@ PYBIND11_MODULE(_fopid, m) {
         "starts (--start; projected into the box with a UserWarning; iters=0 skips the global "
         "stage). bounds: {gain: (lo, hi)} for any of kp, ki, kd, lambda, mu, over the "
         "scenario's tuning.bounds (--bounds).");
+  m.def("evaluate", &evaluate, py::arg("scenario"), py::arg("candidates"), py::kw_only(),
+        py::arg("iopid") = false, py::arg("penalty") = "excess", py::arg("threads") = 0,
+        py::arg("batch") = 0, py::arg("templated") = false,
+        "The tuner's objective J = ITAE + penalty (tune()'s 'evaluation') of many candidates at "
+        "once, for an optimiser or a sweep of your own: candidates is (n, 5), one row kp, ki, "
+        "kd, lambda, mu per candidate (the same on every joint), or (n, 3) with iopid=True. "
+        "Simulated on SIMD lanes (batch: 0 the widest the processor runs, 1 one at a time, 2, 4, "
+        "8; the costs agree within the batched simulation's tolerance) and on `threads` threads "
+        "(0 = all cores; the result does not depend on it). Returns one dict per candidate, in "
+        "order, with the keys of tune()'s 'evaluation'. Ctrl-C stops between blocks of 256 "
+        "candidates (KeyboardInterrupt).");
   m.attr("compiled_models") = [] {
     std::vector<std::string> stems;
     for (const fopid::CompiledModel& model : fopid::compiled_models()) {
