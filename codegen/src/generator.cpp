@@ -441,18 +441,9 @@ std::vector<FunctionSpec> function_specs() {
 // angle they use.
 std::string sin_cos_helper() {
   return R"(// sin and cos of n angles in one call: s[i] = sin(x[i]), c[i] = cos(x[i]). Any T: sin and cos
-// found by argument-dependent lookup, one angle after the other.
+// found by argument-dependent lookup, one angle after the other; double and SIMD batches of
+// doubles with GCC or Clang: the vector code below, the same bits for every lane width.
 namespace detail {
-
-template <class T, int N>
-inline void sin_cos(const T (&x)[N], T (&s)[N], T (&c)[N]) {
-  using std::cos;
-  using std::sin;
-  for (int i = 0; i < N; ++i) {
-    s[i] = sin(x[i]);
-    c[i] = cos(x[i]);
-  }
-}
 
 #if defined(__GNUC__)
 // For double with GCC or Clang: all angles at once in vector registers (2 lanes with SSE2, 4
@@ -491,6 +482,89 @@ template <class V, class U>
   c = __builtin_bit_cast(V, ((sb & odd) | (cb & ~odd)) ^ (((quadrant + 1) & 2) << 62));
 }
 
+// The vector types of sin_cos_lanes for 2, 4 and 8 lanes.
+template <int Lanes>
+struct lane_vectors {};
+template <>
+struct lane_vectors<2> {
+  typedef double V [[gnu::vector_size(16)]];
+  typedef std::uint64_t U [[gnu::vector_size(16)]];
+};
+template <>
+struct lane_vectors<4> {
+  typedef double V [[gnu::vector_size(32)]];
+  typedef std::uint64_t U [[gnu::vector_size(32)]];
+};
+template <>
+struct lane_vectors<8> {
+  typedef double V [[gnu::vector_size(64)]];
+  typedef std::uint64_t U [[gnu::vector_size(64)]];
+};
+
+// T is a SIMD batch of 2, 4 or 8 doubles (xsimd::batch<double, A> and the like): value_type
+// double, `size` lanes, stored as `size` doubles, trivially copyable.
+template <class T, class = void>
+struct is_double_batch : std::false_type {};
+template <class T>
+struct is_double_batch<T, std::void_t<typename T::value_type, decltype(T::size)>>
+    : std::bool_constant<std::is_same_v<typename T::value_type, double> &&
+                         std::is_trivially_copyable_v<T> && sizeof(T) == T::size * sizeof(double) &&
+                         (T::size == 2 || T::size == 4 || T::size == 8)> {};
+
+// A batch's lanes through sin_cos_lanes, each angle as a vector of its lanes: every lane gets
+// the bits the double overload gives that angle (the arithmetic is per element), so a SIMD
+// evaluation of the generated functions equals the scalar one lane by lane. Lanes with
+// |x| > 1e5, infinities or NaN are passed to libm, as there.
+template <class T, int N>
+inline void sin_cos_batch(const T (&x)[N], T (&s)[N], T (&c)[N]) {
+  constexpr int kLanes = static_cast<int>(T::size);
+  using V = typename lane_vectors<kLanes>::V;
+  using U = typename lane_vectors<kLanes>::U;
+  U beyond = {};  // sign bit set in a lane where some angle has |x| > 1e5 (or is not finite)
+  for (int i = 0; i < N; ++i) {
+    const V xv = __builtin_bit_cast(V, x[i]);
+    V sv, cv;
+    sin_cos_lanes<V, U>(xv, sv, cv);
+    s[i] = __builtin_bit_cast(T, sv);
+    c[i] = __builtin_bit_cast(T, cv);
+    beyond |= 0x40F86A0000000000 - (__builtin_bit_cast(U, xv) & 0x7FFFFFFFFFFFFFFF);  // 1e5
+  }
+  std::uint64_t any = 0;
+  for (int l = 0; l < kLanes; ++l) any |= beyond[l];
+  if (any >> 63 == 0) return;
+  for (int i = 0; i < N; ++i) {
+    const V xv = __builtin_bit_cast(V, x[i]);
+    V sv = __builtin_bit_cast(V, s[i]), cv = __builtin_bit_cast(V, c[i]);
+    for (int l = 0; l < kLanes; ++l) {
+      if (!(std::fabs(xv[l]) <= 1e5)) {
+        sv[l] = std::sin(xv[l]);
+        cv[l] = std::cos(xv[l]);
+      }
+    }
+    s[i] = __builtin_bit_cast(T, sv);
+    c[i] = __builtin_bit_cast(T, cv);
+  }
+}
+#endif
+
+template <class T, int N>
+inline void sin_cos(const T (&x)[N], T (&s)[N], T (&c)[N]) {
+#if defined(__GNUC__)
+  if constexpr (is_double_batch<T>::value) {
+    sin_cos_batch(x, s, c);
+  } else
+#endif
+  {
+    using std::cos;
+    using std::sin;
+    for (int i = 0; i < N; ++i) {
+      s[i] = sin(x[i]);
+      c[i] = cos(x[i]);
+    }
+  }
+}
+
+#if defined(__GNUC__)
 template <int N>
 inline void sin_cos(const double (&x)[N], double (&s)[N], double (&c)[N]) {
 #if defined(__AVX512F__)
@@ -681,8 +755,9 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
   }
   out << "// sin and cos of all joint angles come from one call of detail::sin_cos (vectorised\n"
       << "// for double with GCC and Clang, within 1 ulp of libm).\n"
-      << "#pragma once\n\n#include <cmath>\n#include <cstdint>\n\nnamespace " << options.name
-      << " {\n\n"
+      << "#pragma once\n\n#include <cmath>\n#include <cstdint>\n#include "
+         "<type_traits>\n\nnamespace "
+      << options.name << " {\n\n"
       << constants_block(chain, options.gravity) << "\n"
       << sin_cos_helper() << functions << "\n}  // namespace " << options.name << "\n";
   header.text = out.str();

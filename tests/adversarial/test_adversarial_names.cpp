@@ -238,6 +238,7 @@ void check_header_text(const std::string& header, const std::string& twin, const
       const std::set<std::string> allowed = {"#pragma once",
                                              "#include <cmath>",
                                              "#include <cstdint>",
+                                             "#include <type_traits>",
                                              "#if defined(__GNUC__)",
                                              "#if defined(__AVX512F__)",
                                              "#elif defined(__AVX__)",

@@ -1,7 +1,9 @@
 // Tests of the generated headers (tests/codegen/CMakeLists.txt: one test binary, test_generated,
 // from several translation units, one or a few models each, so that they compile in parallel).
 // This one: the Fanuc M-710iC/70 (6 DoF), and the sin_cos helper every header carries.
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "fanuc_m710ic70/fanuc_m710ic70.hpp"
 #include "generated_common.hpp"
@@ -84,6 +86,60 @@ TEST(SinCos, HugeNonFiniteAndZeroAnglesMatchLibm) {
     EXPECT_LE(ulps(c[i], wc), i < 6 ? 0.0 : 1.0) << x[i];
     EXPECT_EQ(std::signbit(s[i]), std::signbit(ws)) << x[i];
   }
+}
+
+// A SIMD batch of doubles as detail::sin_cos recognises one (xsimd::batch<double, A> is one):
+// value_type double, `size` lanes stored as doubles. No arithmetic is needed: sin_cos works on
+// its lanes as vectors.
+template <int W>
+struct LaneBatch {
+  using value_type = double;
+  static constexpr std::size_t size = W;
+  double lane[W];
+};
+
+// A batch gets, lane by lane, the bits the double overload gives the same angle (the scalar
+// and the SIMD evaluations of the generated functions agree exactly): ordinary, huge,
+// non-finite and signed-zero angles, in every lane position, for 2, 4 and 8 lanes.
+template <int W>
+void expect_batch_equals_double() {
+  constexpr int kN = 7;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> joint(-10.0, 10.0), wide(-1e5, 1e5);
+  const double special[] = {1e5 + 1.0, -3e7, 1e300, -HUGE_VAL, HUGE_VAL, NAN, 0.0, -0.0, 1e-310};
+  long compared = 0;
+  for (int r = 0; r < 3000; ++r) {
+    LaneBatch<W> x[kN], s[kN], c[kN];
+    double lanes[W][kN];
+    for (int i = 0; i < kN; ++i) {
+      for (int l = 0; l < W; ++l) {
+        double v = r % 2 ? joint(rng) : wide(rng);
+        if (r % 7 == 0 && (i + l + r) % 5 == 0) v = special[(i + l + r / 7) % 9];
+        x[i].lane[l] = lanes[l][i] = v;
+      }
+    }
+    static_assert(fanuc_m710ic70::detail::is_double_batch<LaneBatch<W>>::value);
+    fanuc_m710ic70::detail::sin_cos(x, s, c);
+    for (int l = 0; l < W; ++l) {
+      double ws[kN], wc[kN];
+      fanuc_m710ic70::detail::sin_cos(lanes[l], ws, wc);
+      for (int i = 0; i < kN; ++i) {
+        // Equal bits (NaN included: compare the representations).
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(s[i].lane[l]), std::bit_cast<std::uint64_t>(ws[i]))
+            << W << " lanes, angle " << lanes[l][i];
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(c[i].lane[l]), std::bit_cast<std::uint64_t>(wc[i]))
+            << W << " lanes, angle " << lanes[l][i];
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 3000L * kN * W);
+}
+
+TEST(SinCos, BatchesGetTheBitsOfTheDoubleOverload) {
+  expect_batch_equals_double<2>();
+  expect_batch_equals_double<4>();
+  expect_batch_equals_double<8>();
 }
 
 TEST(SinCos, OtherScalarsUseTheirOwnSinAndCos) {

@@ -21,24 +21,13 @@ using namespace fopid;
 
 namespace {
 
-// Measured (docs/simulator.md, "Batched simulation"): the lanes differ from the scalar runs only
-// through the SIMD sin/cos of the dynamics (8.9e-14 at most; check_all_archs prints it; the
-// templated dynamics give the same bits). The bound is a few times that. The planar 2R and the
-// 7-joint arm differ by more (5.9e-13 and 4.2e-13 at most, in their trajectories): there, the
-// issue's bound of 1e-12 (kOtherArmsTolerance).
-constexpr double kTolerance = 3e-13;
-constexpr double kOtherArmsTolerance = 1e-12;
-// The Oustaloup methods on the Fanuc (OustaloupMethodsRunOnLanes): the same ulps of sin and cos
-// through a filter of high gain at high frequency. Measured: classic 3.6e-13 (logged q̇), refined
-// 1.5e-11 (logged torque; its q̇ 1.6e-12, its metrics 4e-14). With the templated dynamics both
-// give simulate()'s bits.
-constexpr double kOustaloupTolerance = 1e-12;
-constexpr double kRefinedOustaloupTolerance = 5e-11;
-// D^μ of the signal e (SignalDerivativeRunsOnLanes): the L1 difference and the backward difference
-// divide the ulps by h. Measured: 6.2e-11 (logged torque of an integer PID on e; q̇ 1.0e-11, q
-// 7.5e-13, the metrics 1.3e-13).
-constexpr double kSignalDerivativeTolerance = 2e-10;
-double g_tolerance = kTolerance;  // of the comparisons running now
+// Every lane gives simulate()'s bits (docs/simulator.md, "Batched simulation"): the lane loop
+// performs the scalar loop's operations in its order, and the generated dynamics compute sin and
+// cos of a batch with the same code as of doubles (detail::sin_cos). check_all_archs prints the
+// largest difference (0 on every comparison here, the 2R and the JIT-compiled 7-joint arm and the
+// filters that amplify an ulp into the torque included; before the shared sin and cos: up to
+// 6.2e-11 with D^μ of the signal e).
+constexpr double kTolerance = 0.0;
 
 Scenario paper() {
   LoadOptions options;
@@ -95,7 +84,7 @@ void compare(const SimulationResult& batch, const SimulationResult& scalar, cons
                   rel_vec(x.tau_applied, y.tau_applied), rel_vec(x.tau_commanded, y.tau_commanded),
                   rel_vec(x.q_measured, y.q_measured), rel_vec(x.qd_measured, y.qd_measured)});
   }
-  EXPECT_LE(worst, g_tolerance);
+  EXPECT_LE(worst, kTolerance);
   g_worst = std::max(g_worst, worst);
 }
 
@@ -287,7 +276,6 @@ TEST(BatchSimulator, CoverageRefusesOtherMethods) {
 // e), mixed in one call with λ = 1 and fractional integrals; every instruction set, one lane
 // diverging; the same bits as simulate() with the templated dynamics; compaction.
 TEST(BatchSimulator, SignalDerivativeRunsOnLanes) {
-  g_tolerance = kSignalDerivativeTolerance;
   Scenario sc = paper();
   sc.operators.derivative_input = DerivativeInput::kSignal;
   std::vector<Gains> gains = candidates(sc.dof(), 9);
@@ -322,7 +310,6 @@ TEST(BatchSimulator, SignalDerivativeRunsOnLanes) {
   check_compaction(sc, dying, "signal derivative, 5 of 8 diverging", [](int w) {
     return w == 8 ? 1 : w == 4 ? 2 : 0;
   });
-  g_tolerance = kTolerance;
 }
 
 // The Oustaloup methods' IIR cascades on lanes (each lane its own (λ, μ), so its own
@@ -332,7 +319,6 @@ TEST(BatchSimulator, SignalDerivativeRunsOnLanes) {
 TEST(BatchSimulator, OustaloupMethodsRunOnLanes) {
   for (const Method method : {Method::kOustaloup, Method::kRefinedOustaloup}) {
     const std::string name(to_string(method));
-    g_tolerance = method == Method::kOustaloup ? kOustaloupTolerance : kRefinedOustaloupTolerance;
     Scenario sc = paper();
     sc.operators.method = method;
     const std::vector<Gains> gains = candidates(sc.dof(), 9);
@@ -357,7 +343,6 @@ TEST(BatchSimulator, OustaloupMethodsRunOnLanes) {
       return w == 8 ? 1 : w == 4 ? 2 : 0;
     });
   }
-  g_tolerance = kTolerance;
 }
 
 // A 7-joint arm (models/arm_7dof.urdf) on a short rest-to-rest move with torque limits that the
@@ -409,7 +394,6 @@ TEST(BatchSimulator, OtherNumbersOfJointsRunOnLanes) {
       EXPECT_TRUE(batch_supported(*sc, g, OperatorBank::build(g, sc->operators)));
     }
   }
-  g_tolerance = kOtherArmsTolerance;
   check_all_archs(two, candidates(2, 9), "2 joints");
   check_all_archs(seven, candidates(7, 9), "7 joints");
   // 4 of 8 diverging early: 8 lanes compact once (to 4), 4 lanes twice (each group of 4 holds
@@ -420,7 +404,6 @@ TEST(BatchSimulator, OtherNumbersOfJointsRunOnLanes) {
                               runaway(7, 0.5, 0.9), runaway(7, 0.2, 0.6)};
   check_compaction(seven, gains, "7 joints, half diverging",
                    [](int w) { return w == 8 ? 1 : (w == 4 ? 2 : 0); });
-  g_tolerance = kTolerance;
 }
 
 // The templated 7-joint dynamics have no SIMD kernel: lane by lane through the scalar call, so
@@ -457,6 +440,9 @@ TEST(BatchDynamics, SimdKernelsMatchTheScalarCall) {
         q[k] = u(rng);
         qd[k] = u(rng);
       }
+      // Every 10th trial, one angle of one lane beyond 1e5 rad: that lane's sin and cos come
+      // from libm, in the batch as in the scalar call.
+      if (trial % 10 == 0) q[(trial / 10 % 6) * w + trial / 10 % w] = 4e5 * u(rng);
       sc.model->mass_and_bias_batch(arch, q.data(), qd.data(), M.data(), b.data());
       for (int l = 0; l < w; ++l) {
         JointVector ql(6), qdl(6), bl;
@@ -477,7 +463,7 @@ TEST(BatchDynamics, SimdKernelsMatchTheScalarCall) {
     }
   }
   std::printf("batched M, b vs scalar: max relative difference %.3g\n", worst);
-  EXPECT_LE(worst, 1e-14);
+  EXPECT_EQ(worst, 0.0) << "the same bits: sin and cos are the same code on batches and doubles";
 }
 
 // Anti-windup and a differentiated velocity measurement run on the scalar loop, through
