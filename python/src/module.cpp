@@ -948,8 +948,8 @@ PYBIND11_MODULE(_fopid, m) {
         "once, for an optimiser or a sweep of your own: candidates is (n, 5), one row kp, ki, "
         "kd, lambda, mu per candidate (the same on every joint), or (n, 3) with iopid=True. "
         "Simulated on SIMD lanes (batch: 0 the widest the processor runs, 1 one at a time, 2, 4, "
-        "8; the costs agree within the batched simulation's tolerance) and on `threads` threads "
-        "(0 = all cores; the result does not depend on it). Returns one dict per candidate, in "
+        "8; the same costs as one at a time) and on `threads` threads (0 = all cores; the result "
+        "does not depend on it). Returns one dict per candidate, in "
         "order, with the keys of tune()'s 'evaluation'. Ctrl-C stops between blocks of 256 "
         "candidates (KeyboardInterrupt).");
   m.attr("compiled_models") = [] {

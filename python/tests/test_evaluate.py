@@ -39,8 +39,8 @@ def test_one_result_per_candidate_with_tunes_keys(lanes):
 def test_lanes_agree_with_one_at_a_time_and_with_simulate(lanes):
     scalar = fopid.evaluate(str(QUICK), CANDIDATES, batch=1, threads=1)
     for i, (a, b) in enumerate(zip(lanes, scalar)):
-        # The batched simulation's tolerance (docs/simulator.md): 5.9e-13 measured on this arm.
-        assert a["cost"] == pytest.approx(b["cost"], rel=1e-12, abs=0), i
+        # A lane gives the scalar simulation's bits (docs/simulator.md, "Batched simulation").
+        assert a["cost"] == b["cost"], i
         assert a["diverged"] == b["diverged"]
         if not b["diverged"]:
             # One at a time is simulate() itself: the same bits.

@@ -1,7 +1,7 @@
 // SolveSideBySide (fopid/tuner/side_by_side.hpp): independent optimiser runs whose candidates
-// are simulated together. A run side by side ends where it ends alone (GWO and pso_gen exactly;
-// sga, de and cmaes, alone on the scalar path, within the batched simulation's tolerance), the
-// result does not depend on the thread count, and the CPU time is accounted to the runs.
+// are simulated together. A run side by side ends exactly where it ends alone (sga, de and cmaes
+// alone on the scalar path: the lanes give its bits), the result does not depend on the thread
+// count, and the CPU time is accounted to the runs.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -72,23 +72,14 @@ TEST(SideBySide, EveryRunEndsWhereItEndsAlone) {
     EXPECT_EQ(t.fevals, alone.fevals);
     candidates += t.fevals;
     ASSERT_EQ(t.history.size(), alone.history.size());
-    if (algorithm_info(runs[k].algorithm).batch) {
-      // Batched alone too: a lane's result does not depend on its neighbours (only a
-      // compaction could move a cost by an ulp, docs/tuner.md; asserted equal here).
-      EXPECT_EQ(t.best_x, alone.best_x);
-      EXPECT_EQ(t.best_f, alone.best_f);
-      for (std::size_t h = 0; h < t.history.size(); ++h)
-        EXPECT_EQ(t.history[h].best_cost, alone.history[h].best_cost) << h;
-    } else {
-      // Alone, pagmo's serial algorithms run the scalar simulation: the batched one agrees
-      // to its tolerance (tests/simulator), and on this short problem no comparison flips.
-      EXPECT_EQ(t.best_x, alone.best_x);
-      EXPECT_LE(std::abs(t.best_f - alone.best_f), 3e-13 * std::abs(alone.best_f));
-      for (std::size_t h = 0; h < t.history.size(); ++h)
-        EXPECT_LE(std::abs(t.history[h].best_cost - alone.history[h].best_cost),
-                  3e-13 * std::abs(alone.history[h].best_cost))
-            << h;
-    }
+    // Alone, GWO and pso_gen batch their candidates and pagmo's serial algorithms run the
+    // scalar simulation; side by side every candidate is on lanes. A lane gives the scalar
+    // simulation's bits whatever its neighbours and instruction set (tests/simulator), so every
+    // run ends exactly where it ends alone.
+    EXPECT_EQ(t.best_x, alone.best_x);
+    EXPECT_EQ(t.best_f, alone.best_f);
+    for (std::size_t h = 0; h < t.history.size(); ++h)
+      EXPECT_EQ(t.history[h].best_cost, alone.history[h].best_cost) << h;
   }
   EXPECT_EQ(together.candidates, candidates);
   // sga, de and cmaes ask for one candidate at a time: 12 · 3 rounds after the initial

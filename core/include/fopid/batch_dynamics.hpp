@@ -20,8 +20,9 @@
 //   }
 //   ... GeneratedDynamics<MyArm>(name, sha, {{fopid::SimdArch::kAvx2, &my_arm_avx2}, ...})
 //
-// Sin and cos are xsimd's (a polynomial per instruction set), which may differ from the C
-// library's by an ulp; docs/simulator.md, "Batched simulation", gives the measured effect.
+// Sin and cos: the header's detail::sin_cos treats a batch of doubles as the vector of its
+// lanes, with the code it runs on doubles, so each lane gets the scalar call's bits
+// (docs/codegen.md, "Trigonometry in one call").
 #pragma once
 
 // xsimd's scalar argument reduction for large |x| (__ieee754_rem_pio2, __kernel_rem_pio2) is an

@@ -11,7 +11,8 @@
 //   batch stops when every lane has). Compaction: when at most half of a group's lanes still
 //   run, they go on together on the next narrower instruction set (8 → 4 → 2 lanes), so that
 //   ended lanes stop costing. Each lane performs the scalar loop's operations in the same
-//   order, so its results are simulate()'s up to the SIMD sin/cos of the dynamics (measured:
+//   order, and the generated dynamics compute sin and cos of a batch as of doubles, so its
+//   results are simulate()'s bit for bit (tested:
 //   docs/simulator.md, "Batched simulation").
 //
 // Coverage (batch_supported): a candidate runs in a lane for any number of joints (the loop is

@@ -93,8 +93,8 @@ class RobotDynamics {
 
   // mass_and_bias for W = simd_lanes(arch) states at once, lane-interleaved (structure of
   // arrays): q[i W + l], qd[i W + l] is joint i of lane l, M[(i n + j) W + l] = M_ij of lane l,
-  // b[i W + l]. Each lane's values equal mass_and_bias's for that lane's state, up to the
-  // instruction set's sin and cos (docs/simulator.md, "Batched simulation"). The caller
+  // b[i W + l]. Each lane's values equal mass_and_bias's for that lane's state (the generated
+  // code's: bit for bit; docs/simulator.md, "Batched simulation"). The caller
   // guarantees the processor runs `arch` (batch_simulator.hpp: supported_simd_archs). The
   // default runs the lanes one by one through mass_and_bias; GeneratedDynamics runs the
   // generated code on SIMD batches when it was given kernels for `arch`.

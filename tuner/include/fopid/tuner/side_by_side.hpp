@@ -18,13 +18,10 @@
 // between runs, as if each ran alone.
 //
 // Every candidate is simulated on the batched path, including those that pagmo's serial
-// algorithms would have simulated one at a time (the scalar simulate()): the costs agree within
-// the batched simulation's tolerance (docs/simulator.md, "Batched simulation"), so a serial
-// algorithm's run side by side can differ from the same run alone once a comparison between
-// two costs that close flips. GWO and pso_gen give the same result as alone: a lane's result
-// does not depend on its neighbours, except where most of a group diverges and its survivors
-// finish on a narrower instruction set (compaction), whose SIMD sin and cos can differ in the
-// last bit (tests/tuner/test_side_by_side.cpp).
+// algorithms would have simulated one at a time (the scalar simulate()). A lane gives the scalar
+// simulation's bits, whatever its neighbours and instruction set (docs/simulator.md, "Batched
+// simulation"), so every run gives the result it gives alone
+// (tests/tuner/test_side_by_side.cpp).
 //
 // CPU time per run: the run's own thread (the algorithm: pagmo's or GWO's bookkeeping, sorting,
 // random numbers) plus its share of every round's CPU time: for each of its candidates, the
