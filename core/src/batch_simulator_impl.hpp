@@ -255,8 +255,8 @@ class IirLanes {
 // recursion or the IIR cascade above, or the integer PID's operators as FractionalOperator::step
 // runs them on their core, TrapezoidIntegrator (y_0 = 0, y_n = y_{n-1} + (h/2)(x_{n-1} + x_n)),
 // Identity and BackwardDifference (y_0 = 0, y_n = (x_n − x_{n-1})/h); step() then adds the
-// (zero) Riemann–Liouville term, as here. `lanes[l]` is lane
-// l's operator of the term (every joint's is the same).
+// (zero) Riemann–Liouville term, as here. `lanes[l]` is lane l's operator of the term (every
+// joint's is the same).
 template <class B>
 class TermLanes {
  public:
