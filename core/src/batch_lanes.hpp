@@ -2,6 +2,7 @@
 // the dispatcher (batch_simulator.cpp) hands them. Internal to the core.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 
 #include "fopid/controller.hpp"
@@ -47,11 +48,13 @@ struct LaneMetrics {
 // from one instruction set's loop to another's is in plain arrays (the types below): a batch
 // type exists only in its own instruction set's file.
 
+// The IIR cascade's state per section and channel: x1, x2, y1, y2.
+inline constexpr std::size_t kIirStatePerSection = 4;
+
 // One term (I^λ or D^μ) of one lane: the input at the previous step (soe, trapezoid and
-// backward difference), the
-// trapezoid's running sum, and in z (storage: the dispatcher's) the soe state Z[mode][channel]
-// over the lane's own modes (the zero modes a group appends to shorter kernels stay zero) or
-// the IIR cascade's state [section][channel][x1, x2, y1, y2].
+// backward difference), the trapezoid's running sum, and in z (storage: the dispatcher's) the
+// soe state Z[mode][channel] over the lane's own modes (the zero modes a group appends to
+// shorter kernels stay zero) or the IIR cascade's state [section][channel][x1, x2, y1, y2].
 struct TermCarry {
   double prev[kMaxDof];
   double sum[kMaxDof];

@@ -100,7 +100,7 @@ std::size_t carried_state(detail::TermForm form, const std::vector<FractionalOpe
     case detail::TermForm::kSoe:
       return ops.front().bare_soe()->modes();
     case detail::TermForm::kIir:
-      return 4 * ops.front().bare<IirCascade>()->sections();
+      return detail::kIirStatePerSection * ops.front().bare<IirCascade>()->sections();
     case detail::TermForm::kTrapezoid:
     case detail::TermForm::kIdentity:
     case detail::TermForm::kDifference:

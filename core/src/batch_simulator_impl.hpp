@@ -176,7 +176,6 @@ template <class B>
 class IirLanes {
  public:
   static constexpr std::size_t W = B::size;
-  static constexpr std::size_t kStatePerSection = 4;  // x1, x2, y1, y2
 
   IirLanes(const IirCascade* const* lanes, int channels)
       : channels_(channels), sections_(lanes[0]->sections()) {
@@ -205,7 +204,7 @@ class IirLanes {
 
   // Doubles of state per lane: [section][channel][x1, x2, y1, y2].
   std::size_t state_size() const {
-    return kStatePerSection * sections_ * static_cast<std::size_t>(channels_);
+    return kIirStatePerSection * sections_ * static_cast<std::size_t>(channels_);
   }
 
   void step(const B* x, B* y) {
@@ -215,7 +214,7 @@ class IirLanes {
     B* st = state_.data();
     for (std::size_t s = 0; s < sections_; ++s) {
       const B* k = &coefficients_[5 * s];
-      for (int c = 0; c < n; ++c, st += kStatePerSection) {
+      for (int c = 0; c < n; ++c, st += kIirStatePerSection) {
         const B out = k[0] * v[c] + k[1] * st[0] + k[2] * st[1] - k[3] * st[2] - k[4] * st[3];
         st[1] = st[0];
         st[0] = v[c];
