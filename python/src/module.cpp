@@ -565,6 +565,18 @@ class PendingError {
   PyObject* traceback_ = nullptr;
 };
 
+// The `penalty` keyword of tune() and evaluate(): `fopid tune --penalty`'s names.
+fopid::tuner::Penalty penalty_of(const std::string& name) {
+  const std::optional<fopid::tuner::Penalty> p = fopid::tuner::parse_penalty(name);
+  if (!p) throw py::value_error("penalty: unknown '" + name + "' (excess, time, death, none)");
+  return *p;
+}
+
+// The `threads` keyword of tune() and evaluate(): 0 = all cores, as `--threads`.
+void check_threads(long long threads) {
+  if (threads < 0 || threads > 4096) throw py::value_error("threads: must be >= 0 (0 = all cores)");
+}
+
 // tune(start=): a sequence of 5 numbers (kp, ki, kd, λ, μ), 3 for the IOPID; the messages of
 // `fopid tune --start` with the keyword's name.
 pagmo::vector_double start_vector(const py::object& start, std::size_t dimension) {
@@ -641,8 +653,7 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
   if (!a) {
     throw py::value_error("algorithm: unknown '" + algorithm + "' (gwo, sga, pso, de, cmaes)");
   }
-  const std::optional<t::Penalty> p = t::parse_penalty(penalty);
-  if (!p) throw py::value_error("penalty: unknown '" + penalty + "' (excess, time, death, none)");
+  const fopid::tuner::Penalty p = penalty_of(penalty);
   // The ranges of `fopid tune`'s options.
   if (pop < 3 || pop > 100000) throw py::value_error("pop: must be in [3, 100000]");
   if (iters < 0 || iters > std::numeric_limits<unsigned>::max()) {
@@ -651,7 +662,7 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
   if (seed < 0 || seed > std::numeric_limits<unsigned>::max()) {
     throw py::value_error("seed: must be in [0, 2^32 - 1]");
   }
-  if (threads < 0 || threads > 4096) throw py::value_error("threads: must be >= 0 (0 = all cores)");
+  check_threads(threads);
   if (!progress.is_none() && !PyCallable_Check(progress.ptr())) {
     throw py::value_error("progress: must be callable or None");
   }
@@ -661,7 +672,7 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
   options.global.seed = static_cast<unsigned>(seed);
   options.global.threads = static_cast<int>(threads);
   options.problem.iopid = iopid;
-  options.problem.penalty = *p;
+  options.problem.penalty = p;
   options.refine = refine;
   if (!bounds.is_none()) options.bounds = bounds_of(bounds);
   if (!start.is_none()) options.start = start_vector(start, iopid ? 3 : 5);
@@ -807,9 +818,8 @@ std::vector<pagmo::vector_double> candidates_of(const py::handle& obj, bool iopi
 py::list evaluate(const py::handle& scenario, const py::handle& candidates, bool iopid,
                   const std::string& penalty, long long threads, long long batch, bool templated) {
   namespace t = fopid::tuner;
-  const std::optional<t::Penalty> p = t::parse_penalty(penalty);
-  if (!p) throw py::value_error("penalty: unknown '" + penalty + "' (excess, time, death, none)");
-  if (threads < 0 || threads > 4096) throw py::value_error("threads: must be >= 0 (0 = all cores)");
+  const t::Penalty p = penalty_of(penalty);
+  check_threads(threads);
   if (batch != 0 && batch != 1 && batch != 2 && batch != 4 && batch != 8) {
     throw py::value_error("batch: must be 0 (the widest the processor runs), 1, 2, 4 or 8");
   }
@@ -817,11 +827,12 @@ py::list evaluate(const py::handle& scenario, const py::handle& candidates, bool
   const std::vector<pagmo::vector_double> xs = candidates_of(candidates, iopid, sc->dof());
   t::ProblemOptions options;
   options.iopid = iopid;
-  options.penalty = *p;
+  options.penalty = p;
   options.batch_lanes = static_cast<int>(batch);
   options.executor = std::make_shared<const t::ThreadExecutor>(static_cast<int>(threads));
   const t::TuningProblem problem(sc, options);
-  // Blocks of a multiple of 8 candidates: the groups of lanes are those of one call.
+  // Blocks of candidates, between which Ctrl-C is looked at (a lane's result does not depend
+  // on the block it is simulated in).
   constexpr std::size_t kBlock = 256;
   std::vector<t::Evaluation> evaluations;
   evaluations.reserve(xs.size());
