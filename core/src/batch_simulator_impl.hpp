@@ -13,6 +13,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "anti_windup_input.hpp"
@@ -105,20 +106,7 @@ class SoeLanes {
       }
       return;
     }
-    B sum[kMaxDof];
-    for (int c = 0; c < n; ++c) sum[c] = B(0.0);
-    for (std::size_t l = 0; l < modes_; ++l, z += n) {
-      const B el = decay_[l], dl = carry_[l];
-      for (int c = 0; c < n; ++c) {
-        sum[c] += z[c];
-        z[c] = el * z[c] + dl * prev_[c];
-      }
-    }
-    for (int c = 0; c < n; ++c) {
-      const B p = prev_[c];
-      y[c] = c_now_ * x[c] + c_prev_ * p + (sum_now_ * p + sum[c]);
-      prev_[c] = x[c];
-    }
+    advance_dispatch(x, y, std::make_integer_sequence<int, kMaxDof>{});
   }
 
   // The state of every lane from its carry (compaction); a lane's appended zero modes start at
@@ -159,6 +147,36 @@ class SoeLanes {
   bool started() const { return started_; }
 
  private:
+  // One step after the first for C = channels_ channels. C is a compile-time constant so that
+  // the running sums and the previous inputs stay in registers: with a run-time count they lived
+  // on the stack, and every mode's sum went through a store and a reload (a latency chain per
+  // mode). The operations and their order are those of SoeQuadratureBatch::step.
+  template <int C>
+  void advance(const B* x, B* y) {
+    B sum[C], p[C];
+    for (int c = 0; c < C; ++c) {
+      sum[c] = B(0.0);
+      p[c] = prev_[c];
+    }
+    B* z = state_.data();
+    for (std::size_t l = 0; l < modes_; ++l, z += C) {
+      const B el = decay_[l], dl = carry_[l];
+      for (int c = 0; c < C; ++c) {
+        sum[c] += z[c];
+        z[c] = el * z[c] + dl * p[c];
+      }
+    }
+    for (int c = 0; c < C; ++c) {
+      y[c] = c_now_ * x[c] + c_prev_ * p[c] + (sum_now_ * p[c] + sum[c]);
+      prev_[c] = x[c];
+    }
+  }
+
+  template <int... C>
+  void advance_dispatch(const B* x, B* y, std::integer_sequence<int, C...>) {
+    ((channels_ == C + 1 ? advance<C + 1>(x, y) : void()), ...);
+  }
+
   int channels_;
   std::size_t modes_ = 0;
   std::size_t lane_modes_[W];  // each lane's own kernel size
@@ -207,24 +225,7 @@ class IirLanes {
     return kIirStatePerSection * sections_ * static_cast<std::size_t>(channels_);
   }
 
-  void step(const B* x, B* y) {
-    const int n = channels_;
-    B v[kMaxDof];
-    for (int c = 0; c < n; ++c) v[c] = gain_ * x[c];
-    B* st = state_.data();
-    for (std::size_t s = 0; s < sections_; ++s) {
-      const B* k = &coefficients_[5 * s];
-      for (int c = 0; c < n; ++c, st += kIirStatePerSection) {
-        const B out = k[0] * v[c] + k[1] * st[0] + k[2] * st[1] - k[3] * st[2] - k[4] * st[3];
-        st[1] = st[0];
-        st[0] = v[c];
-        st[3] = st[2];
-        st[2] = out;
-        v[c] = out;
-      }
-    }
-    for (int c = 0; c < n; ++c) y[c] = v[c] + B(0.0);  // + the (zero) Riemann–Liouville term
-  }
+  void step(const B* x, B* y) { step_dispatch(x, y, std::make_integer_sequence<int, kMaxDof>{}); }
 
   void load(const TermCarry* const* lanes) {
     alignas(64) double v[W];
@@ -243,6 +244,32 @@ class IirLanes {
   }
 
  private:
+  // One step for C = channels_ channels, C a compile-time constant so that the channels' values
+  // between sections stay in registers (as SoeLanes::advance).
+  template <int C>
+  void step_channels(const B* x, B* y) {
+    B v[C];
+    for (int c = 0; c < C; ++c) v[c] = gain_ * x[c];
+    B* st = state_.data();
+    for (std::size_t s = 0; s < sections_; ++s) {
+      const B* k = &coefficients_[5 * s];
+      for (int c = 0; c < C; ++c, st += kIirStatePerSection) {
+        const B out = k[0] * v[c] + k[1] * st[0] + k[2] * st[1] - k[3] * st[2] - k[4] * st[3];
+        st[1] = st[0];
+        st[0] = v[c];
+        st[3] = st[2];
+        st[2] = out;
+        v[c] = out;
+      }
+    }
+    for (int c = 0; c < C; ++c) y[c] = v[c] + B(0.0);  // + the (zero) Riemann–Liouville term
+  }
+
+  template <int... C>
+  void step_dispatch(const B* x, B* y, std::integer_sequence<int, C...>) {
+    ((channels_ == C + 1 ? step_channels<C + 1>(x, y) : void()), ...);
+  }
+
   int channels_;
   std::size_t sections_;
   B gain_;
