@@ -8,3 +8,5 @@ fopid_add_gtest(test_batch_tune SOURCES test_batch_tune.cpp LIBS fopid_tuner)
 fopid_add_gtest(test_robust SOURCES test_robust.cpp LIBS fopid_tuner rdyn)
 # Optimiser runs side by side (SolveSideBySide): as alone, thread-count independent, CPU shares.
 fopid_add_gtest(test_side_by_side SOURCES test_side_by_side.cpp LIBS fopid_tuner)
+# Refinements side by side (RefineSideBySide): each as alone, thread-count independent.
+fopid_add_gtest(test_refine_side_by_side SOURCES test_refine_side_by_side.cpp LIBS fopid_tuner)

@@ -8,6 +8,8 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <ceres/ceres.h>
@@ -17,11 +19,17 @@
 #include <pagmo/problem.hpp>
 
 #include "fopid/tuner/parallel.hpp"
+#include "side_by_side_problem.hpp"
 
 namespace fopid::tuner {
 
 RefineObjective::RefineObjective(const TuningProblem& problem) : problem_(problem) {
   std::tie(lower_, upper_) = problem.get_bounds();
+}
+
+RefineObjective::RefineObjective(const TuningProblem& problem, Evaluator evaluator)
+    : RefineObjective(problem) {
+  evaluator_ = std::move(evaluator);
 }
 
 pagmo::vector_double RefineObjective::clamp(pagmo::vector_double x) const {
@@ -33,7 +41,8 @@ pagmo::vector_double RefineObjective::clamp(pagmo::vector_double x) const {
 
 Evaluation RefineObjective::evaluate(const pagmo::vector_double& x, SimulationResult* result) {
   const pagmo::vector_double xc = clamp(x);
-  Evaluation e = problem_.evaluate(xc, nullptr, result);
+  Evaluation e =
+      evaluator_ && result == nullptr ? evaluator_(xc) : problem_.evaluate(xc, nullptr, result);
   const std::lock_guard<std::mutex> lock(mutex_);
   ++simulations_;
   // The best point: strictly lower J, or equal J at the lexicographically smaller x (so the
@@ -393,23 +402,33 @@ std::optional<RefineMethod> parse_refine_method(const std::string& name) {
   return std::nullopt;
 }
 
-void Refine(const RefineOptions& options, const TuningProblem& problem,
-            const pagmo::vector_double& x0, RefineSummary* summary) {
-  if (summary == nullptr) throw std::invalid_argument("Refine: null summary");
-  if (x0.size() != problem.dimension()) throw std::invalid_argument("Refine: wrong dimension");
-  for (double v : x0) {
-    if (!std::isfinite(v)) throw std::invalid_argument("Refine: the start is not finite");
+namespace {
+
+// What Refine() refuses, before any simulation.
+void check_refine(const RefineOptions& options, const TuningProblem& problem,
+                  const pagmo::vector_double& x0, const std::string& start_name) {
+  if (x0.size() != problem.dimension()) {
+    throw std::invalid_argument(start_name + ": wrong dimension (" + std::to_string(x0.size()) +
+                                " values, the problem has " + std::to_string(problem.dimension()) +
+                                ")");
   }
-  const RefineMethodInfo& info = refine_method_info(options.method);
+  for (double v : x0) {
+    if (!std::isfinite(v)) throw std::invalid_argument(start_name + ": not finite");
+  }
   if (options.method == RefineMethod::kCeres && problem.robust()) {
     // Its residuals are one simulation's errors; J of a robust objective is an aggregate.
     throw std::invalid_argument("--refine-method ceres: not available with a robust objective (" +
                                 std::to_string(problem.variants()) +
                                 " plants); use bobyqa or compass");
   }
+}
+
+// The refinement from x0 through `objective` (checked by check_refine).
+void refine_on(const RefineOptions& options, const pagmo::vector_double& x0,
+               RefineObjective& objective, RefineSummary* summary) {
+  const RefineMethodInfo& info = refine_method_info(options.method);
   *summary = {};
   const auto start = std::chrono::steady_clock::now();
-  RefineObjective objective(problem);
   summary->method = options.method;
   summary->x_requested = x0;
   summary->x_start = objective.clamp(x0);
@@ -426,6 +445,41 @@ void Refine(const RefineOptions& options, const TuningProblem& problem,
   summary->simulations = objective.simulations();
   summary->wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+void Refine(const RefineOptions& options, const TuningProblem& problem,
+            const pagmo::vector_double& x0, RefineSummary* summary) {
+  if (summary == nullptr) throw std::invalid_argument("Refine: null summary");
+  check_refine(options, problem, x0, "Refine: the start");
+  RefineObjective objective(problem);
+  refine_on(options, x0, objective, summary);
+}
+
+void RefineSideBySide(const RefineOptions& options, const TuningProblem& problem,
+                      std::span<const pagmo::vector_double> starts,
+                      std::vector<RefineSummary>* summaries) {
+  if (summaries == nullptr) throw std::invalid_argument("RefineSideBySide: null summaries");
+  for (std::size_t k = 0; k < starts.size(); ++k) {
+    check_refine(options, problem, starts[k], "starts[" + std::to_string(k) + "]");
+  }
+  summaries->assign(starts.size(), RefineSummary{});
+  if (options.method == RefineMethod::kCeres || starts.size() < 2) {
+    for (std::size_t k = 0; k < starts.size(); ++k) {
+      Refine(options, problem, starts[k], &(*summaries)[k]);
+    }
+    return;
+  }
+  const ThreadExecutor threads(options.threads);
+  const Executor& executor = problem.options().executor ? problem.executor() : threads;
+  detail::Rendezvous rendezvous(problem, starts.size(), executor);
+  detail::run_side_by_side(rendezvous, starts.size(), [&](std::size_t k) {
+    RefineObjective objective(problem, [&rendezvous, k](const pagmo::vector_double& x) {
+      return std::move(rendezvous.request(k, {x}).front());
+    });
+    refine_on(options, starts[k], objective, &(*summaries)[k]);
+  });
 }
 
 }  // namespace fopid::tuner

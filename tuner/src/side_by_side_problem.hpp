@@ -1,19 +1,75 @@
-// Internal: the pagmo problem of one run of SolveSideBySide (fopid/tuner/side_by_side.hpp),
-// whose evaluations wait for the round that evaluates every run's request together.
-// ParallelBfe (parallel.cpp) hands it a whole batch at once.
+// Internal: where runs advanced side by side meet (SolveSideBySide, fopid/tuner/side_by_side.hpp;
+// RefineSideBySide, fopid/tuner/refine.hpp). Each run calls Rendezvous::request from its own
+// thread and waits; the calling thread evaluates a round, every live run's request together, when
+// every live run is waiting. SideBySideProblem is a global run's pagmo problem on it; ParallelBfe
+// (parallel.cpp) hands it a whole batch at once.
 #pragma once
 
+#include <condition_variable>
 #include <cstddef>
+#include <exception>
+#include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <pagmo/problem.hpp>
 #include <pagmo/types.hpp>
 
+#include "fopid/tuner/executor.hpp"
+#include "fopid/tuner/problem.hpp"
+
 namespace fopid::tuner::detail {
 
-class Rendezvous;  // side_by_side.cpp
+class Rendezvous {
+ public:
+  // One fresh copy of `problem` per run (TuningProblem::fresh_copy: no operator cache shared
+  // between runs); the rounds run on `executor`.
+  Rendezvous(const TuningProblem& problem, std::size_t runs, const Executor& executor);
+
+  // Run `run`'s candidates, evaluated in the next round (on its own problem copy).
+  std::vector<Evaluation> request(std::size_t run, std::vector<pagmo::vector_double> xs);
+  // The run's thread has returned (normally or by an exception).
+  void finish();
+  // Rounds until every run has finished (on the calling thread).
+  void serve();
+  // serve() itself failed: every waiting run and every later request gets `failure`.
+  void abort(std::exception_ptr failure);
+
+  // s of the rounds' CPU time charged to `run` (its candidates' share).
+  double cpu_share(std::size_t run);
+  unsigned long long rounds() const { return rounds_; }
+  unsigned long long candidates() const { return candidates_; }
+  double simulation_cpu_seconds() const { return simulation_cpu_seconds_; }
+
+ private:
+  struct Slot {
+    std::vector<pagmo::vector_double> xs;  // the request; emptied when the round takes it
+    std::vector<Evaluation> answers;       // its answer
+    bool pending = false;
+    bool failed = false;
+    double cpu_share = 0.0;  // s of the rounds' CPU time, by this run's candidates
+  };
+  const Executor& executor_;
+  std::vector<TuningProblem> problems_;
+  std::mutex mutex_;
+  std::condition_variable wake_runs_, wake_server_;
+  std::vector<Slot> slots_;
+  std::size_t live_;
+  std::size_t waiting_ = 0;
+  std::exception_ptr failure_;
+  unsigned long long rounds_ = 0, candidates_ = 0;  // written by serve() only
+  double simulation_cpu_seconds_ = 0.0;             // the process's CPU time in the rounds
+};
+
+// Runs work(k) for every k < runs on a thread of its own, each run's requests meeting on
+// `rendezvous` (made for `runs` runs), which the calling thread serves until every run has
+// ended. Rethrows the first failure (of a run in run order, or of serve()) after every thread
+// has been joined.
+void run_side_by_side(Rendezvous& rendezvous, std::size_t runs,
+                      const std::function<void(std::size_t run)>& work);
 
 struct SideBySideProblem {
   std::shared_ptr<Rendezvous> rendezvous;

@@ -141,9 +141,12 @@ void Tune(const TuneOptions& options, std::shared_ptr<const Scenario> scenario,
     }
     if (!options.start && runs.size() > 1 && options.restart_refine == RestartRefine::kAll &&
         !interrupted) {
-      std::vector<RefineSummary> refined(runs.size());
+      // Side by side: the runs' one-at-a-time simulations share batches, each result as alone.
+      std::vector<pagmo::vector_double> starts;
+      for (const GlobalSummary& run : runs) starts.push_back(run.best_x);
+      std::vector<RefineSummary> refined;
+      RefineSideBySide(ro, udp, starts, &refined);
       for (std::size_t i = 0; i < runs.size(); ++i) {
-        Refine(ro, udp, runs[i].best_x, &refined[i]);
         summary->restarts[i].refined = true;
         summary->restarts[i].refined_cost = refined[i].cost;
         summary->restarts[i].refined_x = refined[i].x;

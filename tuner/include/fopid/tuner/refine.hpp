@@ -45,11 +45,13 @@
 //   s.x, s.cost_start, s.cost, s.simulations, s.brief_report
 #pragma once
 
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <pagmo/types.hpp>
 
@@ -98,7 +100,13 @@ struct RefineSummary {
 // point kept. Thread-safe.
 class RefineObjective {
  public:
+  // Maps one clamped decision vector to its J (an Evaluation of `problem`).
+  using Evaluator = std::function<Evaluation(const pagmo::vector_double& x)>;
+
   explicit RefineObjective(const TuningProblem& problem);
+  // J from `evaluator` (which must give problem.evaluate(x)'s Evaluation) for the calls that do
+  // not record the run; RefineSideBySide hands a run's simulations to the shared rounds so.
+  RefineObjective(const TuningProblem& problem, Evaluator evaluator);
   // J at clamp(x); `result` (if not null) receives the recorded simulation.
   Evaluation evaluate(const pagmo::vector_double& x, SimulationResult* result = nullptr);
   double operator()(const pagmo::vector_double& x) { return evaluate(x).cost; }
@@ -113,6 +121,7 @@ class RefineObjective {
 
  private:
   const TuningProblem& problem_;
+  Evaluator evaluator_;  // empty: problem_.evaluate
   pagmo::vector_double lower_, upper_;
   mutable std::mutex mutex_;
   int simulations_ = 0;
@@ -139,5 +148,20 @@ std::string refine_method_names(std::string_view separator = ", ");
 // A start outside the box is projected into it (summary->start_projected).
 void Refine(const RefineOptions& options, const TuningProblem& problem,
             const pagmo::vector_double& x0, RefineSummary* summary);
+
+// One refinement per start, side by side: each runs on a thread of its own and on its own fresh
+// copy of `problem` (no operator cache shared), and their simulations are evaluated together in
+// rounds, one candidate of each run still going, on the SIMD lanes and `options.threads` (0 = all
+// cores; the problem's executor if it has one), as SolveSideBySide does for global runs
+// (fopid/tuner/side_by_side.hpp). BOBYQA and compass ask for one simulation at a time, so alone
+// their runs fill one lane; five starts side by side cost about one batched simulation per
+// round. (*summaries)[k] is what Refine(options, problem, starts[k]) gives alone, to the bit (a
+// lane's results are the scalar simulation's; tests/tuner/test_refine_side_by_side.cpp), except
+// wall_seconds, which is the run's own. Ceres, whose residuals need recorded runs, refines the
+// starts one after another. Throws what Refine() refuses, naming the start (`starts[k]: ...`),
+// before any simulation; then the first failure of a run.
+void RefineSideBySide(const RefineOptions& options, const TuningProblem& problem,
+                      std::span<const pagmo::vector_double> starts,
+                      std::vector<RefineSummary>* summaries);
 
 }  // namespace fopid::tuner
