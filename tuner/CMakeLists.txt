@@ -18,6 +18,7 @@ add_library(fopid_tuner
   src/global.cpp
   src/side_by_side.cpp
   src/refine.cpp
+  src/evaluate_command.cpp
   src/tune.cpp
   src/mpi.cpp)
 fopid_public_library(fopid_tuner tuner)

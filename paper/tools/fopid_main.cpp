@@ -1,11 +1,12 @@
 // fopid: FOPID computed-torque simulation, gain tuning and the paper's reproduction
-// (fopid/cli.hpp, fopid/tuner/tune.hpp, fopid/paper/paper.hpp). One CLI11 app on which each
-// layer registers its subcommands, so `fopid --help` lists them all.
+// (fopid/cli.hpp, fopid/tuner/tune.hpp, fopid/tuner/evaluate.hpp, fopid/paper/paper.hpp). One CLI11
+// app on which each layer registers its subcommands, so `fopid --help` lists them all.
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "fopid/cli.hpp"
 #include "fopid/paper/paper.hpp"
+#include "fopid/tuner/evaluate.hpp"
 #include "fopid/tuner/tune.hpp"
 
 int main(int argc, char** argv) {
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   fopid::CommandContext context{.out = &std::cout, .err = &std::cerr};
   fopid::add_simulate_commands(app, context);
   fopid::tuner::add_tune_command(app, context);
+  fopid::tuner::add_evaluate_command(app, context);
   fopid::paper::add_paper_command(app, context);
   return fopid::run_app(app, context, argc, argv);
 }

@@ -794,16 +794,8 @@ std::vector<pagmo::vector_double> candidates_of(const py::handle& obj, bool iopi
   for (py::ssize_t i = 0; i < a.shape(0); ++i) {
     const double* row = a.data() + i * a.shape(1);
     pagmo::vector_double x(row, row + dimension);
-    for (std::size_t k = 0; k < 3; ++k) {
-      if (x[k] < 0.0) {  // the objective's gains are >= 0 (TuningProblem would clamp them)
-        throw py::value_error("candidates[" + std::to_string(i) + "]: " + kGainNames[k] +
-                              ": must be >= 0, got " +
-                              py::repr(py::float_(x[k])).cast<std::string>());
-      }
-    }
-    const std::array<double, 5> g = full(x);
     try {
-      fopid::validate(fopid::Gains::uniform(dof, g[0], g[1], g[2], g[3], g[4]), dof);
+      fopid::tuner::check_candidate(x, iopid, dof);  // gains >= 0, orders in range, finite
     } catch (const std::invalid_argument& e) {
       throw py::value_error("candidates[" + std::to_string(i) + "]: " + e.what());
     }

@@ -10,3 +10,5 @@ fopid_add_gtest(test_robust SOURCES test_robust.cpp LIBS fopid_tuner rdyn)
 fopid_add_gtest(test_side_by_side SOURCES test_side_by_side.cpp LIBS fopid_tuner)
 # Refinements side by side (RefineSideBySide): each as alone, thread-count independent.
 fopid_add_gtest(test_refine_side_by_side SOURCES test_refine_side_by_side.cpp LIBS fopid_tuner)
+# `fopid evaluate`: the TuningProblem's costs for any threads and batch width; bad CSV input.
+fopid_add_gtest(test_evaluate_command SOURCES test_evaluate_command.cpp LIBS fopid_tuner)

@@ -3,6 +3,7 @@
 
 #include "cpu_time.hpp"
 #include "fopid/batch_simulator.hpp"
+#include "fopid/json.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -202,6 +203,24 @@ std::array<double, 5> TuningProblem::full(const pagmo::vector_double& x) const {
 Gains TuningProblem::gains(const pagmo::vector_double& x) const {
   const std::array<double, 5> p = full(x);
   return Gains::uniform(scenario_->dof(), p[0], p[1], p[2], p[3], p[4]);
+}
+
+void check_candidate(const pagmo::vector_double& x, bool iopid, int dof) {
+  static constexpr const char* kNames[3] = {"kp", "ki", "kd"};
+  const std::size_t dimension = iopid ? 3 : 5;
+  if (x.size() != dimension) {
+    throw std::invalid_argument("expected " + std::to_string(dimension) + " values (" +
+                                (iopid ? "kp, ki, kd" : "kp, ki, kd, lambda, mu") + "), got " +
+                                std::to_string(x.size()));
+  }
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (x[k] < 0.0) {
+      throw std::invalid_argument(std::string(kNames[k]) + ": must be >= 0, got " +
+                                  json::shortest(x[k]));
+    }
+  }
+  const double lambda = iopid ? 1.0 : x[3], mu = iopid ? 1.0 : x[4];
+  validate(Gains::uniform(dof, x[0], x[1], x[2], lambda, mu), dof);
 }
 
 std::vector<double> torque_excess(const SimulationResult& result, const JointVector& limit,

@@ -790,6 +790,21 @@ int run_tune_command(TuneCommand command, const std::string& command_line, std::
 
 }  // namespace
 
+const CLI::Validator& batch_width_check() {
+  static const CLI::Validator check(
+      [](std::string& v) -> std::string {
+        if (v == "0" || v == "1") return "";
+        for (SimdArch a : supported_simd_archs()) {
+          if (v == std::to_string(simd_lanes(a))) return "";
+        }
+        std::string widths = "0, 1";
+        for (SimdArch a : supported_simd_archs()) widths += ", " + std::to_string(simd_lanes(a));
+        return "must be one of " + widths + " on this processor";
+      },
+      "WIDTH", "batch");
+  return check;
+}
+
 void add_tune_command(CLI::App& parent, CommandContext& context) {
   const auto c = std::make_shared<TuneCommand>();
   CLI::App* app = parent.add_subcommand(
@@ -836,19 +851,7 @@ void add_tune_command(CLI::App& parent, CommandContext& context) {
   app->add_option("--batch", c->options.problem.batch_lanes,
                   "candidates per batched simulation: 1 = scalar, 2/4/8 = SSE2/AVX2/AVX-512 "
                   "lanes, 0 = the widest the CPU supports (default)")
-      ->check(CLI::Validator(
-          [](std::string& v) -> std::string {
-            if (v == "0" || v == "1") return "";
-            for (SimdArch a : supported_simd_archs()) {
-              if (v == std::to_string(simd_lanes(a))) return "";
-            }
-            std::string widths = "0, 1";
-            for (SimdArch a : supported_simd_archs()) {
-              widths += ", " + std::to_string(simd_lanes(a));
-            }
-            return "must be one of " + widths + " on this processor";
-          },
-          "WIDTH", "batch"));
+      ->check(batch_width_check());
   app->add_option("--out", c->out_dir, "output folder (default: out)");
   add_jit_options(*app, c->jit);
   app->callback([c, &context] {

@@ -103,6 +103,13 @@ struct Evaluation {
   std::vector<Evaluation> variants;
 };
 
+// Refuses a decision vector the objective would not evaluate as given: x is (kp, ki, kd, λ, μ),
+// or (kp, ki, kd) with `iopid` (λ = μ = 1), the same for each of `dof` joints. A gain below 0
+// (which the tuner's box would clamp) or what validate() refuses (a non-finite value, an order out
+// of range) throws std::invalid_argument naming the gain ("kp: must be >= 0, got -1"). Used by
+// `fopid evaluate` and Python's fopid.evaluate before anything is simulated.
+void check_candidate(const pagmo::vector_double& x, bool iopid, int dof);
+
 // Doubles per job an evaluation's Executor::run() writes for a robot of `dof` joints: J, its
 // parts and the simulator's metrics (everything an Evaluation holds; the divergence reason as
 // an index into the simulator's reasons).

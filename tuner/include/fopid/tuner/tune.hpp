@@ -128,6 +128,10 @@ pagmo::vector_double parse_start(const std::string& text, std::size_t dimension)
 std::string result_json(const TuneOptions& options, const TuneSummary& summary);
 std::string history_csv(const TuneSummary& summary);
 
+// The check of a --batch width (`fopid tune`, `fopid evaluate`): 0, 1 or the lanes of an
+// instruction set this processor runs.
+const CLI::Validator& batch_width_check();
+
 // Registers `tune` on `app` (options as above); `context` must outlive the app's parse.
 void add_tune_command(CLI::App& app, CommandContext& context);
 

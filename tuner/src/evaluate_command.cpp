@@ -1,0 +1,234 @@
+// See fopid/tuner/evaluate.hpp.
+#include "fopid/tuner/evaluate.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <memory>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "fopid/json.hpp"
+#include "fopid/scenario_yaml.hpp"
+#include "fopid/tuner/executor.hpp"
+#include "fopid/tuner/tune.hpp"
+#include "rdyn/io.hpp"
+
+namespace fopid::tuner {
+
+namespace {
+
+constexpr const char* kColumns[5] = {"kp", "ki", "kd", "lambda", "mu"};
+
+std::string_view trimmed(std::string_view s) {
+  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  while (!s.empty() && space(s.front())) s.remove_prefix(1);
+  while (!s.empty() && space(s.back())) s.remove_suffix(1);
+  return s;
+}
+
+std::vector<std::string_view> fields_of(std::string_view line) {
+  std::vector<std::string_view> fields;
+  for (;;) {
+    const std::size_t comma = line.find(',');
+    fields.push_back(trimmed(line.substr(0, comma)));
+    if (comma == std::string_view::npos) return fields;
+    line.remove_prefix(comma + 1);
+  }
+}
+
+std::string quoted(std::string_view s) {
+  constexpr std::size_t kShown = 40;  // a value of a binary file is not printed whole
+  std::string out = "'";
+  out.append(s.substr(0, kShown)).append(s.size() > kShown ? "...'" : "'");
+  for (char& c : out) {
+    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<pagmo::vector_double> read_candidates_csv(const std::filesystem::path& path, bool iopid,
+                                                      int dof, std::vector<int>* lines) {
+  std::string text;
+  try {
+    text = rdyn::read_file(path);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(e.what());  // bad input (exit 2): it names the file
+  }
+  const std::size_t dimension = iopid ? 3 : 5;
+  std::string header = kColumns[0];
+  for (std::size_t k = 1; k < dimension; ++k) header.append(",").append(kColumns[k]);
+  const std::string where = path.string();
+  std::vector<pagmo::vector_double> xs;
+  if (lines != nullptr) lines->clear();
+  bool header_seen = false;
+  std::istringstream in(text);
+  std::string raw;
+  for (int number = 1; std::getline(in, raw); ++number) {
+    const std::string_view line = trimmed(raw);
+    if (line.empty() || line.front() == '#') continue;
+    const std::string at = where + ":" + std::to_string(number) + ": ";
+    const std::vector<std::string_view> fields = fields_of(line);
+    if (!header_seen) {
+      std::string got;
+      for (std::size_t k = 0; k < fields.size(); ++k)
+        got += (k ? "," : "") + std::string(fields[k]);
+      if (got != header) {
+        throw std::invalid_argument(at + "expected the header " + header +
+                                    (iopid ? " (--iopid)" : "") + ", got " + quoted(line));
+      }
+      header_seen = true;
+      continue;
+    }
+    if (fields.size() != dimension) {
+      throw std::invalid_argument(at + "expected " + std::to_string(dimension) + " values (" +
+                                  header + "), got " + std::to_string(fields.size()));
+    }
+    pagmo::vector_double x(dimension);
+    for (std::size_t k = 0; k < dimension; ++k) {
+      const std::string_view f = fields[k];
+      const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), x[k]);
+      if (f.empty() || ec != std::errc() || end != f.data() + f.size()) {
+        throw std::invalid_argument(at + kColumns[k] + ": " + quoted(f) + " is not a number");
+      }
+    }
+    try {
+      check_candidate(x, iopid, dof);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(at + e.what());
+    }
+    xs.push_back(std::move(x));
+    if (lines != nullptr) lines->push_back(number);
+  }
+  if (!header_seen) {
+    throw std::invalid_argument(where + ": empty; expected the header " + header +
+                                " and one candidate per line");
+  }
+  if (xs.empty()) throw std::invalid_argument(where + ": no candidates after the header");
+  return xs;
+}
+
+std::string evaluation_csv(const std::vector<pagmo::vector_double>& xs,
+                           const std::vector<int>& lines,
+                           const std::vector<Evaluation>& evaluations, bool iopid) {
+  if (xs.size() != evaluations.size() || lines.size() != xs.size()) {
+    throw std::invalid_argument("evaluation_csv: candidates, lines and evaluations differ in size");
+  }
+  std::string csv = "line,kp,ki,kd,lambda,mu,cost,itae,penalty,excess,diverged\n";
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    const pagmo::vector_double& x = xs[i];
+    const Evaluation& e = evaluations[i];
+    csv.append(std::to_string(lines[i]));
+    for (std::size_t k = 0; k < 5; ++k) {
+      const bool given = k < x.size() && !(iopid && k >= 3);  // the IOPID's λ = μ = 1
+      csv.append(",").append(json::shortest(given ? x[k] : 1.0));
+    }
+    for (double v : {e.cost, e.itae, e.penalty, e.excess})
+      csv.append(",").append(json::shortest(v));
+    csv.append(e.diverged ? ",1\n" : ",0\n");
+  }
+  return csv;
+}
+
+namespace {
+
+// What `fopid evaluate` parses into.
+struct EvaluateCommand {
+  std::filesystem::path scenario_path, candidates_path;
+  std::filesystem::path out_path = "evaluation.csv";
+  std::string penalty = "excess";
+  ProblemOptions problem;
+  int threads = 0;
+  JitMode jit = JitMode::automatic;
+};
+
+int run_evaluate_command(EvaluateCommand command, std::ostream& out, std::ostream& err) {
+  try {
+    ProblemOptions& options = command.problem;
+    options.penalty = *parse_penalty(command.penalty);  // checked by IsMember
+    const double w = options.penalty_weight;
+    if (!(w > 0.0) || !std::isfinite(w)) {  // CLI11's PositiveNumber lets nan and inf through
+      throw std::invalid_argument("--penalty-weight: must be a finite number > 0");
+    }
+    LoadOptions load;
+    load.dynamics.jit = command.jit;
+    load.dynamics.notes = &err;
+    const auto scenario =
+        std::make_shared<const Scenario>(load_scenario(command.scenario_path, load));
+    std::vector<int> lines;
+    const std::vector<pagmo::vector_double> xs =
+        read_candidates_csv(command.candidates_path, options.iopid, scenario->dof(), &lines);
+    options.executor = std::make_shared<const ThreadExecutor>(command.threads);
+    const TuningProblem problem(scenario, options);
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<Evaluation> evaluations = problem.evaluate_batch(xs);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    rdyn::write_file_atomically(command.out_path,
+                                evaluation_csv(xs, lines, evaluations, options.iopid));
+    std::size_t best = 0, diverged = 0;
+    for (std::size_t i = 0; i < evaluations.size(); ++i) {
+      if (evaluations[i].cost < evaluations[best].cost) best = i;
+      diverged += evaluations[i].diverged ? 1 : 0;
+    }
+    out << "evaluated " << xs.size() << " candidates in " << seconds << " s (" << diverged
+        << " diverged); lowest J " << json::shortest(evaluations[best].cost) << " (ITAE "
+        << json::shortest(evaluations[best].itae) << ") on line " << lines[best] << "\n"
+        << "wrote " << command.out_path.string() << "\n";
+    return kExitOk;
+  } catch (...) {
+    return report_exception(err);
+  }
+}
+
+}  // namespace
+
+void add_evaluate_command(CLI::App& parent, CommandContext& context) {
+  const auto c = std::make_shared<EvaluateCommand>();
+  CLI::App* app = parent.add_subcommand(
+      "evaluate", "the tuner's J of many candidates (a CSV of gains) -> evaluation.csv");
+  app->add_option("scenario", c->scenario_path, "scenario YAML")->required();
+  app->add_option("candidates", c->candidates_path,
+                  "CSV: header kp,ki,kd,lambda,mu (kp,ki,kd with --iopid), one candidate per line")
+      ->required();
+  app->add_flag("--iopid", c->problem.iopid, "integer-order PID: λ = μ = 1, rows kp,ki,kd");
+  app->add_option("--penalty", c->penalty, "torque penalty: excess (default), time, death, none")
+      ->check(CLI::IsMember({"excess", "time", "death", "none"}));
+  app->add_option("--penalty-weight", c->problem.penalty_weight,
+                  "weight w of the torque penalty (default 10)")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--threads", c->threads, "threads, 0 = all cores (default)")
+      ->check(thread_count_check());
+  app->add_option("--batch", c->problem.batch_lanes,
+                  "candidates per batched simulation: 1 = scalar, 2/4/8 = SSE2/AVX2/AVX-512 "
+                  "lanes, 0 = the widest the CPU supports (default)")
+      ->check(batch_width_check());
+  app->add_option("--out", c->out_path, "output CSV (default: evaluation.csv)");
+  add_jit_options(*app, c->jit);
+  app->callback(
+      [c, &context] { context.code = run_evaluate_command(*c, *context.out, *context.err); });
+}
+
+int run_evaluate(int argc, char** argv, std::ostream& out, std::ostream& err) {
+  CLI::App app{"fopid evaluate"};
+  app.name("fopid");
+  app.require_subcommand(1);
+  CommandContext context{.out = &out, .err = &err};
+  add_evaluate_command(app, context);
+  std::vector<const char*> args{"fopid"};
+  args.insert(args.end(), argv, argv + argc);  // argv[0] is "evaluate"
+  return run_app(app, context, static_cast<int>(args.size()), args.data());
+}
+
+}  // namespace fopid::tuner
