@@ -148,6 +148,7 @@ add_library(fopid_app
   src/json.cpp
   src/cli.cpp
   src/progress.cpp
+  src/number_table.cpp
   ${fopid_registry}
   ${fopid_jit_batch}
   ${fopid_model_objects})

@@ -9,14 +9,14 @@ target_include_directories(fopid_fuzz_urdf_harnesses PUBLIC ${CMAKE_CURRENT_SOUR
 target_link_libraries(fopid_fuzz_urdf_harnesses PUBLIC rdyn_codegen rdyn_verify)
 fopid_project_warnings(fopid_fuzz_urdf_harnesses)
 
-add_library(fopid_fuzz_app_harnesses STATIC scenario_yaml.cpp simulate_gains.cpp)
+add_library(fopid_fuzz_app_harnesses STATIC scenario_yaml.cpp simulate_gains.cpp number_table.cpp)
 target_include_directories(fopid_fuzz_app_harnesses PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fopid_fuzz_app_harnesses PUBLIC fopid_app)
 target_compile_definitions(fopid_fuzz_app_harnesses PRIVATE
                            FOPID_FUZZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fopid_project_warnings(fopid_fuzz_app_harnesses)
 
-foreach(harness urdf_codegen urdf_options urdf_verify scenario_yaml simulate_gains)
+foreach(harness urdf_codegen urdf_options urdf_verify scenario_yaml simulate_gains number_table)
   add_executable(fuzz_${harness} main_${harness}.cpp)
   if(harness MATCHES "^urdf_")
     target_link_libraries(fuzz_${harness} PRIVATE fopid_fuzz_urdf_harnesses)

@@ -39,9 +39,14 @@ int scenario_yaml(const std::uint8_t* data, std::size_t size);
 // metrics must be finite, or the run marked diverged with a finite cost.
 int simulate_gains(const std::uint8_t* data, std::size_t size);
 
+// CSV text -> fopid::parse_number_table with `fopid evaluate`'s five columns; must refuse with
+// std::invalid_argument naming the source, or give rows of five values on increasing lines that
+// read back to the same bits when written with their shortest text.
+int number_table(const std::uint8_t* data, std::size_t size);
+
 // Size limits of the harnesses (inputs above them are skipped, so one input stays fast).
 inline constexpr std::size_t kMaxUrdfInput = 16 * 1024;
 inline constexpr int kMaxUrdfDof = 6;
-inline constexpr std::size_t kMaxScenarioInput = 16 * 1024;
+inline constexpr std::size_t kMaxScenarioInput = 16 * 1024;  // also the CSV tables
 
 }  // namespace fopid::fuzz

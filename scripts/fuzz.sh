@@ -4,13 +4,14 @@
 # earlier finding (tests/data/fuzz_regression/<harness>/).
 #   scripts/fuzz.sh [SECONDS] [HARNESS...]       explore: default 60 s each; harnesses:
 #                                                urdf_codegen, urdf_options, urdf_verify,
-#                                                scenario_yaml, simulate_gains (default all)
+#                                                scenario_yaml, simulate_gains, number_table
+#                                                (default all)
 #   scripts/fuzz.sh 1800                         the fuzzing campaign: 30 minutes per harness
 #                                                (docs/robustness.md, "Fuzzing campaigns")
 #   scripts/fuzz.sh --ci [SECONDS] [HARNESS...]  the CI stage (.ci/run): default 120 s each
 #                                                (or $FUZZ_SECONDS); exits 1 on any finding
 # Harnesses run $FUZZ_PARALLEL at a time (default: nproc, so two at a time on a 2-core machine;
-# the campaign of five harnesses takes three rounds of 30 minutes there), each for the full
+# the campaign of six harnesses takes three rounds of 30 minutes there), each for the full
 # time. Explore mode runs one process per harness in fork mode and keeps going after a finding
 # (-ignore_*=1), so one run collects them all. CI mode runs $FUZZ_JOBS fork-mode workers per
 # harness (default: nproc / FUZZ_PARALLEL, at least 1: one worker each on 2 cores), stops a
@@ -36,7 +37,7 @@ seconds=${1:-$default_seconds}
 shift || true
 harnesses=("$@")
 [ ${#harnesses[@]} -gt 0 ] ||
-  harnesses=(urdf_codegen urdf_options urdf_verify scenario_yaml simulate_gains)
+  harnesses=(urdf_codegen urdf_options urdf_verify scenario_yaml simulate_gains number_table)
 parallel=${FUZZ_PARALLEL:-$(nproc)}
 [ "$parallel" -ge 1 ] || parallel=1
 jobs=${FUZZ_JOBS:-$(($(nproc) / parallel))}
@@ -58,6 +59,7 @@ seed_dirs() {
     urdf_verify) echo fuzz/seeds/urdf_verify fuzz/seeds/urdf_options ;;
     scenario_yaml) echo scenarios tests/data/bad_scenarios ;;
     simulate_gains) echo fuzz/seeds/simulate_gains ;;
+    number_table) echo fuzz/seeds/number_table ;;
   esac
   echo "tests/data/fuzz_regression/$1"
 }

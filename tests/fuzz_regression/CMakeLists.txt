@@ -8,7 +8,8 @@ add_library(fopid_fuzz_replay STATIC
   ${PROJECT_SOURCE_DIR}/fuzz/urdf_options.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/urdf_verify.cpp
   ${PROJECT_SOURCE_DIR}/fuzz/scenario_yaml.cpp
-  ${PROJECT_SOURCE_DIR}/fuzz/simulate_gains.cpp)
+  ${PROJECT_SOURCE_DIR}/fuzz/simulate_gains.cpp
+  ${PROJECT_SOURCE_DIR}/fuzz/number_table.cpp)
 target_include_directories(fopid_fuzz_replay PUBLIC ${PROJECT_SOURCE_DIR}/fuzz)
 target_link_libraries(fopid_fuzz_replay PUBLIC rdyn_codegen rdyn_verify fopid_app)
 target_compile_definitions(fopid_fuzz_replay PRIVATE FOPID_FUZZ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

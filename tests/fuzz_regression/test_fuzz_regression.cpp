@@ -67,6 +67,11 @@ std::vector<Corpus> corpora() {
        {"tests/data/fuzz_regression/simulate_gains"},
        false},
       {"simulate_gains_seeds", &fopid::fuzz::simulate_gains, {"fuzz/seeds/simulate_gains"}, true},
+      {"number_table_regression",
+       &fopid::fuzz::number_table,
+       {"tests/data/fuzz_regression/number_table"},
+       false},
+      {"number_table_seeds", &fopid::fuzz::number_table, {"fuzz/seeds/number_table"}, true},
   };
 }
 

@@ -1,62 +1,25 @@
 // See fopid/tuner/evaluate.hpp.
 #include "fopid/tuner/evaluate.hpp"
 
-#include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <memory>
 #include <ostream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
-#include <string_view>
-#include <system_error>
 #include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "fopid/json.hpp"
+#include "fopid/number_table.hpp"
 #include "fopid/scenario_yaml.hpp"
 #include "fopid/tuner/executor.hpp"
 #include "fopid/tuner/tune.hpp"
 #include "rdyn/io.hpp"
 
 namespace fopid::tuner {
-
-namespace {
-
-constexpr const char* kColumns[5] = {"kp", "ki", "kd", "lambda", "mu"};
-
-std::string_view trimmed(std::string_view s) {
-  const auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
-  while (!s.empty() && space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && space(s.back())) s.remove_suffix(1);
-  return s;
-}
-
-std::vector<std::string_view> fields_of(std::string_view line) {
-  std::vector<std::string_view> fields;
-  for (;;) {
-    const std::size_t comma = line.find(',');
-    fields.push_back(trimmed(line.substr(0, comma)));
-    if (comma == std::string_view::npos) return fields;
-    line.remove_prefix(comma + 1);
-  }
-}
-
-std::string quoted(std::string_view s) {
-  constexpr std::size_t kShown = 40;  // a value of a binary file is not printed whole
-  std::string out = "'";
-  out.append(s.substr(0, kShown)).append(s.size() > kShown ? "...'" : "'");
-  for (char& c : out) {
-    if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7f) c = '?';
-  }
-  return out;
-}
-
-}  // namespace
 
 std::vector<pagmo::vector_double> read_candidates_csv(const std::filesystem::path& path, bool iopid,
                                                       int dof, std::vector<int>* lines) {
@@ -66,54 +29,20 @@ std::vector<pagmo::vector_double> read_candidates_csv(const std::filesystem::pat
   } catch (const std::exception& e) {
     throw std::invalid_argument(e.what());  // bad input (exit 2): it names the file
   }
-  const std::size_t dimension = iopid ? 3 : 5;
-  std::string header = kColumns[0];
-  for (std::size_t k = 1; k < dimension; ++k) header.append(",").append(kColumns[k]);
+  const std::vector<std::string> columns =
+      iopid ? std::vector<std::string>{"kp", "ki", "kd"}
+            : std::vector<std::string>{"kp", "ki", "kd", "lambda", "mu"};
   const std::string where = path.string();
   std::vector<pagmo::vector_double> xs;
   if (lines != nullptr) lines->clear();
-  bool header_seen = false;
-  std::istringstream in(text);
-  std::string raw;
-  for (int number = 1; std::getline(in, raw); ++number) {
-    const std::string_view line = trimmed(raw);
-    if (line.empty() || line.front() == '#') continue;
-    const std::string at = where + ":" + std::to_string(number) + ": ";
-    const std::vector<std::string_view> fields = fields_of(line);
-    if (!header_seen) {
-      std::string got;
-      for (std::size_t k = 0; k < fields.size(); ++k)
-        got += (k ? "," : "") + std::string(fields[k]);
-      if (got != header) {
-        throw std::invalid_argument(at + "expected the header " + header +
-                                    (iopid ? " (--iopid)" : "") + ", got " + quoted(line));
-      }
-      header_seen = true;
-      continue;
-    }
-    if (fields.size() != dimension) {
-      throw std::invalid_argument(at + "expected " + std::to_string(dimension) + " values (" +
-                                  header + "), got " + std::to_string(fields.size()));
-    }
-    pagmo::vector_double x(dimension);
-    for (std::size_t k = 0; k < dimension; ++k) {
-      const std::string_view f = fields[k];
-      const auto [end, ec] = std::from_chars(f.data(), f.data() + f.size(), x[k]);
-      if (f.empty() || ec != std::errc() || end != f.data() + f.size()) {
-        throw std::invalid_argument(at + kColumns[k] + ": " + quoted(f) + " is not a number");
-      }
-    }
+  for (NumberRow& row : parse_number_table(text, where, columns)) {
     try {
-      check_candidate(x, iopid, dof);
+      check_candidate(row.values, iopid, dof);
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(at + e.what());
+      throw std::invalid_argument(where + ":" + std::to_string(row.line) + ": " + e.what());
     }
-    xs.push_back(std::move(x));
-    if (lines != nullptr) lines->push_back(number);
-  }
-  if (!header_seen) {
-    throw std::invalid_argument(where + ": empty; expected the header " + header +
-                                " and one candidate per line");
+    xs.push_back(std::move(row.values));
+    if (lines != nullptr) lines->push_back(row.line);
   }
   if (xs.empty()) throw std::invalid_argument(where + ": no candidates after the header");
   return xs;
