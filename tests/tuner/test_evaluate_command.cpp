@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/cli_run.hpp"
 #include "fopid/cli.hpp"
 #include "fopid/scenario_yaml.hpp"
 #include "fopid/tuner/evaluate.hpp"
@@ -22,21 +23,10 @@ using namespace fopid::tuner;
 
 namespace {
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using fopid_test::CliRun;
 
 CliRun evaluate_cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "evaluate");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  std::ostringstream o, e;
-  CliRun r;
-  r.code = run_evaluate(static_cast<int>(argv.size()), argv.data(), o, e);
-  r.out = o.str();
-  r.err = e.str();
-  return r;
+  return fopid_test::run_cli(run_evaluate, "evaluate", std::move(args));
 }
 
 std::string quick_path() {

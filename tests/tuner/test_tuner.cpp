@@ -20,6 +20,7 @@
 #include <pagmo/problems/rastrigin.hpp>
 #include <pagmo/problems/rosenbrock.hpp>
 
+#include "../common/cli_run.hpp"
 #include "fopid/batch_simulator.hpp"
 #include "fopid/scenario_yaml.hpp"
 #include "fopid/tuner/global.hpp"
@@ -390,21 +391,11 @@ TEST(Names, AlgorithmRegistryIsTheListOfOptimisers) {
 
 namespace {
 
+using fopid_test::CliRun;
+
 // Runs `fopid tune ARGS` in-process; returns the exit code, stdout and stderr.
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
 CliRun tune_cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "tune");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  std::ostringstream o, e;
-  CliRun r;
-  r.code = run_tune(static_cast<int>(argv.size()), argv.data(), o, e);
-  r.out = o.str();
-  r.err = e.str();
-  return r;
+  return fopid_test::run_cli(run_tune, "tune", std::move(args));
 }
 
 std::string quick_path() {
