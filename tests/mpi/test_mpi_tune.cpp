@@ -194,6 +194,26 @@ TEST_F(MpiTune, SameResultForAnyRankAndThreadCountAndWithoutMpirun) {
   }
 }
 
+// With --restarts, the restarts' refinements run side by side (RefineSideBySide), their rounds
+// of simulations over the ranks: the same result with and without mpirun.
+TEST_F(MpiTune, RestartsRefinedSideBySideGiveTheSameResultOverRanks) {
+  std::vector<ordered_json> results;
+  for (int ranks : {0, 2}) {
+    const std::string name = "restarts_np" + std::to_string(ranks);
+    const fs::path out = dir_ / name;
+    std::vector<std::string> args = ranks == 0 ? std::vector<std::string>{} : mpirun(ranks);
+    const std::vector<std::string> tune = tune_args(out, 1);
+    args.insert(args.end(), tune.begin(), tune.end());
+    args.insert(args.end(), {"--restarts", "3"});
+    const Outcome r = launch(args, dir_ / (name + ".log"));
+    ASSERT_EQ(r.code, 0) << name << "\n" << r.log;
+    results.push_back(comparable(out / "result.json"));
+  }
+  ASSERT_EQ(results[0]["restarts"].size(), 3u);
+  for (const auto& run : results[0]["restarts"]) EXPECT_TRUE(run["refined_cost"].is_number());
+  EXPECT_EQ(results[1], results[0]) << ordered_json::diff(results[0], results[1]).dump(1);
+}
+
 TEST_F(MpiTune, RanksGivenDifferentOptionsAreAWrongLaunchOnEveryRank) {
   const fs::path out = dir_ / "out";
   std::vector<std::string> args = mpirun(1);
