@@ -24,7 +24,8 @@
 // whole thread pool for its batches (so the result does not depend on the thread count).
 // Refinement start: TuneOptions::start if given (projected into the box, with a note), else the
 // best global point, else (no global stage) the centre of the box. With restarts and
-// RestartRefine::kAll every restart's best is refined and the best refined point wins.
+// RestartRefine::kAll every restart's best is refined, the refinements side by side
+// (RefineSideBySide, refine.hpp: each as alone), and the best refined point wins.
 //
 // Usage (library)
 //   fopid::tuner::TuneOptions o;           // defaults: GWO, 30 × 100, seed 1, refine
