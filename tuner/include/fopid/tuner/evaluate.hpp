@@ -38,8 +38,9 @@ namespace fopid::tuner {
 // The candidates of a CSV file as above, each checked by check_candidate; `lines` (if not null)
 // receives each candidate's 1-based line number. Throws std::invalid_argument
 // "PATH:LINE: reason" (a header that is not the expected one, a wrong count of values, a value
-// that is not a number, a gain check_candidate refuses), "PATH: no candidates", or
-// "PATH: cannot read ..." for a file that cannot be read.
+// that is not a number: parse_number_table, fopid/number_table.hpp; a gain check_candidate
+// refuses), "PATH: empty; ...", "PATH: no candidates after the header", or rdyn::read_file's
+// message naming PATH for a file that cannot be read.
 std::vector<pagmo::vector_double> read_candidates_csv(const std::filesystem::path& path, bool iopid,
                                                       int dof, std::vector<int>* lines = nullptr);
 
