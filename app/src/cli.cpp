@@ -11,6 +11,7 @@
 #include <new>
 #include <ostream>
 #include <sstream>
+#include <vector>
 
 #include "fopid/json.hpp"
 #include "rdyn/io.hpp"
@@ -405,6 +406,18 @@ const CLI::Validator& thread_count_check() {
       },
       "0 = all cores, or N >= 1");
   return check;
+}
+
+int run_subcommand(void (*add)(CLI::App& app, CommandContext& context), int argc, char** argv,
+                   std::ostream& out, std::ostream& err) {
+  CLI::App app{"fopid"};
+  app.name("fopid");
+  app.require_subcommand(1);
+  CommandContext context{.out = &out, .err = &err};
+  add(app, context);
+  std::vector<const char*> args{"fopid"};
+  args.insert(args.end(), argv, argv + argc);  // argv[0] is the subcommand
+  return run_app(app, context, static_cast<int>(args.size()), args.data());
 }
 
 int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {

@@ -175,5 +175,10 @@ TEST(EvaluateCommand, BadInputIsNamedAndNothingIsWritten) {
   EXPECT_EQ(batch.code, kExitUsage);
   EXPECT_NE(batch.err.find("must be one of 0, 1"), std::string::npos) << batch.err;
   EXPECT_FALSE(fs::exists(out));
+  // CLI11's PositiveNumber refuses inf but lets nan through: check_penalty_weight refuses it.
+  const CliRun w = evaluate_cli({quick_path(), file, "--penalty-weight", "nan", "--out", out});
+  EXPECT_EQ(w.code, kExitUsage);
+  EXPECT_EQ(w.err, "error: --penalty-weight: must be a finite number > 0\n");
+  EXPECT_FALSE(fs::exists(out));
   fs::remove_all(dir);
 }

@@ -2,7 +2,6 @@
 #include "fopid/tuner/evaluate.hpp"
 
 #include <chrono>
-#include <cmath>
 #include <cstddef>
 #include <memory>
 #include <ostream>
@@ -86,10 +85,7 @@ int run_evaluate_command(EvaluateCommand command, std::ostream& out, std::ostrea
   try {
     ProblemOptions& options = command.problem;
     options.penalty = *parse_penalty(command.penalty);  // checked by IsMember
-    const double w = options.penalty_weight;
-    if (!(w > 0.0) || !std::isfinite(w)) {  // CLI11's PositiveNumber lets nan and inf through
-      throw std::invalid_argument("--penalty-weight: must be a finite number > 0");
-    }
+    check_penalty_weight(options.penalty_weight);
     LoadOptions load;
     load.dynamics.jit = command.jit;
     load.dynamics.notes = &err;
@@ -150,14 +146,7 @@ void add_evaluate_command(CLI::App& parent, CommandContext& context) {
 }
 
 int run_evaluate(int argc, char** argv, std::ostream& out, std::ostream& err) {
-  CLI::App app{"fopid evaluate"};
-  app.name("fopid");
-  app.require_subcommand(1);
-  CommandContext context{.out = &out, .err = &err};
-  add_evaluate_command(app, context);
-  std::vector<const char*> args{"fopid"};
-  args.insert(args.end(), argv, argv + argc);  // argv[0] is "evaluate"
-  return run_app(app, context, static_cast<int>(args.size()), args.data());
+  return run_subcommand(&add_evaluate_command, argc, argv, out, err);
 }
 
 }  // namespace fopid::tuner

@@ -676,10 +676,7 @@ int run_tune_command(TuneCommand command, const std::string& command_line, std::
   std::shared_ptr<const Scenario> scenario;
   int start_code = kExitOk;
   try {
-    const double w = options.problem.penalty_weight;
-    if (!(w > 0.0) || !std::isfinite(w)) {  // CLI11's PositiveNumber lets nan and inf through
-      throw std::invalid_argument("--penalty-weight: must be a finite number > 0");
-    }
+    check_penalty_weight(options.problem.penalty_weight);
     if (command.bounds) options.bounds = parse_bounds(*command.bounds);
     if (command.start) {
       options.start = parse_start(*command.start, options.problem.iopid ? 3 : 5);
@@ -790,6 +787,12 @@ int run_tune_command(TuneCommand command, const std::string& command_line, std::
 
 }  // namespace
 
+void check_penalty_weight(double w) {
+  if (!(w > 0.0) || !std::isfinite(w)) {
+    throw std::invalid_argument("--penalty-weight: must be a finite number > 0");
+  }
+}
+
 const CLI::Validator& batch_width_check() {
   static const CLI::Validator check(
       [](std::string& v) -> std::string {
@@ -860,14 +863,7 @@ void add_tune_command(CLI::App& parent, CommandContext& context) {
 }
 
 int run_tune(int argc, char** argv, std::ostream& out, std::ostream& err) {
-  CLI::App app{"fopid tune"};
-  app.name("fopid");
-  app.require_subcommand(1);
-  CommandContext context{.out = &out, .err = &err};
-  add_tune_command(app, context);
-  std::vector<const char*> args{"fopid"};
-  args.insert(args.end(), argv, argv + argc);  // argv[0] is "tune"
-  return run_app(app, context, static_cast<int>(args.size()), args.data());
+  return run_subcommand(&add_tune_command, argc, argv, out, err);
 }
 
 }  // namespace fopid::tuner

@@ -95,6 +95,11 @@ int report_exception(std::ostream& err);
 // `fopid simulate|check ...` alone (argv[0] is the program): an app with just those two.
 int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err);
 
+// One subcommand alone, for tests: an app named `fopid` with just what `add` registers, parsed
+// from argv whose argv[0] is the subcommand's name (run_tune, run_evaluate).
+int run_subcommand(void (*add)(CLI::App& app, CommandContext& context), int argc, char** argv,
+                   std::ostream& out, std::ostream& err);
+
 // "kp,ki,kd,lambda,mu" -> uniform gains; throws std::invalid_argument naming the gain and the
 // reason, in the words of the scenario reader (gain_rule_violation), e.g.
 // "--gains: kp: must be >= 0, got -1".

@@ -129,6 +129,11 @@ pagmo::vector_double parse_start(const std::string& text, std::size_t dimension)
 std::string result_json(const TuneOptions& options, const TuneSummary& summary);
 std::string history_csv(const TuneSummary& summary);
 
+// --penalty-weight of tune and evaluate: throws std::invalid_argument ("--penalty-weight: must
+// be a finite number > 0") unless w is finite and > 0 (CLI11's PositiveNumber, on both options,
+// lets nan through).
+void check_penalty_weight(double w);
+
 // The check of a --batch width (`fopid tune`, `fopid evaluate`): 0, 1 or the lanes of an
 // instruction set this processor runs.
 const CLI::Validator& batch_width_check();
