@@ -734,6 +734,7 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
   global["cost"] = s.global.best_f;
   global["evaluation"] = evaluation_dict(s.global_evaluation);
   global["fevals"] = s.global.fevals;
+  global["repeats"] = s.global.repeats;
   global["wall_seconds"] = s.global.wall_seconds;
   global["interrupted"] = s.global.interrupted;
   d["global"] = global;

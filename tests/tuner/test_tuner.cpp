@@ -298,6 +298,7 @@ TEST(Timing, DISABLED_PaperEvaluation) {
   auto t4b = clock::now();
   ProblemOptions po;
   po.bank_cache_size = 0;
+  po.evaluation_cache_size = 0;
   const TuningProblem udp(paper, po);
   for (int i = 0; i < n; ++i) udp.evaluate({131.1, 155, 200, 0.106, 0.99});
   auto t5 = clock::now();
@@ -881,6 +882,101 @@ class CountingExecutor final : public Executor {
 
 }  // namespace
 
+// Everything an Evaluation says, compared exactly (cpu_seconds aside: a measurement).
+void expect_same_evaluation(const Evaluation& a, const Evaluation& b, const std::string& what) {
+  EXPECT_EQ(a.cost, b.cost) << what;
+  EXPECT_EQ(a.itae, b.itae) << what;
+  EXPECT_EQ(a.penalty, b.penalty) << what;
+  EXPECT_EQ(a.excess, b.excess) << what;
+  EXPECT_EQ(a.diverged, b.diverged) << what;
+  EXPECT_EQ(a.metrics.iae, b.metrics.iae) << what;
+  EXPECT_EQ(a.metrics.energy, b.metrics.energy) << what;
+  EXPECT_EQ(a.metrics.saturated_time, b.metrics.saturated_time) << what;
+  EXPECT_EQ(a.metrics.settling_time, b.metrics.settling_time) << what;
+  EXPECT_EQ(a.metrics.peak_torque_commanded, b.metrics.peak_torque_commanded) << what;
+  EXPECT_EQ(a.metrics.settled, b.metrics.settled) << what;
+}
+
+// A repeated candidate (the same gains, also after the box's clamp) is answered from the cache
+// with the bits a simulation gives, and is not simulated: the executor sees only the first.
+// Candidates one ulp apart are two candidates.
+TEST(Problem, EvaluationCacheAnswersRepeatsWithTheSimulatedBits) {
+  const pagmo::vector_double x{120, 80, 40, 0.3, 0.9}, y{0, 80, 40, 0.3, 0.9},
+      y_clamped{-5, 80, 40, 0.3, 0.9}, x_next{std::nextafter(120.0, 200.0), 80, 40, 0.3, 0.9};
+  ProblemOptions off;
+  off.evaluation_cache_size = 0;
+  const TuningProblem uncached(quick(), off);
+  const auto counting = std::make_shared<CountingExecutor>(1);
+  ProblemOptions on;
+  on.executor = counting;
+  const TuningProblem cached(quick(), on);
+  const std::vector<Evaluation> got = cached.evaluate_batch({x, y, x, y_clamped, x_next});
+  EXPECT_EQ(cached.repeats(), 2u);  // the second x and y_clamped
+  const std::vector<Evaluation> want = uncached.evaluate_batch({x, y, x, y, x_next});
+  ASSERT_EQ(got.size(), 5u);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    expect_same_evaluation(got[i], want[i], "candidate " + std::to_string(i));
+  }
+  EXPECT_NE(got[4].cost, got[0].cost);  // one ulp of kp away: simulated, not the cached x
+  EXPECT_GT(got[0].cpu_seconds, 0.0);
+  EXPECT_EQ(got[2].cpu_seconds, 0.0);
+  EXPECT_EQ(got[3].cpu_seconds, 0.0);
+  const std::size_t jobs = counting->jobs();
+  expect_same_evaluation(cached.evaluate(y), want[1], "y again");
+  const TuningProblem copy = cached;  // a plain copy shares the cache
+  expect_same_evaluation(copy.evaluate_batch({x_next, x})[1], want[0], "x through a copy");
+  EXPECT_EQ(counting->jobs(), jobs);
+  EXPECT_EQ(cached.repeats(), 5u);
+  const TuningProblem fresh = cached.fresh_copy();  // a cache of its own
+  expect_same_evaluation(fresh.evaluate(x), want[0], "x through a fresh copy");
+  EXPECT_EQ(counting->jobs(), jobs + 1);
+  EXPECT_EQ(fresh.repeats(), 0u);
+}
+
+// The cache is first in, first out: with room for one candidate, x is simulated again after y.
+TEST(Problem, EvaluationCacheForgetsTheOldestBeyondItsSize) {
+  const auto counting = std::make_shared<CountingExecutor>(1);
+  ProblemOptions one;
+  one.executor = counting;
+  one.evaluation_cache_size = 1;
+  const TuningProblem p(quick(), one);
+  const pagmo::vector_double x{120, 80, 40, 0.3, 0.9}, y{60, 80, 40, 0.3, 0.9};
+  const double cost = p.evaluate(x).cost;
+  p.evaluate(y);
+  EXPECT_EQ(p.evaluate(x).cost, cost);
+  EXPECT_EQ(counting->jobs(), 3u);
+  EXPECT_EQ(p.repeats(), 0u);
+  EXPECT_EQ(p.evaluate(x).cost, cost);
+  EXPECT_EQ(counting->jobs(), 3u);
+  EXPECT_EQ(p.repeats(), 1u);
+}
+
+// pagmo's sga evaluates every individual of a generation again: with the cache those are not
+// simulated, and the run is the same to the bit, history included.
+TEST(Problem, EvaluationCacheLeavesAGeneticRunAsItIs) {
+  TuneOptions o;
+  o.global.algorithm = Algorithm::kSga;
+  o.global.population = 6;
+  o.global.generations = 4;
+  o.global.seed = 3;
+  o.global.threads = 2;
+  o.refine = false;
+  TuneSummary with, without;
+  Tune(o, quick(), &with);
+  o.problem.evaluation_cache_size = 0;
+  Tune(o, quick(), &without);
+  EXPECT_EQ(with.global.best_x, without.global.best_x);
+  EXPECT_EQ(with.global.best_f, without.global.best_f);
+  EXPECT_EQ(with.global.fevals, without.global.fevals);
+  ASSERT_EQ(with.global.history.size(), without.global.history.size());
+  for (std::size_t k = 0; k < with.global.history.size(); ++k) {
+    EXPECT_EQ(with.global.history[k].best_cost, without.global.history[k].best_cost) << k;
+  }
+  EXPECT_GT(with.global.repeats, 0u);
+  EXPECT_LT(with.global.repeats, with.global.fevals);
+  EXPECT_EQ(without.global.repeats, 0u);
+}
+
 // Every simulation of a tuning run (the global stage, the refinement, the best points) goes
 // through ProblemOptions::executor, and the result is that of the default executor.
 TEST(Executor, EveryEvaluationOfATuningRunGoesThroughIt) {
@@ -890,6 +986,9 @@ TEST(Executor, EveryEvaluationOfATuningRunGoesThroughIt) {
   o.global.seed = 4;
   o.global.threads = 2;
   o.refinement.max_evaluations = 20;
+  // Every evaluation a simulation, so that each is one job (repeats answered from the
+  // evaluation cache are not: Problem.EvaluationCache* below).
+  o.problem.evaluation_cache_size = 0;
   TuneSummary plain;
   Tune(o, quick(), &plain);
   const auto counting = std::make_shared<CountingExecutor>(2);

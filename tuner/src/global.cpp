@@ -2,6 +2,7 @@
 #include "fopid/tuner/global.hpp"
 
 #include <chrono>
+#include <cstdint>
 #include <iterator>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,7 @@
 
 #include "fopid/tuner/gwo.hpp"
 #include "fopid/tuner/parallel.hpp"
+#include "fopid/tuner/problem.hpp"
 
 namespace fopid::tuner {
 
@@ -120,6 +122,10 @@ void SolveGlobal(const GlobalOptions& options, const pagmo::problem& problem,
   const auto start = clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(clock::now() - start).count(); };
   const pagmo::bfe bfe{ParallelBfe{options.threads}};
+  // Copies of a TuningProblem share its evaluation cache, so the count seen through `problem`
+  // includes the population's copy.
+  const TuningProblem* tuning = problem.extract<TuningProblem>();
+  const std::uint64_t repeats0 = tuning != nullptr ? tuning->repeats() : 0;
   pagmo::population pop{problem, bfe, options.population, options.seed};
   const unsigned long long fevals0 = 0;
   auto record = [&](unsigned iteration) {
@@ -162,6 +168,7 @@ void SolveGlobal(const GlobalOptions& options, const pagmo::problem& problem,
   summary->best_x = pop.champion_x();
   summary->best_f = pop.champion_f()[0];
   summary->fevals = pop.get_problem().get_fevals();
+  summary->repeats = tuning != nullptr ? tuning->repeats() - repeats0 : 0;
   summary->wall_seconds = elapsed();
 }
 

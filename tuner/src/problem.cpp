@@ -6,9 +6,13 @@
 #include "fopid/json.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <iterator>
+#include <map>
 #include <mutex>
 #include <stdexcept>
 
@@ -154,6 +158,50 @@ class BankCache {
   std::deque<std::shared_ptr<const OperatorBank>> banks_;
 };
 
+// FIFO cache of evaluations keyed by the bits of a candidate's gains (TuningProblem::full):
+// bits, not values, so that −0 and 0 or two NaNs are never taken for one another.
+class EvaluationCache {
+ public:
+  using Key = std::array<std::uint64_t, 5>;
+
+  explicit EvaluationCache(std::size_t capacity) : capacity_(capacity) {}
+
+  static Key key_of(const std::array<double, 5>& gains) {
+    Key key;
+    for (std::size_t k = 0; k < 5; ++k) key[k] = std::bit_cast<std::uint64_t>(gains[k]);
+    return key;
+  }
+
+  std::optional<Evaluation> find(const Key& key) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = entries_.find(key);
+    if (it == entries_.end()) return std::nullopt;
+    return it->second;
+  }
+
+  // Evaluations answered without a simulation of their own (from the cache, or a repeat within
+  // one batch).
+  void count_repeat() { repeats_.fetch_add(1, std::memory_order_relaxed); }
+  std::uint64_t repeats() const { return repeats_.load(std::memory_order_relaxed); }
+
+  void insert(const Key& key, const Evaluation& evaluation) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!entries_.emplace(key, evaluation).second) return;
+    order_.push_back(key);
+    if (order_.size() > capacity_) {
+      entries_.erase(order_.front());
+      order_.pop_front();
+    }
+  }
+
+ private:
+  std::size_t capacity_;
+  std::mutex mutex_;
+  std::map<Key, Evaluation> entries_;
+  std::deque<Key> order_;  // insertion order, oldest first
+  std::atomic<std::uint64_t> repeats_{0};
+};
+
 TuningProblem::TuningProblem(std::shared_ptr<const Scenario> scenario, ProblemOptions options)
     : scenario_(std::move(scenario)), options_(options) {
   if (!scenario_) throw std::invalid_argument("TuningProblem: no scenario");
@@ -169,8 +217,15 @@ TuningProblem::TuningProblem(std::shared_ptr<const Scenario> scenario, ProblemOp
     throw std::invalid_argument("TuningProblem: λ bounds must lie in (0, 1], μ bounds in (0, 2)");
   }
   if (options_.bank_cache_size > 0) cache_ = std::make_shared<BankCache>(options_.bank_cache_size);
+  if (options_.evaluation_cache_size > 0) {
+    evaluations_ = std::make_shared<EvaluationCache>(options_.evaluation_cache_size);
+  }
   executor_ = options_.executor ? options_.executor : std::make_shared<const ThreadExecutor>(1);
   plants_ = plant_scenarios(scenario_);
+}
+
+std::uint64_t TuningProblem::repeats() const {
+  return evaluations_ ? evaluations_->repeats() : 0;
 }
 
 bool TuningProblem::robust() const {
@@ -282,6 +337,9 @@ TuningProblem TuningProblem::fresh_copy() const {
   TuningProblem copy = *this;
   if (options_.bank_cache_size > 0)
     copy.cache_ = std::make_shared<BankCache>(options_.bank_cache_size);
+  if (options_.evaluation_cache_size > 0) {
+    copy.evaluations_ = std::make_shared<EvaluationCache>(options_.evaluation_cache_size);
+  }
   return copy;
 }
 
@@ -314,6 +372,65 @@ std::size_t evaluation_job_width(int dof) {
 }
 
 std::vector<Evaluation> TuningProblem::run_jobs(
+    const std::vector<pagmo::vector_double>& xs, bool scalar, const Executor& executor,
+    std::span<const TuningProblem* const> owners) const {
+  const std::size_t n = xs.size();
+  // Which candidates are simulated: the first occurrence of each gain set per cache that the
+  // cache does not hold. The decision depends only on xs and the caches' contents, which every
+  // process of an MPI run fills alike (the same calls in the same order), so all agree on the
+  // jobs. Without an evaluation cache every candidate is simulated.
+  constexpr std::size_t kAnswered = static_cast<std::size_t>(-1);
+  std::vector<std::optional<Evaluation>> answers(n);
+  std::vector<std::size_t> simulated_as(n, kAnswered);  // index into `todo`, or kAnswered
+  std::vector<EvaluationCache::Key> keys(n);
+  std::vector<pagmo::vector_double> todo;
+  std::vector<const TuningProblem*> todo_owners;
+  std::map<std::pair<const EvaluationCache*, EvaluationCache::Key>, std::size_t> first;
+  for (std::size_t c = 0; c < n; ++c) {
+    const TuningProblem* owner = owners.empty() ? this : owners[c];
+    EvaluationCache* cache = owner != nullptr ? owner->evaluations_.get() : nullptr;
+    if (cache != nullptr) {
+      keys[c] = EvaluationCache::key_of(full(xs[c]));
+      if ((answers[c] = cache->find(keys[c]))) {
+        answers[c]->cpu_seconds = 0.0;
+        cache->count_repeat();
+        continue;
+      }
+      const auto [it, inserted] = first.emplace(std::make_pair(cache, keys[c]), todo.size());
+      if (!inserted) {
+        simulated_as[c] = it->second;
+        cache->count_repeat();
+        continue;
+      }
+    }
+    simulated_as[c] = todo.size();
+    todo.push_back(xs[c]);
+    if (!owners.empty()) todo_owners.push_back(owners[c]);
+  }
+  std::vector<Evaluation> simulated;
+  if (!todo.empty()) simulated = simulate_jobs(todo, scalar, executor, todo_owners);
+  std::vector<Evaluation> evaluations;
+  evaluations.reserve(n);
+  std::vector<bool> stored(todo.size(), false);
+  for (std::size_t c = 0; c < n; ++c) {
+    if (answers[c]) {
+      evaluations.push_back(std::move(*answers[c]));
+      continue;
+    }
+    const std::size_t t = simulated_as[c];
+    evaluations.push_back(simulated[t]);
+    if (stored[t]) {  // a repeat within xs: simulated once, for its first occurrence
+      evaluations.back().cpu_seconds = 0.0;
+      continue;
+    }
+    stored[t] = true;
+    const TuningProblem* owner = owners.empty() ? this : owners[c];
+    if (owner != nullptr && owner->evaluations_) owner->evaluations_->insert(keys[c], simulated[t]);
+  }
+  return evaluations;
+}
+
+std::vector<Evaluation> TuningProblem::simulate_jobs(
     const std::vector<pagmo::vector_double>& xs, bool scalar, const Executor& executor,
     std::span<const TuningProblem* const> owners) const {
   const std::size_t n = xs.size(), nv = plants_.size();

@@ -349,6 +349,7 @@ std::string result_json(const TuneOptions& options, const TuneSummary& s) {
     global["cost"] = s.global.best_f;
     global["evaluation"] = evaluation_object(s.global_evaluation);
     global["fevals"] = s.global.fevals;
+    global["repeats"] = s.global.repeats;
     global["wall_seconds"] = s.global.wall_seconds;
     global["interrupted"] = s.global.interrupted;
     Json history = Json::array();
@@ -750,7 +751,11 @@ int run_tune_command(TuneCommand command, const std::string& command_line, std::
   if (summary.global_run) {
     out << (summary.global.interrupted ? "interrupted; best so far\n" : "") << "global ("
         << algorithm << "): cost " << summary.global.best_f << " after " << summary.global.fevals
-        << " evaluations, " << summary.global.wall_seconds << " s\n";
+        << " evaluations";
+    if (summary.global.repeats > 0) {
+      out << " (" << summary.global.repeats << " of them repeats, not simulated again)";
+    }
+    out << ", " << summary.global.wall_seconds << " s\n";
     if (summary.restarts.size() > 1) {
       out << "restarts:";
       for (const RestartRun& r : summary.restarts) out << "  seed " << r.seed << " " << r.cost;

@@ -73,6 +73,9 @@ struct GlobalSummary {
   double best_f = 0.0;
   std::vector<HistoryPoint> history;
   unsigned long long fevals = 0;
+  // Of the fevals, those a TuningProblem answered from its evaluation cache without simulating
+  // (ProblemOptions::evaluation_cache_size; 0 for other problems).
+  unsigned long long repeats = 0;
   double wall_seconds = 0.0;
   bool interrupted = false;
 };

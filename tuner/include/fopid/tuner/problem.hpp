@@ -24,11 +24,12 @@
 //   pagmo::problem problem{udp};                      // thread_safety::constant
 //   const fopid::tuner::Evaluation e = udp.evaluate(x);   // J and its parts
 //
-// evaluate() is const and thread-safe (simulate() is; the bank cache locks). Gains outside the
+// evaluate() is const and thread-safe (simulate() is; the caches lock). Gains outside the
 // scenario's valid range (λ ∉ (0, 1], μ ∉ (0, 2)) are clamped into it before simulating.
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <span>
@@ -65,6 +66,15 @@ struct ProblemOptions {
   // shared by copies of the problem, thread-safe; 0 = build every time. Repeats come from
   // wolves clamped to a bound, the IOPID (λ = μ = 1 always) and the refinement's kp/ki/kd steps.
   std::size_t bank_cache_size = 64;
+  // Evaluations kept for this many distinct candidates, keyed by the exact bits of the gains a
+  // decision vector stands for (full(x)); shared by copies of the problem, thread-safe; 0 =
+  // simulate every candidate. The simulation is a function of those gains alone, so a repeat is
+  // answered with the stored Evaluation, bit for bit what simulating it again gives, with
+  // cpu_seconds 0 (nothing was simulated). Repeats come mostly from pagmo's sga, which evaluates
+  // every individual of each generation again, also the ones crossover and mutation left alone
+  // (on scenarios/paper.yaml, 30 × 100, 2662 of its 3030 evaluations; docs/tuner.md), and from
+  // candidates clamped to the same corner of the box. A few generations of a population fit.
+  std::size_t evaluation_cache_size = 256;
   // Candidates per batched simulation in evaluate_batch (and so in ParallelBfe): 0 = the widest
   // the processor supports (fopid::default_batch_lanes()), 1 = one simulate() per candidate,
   // 2, 4, 8 = SSE2, AVX2, AVX-512 lanes (fopid/batch_simulator.hpp). The costs do not depend on
@@ -80,7 +90,8 @@ struct ProblemOptions {
   // Metrics::torque_excess.)
 };
 
-class BankCache;  // problem.cpp
+class BankCache;        // problem.cpp
+class EvaluationCache;  // problem.cpp
 
 // J and its parts at one decision vector.
 struct Evaluation {
@@ -140,8 +151,9 @@ class TuningProblem {
   // The same on `executor` instead of executor() (ParallelBfe without ProblemOptions::executor).
   std::vector<Evaluation> evaluate_batch(const std::vector<pagmo::vector_double>& xs,
                                          const Executor& executor) const;
-  // The same problem (scenario, options, executor) with an operator-bank cache of its own, as
-  // if built anew: what a run that must not share a cache with other runs starts from.
+  // The same problem (scenario, options, executor) with an operator-bank cache and an
+  // evaluation cache of its own, as if built anew: what a run that must not share a cache with
+  // other runs starts from.
   TuningProblem fresh_copy() const;
   // evaluate_batch(xs, executor) for candidates of several copies of this problem (fresh_copy()
   // or plain copies): candidate c is xs[c] taking its operator banks from owners[c]'s cache, so
@@ -162,6 +174,9 @@ class TuningProblem {
   // Plants every candidate is simulated on: 1 (the scenario's plant) for the nominal objective,
   // the robust objective's variant count otherwise.
   std::size_t variants() const { return plants_.size(); }
+  // Evaluations answered from the evaluation cache so far, not simulated (by this problem and
+  // every copy that shares its cache; 0 without one).
+  std::uint64_t repeats() const;
   // True if the scenario has a robust objective (Scenario::robust.enabled()).
   bool robust() const;
   // The executor the evaluations run on (options().executor, or the one-thread default).
@@ -171,14 +186,22 @@ class TuningProblem {
   Evaluation evaluation_of(const SimulationResult& r, const Scenario& plant) const;
   // The Evaluation of candidate rows[0 .. variants() · width) (one row per variant).
   Evaluation combine(const double* rows) const;
-  // owners: empty = this problem's cache for every candidate, else one problem per candidate.
+  // owners: empty = this problem's caches for every candidate, else one problem per candidate.
+  // Answers repeats from the owners' evaluation caches (and a candidate repeated within xs from
+  // its first occurrence), simulates the rest with simulate_jobs.
   std::vector<Evaluation> run_jobs(const std::vector<pagmo::vector_double>& xs, bool scalar,
                                    const Executor& executor,
                                    std::span<const TuningProblem* const> owners = {}) const;
+  // Simulates every candidate of xs (one Executor::run() of xs.size() · variants() jobs), banks
+  // from the owners' bank caches.
+  std::vector<Evaluation> simulate_jobs(const std::vector<pagmo::vector_double>& xs, bool scalar,
+                                        const Executor& executor,
+                                        std::span<const TuningProblem* const> owners = {}) const;
 
   std::shared_ptr<const Scenario> scenario_;
   ProblemOptions options_;
   std::shared_ptr<BankCache> cache_;
+  std::shared_ptr<EvaluationCache> evaluations_;
   // One scenario per plant variant (the nominal scenario itself without a robust objective).
   std::vector<std::shared_ptr<const Scenario>> plants_;
   ExecutorPtr executor_;
