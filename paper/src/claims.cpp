@@ -264,7 +264,9 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
                                    "simulation for all, own cache) for the same evaluations: "
                                    "GWO ") +
                      num(gwo.median_cpu) + " s, GA " + num(ga.median_cpu) + " s (" + num(ratio) +
-                     "×" +
+                     "×; of the " + std::to_string(gwo.fevals) + " evaluations GWO simulated " +
+                     num(gwo.median_simulated, 5) + ", GA " + num(ga.median_simulated, 5) +
+                     ", the others repeats answered from the run's evaluation cache" +
                      (s.options.serial_comparison
                           ? std::string()
                           : "; of it the algorithm itself GWO " + num(gwo.median_own_cpu, 3) +

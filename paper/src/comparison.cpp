@@ -17,7 +17,7 @@ double median(std::vector<double> v) {
 
 ComparisonStats comparison_stats(const Study& s, tuner::Algorithm algorithm) {
   ComparisonStats st;
-  std::vector<double> finals, walls, cpus, own;
+  std::vector<double> finals, walls, cpus, own, simulated;
   for (const ComparisonRun& r : s.comparison) {
     if (r.algorithm != algorithm) continue;
     if (st.runs++ == 0) st.fevals = r.summary.fevals;
@@ -25,6 +25,7 @@ ComparisonStats comparison_stats(const Study& s, tuner::Algorithm algorithm) {
     walls.push_back(r.summary.wall_seconds);
     cpus.push_back(r.cpu_total);
     own.push_back(r.own_cpu);
+    simulated.push_back(static_cast<double>(r.summary.fevals - r.summary.repeats));
   }
   if (st.runs == 0) return st;
   st.median_final = median(finals);
@@ -33,6 +34,7 @@ ComparisonStats comparison_stats(const Study& s, tuner::Algorithm algorithm) {
   st.median_wall = median(walls);
   st.median_cpu = median(cpus);
   st.median_own_cpu = median(own);
+  st.median_simulated = median(simulated);
   return st;
 }
 

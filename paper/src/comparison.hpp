@@ -18,6 +18,9 @@ struct ComparisonStats {
   double median_cpu = 0.0;
   double median_own_cpu = 0.0;    // s per run, the algorithm's own thread (side by side; else 0)
   unsigned long long fevals = 0;  // per run (the first run's)
+  // Per run, median over seeds: the evaluations simulated, the others repeats of an earlier
+  // candidate answered from the run's evaluation cache (GlobalSummary::repeats).
+  double median_simulated = 0.0;
 };
 
 double median(std::vector<double> v);  // of a non-empty vector; NaN if empty

@@ -528,6 +528,7 @@ std::string results_json(const Study& s) {
     Json c;
     c["runs"] = st.runs;
     c["fevals_per_run"] = st.fevals;
+    c["median_simulated_per_run"] = st.median_simulated;
     c["final_cost"] = finals;
     c["median_final_cost"] = st.median_final;
     c["min_final_cost"] = st.min_final;
@@ -553,6 +554,7 @@ std::string results_json(const Study& s) {
   if (!s.options.serial_comparison) {
     timing["batches"] = s.comparison_rounds;
     timing["candidates"] = s.comparison_candidates;
+    timing["simulated"] = s.comparison_simulated;
   }
   root["comparison_timing"] = std::move(timing);
   Json sensitivity = Json::array();
@@ -1059,11 +1061,12 @@ std::string report_markdown(const Study& s) {
       if (st.runs == 0) continue;
       const double evals = median_evaluations_to(s, a, target);
       rows.push_back({tuner::to_string(a), std::to_string(st.runs), std::to_string(st.fevals),
-                      sig(st.median_final, 5), sig(st.min_final, 5), sig(st.max_final, 5),
-                      fixed(st.median_cpu, 2), std::isfinite(evals) ? sig(evals, 5) : "never",
+                      sig(st.median_simulated, 5), sig(st.median_final, 5), sig(st.min_final, 5),
+                      sig(st.max_final, 5), fixed(st.median_cpu, 2),
+                      std::isfinite(evals) ? sig(evals, 5) : "never",
                       std::isfinite(evals) ? fixed(median_time_to(s, a, target), 2) : "never"});
       if (!s.options.serial_comparison)
-        rows.back().insert(rows.back().begin() + 7, fixed(st.median_own_cpu, 3));
+        rows.back().insert(rows.back().begin() + 8, fixed(st.median_own_cpu, 3));
     }
     r << "The FOPID tuning problem, the same evaluation budget for every algorithm, seeds 1–"
       << b.compare_seeds << ". ";
@@ -1077,24 +1080,31 @@ std::string report_markdown(const Study& s) {
            "(no operator cache shared between runs): what the runs ask to have evaluated (a "
            "generation for GWO and PSO, one candidate for sga, de and cmaes, which evaluate one "
            "at a time inside pagmo) is simulated together, "
-        << s.comparison_candidates << " candidates in " << s.comparison_rounds
-        << " batches, so every algorithm gets the same batched simulation. A run's CPU time is "
+        << s.comparison_candidates << " candidates in " << s.comparison_rounds << " batches ("
+        << s.comparison_simulated
+        << " of them simulated), so every algorithm gets the same batched simulation. A run's "
+           "CPU time is "
            "its own thread (the algorithm) plus its share of each batch's CPU time, by its "
            "candidates; the stage took "
         << fixed(s.comparison_wall, 1) << " s wall. ";
     }
-    r << "Target: "
+    r << "A run answers a candidate it has evaluated before from its own evaluation cache, "
+         "with the bits a simulation gives, without simulating it again (\"of them "
+         "simulated\", median per run): the same rule for every algorithm; pagmo's sga "
+         "evaluates every individual of each generation, also those crossover and mutation "
+         "left unchanged. Target: "
       << (std::isfinite(target) ? "GA's median final J, " + sig(target, 5) : std::string("none"))
       << " (median over seeds of the evaluations and CPU time at which a run first reached it; "
          "\"never\" when at least half the runs did not):\n\n"
       << table(s.options.serial_comparison
                    ? std::vector<std::string>{"algorithm", "seeds", "evaluations per run",
-                                              "median final J", "best", "worst", "median CPU [s]",
-                                              "evaluations to target", "CPU to target [s]"}
+                                              "of them simulated", "median final J", "best",
+                                              "worst", "median CPU [s]", "evaluations to target",
+                                              "CPU to target [s]"}
                    : std::vector<std::string>{"algorithm", "seeds", "evaluations per run",
-                                              "median final J", "best", "worst", "median CPU [s]",
-                                              "of it the algorithm [s]", "evaluations to target",
-                                              "CPU to target [s]"},
+                                              "of them simulated", "median final J", "best",
+                                              "worst", "median CPU [s]", "of it the algorithm [s]",
+                                              "evaluations to target", "CPU to target [s]"},
                rows)
       << "\n"
       << figure("fig12_optimisers",

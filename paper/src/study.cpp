@@ -467,6 +467,7 @@ void compare_side_by_side(Study& s, const std::shared_ptr<const Scenario>& nomin
   }
   s.comparison_rounds = summary.rounds;
   s.comparison_candidates = summary.candidates;
+  s.comparison_simulated = summary.simulated;
   s.comparison_wall = summary.wall_seconds;
 }
 

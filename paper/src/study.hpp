@@ -149,6 +149,7 @@ struct Study {
   std::vector<ComparisonRun> comparison;         // on tracks[0]'s FOPID problem
   unsigned long long comparison_rounds = 0;      // side by side: batches evaluated
   unsigned long long comparison_candidates = 0;  // side by side: candidates over the rounds
+  unsigned long long comparison_simulated = 0;   // side by side: of them, those simulated
   double comparison_wall = 0.0;                  // s, the whole comparison stage
   std::vector<RobustnessRow> robustness;
   RobustTuning robust_tuning;

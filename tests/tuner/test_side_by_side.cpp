@@ -63,14 +63,21 @@ TEST(SideBySide, EveryRunEndsWhereItEndsAlone) {
   const std::vector<GlobalOptions> runs = every_algorithm();
   const SideBySideSummary together = side_by_side(problem, runs, 2);
   ASSERT_EQ(together.runs.size(), runs.size());
-  std::size_t candidates = 0;
+  std::size_t candidates = 0, repeats = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     SCOPED_TRACE(to_string(runs[k].algorithm) + " seed " + std::to_string(runs[k].seed));
     GlobalSummary alone;
     SolveGlobal(runs[k], pagmo::problem{TuningProblem(scenario, {})}, &alone);
     const GlobalSummary& t = together.runs[k].global;
     EXPECT_EQ(t.fevals, alone.fevals);
+    // The same repeats answered from the run's own evaluation cache as alone (sga's unchanged
+    // individuals).
+    EXPECT_EQ(t.repeats, alone.repeats);
+    if (runs[k].algorithm == Algorithm::kSga) {
+      EXPECT_GT(t.repeats, 0u);
+    }
     candidates += t.fevals;
+    repeats += t.repeats;
     ASSERT_EQ(t.history.size(), alone.history.size());
     // Alone, GWO and pso_gen batch their candidates and pagmo's serial algorithms run the
     // scalar simulation; side by side every candidate is on lanes. A lane gives the scalar
@@ -82,6 +89,7 @@ TEST(SideBySide, EveryRunEndsWhereItEndsAlone) {
       EXPECT_EQ(t.history[h].best_cost, alone.history[h].best_cost) << h;
   }
   EXPECT_EQ(together.candidates, candidates);
+  EXPECT_EQ(together.simulated, candidates - repeats);
   // sga, de and cmaes ask for one candidate at a time: 12 · 3 rounds after the initial
   // population's (evaluated in one batch by every algorithm).
   EXPECT_EQ(together.rounds, 1u + 12u * 3u);

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
@@ -59,6 +60,8 @@ void Rendezvous::serve() {
     lock.unlock();
     // Every run's thread waits: the process's CPU time over the evaluation is the round's.
     const double cpu_start = process_cpu_seconds();
+    std::uint64_t repeats_before = 0;
+    for (const TuningProblem& p : problems_) repeats_before += p.repeats();
     std::vector<Evaluation> evaluations;
     std::exception_ptr failure;
     try {
@@ -67,6 +70,8 @@ void Rendezvous::serve() {
       failure = std::current_exception();
     }
     const double cpu = process_cpu_seconds() - cpu_start;
+    std::uint64_t repeats_after = 0;
+    for (const TuningProblem& p : problems_) repeats_after += p.repeats();
     // Each candidate carries its batch's CPU time per lane (Evaluation::cpu_seconds); what
     // the round spent besides (threads, gathering, the caller) is shared by candidate count.
     double simulated = 0.0;
@@ -94,6 +99,7 @@ void Rendezvous::serve() {
     waiting_ = 0;
     ++rounds_;
     candidates_ += xs.size();
+    simulated_ += xs.size() - (repeats_after - repeats_before);
     simulation_cpu_seconds_ += cpu;
     wake_runs_.notify_all();
   }
@@ -199,11 +205,13 @@ void SolveSideBySide(const SideBySideOptions& options, const TuningProblem& prob
     const pagmo::problem udp{
         detail::SideBySideProblem{rendezvous, k, {lower, upper}, problem.get_name()}};
     SolveGlobal(o, udp, &out.global);
+    out.global.repeats = rendezvous->repeats(k);  // its problem copy is its own
     out.own_cpu_seconds = detail::thread_cpu_seconds();
     out.cpu_total = out.own_cpu_seconds + rendezvous->cpu_share(k);
   });
   summary->rounds = rendezvous->rounds();
   summary->candidates = rendezvous->candidates();
+  summary->simulated = rendezvous->simulated();
   summary->simulation_cpu_seconds = rendezvous->simulation_cpu_seconds();
   summary->wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -67,9 +67,12 @@ struct SideBySideRun {
 };
 
 struct SideBySideSummary {
-  std::vector<SideBySideRun> runs;      // in the order of the options given
-  unsigned long long rounds = 0;        // batches evaluated
-  unsigned long long candidates = 0;    // candidates simulated, over every round
+  std::vector<SideBySideRun> runs;    // in the order of the options given
+  unsigned long long rounds = 0;      // batches evaluated
+  unsigned long long candidates = 0;  // candidates evaluated, over every round
+  // Of them, those simulated; the others were repeats answered from their run's evaluation
+  // cache (ProblemOptions::evaluation_cache_size; GlobalSummary::repeats per run).
+  unsigned long long simulated = 0;
   double simulation_cpu_seconds = 0.0;  // the process's CPU time in the rounds, s
   double wall_seconds = 0.0;
 };
