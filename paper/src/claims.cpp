@@ -256,27 +256,28 @@ std::vector<Claim> evaluate_claims(const Study& s, const Track& t) {
     const double target = ga.median_final;
     const double gwo_t = median_time_to(s, tuner::Algorithm::kGwo, target);
     const double ratio = gwo.median_cpu / std::max(ga.median_cpu, 1e-12);
-    c.push_back({"4.3", "GWO has a shorter execution time than GA (Fig. 12)", "shorter",
-                 std::string(s.options.serial_comparison
-                                 ? "median CPU time per run (runs one at a time, own cache) for "
-                                   "the same evaluations: GWO "
-                                 : "median CPU time per run (side by side, the same batched "
-                                   "simulation for all, own cache) for the same evaluations: "
-                                   "GWO ") +
-                     num(gwo.median_cpu) + " s, GA " + num(ga.median_cpu) + " s (" + num(ratio) +
-                     "×; of the " + std::to_string(gwo.fevals) + " evaluations GWO simulated " +
-                     num(gwo.median_simulated, 5) + ", GA " + num(ga.median_simulated, 5) +
-                     ", the others repeats answered from the run's evaluation cache" +
-                     (s.options.serial_comparison
-                          ? std::string()
-                          : "; of it the algorithm itself GWO " + num(gwo.median_own_cpu, 3) +
-                                " s, GA " + num(ga.median_own_cpu, 3) + " s") +
-                     "); GWO reaches GA's median final J after " + num(gwo_t) + " s CPU and " +
-                     num(median_evaluations_to(s, tuner::Algorithm::kGwo, target), 5) +
-                     " evaluations (median)",
-                 verdict::shorter_time(ratio),
-                 "judged on CPU time alone (the time to GA's J is shown, not judged): holds if "
-                 "GWO's run is ≥ 10 % shorter, partly if within +10 %"});
+    c.push_back(
+        {"4.3", "GWO has a shorter execution time than GA (Fig. 12)", "shorter",
+         std::string(s.options.serial_comparison
+                         ? "median CPU time per run (runs one at a time, own cache) for "
+                           "the same evaluations: GWO "
+                         : "median CPU time per run (side by side, the same batched "
+                           "simulation for all, own cache) for the same evaluations: "
+                           "GWO ") +
+             num(gwo.median_cpu) + " s, GA " + num(ga.median_cpu) + " s (" + num(ratio) + "×" +
+             (s.options.serial_comparison
+                  ? std::string()
+                  : "; of it the algorithm itself GWO " + num(gwo.median_own_cpu, 3) + " s, GA " +
+                        num(ga.median_own_cpu, 3) + " s") +
+             "); of the " + std::to_string(gwo.fevals) + " evaluations per run GWO simulated " +
+             num(gwo.median_simulated, 5) + ", GA " + num(ga.median_simulated, 5) +
+             " (median), the others repeats answered from the run's evaluation cache" +
+             "; GWO reaches GA's median final J after " + num(gwo_t) + " s CPU and " +
+             num(median_evaluations_to(s, tuner::Algorithm::kGwo, target), 5) +
+             " evaluations (median)",
+         verdict::shorter_time(ratio),
+         "judged on CPU time alone (the time to GA's J is shown, not judged): holds if "
+         "GWO's run is ≥ 10 % shorter, partly if within +10 %"});
   } else {
     c.push_back({"4.3", "GWO reaches a lower ITAE than GA (Fig. 12)", "lower",
                  "not measured (the comparison did not run)", kNotTested,
