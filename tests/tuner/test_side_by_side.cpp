@@ -47,10 +47,9 @@ std::vector<GlobalOptions> every_algorithm() {
 }
 
 SideBySideSummary side_by_side(const TuningProblem& problem, const std::vector<GlobalOptions>& runs,
-                               int threads, bool lockstep = false) {
+                               int threads) {
   SideBySideOptions options;
   options.threads = threads;
-  options.lockstep = lockstep;
   SideBySideSummary summary;
   SolveSideBySide(options, problem, runs, &summary);
   return summary;
@@ -58,70 +57,55 @@ SideBySideSummary side_by_side(const TuningProblem& problem, const std::vector<G
 
 }  // namespace
 
-// With rounds that wait for every run (lockstep) and with early rounds (the default, whose
-// composition depends on timing), every run ends where it ends alone.
 TEST(SideBySide, EveryRunEndsWhereItEndsAlone) {
   const auto scenario = short_paper();
   const TuningProblem problem(scenario, {});
   const std::vector<GlobalOptions> runs = every_algorithm();
-  std::vector<GlobalSummary> alone(runs.size());
+  const SideBySideSummary together = side_by_side(problem, runs, 2);
+  ASSERT_EQ(together.runs.size(), runs.size());
+  std::size_t candidates = 0, repeats = 0;
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    SolveGlobal(runs[k], pagmo::problem{TuningProblem(scenario, {})}, &alone[k]);
-  }
-  for (const bool lockstep : {false, true}) {
-    SCOPED_TRACE(lockstep ? "lockstep" : "early rounds");
-    const SideBySideSummary together = side_by_side(problem, runs, 2, lockstep);
-    ASSERT_EQ(together.runs.size(), runs.size());
-    std::size_t candidates = 0, repeats = 0;
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      SCOPED_TRACE(to_string(runs[k].algorithm) + " seed " + std::to_string(runs[k].seed));
-      const GlobalSummary& t = together.runs[k].global;
-      EXPECT_EQ(t.fevals, alone[k].fevals);
-      // The same repeats answered from the run's own evaluation cache as alone (sga's
-      // unchanged individuals).
-      EXPECT_EQ(t.repeats, alone[k].repeats);
-      if (runs[k].algorithm == Algorithm::kSga) {
-        EXPECT_GT(t.repeats, 0u);
-      }
-      candidates += t.fevals;
-      repeats += t.repeats;
-      ASSERT_EQ(t.history.size(), alone[k].history.size());
-      // Alone, GWO and pso_gen batch their candidates and pagmo's serial algorithms run the
-      // scalar simulation; side by side every candidate is on lanes. A lane gives the scalar
-      // simulation's bits whatever its neighbours and instruction set (tests/simulator), so
-      // every run ends exactly where it ends alone.
-      EXPECT_EQ(t.best_x, alone[k].best_x);
-      EXPECT_EQ(t.best_f, alone[k].best_f);
-      for (std::size_t h = 0; h < t.history.size(); ++h)
-        EXPECT_EQ(t.history[h].best_cost, alone[k].history[h].best_cost) << h;
+    SCOPED_TRACE(to_string(runs[k].algorithm) + " seed " + std::to_string(runs[k].seed));
+    GlobalSummary alone;
+    SolveGlobal(runs[k], pagmo::problem{TuningProblem(scenario, {})}, &alone);
+    const GlobalSummary& t = together.runs[k].global;
+    EXPECT_EQ(t.fevals, alone.fevals);
+    // The same repeats answered from the run's own evaluation cache as alone (sga's unchanged
+    // individuals).
+    EXPECT_EQ(t.repeats, alone.repeats);
+    if (runs[k].algorithm == Algorithm::kSga) {
+      EXPECT_GT(t.repeats, 0u);
     }
-    EXPECT_EQ(together.candidates, candidates);
-    EXPECT_EQ(together.simulated, candidates - repeats);
-    // sga, de and cmaes ask for one candidate at a time: in lockstep 12 · 3 rounds after the
-    // initial population's (evaluated in one batch by every algorithm).
-    if (lockstep) {
-      EXPECT_EQ(together.rounds, 1u + 12u * 3u);
-    } else {
-      EXPECT_GE(together.rounds, 1u + 12u * 3u);
-    }
+    candidates += t.fevals;
+    repeats += t.repeats;
+    ASSERT_EQ(t.history.size(), alone.history.size());
+    // Alone, GWO and pso_gen batch their candidates and pagmo's serial algorithms run the
+    // scalar simulation; side by side every candidate is on lanes. A lane gives the scalar
+    // simulation's bits whatever its neighbours and instruction set (tests/simulator), so every
+    // run ends exactly where it ends alone.
+    EXPECT_EQ(t.best_x, alone.best_x);
+    EXPECT_EQ(t.best_f, alone.best_f);
+    for (std::size_t h = 0; h < t.history.size(); ++h)
+      EXPECT_EQ(t.history[h].best_cost, alone.history[h].best_cost) << h;
   }
+  EXPECT_EQ(together.candidates, candidates);
+  EXPECT_EQ(together.simulated, candidates - repeats);
+  // sga, de and cmaes ask for one candidate at a time: 12 · 3 rounds after the initial
+  // population's (evaluated in one batch by every algorithm).
+  EXPECT_EQ(together.rounds, 1u + 12u * 3u);
 }
 
 TEST(SideBySide, ResultDoesNotDependOnTheThreadCount) {
   const TuningProblem problem(short_paper(), {});
   const std::vector<GlobalOptions> runs = every_algorithm();
-  for (const bool lockstep : {false, true}) {
-    const SideBySideSummary one = side_by_side(problem, runs, 1, lockstep);
-    const SideBySideSummary two = side_by_side(problem, runs, 2, lockstep);
-    ASSERT_EQ(one.runs.size(), two.runs.size());
-    for (std::size_t k = 0; k < runs.size(); ++k) {
-      EXPECT_EQ(one.runs[k].global.best_x, two.runs[k].global.best_x) << k << lockstep;
-      EXPECT_EQ(one.runs[k].global.best_f, two.runs[k].global.best_f) << k << lockstep;
-    }
-    if (lockstep) {
-      EXPECT_EQ(one.rounds, two.rounds);  // the rounds depend on the runs alone
-    }
+  const SideBySideSummary one = side_by_side(problem, runs, 1);
+  const SideBySideSummary two = side_by_side(problem, runs, 2);
+  ASSERT_EQ(one.runs.size(), two.runs.size());
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    EXPECT_EQ(one.runs[k].global.best_x, two.runs[k].global.best_x) << k;
+    EXPECT_EQ(one.runs[k].global.best_f, two.runs[k].global.best_f) << k;
   }
+  EXPECT_EQ(one.rounds, two.rounds);
 }
 
 TEST(SideBySide, CpuTimeIsAccountedToTheRuns) {

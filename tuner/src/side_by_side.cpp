@@ -1,7 +1,6 @@
 // See fopid/tuner/side_by_side.hpp.
 #include "fopid/tuner/side_by_side.hpp"
 
-#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -12,7 +11,6 @@
 #include <thread>
 
 #include "cpu_time.hpp"
-#include "fopid/batch_simulator.hpp"
 #include "fopid/tuner/parallel.hpp"
 #include "side_by_side_problem.hpp"
 
@@ -20,22 +18,18 @@ namespace fopid::tuner {
 
 namespace detail {
 
-Rendezvous::Rendezvous(const TuningProblem& problem, std::size_t runs, const Executor& executor,
-                       std::size_t early_round)
-    : executor_(executor), slots_(runs), live_(runs), early_round_(early_round) {
+Rendezvous::Rendezvous(const TuningProblem& problem, std::size_t runs, const Executor& executor)
+    : executor_(executor), slots_(runs), live_(runs) {
   problems_.reserve(runs);
   for (std::size_t k = 0; k < runs; ++k) problems_.push_back(problem.fresh_copy());
 }
 
 std::vector<Evaluation> Rendezvous::request(std::size_t run, std::vector<pagmo::vector_double> xs) {
   std::unique_lock<std::mutex> lock(mutex_);
-  if (xs.empty()) return {};  // nothing to wait for (a round takes requests with candidates)
   if (failure_) std::rethrow_exception(failure_);
   Slot& slot = slots_[run];
-  waiting_candidates_ += xs.size();
   slot.xs = std::move(xs);
   slot.pending = true;
-  slot.order = requests_++;
   ++waiting_;
   wake_server_.notify_one();
   wake_runs_.wait(lock, [&] { return !slot.pending; });
@@ -51,37 +45,17 @@ void Rendezvous::finish() {
 
 void Rendezvous::serve() {
   std::unique_lock<std::mutex> lock(mutex_);
-  std::vector<bool> in_round(slots_.size());
   for (;;) {
-    const auto early = [&] { return early_round_ > 0 && waiting_candidates_ >= early_round_; };
-    wake_server_.wait(lock, [&] { return waiting_ == live_ || early(); });
+    wake_server_.wait(lock, [&] { return waiting_ == live_; });
     if (live_ == 0) return;
-    // The requests of this round: every waiting one, or, early, the oldest until the round
-    // holds early_round_ candidates; in run order within the round.
-    std::vector<std::size_t> by_age;
-    for (std::size_t k = 0; k < slots_.size(); ++k) {
-      if (slots_[k].pending && !slots_[k].xs.empty()) by_age.push_back(k);
-    }
-    std::sort(by_age.begin(), by_age.end(),
-              [&](std::size_t a, std::size_t b) { return slots_[a].order < slots_[b].order; });
-    std::fill(in_round.begin(), in_round.end(), false);
-    std::size_t taken = 0;
-    const bool partial = early();
-    for (std::size_t k : by_age) {
-      if (partial && taken >= early_round_) break;
-      in_round[k] = true;
-      taken += slots_[k].xs.size();
-    }
-    waiting_candidates_ -= taken;
     std::vector<pagmo::vector_double> xs;
     std::vector<const TuningProblem*> owners;
     for (std::size_t k = 0; k < slots_.size(); ++k) {
-      if (!in_round[k]) continue;
+      if (!slots_[k].pending) continue;
       for (pagmo::vector_double& x : slots_[k].xs) {
         xs.push_back(std::move(x));
         owners.push_back(&problems_[k]);
       }
-      slots_[k].xs.clear();
     }
     lock.unlock();
     // Every run's thread waits: the process's CPU time over the evaluation is the round's.
@@ -100,38 +74,29 @@ void Rendezvous::serve() {
     for (const TuningProblem& p : problems_) repeats_after += p.repeats();
     // Each candidate carries its batch's CPU time per lane (Evaluation::cpu_seconds); what
     // the round spent besides (threads, gathering, the caller) is shared by candidate count.
-    // (In an early round the runs not in it may run their algorithms meanwhile: their few
-    // microseconds a step then land in this remainder as well, never below 0.)
     double simulated = 0.0;
     for (const Evaluation& e : evaluations) simulated += e.cpu_seconds;
     const double overhead_each =
-        xs.empty() ? 0.0 : std::max(cpu - simulated, 0.0) / static_cast<double>(xs.size());
+        xs.empty() ? 0.0 : (cpu - simulated) / static_cast<double>(xs.size());
     lock.lock();
     std::size_t next = 0;
-    for (std::size_t k = 0; k < slots_.size(); ++k) {
-      Slot& slot = slots_[k];
-      // A failed evaluation fails every waiting run, in the round or not.
-      if (!slot.pending || (!in_round[k] && !failure)) continue;
+    for (Slot& slot : slots_) {
+      if (!slot.pending) continue;
+      const std::size_t n = slot.xs.size();
       slot.answers.clear();
       if (failure) {
         slot.failed = true;
       } else {
-        const std::size_t n = evaluations.size() - next;  // this slot's come next
-        std::size_t count = 0;
-        for (std::size_t j = next; j < next + n && owners[j] == &problems_[k]; ++j) ++count;
-        for (std::size_t i = 0; i < count; ++i) {
+        for (std::size_t i = 0; i < n; ++i) {
           slot.cpu_share += evaluations[next + i].cpu_seconds + overhead_each;
           slot.answers.push_back(std::move(evaluations[next + i]));
         }
-        next += count;
       }
+      next += n;
       slot.pending = false;
-      --waiting_;
     }
-    if (failure) {
-      failure_ = failure;
-      waiting_candidates_ = 0;
-    }
+    if (failure) failure_ = failure;
+    waiting_ = 0;
     ++rounds_;
     candidates_ += xs.size();
     simulated_ += xs.size() - (repeats_after - repeats_before);
@@ -149,7 +114,6 @@ void Rendezvous::abort(std::exception_ptr failure) {
     slot.pending = false;
   }
   waiting_ = 0;
-  waiting_candidates_ = 0;
   wake_runs_.notify_all();
 }
 
@@ -225,16 +189,7 @@ void SolveSideBySide(const SideBySideOptions& options, const TuningProblem& prob
   const auto start = std::chrono::steady_clock::now();
   const ThreadExecutor threads(options.threads);
   const Executor& executor = problem.options().executor ? problem.executor() : threads;
-  // Early rounds once the waiting candidates fill every thread's lane group, in one process
-  // (every rank of an MPI run must see the same rounds: there, every round waits for every run).
-  std::size_t early_round = 0;
-  if (!options.lockstep && executor.ranks() == 1) {
-    const int lanes = problem.options().batch_lanes;
-    early_round = static_cast<std::size_t>(std::max(executor.threads(), 1)) *
-                  static_cast<std::size_t>(lanes == 0 ? default_batch_lanes() : lanes);
-  }
-  const auto rendezvous =
-      std::make_shared<detail::Rendezvous>(problem, runs.size(), executor, early_round);
+  const auto rendezvous = std::make_shared<detail::Rendezvous>(problem, runs.size(), executor);
   std::mutex progress_mutex;  // the callbacks one at a time
   detail::run_side_by_side(*rendezvous, runs.size(), [&](std::size_t k) {
     SideBySideRun& out = summary->runs[k];

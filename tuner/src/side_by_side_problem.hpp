@@ -28,13 +28,8 @@ namespace fopid::tuner::detail {
 class Rendezvous {
  public:
   // One fresh copy of `problem` per run (TuningProblem::fresh_copy: no operator cache shared
-  // between runs); the rounds run on `executor`. A round starts when every live run waits, or,
-  // with early_round > 0, as soon as at least early_round candidates wait: it then takes whole
-  // requests, oldest first, until it holds early_round candidates or more, and the rest wait
-  // for the next round (which runs wait then depends on timing; what each is answered does
-  // not).
-  Rendezvous(const TuningProblem& problem, std::size_t runs, const Executor& executor,
-             std::size_t early_round = 0);
+  // between runs); the rounds run on `executor`.
+  Rendezvous(const TuningProblem& problem, std::size_t runs, const Executor& executor);
 
   // Run `run`'s candidates, evaluated in the next round (on its own problem copy).
   std::vector<Evaluation> request(std::size_t run, std::vector<pagmo::vector_double> xs);
@@ -62,8 +57,7 @@ class Rendezvous {
     std::vector<Evaluation> answers;       // its answer
     bool pending = false;
     bool failed = false;
-    unsigned long long order = 0;  // when the request came (early rounds take the oldest first)
-    double cpu_share = 0.0;        // s of the rounds' CPU time, by this run's candidates
+    double cpu_share = 0.0;  // s of the rounds' CPU time, by this run's candidates
   };
   const Executor& executor_;
   std::vector<TuningProblem> problems_;
@@ -71,10 +65,7 @@ class Rendezvous {
   std::condition_variable wake_runs_, wake_server_;
   std::vector<Slot> slots_;
   std::size_t live_;
-  std::size_t waiting_ = 0;             // runs with a request not yet answered
-  std::size_t waiting_candidates_ = 0;  // their candidates not yet taken by a round
-  std::size_t early_round_ = 0;
-  unsigned long long requests_ = 0;
+  std::size_t waiting_ = 0;
   std::exception_ptr failure_;
   unsigned long long rounds_ = 0, candidates_ = 0, simulated_ = 0;  // written by serve() only
   double simulation_cpu_seconds_ = 0.0;  // the process's CPU time in the rounds

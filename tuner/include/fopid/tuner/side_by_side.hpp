@@ -11,13 +11,11 @@
 // How: every run executes SolveGlobal on a thread of its own, on a problem whose fitness and
 // batch evaluation hand the decision vectors to a shared rendezvous and wait. When every run
 // that has not ended is waiting, the calling thread evaluates all their requests as one
-// TuningProblem::evaluate_batch on the options' threads, in run order, and wakes them. So that
-// the threads need not wait for the slowest run's next request, a round also starts as soon as
-// enough candidates wait to fill a lane group on every thread (the oldest requests first;
-// SideBySideOptions::lockstep, never under MPI). Each run's answers, and so its result, depend
-// on that run alone: not on the rounds, the thread count or timing. Each run evaluates on a
-// fresh copy of the problem (TuningProblem::fresh_copy): no operator-bank or evaluation cache
-// is shared between runs, as if each ran alone.
+// TuningProblem::evaluate_batch on the options' threads, in run order, and wakes them. A round
+// holds each live run's next request, so the batches, and so the results, depend on the runs
+// alone: not on the thread count, on timing or on which run is slower. Each run evaluates on a
+// fresh copy of the problem (TuningProblem::fresh_copy): no operator-bank cache is shared
+// between runs, as if each ran alone.
 //
 // Every candidate is simulated on the batched path, including those that pagmo's serial
 // algorithms would have simulated one at a time (the scalar simulate()). A lane gives the scalar
@@ -29,9 +27,8 @@
 // random numbers) plus its share of every round's CPU time: for each of its candidates, the
 // CPU time of the batched simulation it was in divided by that batch's candidates
 // (Evaluation::cpu_seconds), plus an equal part of what the round spent besides (starting
-// threads, gathering). The rounds' CPU time is the process's over the evaluation, and the
-// shares add up to it; in a round that waited for every run nothing else is counted in it, in
-// an early one the other runs' algorithm steps meanwhile (microseconds each) may be.
+// threads, gathering). The rounds' CPU time is the process's over the evaluation, while every
+// run's thread waits, so nothing else is counted in it, and the shares add up to it.
 //
 // Usage
 //   fopid::tuner::TuningProblem problem(scenario, {});
@@ -59,12 +56,6 @@ struct SideBySideOptions {
   // Checked by every run between its iterations (GlobalOptions::stop of each run is replaced
   // by it); a run stopped early is marked interrupted.
   const std::atomic<bool>* stop = nullptr;
-  // Every round waits for every run that has not ended (the rounds then depend on the runs
-  // alone). Off (default): in one process a round also starts as soon as the waiting
-  // candidates fill a lane group on every thread (threads × batch width), with the oldest
-  // requests; under MPI (ranks > 1) every round waits for every run anyway. The results are the
-  // same either way; only the rounds, and so the CPU shares, differ.
-  bool lockstep = false;
 };
 
 // One run's outcome.
