@@ -160,8 +160,7 @@ TEST(SideBySide, CandidatesOfCopiesOnlyGoInOneBatch) {
   const TuningProblem problem(scenario, {});
   const TuningProblem copy = problem.fresh_copy();
   const std::vector<pagmo::vector_double> xs{{100, 100, 100, 0.5, 0.5}, {50, 10, 20, 0.3, 0.7}};
-  // One thread: two candidates on two would be cut into a chunk each (chunk_size).
-  const ThreadExecutor executor(1);
+  const ThreadExecutor executor(2);
   const std::vector<const TuningProblem*> owners{&problem, &copy};
   const std::vector<Evaluation> together = problem.evaluate_batch(xs, owners, executor);
   const std::vector<Evaluation> alone = problem.evaluate_batch(xs, executor);

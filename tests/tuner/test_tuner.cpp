@@ -997,33 +997,15 @@ TEST(Executor, EveryEvaluationOfATuningRunGoesThroughIt) {
   Tune(o, quick(), &counted);
   EXPECT_EQ(counted.best_x, plain.best_x);
   EXPECT_EQ(counted.best_evaluation.cost, plain.best_evaluation.cost);
-  // 1 + 3 global batches of 6 candidates, each padded to whole chunks (the job slots a batch
-  // hands the executor: TuningProblem::run_jobs, chunk_size), the refinement's simulations (one
-  // job each), and the best points re-evaluated by Tune (global best and, if it improved, the
-  // refined one).
-  const std::size_t chunk = chunk_size(6, 1, 0, *counting);
-  const std::size_t padded = (6 + chunk - 1) / chunk * chunk;
+  // 1 + 3 global batches of 6 candidates, each padded to whole groups of the batch width (the
+  // job slots a batch hands the executor: TuningProblem::run_jobs), the refinement's
+  // simulations (one job each), and the best points re-evaluated by Tune (global best and, if
+  // it improved, the refined one).
+  const std::size_t lanes = static_cast<std::size_t>(fopid::default_batch_lanes());
+  const std::size_t padded = (6 + lanes - 1) / lanes * lanes;
   const std::size_t reevaluated = counted.refinement.cost < counted.global.best_f ? 2 : 1;
   EXPECT_EQ(counting->jobs(),
             4 * padded + static_cast<std::size_t>(counted.refinement.simulations) + reevaluated);
-}
-
-// A batch with a few lane groups per worker is cut into about one chunk per worker; a larger
-// one into chunks of the batch width.
-TEST(Executor, SmallBatchesAreCutEvenlyOverTheWorkers) {
-  const ThreadExecutor one(1), two(2);
-  EXPECT_EQ(chunk_size(20, 1, 8, two), 10u);  // 8 + 2 lanes on each thread, not 8 + 8 and 4
-  EXPECT_EQ(chunk_size(21, 1, 8, two), 11u);
-  EXPECT_EQ(chunk_size(30, 1, 8, two), 15u);
-  EXPECT_EQ(chunk_size(6, 1, 8, two), 3u);
-  EXPECT_EQ(chunk_size(1, 1, 8, two), 1u);
-  EXPECT_EQ(chunk_size(64, 1, 8, two), 8u);  // 8 groups: 4 per thread, as they come
-  EXPECT_EQ(chunk_size(630, 1, 8, two), 8u);
-  EXPECT_EQ(chunk_size(20, 1, 8, one), 8u);   // one worker: groups of the batch width
-  EXPECT_EQ(chunk_size(20, 1, 1, two), 1u);   // the scalar path: one candidate per chunk
-  EXPECT_EQ(chunk_size(12, 4, 8, two), 8u);   // robust, 4 plants: 8 chunks already
-  EXPECT_EQ(chunk_size(12, 2, 8, two), 12u);  // 2 plants: one chunk per plant
-  EXPECT_EQ(chunk_size(12, 1, 4, two), 6u);
 }
 
 TEST(Executor, EvaluateBatchIsIndependentOfTheThreadCount) {

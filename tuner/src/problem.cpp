@@ -29,10 +29,6 @@ constexpr std::pair<Penalty, const char*> kPenaltyNames[] = {{Penalty::kExcess, 
 // An Evaluation as the doubles of one job (evaluation_job_width): scalars, then the joint
 // vectors one after another. Every evaluation goes through these, on one process or many, so
 // the result is the same whichever process simulated it.
-// Below this many chunks of a full batch width per worker, run_jobs cuts a batch into about one
-// chunk per worker instead (chunk_size).
-constexpr std::size_t kChunksPerWorker = 4;
-
 constexpr std::size_t kJobScalars = 15;
 constexpr std::size_t kJobJointVectors = 7;
 
@@ -434,24 +430,6 @@ std::vector<Evaluation> TuningProblem::run_jobs(
   return evaluations;
 }
 
-std::size_t chunk_size(std::size_t candidates, std::size_t variants, int lanes,
-                       const Executor& executor) {
-  if (lanes == 1) return 1;
-  const std::size_t width = static_cast<std::size_t>(lanes == 0 ? default_batch_lanes() : lanes);
-  const std::size_t workers = static_cast<std::size_t>(std::max(executor.threads(), 1)) *
-                              static_cast<std::size_t>(std::max(executor.ranks(), 1));
-  const std::size_t groups = (candidates + width - 1) / width;
-  // Enough chunks of `width` for every worker to take several in turn: they balance as they go.
-  if (workers == 1 || groups * variants >= kChunksPerWorker * workers) return width;
-  // Few: a whole group costs nearly the same with any number of its lanes filled, and each
-  // candidate builds its own operator banks, so an uneven cut leaves workers idle (20
-  // candidates on 2 threads: 8 + 8 against 4). Instead about one chunk per worker, each a
-  // batched simulation of whole groups of `width` and a last group on the narrowest instruction
-  // set that holds it (10 + 10: 8 lanes and 2).
-  const std::size_t per_variant = (workers + variants - 1) / variants;  // chunks of each plant
-  return std::max<std::size_t>((candidates + per_variant - 1) / per_variant, 1);
-}
-
 std::vector<Evaluation> TuningProblem::simulate_jobs(
     const std::vector<pagmo::vector_double>& xs, bool scalar, const Executor& executor,
     std::span<const TuningProblem* const> owners) const {
@@ -462,17 +440,16 @@ std::vector<Evaluation> TuningProblem::simulate_jobs(
   gains.reserve(n);
   for (const pagmo::vector_double& x : xs) gains.push_back(this->gains(x));
   const int lanes = scalar ? 1 : options_.batch_lanes;
-  const std::size_t per_chunk = chunk_size(n, nv, scalar ? 1 : lanes, executor);
+  const std::size_t per_chunk =
+      scalar ? 1 : static_cast<std::size_t>(lanes == 0 ? default_batch_lanes() : lanes);
   // The candidates are cut into groups of `per_chunk` (the last one padded), and a chunk is one
   // group on one plant, one batched simulation (scalar: one job, so that a single candidate's
   // variants run in parallel): chunk k = group · variants + variant, job j = k · per_chunk +
   // lane. So a robust batch has groups × variants chunks to spread over threads and ranks, not
   // only the groups, and group-major order gives every rank's block of chunks the same mix of
   // plants (a variant with a mismatch runs the slower templated dynamics) (docs/scaling.md).
-  // The boundaries depend on n, the variants, the batch width and the executor's thread and
-  // rank counts (chunk_size), which every rank has alike; the padding slots are not simulated.
-  // A lane's results are the scalar simulation's whatever group it is in, so the boundaries
-  // change the time only.
+  // The boundaries depend on n, the variants and the batch width only, never on the executor's
+  // threads or ranks; the padding slots are not simulated.
   const std::size_t groups = (n + per_chunk - 1) / per_chunk;
   auto job_of = [&](std::size_t candidate, std::size_t variant) {
     return ((candidate / per_chunk) * nv + variant) * per_chunk + candidate % per_chunk;

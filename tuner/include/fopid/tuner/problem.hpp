@@ -126,15 +126,6 @@ void check_candidate(const pagmo::vector_double& x, bool iopid, int dof);
 // an index into the simulator's reasons).
 std::size_t evaluation_job_width(int dof);
 
-// Candidates per chunk (one batched simulation on one plant) when `candidates` candidates on
-// `variants` plants are cut into chunks for `executor` (run_jobs): 1 for the scalar path
-// (lanes = 1); else the batch width (lanes, 0 = the widest the processor supports) when there
-// are at least four chunks of it per worker (threads × ranks); else about one chunk per worker,
-// so that a small batch (the one-candidate requests of sga, de and cmaes runs side by side) is
-// spread evenly, each chunk running whole lane groups and a narrower last one.
-std::size_t chunk_size(std::size_t candidates, std::size_t variants, int lanes,
-                       const Executor& executor);
-
 class TuningProblem {
  public:
   TuningProblem() = default;  // pagmo needs it; unusable until assigned
