@@ -442,12 +442,38 @@ urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, const s
   const std::string element = robot_name.empty() ? "robot" : "robot '" + robot_name + "'";
   std::vector<std::string> errors;
   urdf::ModelInterfaceSharedPtr model;
-  {
-    ConsoleCapture capture;  // not const: console_bridge calls log() on it
+  // urdfdom hands some messages built from the file's own text to console_bridge as the printf
+  // format itself (a vector it cannot read: "Unable to parse component [...]"), so a '%' in the
+  // file became a conversion there: "%n" wrote through a null pointer (found by fuzzing;
+  // tests/data/fuzz_regression/urdf_options). A file with a '%' is therefore parsed twice: for
+  // the model with console_bridge below its lowest level (it formats nothing then), and for
+  // urdfdom's reasons with every '%' doubled, which the formatting turns back into one.
+  const bool has_percent = xml.find('%') != std::string::npos;
+  if (has_percent) {
+    const console_bridge::LogLevel level = console_bridge::getLogLevel();
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
     try {
       model = urdf::parseURDF(xml);
-    } catch (const std::exception& e) {  // some urdfdom versions throw instead of logging
+    } catch (const std::exception& e) {
       errors.push_back(e.what());
+    }
+    console_bridge::setLogLevel(level);
+  }
+  {
+    std::string escaped;
+    if (has_percent) {
+      escaped.reserve(xml.size() + 16);
+      for (const char c : xml) escaped.append(c == '%' ? 2 : 1, c);
+    }
+    ConsoleCapture capture;  // not const: console_bridge calls log() on it
+    try {
+      if (has_percent) {
+        (void)urdf::parseURDF(escaped);  // for the messages only
+      } else {
+        model = urdf::parseURDF(xml);
+      }
+    } catch (const std::exception& e) {  // some urdfdom versions throw instead of logging
+      if (!has_percent) errors.push_back(e.what());
     }
     errors.insert(errors.begin(), capture.errors().begin(), capture.errors().end());
     errors.insert(errors.end(), capture.warnings().begin(), capture.warnings().end());
