@@ -3,7 +3,6 @@
 
 #include <chrono>
 #include <condition_variable>
-#include <cstdint>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
@@ -60,8 +59,6 @@ void Rendezvous::serve() {
     lock.unlock();
     // Every run's thread waits: the process's CPU time over the evaluation is the round's.
     const double cpu_start = process_cpu_seconds();
-    std::uint64_t repeats_before = 0;
-    for (const TuningProblem& p : problems_) repeats_before += p.repeats();
     std::vector<Evaluation> evaluations;
     std::exception_ptr failure;
     try {
@@ -70,8 +67,6 @@ void Rendezvous::serve() {
       failure = std::current_exception();
     }
     const double cpu = process_cpu_seconds() - cpu_start;
-    std::uint64_t repeats_after = 0;
-    for (const TuningProblem& p : problems_) repeats_after += p.repeats();
     // Each candidate carries its batch's CPU time per lane (Evaluation::cpu_seconds); what
     // the round spent besides (threads, gathering, the caller) is shared by candidate count.
     double simulated = 0.0;
@@ -99,7 +94,6 @@ void Rendezvous::serve() {
     waiting_ = 0;
     ++rounds_;
     candidates_ += xs.size();
-    simulated_ += xs.size() - (repeats_after - repeats_before);
     simulation_cpu_seconds_ += cpu;
     wake_runs_.notify_all();
   }

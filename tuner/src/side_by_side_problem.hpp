@@ -46,7 +46,12 @@ class Rendezvous {
   unsigned long long candidates() const { return candidates_; }
   // Of the candidates, those simulated (the others were repeats a run's own evaluation cache
   // answered: TuningProblem::repeats).
-  unsigned long long simulated() const { return simulated_; }
+  // (Derived: only the rounds evaluate on the runs' copies, so their repeats are the rounds'.)
+  unsigned long long simulated() const {
+    unsigned long long repeats = 0;
+    for (const TuningProblem& p : problems_) repeats += p.repeats();
+    return candidates_ - repeats;
+  }
   // Evaluations of `run` answered from its evaluation cache, not simulated.
   std::uint64_t repeats(std::size_t run) const { return problems_[run].repeats(); }
   double simulation_cpu_seconds() const { return simulation_cpu_seconds_; }
@@ -67,8 +72,8 @@ class Rendezvous {
   std::size_t live_;
   std::size_t waiting_ = 0;
   std::exception_ptr failure_;
-  unsigned long long rounds_ = 0, candidates_ = 0, simulated_ = 0;  // written by serve() only
-  double simulation_cpu_seconds_ = 0.0;  // the process's CPU time in the rounds
+  unsigned long long rounds_ = 0, candidates_ = 0;  // written by serve() only
+  double simulation_cpu_seconds_ = 0.0;             // the process's CPU time in the rounds
 };
 
 // Runs work(k) for every k < runs on a thread of its own, each run's requests meeting on
