@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "rdyn/algorithm/coriolis.hpp"
+#include "rdyn/algorithm/coriolis_lean.hpp"
 #include "rdyn/algorithm/crba.hpp"
 #include "rdyn/algorithm/newton_euler.hpp"
 #include "rdyn/algorithm/rnea.hpp"
@@ -223,8 +223,14 @@ struct FunctionSpec {
   std::vector<std::string> inputs;   // C++ parameter names of the input arrays, e.g. {"q", "qd"}
   std::vector<std::string> outputs;  // parameter names of the output arrays
   // Builds the output expressions from the symbolic input vectors (one per input array).
-  std::function<std::vector<std::vector<Expr>>(const Model<Expr>&, const std::vector<SymVector>&)>
-      build;
+  using Builder = std::function<std::vector<std::vector<Expr>>(const Model<Expr>&,
+                                                               const std::vector<SymVector>&)>;
+  Builder build;
+  // Other formulations of the same outputs, by name; the generator emits `build` and each of
+  // these and keeps the one with the fewest operations (the first of equals), naming it in the
+  // header when there was a choice.
+  std::string build_name = {};
+  std::vector<std::pair<std::string, Builder>> alternatives = {};
 };
 
 std::vector<Expr> row_major(const SymMatrix& m) {
@@ -294,8 +300,15 @@ std::string split_function(const FunctionSpec& spec, const sym::EmittedBody& bod
   return out.str();
 }
 
-std::string emit_function(const FunctionSpec& spec, const Model<double>& model,
-                          std::size_t max_piece_operations, FunctionStats* stats) {
+// One formulation of a function traced on the symbolic scalar and emitted as straight-line
+// code, cut into pieces above max_piece_operations.
+struct EmittedForm {
+  sym::EmittedBody body;
+  FunctionStats stats;
+};
+
+EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& build,
+                      const Model<double>& model, std::size_t max_piece_operations) {
   const int n = model.dof();
   sym::Graph graph;
   std::vector<SymVector> inputs;
@@ -310,7 +323,7 @@ std::string emit_function(const FunctionSpec& spec, const Model<double>& model,
     inputs.push_back(v);
   }
   const Model<Expr> symbolic = model.cast<Expr>();
-  const std::vector<std::vector<Expr>> outputs = spec.build(symbolic, inputs);
+  const std::vector<std::vector<Expr>> outputs = build(symbolic, inputs);
 
   std::vector<Expr> flat;
   std::vector<std::string> lvalues;
@@ -325,15 +338,41 @@ std::string emit_function(const FunctionSpec& spec, const Model<double>& model,
   emit_options.order = sym::EmitOrder::kDepthFirst;
   emit_options.max_piece_operations = max_piece_operations;
   emit_options.sin_cos_function = "detail::sin_cos";
-  const sym::EmittedBody body =
+  EmittedForm form;
+  form.body =
       sym::emit_function_pieces(graph, flat, lvalues, input_names, &emit_stats, emit_options);
-  stats->name = spec.name;
-  stats->additions = emit_stats.additions + emit_stats.subtractions;
-  stats->multiplications = emit_stats.multiplications;
-  stats->divisions = emit_stats.divisions;
-  stats->negations = emit_stats.negations;
-  stats->calls = emit_stats.calls;
-  stats->pieces = static_cast<long>(body.pieces.size());
+  form.stats.name = spec.name;
+  form.stats.additions = emit_stats.additions + emit_stats.subtractions;
+  form.stats.multiplications = emit_stats.multiplications;
+  form.stats.divisions = emit_stats.divisions;
+  form.stats.negations = emit_stats.negations;
+  form.stats.calls = emit_stats.calls;
+  form.stats.pieces = static_cast<long>(form.body.pieces.size());
+  return form;
+}
+
+std::string emit_function(const FunctionSpec& spec, const Model<double>& model,
+                          std::size_t max_piece_operations, FunctionStats* stats) {
+  EmittedForm best = emit_form(spec, spec.build, model, max_piece_operations);
+  best.stats.form = spec.build_name;
+  std::vector<std::pair<std::string, long>> tried = {{spec.build_name, best.stats.total()}};
+  for (const auto& [name, build] : spec.alternatives) {
+    EmittedForm other = emit_form(spec, build, model, max_piece_operations);
+    tried.emplace_back(name, other.stats.total());
+    if (other.stats.total() < best.stats.total()) {
+      best = std::move(other);
+      best.stats.form = name;
+    }
+  }
+  if (!spec.alternatives.empty()) {
+    for (const auto& form : tried) {
+      if (form.first != best.stats.form) best.stats.other_forms.push_back(form);
+    }
+  } else {
+    best.stats.form.clear();
+  }
+  *stats = best.stats;
+  const sym::EmittedBody& body = best.body;
   if (body.pieces.size() > 1) {
     return split_function(spec, body, stats->total(), max_piece_operations);
   }
@@ -359,8 +398,15 @@ std::vector<FunctionSpec> function_specs() {
        {"q", "qd"},
        {"C"},
        [](const Model<Expr>& m, const std::vector<SymVector>& in) {
-         return std::vector<std::vector<Expr>>{row_major(coriolis_matrix(m, in[0], in[1]))};
-       }},
+         return std::vector<std::vector<Expr>>{
+             row_major(coriolis_matrix_local_composites(m, in[0], in[1]))};
+       },
+       "local-composite",
+       {{"root-frame",
+         [](const Model<Expr>& m, const std::vector<SymVector>& in) {
+           return std::vector<std::vector<Expr>>{
+               row_major(coriolis_matrix_root_frame(m, in[0], in[1]))};
+         }}}},
       {"gravity",
        "Gravity torque G(q), n. N·m.",
        {"q"},
@@ -746,6 +792,14 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
     padded.resize(22, ' ');
     out << "//   " << padded << s.additions << ", " << s.multiplications << ", " << s.divisions
         << ", " << s.negations << ", " << s.calls << " = " << s.total() << "\n";
+  }
+  for (const FunctionStats& s : header.functions) {
+    if (s.other_forms.empty()) continue;
+    out << "// " << s.name << ": the " << s.form << " formulation, the one of fewest operations (";
+    for (std::size_t k = 0; k < s.other_forms.size(); ++k) {
+      out << (k > 0 ? ", " : "") << s.other_forms[k].first << ": " << s.other_forms[k].second;
+    }
+    out << ").\n";
   }
   if (std::any_of(header.functions.begin(), header.functions.end(),
                   [](const FunctionStats& s) { return s.pieces > 1; })) {

@@ -34,5 +34,5 @@ if(FOPID_SANITIZE)
 endif()
 fopid_add_gtest(test_generated SOURCES ${generated_test_sources}
                 LIBS rdyn test_kdl Ceres::ceres ${generated_models})
-fopid_add_gtest(test_urdf2dyn SOURCES test_urdf2dyn.cpp LIBS rdyn)
+fopid_add_gtest(test_urdf2dyn SOURCES test_urdf2dyn.cpp LIBS rdyn_codegen)
 add_dependencies(test_urdf2dyn urdf2dyn)

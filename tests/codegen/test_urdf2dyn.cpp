@@ -10,7 +10,9 @@
 #include <sstream>
 #include <string>
 
+#include "rdyn/generator.hpp"
 #include "rdyn/io.hpp"
+#include "rdyn/urdf_chain.hpp"
 
 namespace {
 
@@ -83,11 +85,46 @@ TEST(Urdf2dyn, MaxPieceOpsSplitsFunctionsAndIsRecordedInTheHeader) {
   const std::string split = rdyn::read_file(dir.path() / "fanuc_m710ic70.hpp");
   EXPECT_NE(split.find("--name fanuc_m710ic70 --max-piece-ops 1000\n"), std::string::npos);
   EXPECT_NE(split.find("namespace detail {"), std::string::npos);
-  EXPECT_NE(split.find("[[gnu::noinline]] void coriolis_matrix_part2("), std::string::npos);
-  EXPECT_EQ(split.find("coriolis_matrix_part3"), std::string::npos);  // 2 984 ops: 3 pieces
+  EXPECT_NE(split.find("[[gnu::noinline]] void coriolis_matrix_part1("), std::string::npos);
+  EXPECT_EQ(split.find("coriolis_matrix_part2"), std::string::npos);  // 1 678 ops: 2 pieces
   EXPECT_EQ(run(quote(kFanuc) + out + " --max-piece-ops 1000 --check").exit_code, 0);
   EXPECT_EQ(run(quote(kFanuc) + out + " --check").exit_code, 1);  // default: not split
   EXPECT_EQ(run(quote(kFanuc) + out + " --max-piece-ops many").exit_code, 2);
+}
+
+// The Coriolis matrix has two formulations (rdyn/algorithm/coriolis_lean.hpp); the generator
+// emits both, keeps the one with fewer operations and names both counts in the header. Which
+// one wins depends on the chain: the Fanuc's axis-aligned frames favour the body frames, the
+// rotated joint frames of prismatic_rpy the root frame. No other function has a choice.
+TEST(Generator, KeepsTheCoriolisFormulationOfFewestOperations) {
+  const std::map<std::string, std::pair<std::string, std::string>> expected = {
+      {"fanuc_m710ic70", {"local-composite", "root-frame"}},
+      {"prismatic_rpy", {"root-frame", "local-composite"}}};
+  for (const auto& [model, forms] : expected) {
+    SCOPED_TRACE(model);
+    rdyn::GeneratorOptions options;
+    options.name = model;
+    const rdyn::GeneratedHeader header = rdyn::generate_header(
+        rdyn::load_chain(std::string(FOPID_MODELS_DIR) + "/" + model + ".urdf"), options);
+    int coriolis_functions = 0;
+    for (const rdyn::FunctionStats& f : header.functions) {
+      if (f.name != "coriolis_matrix") {
+        EXPECT_TRUE(f.form.empty()) << f.name;
+        EXPECT_TRUE(f.other_forms.empty()) << f.name;
+        continue;
+      }
+      ++coriolis_functions;
+      EXPECT_EQ(f.form, forms.first);
+      ASSERT_EQ(f.other_forms.size(), 1u);
+      EXPECT_EQ(f.other_forms[0].first, forms.second);
+      EXPECT_GT(f.other_forms[0].second, f.total());
+      const std::string line = "// coriolis_matrix: the " + forms.first +
+                               " formulation, the one of fewest operations (" + forms.second +
+                               ": " + std::to_string(f.other_forms[0].second) + ").\n";
+      EXPECT_NE(header.text.find(line), std::string::npos) << line;
+    }
+    EXPECT_EQ(coriolis_functions, 1);
+  }
 }
 
 TEST(Urdf2dyn, CheckDetectsStaleAndMissingHeaders) {

@@ -12,6 +12,7 @@
 #include "../common/kdl_reference.hpp"
 #include "../common/random_state.hpp"
 #include "rdyn/algorithm/coriolis.hpp"
+#include "rdyn/algorithm/coriolis_lean.hpp"
 #include "rdyn/algorithm/crba.hpp"
 #include "rdyn/algorithm/kinematics.hpp"
 #include "rdyn/algorithm/rnea.hpp"
@@ -120,6 +121,25 @@ TEST_P(DynamicsTest, CoriolisIsChristoffelAndSkew) {
     const MatrixXd n_skew = m_dot - 2.0 * c;
     ASSERT_LT((n_skew + n_skew.transpose()).norm() / std::max(1.0, m_dot.norm()), kRelTol);
   }
+}
+
+// The two formulations the generator chooses between (coriolis_lean.hpp) against the reference
+// algorithm (norm-wise relative difference). Largest difference measured over
+// 1000 states of each model: 9.8e-15 (the Fanuc, root frame), so 5e-14.
+TEST_P(DynamicsTest, LeanCoriolisFormsEqualTheReference) {
+  std::mt19937_64 rng(12);
+  double worst_local = 0.0, worst_root = 0.0;
+  for (int s = 0; s < kStates; ++s) {
+    VectorXd q, qd, qdd;
+    random_state(rng, q, qd, qdd);
+    const MatrixXd reference = rdyn::coriolis_matrix(model_, q, qd);
+    worst_local = std::max(
+        worst_local, rel_error(rdyn::coriolis_matrix_local_composites(model_, q, qd), reference));
+    worst_root =
+        std::max(worst_root, rel_error(rdyn::coriolis_matrix_root_frame(model_, q, qd), reference));
+  }
+  EXPECT_LT(worst_local, 5e-14);
+  EXPECT_LT(worst_root, 5e-14);
 }
 
 TEST_P(DynamicsTest, CoriolisLinearInVelocity) {

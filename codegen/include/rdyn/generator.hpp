@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "rdyn/chain.hpp"
@@ -39,7 +40,7 @@ inline constexpr int kMaxGeneratedDof = 100;
 // (codegen/README.md, "Large chains"): a 48-DoF header, out of memory at 10.6 GB in one block
 // per function, compiles in about 5 minutes and 2 GB cut this way; lower limits compile faster
 // still but also cut mid-sized functions, where the scratch traffic costs run time. Every
-// model in models/ stays one block per function (the Fanuc's largest has 2 984 operations).
+// model in models/ stays one block per function (the Fanuc's largest has 1 678 operations).
 inline constexpr std::size_t kMaxPieceOperations = 20000;
 
 struct GeneratorOptions {
@@ -65,6 +66,10 @@ struct FunctionStats {
   long negations = 0;
   long calls = 0;   // sin, cos, ...
   long pieces = 1;  // helper functions it is split into (1: not split)
+  // For a function with several formulations (FunctionSpec::alternatives): the one emitted,
+  // and the others with their total operation counts. Empty otherwise.
+  std::string form;
+  std::vector<std::pair<std::string, long>> other_forms;
   long total() const { return additions + multiplications + divisions + negations + calls; }
 };
 
