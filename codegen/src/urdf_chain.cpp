@@ -30,6 +30,7 @@
 #include <utility>
 #include <vector>
 
+#include "quiet_console.hpp"
 #include "rdyn/mass_check.hpp"
 
 namespace rdyn {
@@ -450,14 +451,12 @@ urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, const s
   // urdfdom's reasons with every '%' doubled, which the formatting turns back into one.
   const bool has_percent = xml.find('%') != std::string::npos;
   if (has_percent) {
-    const console_bridge::LogLevel level = console_bridge::getLogLevel();
-    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
+    const detail::QuietConsole quiet;
     try {
       model = urdf::parseURDF(xml);
     } catch (const std::exception& e) {
       errors.push_back(e.what());
     }
-    console_bridge::setLogLevel(level);
   }
   {
     std::string escaped;

@@ -2,7 +2,6 @@
 // properties of M and C (see rdyn/verify.hpp).
 #include "rdyn/verify.hpp"
 
-#include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
@@ -21,6 +20,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "quiet_console.hpp"
 #include "rdyn/algorithm/coriolis.hpp"
 #include "rdyn/algorithm/crba.hpp"
 #include "rdyn/algorithm/rnea.hpp"
@@ -34,21 +34,6 @@ namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
-// urdfdom's own warnings were already collected by load_chain (Chain::warnings); the second
-// parse here stays quiet so that they are printed once.
-class QuietConsole {
- public:
-  QuietConsole() : level_(console_bridge::getLogLevel()) {
-    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
-  }
-  ~QuietConsole() { console_bridge::setLogLevel(level_); }
-  QuietConsole(const QuietConsole&) = delete;
-  QuietConsole& operator=(const QuietConsole&) = delete;
-
- private:
-  console_bridge::LogLevel level_;
-};
 
 bool is_kdl_movable(const KDL::Joint& joint) {
   return joint.getType() != KDL::Joint::None;
@@ -225,7 +210,9 @@ KdlReference::KdlReference(const std::filesystem::path& urdf, const Chain& chain
   const std::string source = urdf.string();
   urdf::ModelInterfaceSharedPtr model;
   {
-    const QuietConsole quiet;
+    // urdfdom's own warnings were already collected by load_chain (Chain::warnings); this
+    // second parse stays quiet so that they are printed once.
+    const rdyn::detail::QuietConsole quiet;
     model = urdf::parseURDF(read_file(urdf));
   }
   if (model == nullptr || model->getRoot() == nullptr) {
