@@ -402,10 +402,10 @@ std::vector<FunctionSpec> function_specs() {
              row_major(coriolis_matrix_local_composites(m, in[0], in[1]))};
        },
        "local-composite",
-       {{"root-frame",
+       {{"common-frame",
          [](const Model<Expr>& m, const std::vector<SymVector>& in) {
            return std::vector<std::vector<Expr>>{
-               row_major(coriolis_matrix_root_frame(m, in[0], in[1]))};
+               row_major(coriolis_matrix_common_frame(m, in[0], in[1]))};
          }}}},
       {"gravity",
        "Gravity torque G(q), n. N·m.",

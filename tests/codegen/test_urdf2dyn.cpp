@@ -95,11 +95,11 @@ TEST(Urdf2dyn, MaxPieceOpsSplitsFunctionsAndIsRecordedInTheHeader) {
 // The Coriolis matrix has two formulations (rdyn/algorithm/coriolis_lean.hpp); the generator
 // emits both, keeps the one with fewer operations and names both counts in the header. Which
 // one wins depends on the chain: the Fanuc's axis-aligned frames favour the body frames, the
-// rotated joint frames of prismatic_rpy the root frame. No other function has a choice.
+// rotated joint frames of prismatic_rpy the common frame. No other function has a choice.
 TEST(Generator, KeepsTheCoriolisFormulationOfFewestOperations) {
   const std::map<std::string, std::pair<std::string, std::string>> expected = {
-      {"fanuc_m710ic70", {"local-composite", "root-frame"}},
-      {"prismatic_rpy", {"root-frame", "local-composite"}}};
+      {"fanuc_m710ic70", {"local-composite", "common-frame"}},
+      {"prismatic_rpy", {"common-frame", "local-composite"}}};
   for (const auto& [model, forms] : expected) {
     SCOPED_TRACE(model);
     rdyn::GeneratorOptions options;

@@ -125,21 +125,21 @@ TEST_P(DynamicsTest, CoriolisIsChristoffelAndSkew) {
 
 // The two formulations the generator chooses between (coriolis_lean.hpp) against the reference
 // algorithm (norm-wise relative difference). Largest difference measured over
-// 1000 states of each model: 9.8e-15 (the Fanuc, root frame), so 5e-14.
+// 1000 states of each model: 3.8e-15 (the Fanuc, common frame), so 2e-14.
 TEST_P(DynamicsTest, LeanCoriolisFormsEqualTheReference) {
   std::mt19937_64 rng(12);
-  double worst_local = 0.0, worst_root = 0.0;
+  double worst_local = 0.0, worst_common = 0.0;
   for (int s = 0; s < kStates; ++s) {
     VectorXd q, qd, qdd;
     random_state(rng, q, qd, qdd);
     const MatrixXd reference = rdyn::coriolis_matrix(model_, q, qd);
     worst_local = std::max(
         worst_local, rel_error(rdyn::coriolis_matrix_local_composites(model_, q, qd), reference));
-    worst_root =
-        std::max(worst_root, rel_error(rdyn::coriolis_matrix_root_frame(model_, q, qd), reference));
+    worst_common = std::max(
+        worst_common, rel_error(rdyn::coriolis_matrix_common_frame(model_, q, qd), reference));
   }
-  EXPECT_LT(worst_local, 5e-14);
-  EXPECT_LT(worst_root, 5e-14);
+  EXPECT_LT(worst_local, 2e-14);
+  EXPECT_LT(worst_common, 2e-14);
 }
 
 TEST_P(DynamicsTest, CoriolisLinearInVelocity) {

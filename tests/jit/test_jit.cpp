@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/scratch_dir.hpp"
 #include "fopid/batch_simulator.hpp"
 #include "fopid/dynamics.hpp"
 #include "fopid/models.hpp"
@@ -30,10 +31,7 @@ namespace {
 const fs::path kArm7 = fs::path(FOPID_MODELS_DIR) / "arm_7dof.urdf";
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::path(testing::TempDir()) / ("fopid_jit_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
+  return fopid_test::scratch_dir("jit_" + name);
 }
 
 double relative_error(const JointMatrix& a, const JointMatrix& b) {

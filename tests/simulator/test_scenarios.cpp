@@ -14,6 +14,7 @@
 #include <regex>
 #include <sstream>
 
+#include "../common/scratch_dir.hpp"
 #include "fopid/cli.hpp"
 #include "fopid/scenario_yaml.hpp"
 #include "rdyn/io.hpp"
@@ -126,7 +127,8 @@ TEST(Cli, ExitCodes) {
   EXPECT_EQ(run({"fopid", "check", paper}), kExitInfeasible);  // joint 2, as published
   // No shipped scenario is feasible; tune_quick.yaml is once its joint-1 limit (60 N·m, the
   // reference needs 86) is raised.
-  const fs::path feasible = fs::path(testing::TempDir()) / "fopid_feasible_quick.yaml";
+  const fs::path scratch = fopid_test::scratch_dir("cli_exit_codes");
+  const fs::path feasible = scratch / "feasible_quick.yaml";
   std::ofstream(feasible) << std::regex_replace(
       rdyn::read_file(fs::path(FOPID_SOURCE_DIR) / "scenarios" / "tune_quick.yaml"),
       std::regex(R"(effort: \[60, 30\])"), "effort: [100, 30]");
@@ -135,14 +137,13 @@ TEST(Cli, ExitCodes) {
   EXPECT_EQ(run({"fopid", "simulate", paper, "--gains", "1,2,3"}), kExitUsage);
   EXPECT_EQ(run({"fopid", "simulate", paper, "--gains", "1,2,3,1.5,0.5"}), kExitUsage);
   EXPECT_EQ(run({"fopid", "simulate", paper, "--gains", "-1,2,3,0.5,0.5"}), kExitUsage);
-  const fs::path blocked = fs::path(testing::TempDir()) / "fopid_blocked_file";
+  const fs::path blocked = scratch / "blocked_file";
   std::ofstream(blocked) << "x";  // a file where the output folder should be
   EXPECT_EQ(run({"fopid", "simulate", paper, "--out", blocked.string()}), kExitFailure);
 }
 
 TEST(Cli, GainsOverrideAndSummaryKeys) {
-  const fs::path out_dir = fs::path(testing::TempDir()) / "fopid_cli_gains";
-  fs::remove_all(out_dir);
+  const fs::path out_dir = fopid_test::scratch_dir("cli_gains") / "out";
   std::ostringstream out, err;
   ASSERT_EQ(run_simulate({.scenario = fs::path(FOPID_SOURCE_DIR) / "scenarios" / "paper.yaml",
                           .gains = "100,10,50,1,1",
@@ -217,8 +218,7 @@ TEST(Cli, SummaryJsonNumbersReadBackBitExactly) {
 // gives the same bits in summary.json and in the last row of trajectory.csv.
 TEST(Cli, SimulateFilesReadBackToTheRunsDoubles) {
   const fs::path scenario = fs::path(FOPID_SOURCE_DIR) / "scenarios" / "tune_quick.yaml";
-  const fs::path out_dir = fs::path(testing::TempDir()) / "fopid_cli_round_trip";
-  fs::remove_all(out_dir);
+  const fs::path out_dir = fopid_test::scratch_dir("cli_round_trip") / "out";
   std::ostringstream out, err;
   ASSERT_EQ(run_simulate({.scenario = scenario, .out_dir = out_dir}, out, err), kExitOk)
       << err.str();

@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "../common/scratch_dir.hpp"
 #include "fopid/cli.hpp"
 #include "fopid/disturbance.hpp"
 #include "fopid/dynamics.hpp"
@@ -28,10 +29,7 @@ using namespace fopid;
 namespace {
 
 fs::path scratch(const std::string& name) {
-  const fs::path p = fs::path(testing::TempDir()) / ("fopid_sim_" + name);
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
+  return fopid_test::scratch_dir("sim_" + name);
 }
 
 }  // namespace

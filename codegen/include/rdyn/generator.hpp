@@ -40,7 +40,7 @@ inline constexpr int kMaxGeneratedDof = 100;
 // (codegen/README.md, "Large chains"): a 48-DoF header, out of memory at 10.6 GB in one block
 // per function, compiles in about 5 minutes and 2 GB cut this way; lower limits compile faster
 // still but also cut mid-sized functions, where the scratch traffic costs run time. Every
-// model in models/ stays one block per function (the Fanuc's largest has 1 678 operations).
+// model in models/ stays one block per function (the Fanuc's largest has 1 351 operations).
 inline constexpr std::size_t kMaxPieceOperations = 20000;
 
 struct GeneratorOptions {

@@ -56,8 +56,8 @@ CoriolisForces<S> coriolis_forces(const SpatialInertia<S>& composite,
   return out;
 }
 
-// Row m and column m of C from the forces of joint m (root frame) and the root-frame axes and
-// axis rates of joints 0..m.
+// Row m and column m of C from the forces of joint m and the axes and axis rates of joints
+// 0..m, all in the common frame (body 0's).
 template <class S>
 void fill_coriolis_cross(int m, const CoriolisForces<S>& forces, const std::vector<Motion<S>>& axis,
                          const std::vector<Motion<S>>& axis_rate,
@@ -76,23 +76,23 @@ Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> coriolis_matrix_local_composite
     const Eigen::Matrix<S, Eigen::Dynamic, 1>& qd) {
   const int n = model.dof();
   std::vector<Transform<S>> pose(n);             // body i in body i−1
-  std::vector<Transform<S>> root_pose(n);        // body i in the root frame
+  std::vector<Transform<S>> common_pose(n);      // body i in body 0's frame
   std::vector<Motion<S>> velocity(n);            // v_i in body i's frame
-  std::vector<Motion<S>> axis(n), axis_rate(n);  // S_i and Ṡ_i in the root frame
+  std::vector<Motion<S>> axis(n), axis_rate(n);  // S_i and Ṡ_i in body 0's frame
   std::vector<SpatialInertia<S>> rate(n);        // Ẏ_i in body i's frame
   std::vector<Force<S>> momentum(n);             // h_i in body i's frame
   Motion<S> v;
-  Transform<S> root;
+  Transform<S> common;  // body i in body 0's frame
   for (int i = 0; i < n; ++i) {
     const JointModel<S>& joint = model.joints[i];
     pose[i] = joint_pose(joint, q(i));
-    root = root.compose(pose[i]);
-    root_pose[i] = root;
+    if (i > 0) common = common.compose(pose[i]);  // body 0 is the common frame: no q_0
+    common_pose[i] = common;
     const Motion<S> s = joint_axis_motion(joint);
     v = pose[i].motion_to_child(v) + s * qd(i);
     velocity[i] = v;
-    axis[i] = root.motion_to_parent(s);
-    axis_rate[i] = root.motion_to_parent(cross(v, s));
+    axis[i] = common.motion_to_parent(s);
+    axis_rate[i] = common.motion_to_parent(cross(v, s));
     momentum[i] = joint.inertia * v;
     rate[i] = detail::inertia_rate(joint.inertia, v, momentum[i]);
   }
@@ -115,31 +115,31 @@ Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> coriolis_matrix_local_composite
     const Motion<S> s = joint_axis_motion(joint);
     detail::CoriolisForces<S> forces = detail::coriolis_forces(
         composite, composite_rate, composite_momentum, s, cross(velocity[m], s));
-    forces.f = root_pose[m].force_to_parent(forces.f);
-    forces.a = root_pose[m].force_to_parent(forces.a);
-    forces.b = root_pose[m].force_to_parent(forces.b);
+    forces.f = common_pose[m].force_to_parent(forces.f);
+    forces.a = common_pose[m].force_to_parent(forces.a);
+    forces.b = common_pose[m].force_to_parent(forces.b);
     detail::fill_coriolis_cross(m, forces, axis, axis_rate, coriolis);
   }
   return coriolis;
 }
 
 template <class S>
-Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> coriolis_matrix_root_frame(
+Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> coriolis_matrix_common_frame(
     const Model<S>& model, const Eigen::Matrix<S, Eigen::Dynamic, 1>& q,
     const Eigen::Matrix<S, Eigen::Dynamic, 1>& qd) {
   const int n = model.dof();
   std::vector<Motion<S>> axis(n), axis_rate(n);  // S_i and Ṡ_i
   std::vector<SpatialInertia<S>> inertia(n), rate(n);
   std::vector<Force<S>> momentum(n);
-  Transform<S> root;  // body i in the root frame
-  Motion<S> v;        // v_i
+  Transform<S> common;  // body i in body 0's frame
+  Motion<S> v;          // v_i in body 0's frame
   for (int i = 0; i < n; ++i) {
     const JointModel<S>& joint = model.joints[i];
-    root = root.compose(joint_pose(joint, q(i)));
-    axis[i] = root.motion_to_parent(joint_axis_motion(joint));
+    if (i > 0) common = common.compose(joint_pose(joint, q(i)));  // no q_0: coriolis_lean.hpp
+    axis[i] = common.motion_to_parent(joint_axis_motion(joint));
     v = v + axis[i] * qd(i);
     axis_rate[i] = cross(v, axis[i]);
-    inertia[i] = symmetric_to_parent(joint.inertia, root);
+    inertia[i] = symmetric_to_parent(joint.inertia, common);
     momentum[i] = inertia[i] * v;
     rate[i] = detail::inertia_rate(inertia[i], v, momentum[i]);
   }
