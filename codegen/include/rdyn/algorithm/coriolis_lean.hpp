@@ -8,9 +8,9 @@
 // rates Ẏ_i = v_i ×* Y_i − Y_i (v_i ×) (derivatives in the inertial root frame) and momenta
 // h_i = Y_i v_i:
 //   Σ_{i≥m} B_i u = ½ (Ẏc_m u + u ×* hc_m),   (Σ_{i≥m} B_i)ᵀ u = ½ (Ẏc_m u − u ×* hc_m),
-// since B(Y, v) u = ½ [v ×* (Y u) − Y (v × u) + u ×* (Y v)] (coriolis.hpp) is ½ Ẏ plus the
-// skew-symmetric u ↦ u ×* h. A rate Ẏ is itself an inertia of mass 0 (first moment ḣ = linear
-// momentum, rotational part İ_o), so the sums are 9 numbers, and with
+// since B(Y, v) u = ½ [v ×* (Y u) − Y (v × u) + u ×* (Y v)] (coriolis.hpp) is ½ (Ẏ u + u ×* h),
+// Ẏ symmetric and u ↦ u ×* h skew-symmetric. A rate Ẏ is itself an inertia of mass 0 (first
+// moment ḣ = linear momentum, rotational part İ_o), so the sums are 9 numbers, and with
 //   f_m = Ic_m Ṡ_m + ½ (Ẏc_m S_m + S_m ×* hc_m),   a_m = Ic_m S_m,
 //   b_m = ½ (Ẏc_m S_m − S_m ×* hc_m):
 //   C_jm = S_j · f_m (j ≤ m),   C_mk = Ṡ_k · a_m + S_k · b_m (k < m)
