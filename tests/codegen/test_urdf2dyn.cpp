@@ -86,7 +86,7 @@ TEST(Urdf2dyn, MaxPieceOpsSplitsFunctionsAndIsRecordedInTheHeader) {
   EXPECT_NE(split.find("--name fanuc_m710ic70 --max-piece-ops 1000\n"), std::string::npos);
   EXPECT_NE(split.find("namespace detail {"), std::string::npos);
   EXPECT_NE(split.find("[[gnu::noinline]] void coriolis_matrix_part1("), std::string::npos);
-  EXPECT_EQ(split.find("coriolis_matrix_part2"), std::string::npos);  // 1 678 ops: 2 pieces
+  EXPECT_EQ(split.find("coriolis_matrix_part2"), std::string::npos);  // 1 351 ops: 2 pieces
   EXPECT_EQ(run(quote(kFanuc) + out + " --max-piece-ops 1000 --check").exit_code, 0);
   EXPECT_EQ(run(quote(kFanuc) + out + " --check").exit_code, 1);  // default: not split
   EXPECT_EQ(run(quote(kFanuc) + out + " --max-piece-ops many").exit_code, 2);

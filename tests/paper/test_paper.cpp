@@ -21,6 +21,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "../common/scratch_dir.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -77,11 +79,9 @@ int exit_code(const ChildRun& r) {
   return WIFEXITED(r.status) ? WEXITSTATUS(r.status) : -1;
 }
 
+// A path that does not exist yet, in a fresh scratch folder.
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("fopid_paper_test_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  return d;
+  return fopid_test::scratch_dir("paper_test_" + name) / "out";
 }
 
 // Every scalar of a YAML/JSON tree, with its path.

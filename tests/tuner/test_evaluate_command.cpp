@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../common/cli_run.hpp"
+#include "../common/scratch_dir.hpp"
 #include "fopid/cli.hpp"
 #include "fopid/scenario_yaml.hpp"
 #include "fopid/tuner/evaluate.hpp"
@@ -34,10 +35,7 @@ std::string quick_path() {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return fopid_test::scratch_dir(name);
 }
 
 std::shared_ptr<const Scenario> quick() {
@@ -83,7 +81,7 @@ const char* const kCandidates =
 }  // namespace
 
 TEST(EvaluateCommand, CostsAreTheTuningProblemsForAnyThreadsAndBatch) {
-  const fs::path dir = fresh_dir("fopid_evaluate_costs");
+  const fs::path dir = fresh_dir("evaluate_costs");
   rdyn::write_file_atomically(dir / "c.csv", kCandidates);
   const TuningProblem problem(quick(), {});
   std::string first;
@@ -118,7 +116,7 @@ TEST(EvaluateCommand, CostsAreTheTuningProblemsForAnyThreadsAndBatch) {
 }
 
 TEST(EvaluateCommand, IopidRowsAndThePenaltyChoice) {
-  const fs::path dir = fresh_dir("fopid_evaluate_iopid");
+  const fs::path dir = fresh_dir("evaluate_iopid");
   rdyn::write_file_atomically(dir / "pid.csv", "kp,ki,kd\n30,10,8\n120,40,20\n");
   const CliRun r = evaluate_cli({quick_path(), (dir / "pid.csv").string(), "--iopid", "--penalty",
                                  "none", "--out", (dir / "e.csv").string()});
@@ -139,7 +137,7 @@ TEST(EvaluateCommand, IopidRowsAndThePenaltyChoice) {
 }
 
 TEST(EvaluateCommand, BadInputIsNamedAndNothingIsWritten) {
-  const fs::path dir = fresh_dir("fopid_evaluate_bad");
+  const fs::path dir = fresh_dir("evaluate_bad");
   const std::string file = (dir / "c.csv").string();
   const std::string out = (dir / "e.csv").string();
   struct Case {

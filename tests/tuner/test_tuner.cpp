@@ -21,6 +21,7 @@
 #include <pagmo/problems/rosenbrock.hpp>
 
 #include "../common/cli_run.hpp"
+#include "../common/scratch_dir.hpp"
 #include "fopid/batch_simulator.hpp"
 #include "fopid/scenario_yaml.hpp"
 #include "fopid/tuner/global.hpp"
@@ -403,10 +404,9 @@ std::string quick_path() {
   return (fs::path(FOPID_SOURCE_DIR) / "scenarios" / "tune_quick.yaml").string();
 }
 
+// A path that does not exist yet, in a fresh scratch folder.
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / name;
-  fs::remove_all(dir);
-  return dir;
+  return fopid_test::scratch_dir(name) / "out";
 }
 
 json::Json read_json(const fs::path& file) {
@@ -679,7 +679,7 @@ TEST(Bounds, CommandLineOverridesTheScenario) {
 }
 
 TEST(Bounds, BadInputExitsWithTwoAndWritesNothing) {
-  const fs::path dir = fresh_dir("fopid_tuner_bounds_test");
+  const fs::path dir = fresh_dir("tuner_bounds_test");
   const std::vector<std::vector<std::string>> bad = {
       {"--bounds", "kp=5:1"},
       {"--bounds", "mu=0.5:2.5"},
@@ -709,7 +709,7 @@ TEST(Bounds, BadInputExitsWithTwoAndWritesNothing) {
 // A bad tuning.bounds in the scenario file: exit 2, the message names file:line:column and the
 // key, nothing written.
 TEST(Bounds, BadScenarioBoundsExitWithTwo) {
-  const fs::path dir = fresh_dir("fopid_tuner_yaml_bounds_test");
+  const fs::path dir = fresh_dir("tuner_yaml_bounds_test");
   fs::create_directories(dir);
   std::string text = rdyn::read_file(fs::path(FOPID_SOURCE_DIR) / "scenarios" / "tune_quick.yaml");
   const std::string from = "model: planar_2r.urdf";
@@ -748,7 +748,7 @@ TEST(Start, Parsing) {
 
 // A --start outside the box is projected with a note; the coordinates on a bound are reported.
 TEST(Start, OutsideTheBoxIsProjectedAndActiveBoundsReported) {
-  const fs::path dir = fresh_dir("fopid_tuner_start_test");
+  const fs::path dir = fresh_dir("tuner_start_test");
   const CliRun r = tune_cli({quick_path(), "--iters", "0", "--start", "400,20,30,0.5,0.005",
                              "--refine-evals", "30", "--threads", "2", "--out", dir.string()});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -804,7 +804,7 @@ TEST(Bounds, ActiveBoundsUseARelativeTolerance) {
 }
 
 TEST(PenaltyWeight, IsUsedAndReported) {
-  const fs::path dir = fresh_dir("fopid_tuner_weight_test");
+  const fs::path dir = fresh_dir("tuner_weight_test");
   const CliRun r =
       tune_cli({quick_path(), "--iters", "0", "--no-refine", "--start", "250,100,150,0.4,0.7",
                 "--penalty-weight", "100", "--out", dir.string()});
