@@ -354,22 +354,20 @@ EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& bui
 std::string emit_function(const FunctionSpec& spec, const Model<double>& model,
                           std::size_t max_piece_operations, FunctionStats* stats) {
   EmittedForm best = emit_form(spec, spec.build, model, max_piece_operations);
-  best.stats.form = spec.build_name;
-  std::vector<std::pair<std::string, long>> tried = {{spec.build_name, best.stats.total()}};
-  for (const auto& [name, build] : spec.alternatives) {
-    EmittedForm other = emit_form(spec, build, model, max_piece_operations);
-    tried.emplace_back(name, other.stats.total());
-    if (other.stats.total() < best.stats.total()) {
-      best = std::move(other);
-      best.stats.form = name;
-    }
-  }
   if (!spec.alternatives.empty()) {
+    best.stats.form = spec.build_name;
+    std::vector<std::pair<std::string, long>> tried = {{spec.build_name, best.stats.total()}};
+    for (const auto& [name, build] : spec.alternatives) {
+      EmittedForm other = emit_form(spec, build, model, max_piece_operations);
+      tried.emplace_back(name, other.stats.total());
+      if (other.stats.total() < best.stats.total()) {
+        best = std::move(other);
+        best.stats.form = name;
+      }
+    }
     for (const auto& form : tried) {
       if (form.first != best.stats.form) best.stats.other_forms.push_back(form);
     }
-  } else {
-    best.stats.form.clear();
   }
   *stats = best.stats;
   const sym::EmittedBody& body = best.body;
