@@ -13,9 +13,12 @@ namespace {
 // The generator's own directives: the includes and the fixed conditionals of the sin_cos
 // helper. None is made from the URDF.
 bool generator_directive(std::string_view line) {
-  for (const char* d : {"#pragma once", "#include <cmath>", "#include <cstdint>",
-                        "#include <type_traits>", "#if defined(__GNUC__)",
-                        "#if defined(__AVX512F__)", "#elif defined(__AVX__)", "#else", "#endif"}) {
+  for (const char* d :
+       {"#pragma once", "#include <cmath>", "#include <cstdint>", "#include <type_traits>",
+        "#if defined(__GNUC__)", "#if defined(__AVX512F__)", "#elif defined(__AVX__)", "#else",
+        "#endif", "#if defined(__clang__)", "#pragma clang fp contract(off)",
+        "#if !defined(__clang__)", "#if !defined(__AVX__)",
+        "#if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__)"}) {
     if (line == d) return true;
   }
   return false;

@@ -20,7 +20,7 @@
 //   mass_matrix_and_bias  349, 421, 0, 6, 10 = 786
 // coriolis_matrix: the local-composite formulation, the one of fewest operations (common-frame: 1494).
 // sin and cos of all joint angles come from one call of detail::sin_cos (vectorised
-// for double with GCC and Clang, within 1 ulp of libm).
+// for double with GCC and Clang, on the CPU's widest vectors, within 1 ulp of libm).
 #pragma once
 
 #include <cmath>
@@ -53,16 +53,21 @@ inline constexpr double kGravity[3] = {0.0, 0.0, -9.81};
 namespace detail {
 
 #if defined(__GNUC__)
-// For double with GCC or Clang: all angles at once in vector registers (2 lanes with SSE2, 4
-// with AVX, 8 with AVX-512) and no call, instead of one libm sincos per angle. x is reduced to
-// r = x − kπ/2 (k the nearest integer to 2x/π, found by the 1.5·2^52 rounding trick) with π/2
-// in three parts (Cody–Waite, as in fdlibm's __ieee754_rem_pio2), so r is exact to ~1e-30
-// for |x| ≤ 1e5; then fdlibm's __kernel_sin and __kernel_cos polynomials on [−π/4, π/4], and
-// k mod 4 swaps and negates them. Within 1 ulp of libm (measured over 1.6e7 angles in
-// [−1e5, 1e5]). |x| > 1e5, infinities and NaN are passed to libm. Needs IEEE double
-// arithmetic without -ffast-math (which would undo the rounding trick).
+// For double with GCC or Clang: all angles at once in vector registers (8 lanes with AVX-512,
+// 4 with AVX2, else 2; on x86 the CPU's, see below) instead of one libm sincos per angle. x is
+// reduced to r = x − kπ/2 (k the nearest integer to 2x/π, found by the 1.5·2^52 rounding
+// trick) with π/2 in three parts (Cody–Waite, as in fdlibm's __ieee754_rem_pio2), so r is
+// exact to ~1e-30 for |x| ≤ 1e5; then fdlibm's __kernel_sin and __kernel_cos polynomials on
+// [−π/4, π/4], and k mod 4 swaps and negates them. Within 1 ulp of libm (measured over 1.6e7
+// angles in [−1e5, 1e5]). |x| > 1e5, infinities and NaN are passed to libm. Needs IEEE double
+// arithmetic without -ffast-math (which would undo the rounding trick); no multiply is fused
+// with an add (the pragma below for Clang; GCC builds of the project pass -ffp-contract=off
+// where FMA is enabled), which would change the bits from one instruction set to another.
 template <class V, class U>
 [[gnu::always_inline]] inline void sin_cos_lanes(const V& x, V& s, V& c) {
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#endif
   const V shifted = x * 0.6366197723675814 + 6755399441055744.0;
   const V k = shifted - 6755399441055744.0;
   const U quadrant = __builtin_bit_cast(U, shifted);  // low bits: k mod 4
@@ -172,33 +177,131 @@ inline void sin_cos(const T (&x)[N], T (&s)[N], T (&c)[N]) {
 }
 
 #if defined(__GNUC__)
+// libm for the angles with |x| > 1e5, infinities and NaN.
 template <int N>
-inline void sin_cos(const double (&x)[N], double (&s)[N], double (&c)[N]) {
-#if defined(__AVX512F__)
-  constexpr int kLanes = 8;
-#elif defined(__AVX__)
-  constexpr int kLanes = 4;
-#else
-  constexpr int kLanes = 2;
-#endif
-  typedef double V [[gnu::vector_size(kLanes * sizeof(double))]];
-  typedef std::uint64_t U [[gnu::vector_size(kLanes * sizeof(double))]];
-  for (int j = 0; j < N; j += kLanes) {
-    V lanes = {};
-    for (int i = 0; i < kLanes && j + i < N; ++i) lanes[i] = x[j + i];
-    V sv, cv;
-    sin_cos_lanes<V, U>(lanes, sv, cv);
-    for (int i = 0; i < kLanes && j + i < N; ++i) {
-      s[j + i] = sv[i];
-      c[j + i] = cv[i];
-    }
-  }
+[[gnu::always_inline]] inline void sin_cos_beyond_range(const double (&x)[N], double (&s)[N],
+                                                        double (&c)[N]) {
   for (int i = 0; i < N; ++i) {
     if (!(std::fabs(x[i]) <= 1e5)) {
       s[i] = std::sin(x[i]);
       c[i] = std::cos(x[i]);
     }
   }
+}
+
+// All n angles on vectors of `Lanes` lanes.
+template <int Lanes, int N>
+[[gnu::always_inline]] inline void sin_cos_on_lanes(const double (&x)[N], double (&s)[N],
+                                                    double (&c)[N]) {
+  using V = typename lane_vectors<Lanes>::V;
+  using U = typename lane_vectors<Lanes>::U;
+  for (int j = 0; j < N; j += Lanes) {
+    V lanes = {};
+    for (int i = 0; i < Lanes && j + i < N; ++i) lanes[i] = x[j + i];
+    V sv, cv;
+    sin_cos_lanes<V, U>(lanes, sv, cv);
+    for (int i = 0; i < Lanes && j + i < N; ++i) {
+      s[j + i] = sv[i];
+      c[j + i] = cv[i];
+    }
+  }
+  sin_cos_beyond_range(x, s, c);
+}
+
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__)
+// A build for older x86 (the default, SSE2: 2 lanes) still uses the widest lanes of the CPU it
+// runs on, chosen once at run time, as glibc chooses its own sin and cos: 8 angles per vector
+// with AVX-512, 4 with AVX2. The arithmetic is per element and no multiply is fused with an
+// add (AVX2 has no FMA; for AVX-512, which has, contraction is turned off: the optimize
+// attribute for GCC, the pragma in sin_cos_lanes for Clang), so every choice gives the same
+// bits. Out of line, as code for a wider instruction set cannot be inlined into older code;
+// the angles go in by value (in registers) and the results out one by one, so that no vector
+// goes through memory (a store forwarded to a load of another width stalls).
+template <int Count>
+#if !defined(__clang__)
+[[gnu::optimize("fp-contract=off")]]
+#endif
+[[gnu::target("avx512f"), gnu::noinline]] void sin_cos_avx512(double x0, double x1, double x2,
+                                                            double x3, double x4, double x5,
+                                                            double x6, double x7, double* s,
+                                                            double* c) {
+  using V = lane_vectors<8>::V;
+  using U = lane_vectors<8>::U;
+  const V lanes = {x0, x1, x2, x3, x4, x5, x6, x7};
+  V sv, cv;
+  sin_cos_lanes<V, U>(lanes, sv, cv);
+  for (int i = 0; i < Count; ++i) {
+    s[i] = sv[i];
+    c[i] = cv[i];
+  }
+}
+#if !defined(__AVX__)
+template <int Count>
+[[gnu::target("avx2"), gnu::noinline]] void sin_cos_avx2(double x0, double x1, double x2,
+                                                       double x3, double* s, double* c) {
+  using V = lane_vectors<4>::V;
+  using U = lane_vectors<4>::U;
+  const V lanes = {x0, x1, x2, x3};
+  V sv, cv;
+  sin_cos_lanes<V, U>(lanes, sv, cv);
+  for (int i = 0; i < Count; ++i) {
+    s[i] = sv[i];
+    c[i] = cv[i];
+  }
+}
+#endif
+
+// Angles J, J + 1, ... through sin_cos_avx512 (Lanes 8) or sin_cos_avx2 (Lanes 4).
+template <int Lanes, int J, int N>
+[[gnu::always_inline]] inline void sin_cos_in_chunks(const double (&x)[N], double (&s)[N],
+                                                     double (&c)[N]) {
+  if constexpr (J < N) {
+    constexpr int kCount = N - J < Lanes ? N - J : Lanes;
+    const auto at = [&](int i) { return J + i < N ? x[(J + i) % N] : 0.0; };
+    if constexpr (Lanes == 8) {
+      sin_cos_avx512<kCount>(at(0), at(1), at(2), at(3), at(4), at(5), at(6), at(7), s + J, c + J);
+    }
+#if !defined(__AVX__)
+    if constexpr (Lanes == 4) sin_cos_avx2<kCount>(at(0), at(1), at(2), at(3), s + J, c + J);
+#endif
+    sin_cos_in_chunks<Lanes, J + Lanes, N>(x, s, c);
+  }
+}
+
+// All n angles on `Lanes` lanes of the instruction set that has them (8: AVX-512, 4: AVX2);
+// the CPU must have it.
+template <int Lanes, int N>
+inline void sin_cos_with(const double (&x)[N], double (&s)[N], double (&c)[N]) {
+  sin_cos_in_chunks<Lanes, 0, N>(x, s, c);
+  sin_cos_beyond_range(x, s, c);
+}
+
+// 8 (AVX-512), 4 (AVX2) or 0 (neither): what this CPU and operating system support.
+inline int widest_sin_cos_lanes() {
+  static const int lanes = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") ? 8 : __builtin_cpu_supports("avx2") ? 4 : 0;
+  }();
+  return lanes;
+}
+#endif
+
+template <int N>
+inline void sin_cos(const double (&x)[N], double (&s)[N], double (&c)[N]) {
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__)
+  const int widest = widest_sin_cos_lanes();
+  if (widest == 8) return sin_cos_with<8>(x, s, c);
+#if !defined(__AVX__)
+  if (widest == 4) return sin_cos_with<4>(x, s, c);
+#endif
+#endif
+#if defined(__AVX512F__)
+  sin_cos_on_lanes<8>(x, s, c);
+#elif defined(__AVX__)
+  sin_cos_on_lanes<4>(x, s, c);
+#else
+  sin_cos_on_lanes<2>(x, s, c);
+#endif
 }
 #endif
 

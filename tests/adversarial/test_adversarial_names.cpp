@@ -242,6 +242,12 @@ void check_header_text(const std::string& header, const std::string& twin, const
                                              "#if defined(__GNUC__)",
                                              "#if defined(__AVX512F__)",
                                              "#elif defined(__AVX__)",
+                                             "#if defined(__clang__)",
+                                             "#pragma clang fp contract(off)",
+                                             "#if !defined(__clang__)",
+                                             "#if !defined(__AVX__)",
+                                             "#if (defined(__x86_64__) || defined(__i386__)) && "
+                                             "!defined(__AVX512F__)",
                                              "#else",
                                              "#endif"};
       EXPECT_EQ(allowed.count(line), 1u) << line.substr(0, 200);

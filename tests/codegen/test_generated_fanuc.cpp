@@ -4,6 +4,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "fanuc_m710ic70/fanuc_m710ic70.hpp"
 #include "generated_common.hpp"
@@ -87,6 +89,48 @@ TEST(SinCos, HugeNonFiniteAndZeroAnglesMatchLibm) {
     EXPECT_EQ(std::signbit(s[i]), std::signbit(ws)) << x[i];
   }
 }
+
+// On x86 builds below AVX-512 the double overload runs on the widest lanes the CPU has (8 with
+// AVX-512, 4 with AVX2, else the build's own), chosen at run time: every choice gives the
+// bits of the portable 2-lane code, ordinary, huge, non-finite and signed-zero angles alike,
+// in every lane position.
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__)
+TEST(SinCos, EveryInstructionSetGivesTheBitsOfThePortableCode) {
+  namespace d = fanuc_m710ic70::detail;
+  constexpr int kN = 11;
+  const int widest = d::widest_sin_cos_lanes();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> joint(-10.0, 10.0), wide(-1e5, 1e5);
+  const double special[] = {1e5 + 1.0, -3e7, 1e300, -HUGE_VAL, HUGE_VAL, NAN, 0.0, -0.0, 1e-310};
+  using Variant = void (*)(const double(&)[kN], double(&)[kN], double(&)[kN]);
+  std::vector<std::pair<const char*, Variant>> variants = {{"dispatched", &d::sin_cos<kN>}};
+  if (widest >= 4) variants.emplace_back("AVX2", &d::sin_cos_with<4, kN>);
+  if (widest == 8) variants.emplace_back("AVX-512", &d::sin_cos_with<8, kN>);
+  long compared = 0;
+  for (int r = 0; r < 6000; ++r) {
+    double x[kN];
+    for (int i = 0; i < kN; ++i) {
+      x[i] = r % 2 ? joint(rng) : wide(rng);
+      if (r % 7 == 0 && (i + r) % 4 == 0) x[i] = special[(i + r / 7) % 9];
+    }
+    double ps[kN], pc[kN];
+    d::sin_cos_on_lanes<2>(x, ps, pc);
+    for (const auto& [name, variant] : variants) {
+      double s[kN], c[kN];
+      variant(x, s, c);
+      for (int i = 0; i < kN; ++i) {
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(s[i]), std::bit_cast<std::uint64_t>(ps[i]))
+            << name << ", angle " << x[i];
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(c[i]), std::bit_cast<std::uint64_t>(pc[i]))
+            << name << ", angle " << x[i];
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 6000L * kN * static_cast<long>(variants.size()));
+  if (widest == 0) GTEST_SKIP() << "this CPU has neither AVX2 nor AVX-512";
+}
+#endif
 
 // A SIMD batch of doubles as detail::sin_cos recognises one (xsimd::batch<double, A> is one):
 // value_type double, `size` lanes stored as doubles. No arithmetic is needed: sin_cos works on
