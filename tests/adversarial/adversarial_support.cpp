@@ -77,10 +77,4 @@ Outcome run_shell(const std::string& command, const fs::path& log) {
   return r;
 }
 
-fs::path make_temp_dir(const std::string& tag) {
-  std::string pattern = (fs::temp_directory_path() / ("rdyn_" + tag + "_XXXXXX")).string();
-  if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-  return pattern;
-}
-
 }  // namespace adversarial

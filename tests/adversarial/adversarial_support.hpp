@@ -6,6 +6,8 @@
 #include <string>
 #include <system_error>
 
+#include "../common/temp_dir.hpp"
+
 namespace adversarial {
 
 struct Outcome {
@@ -20,22 +22,8 @@ std::string shell_quote(const std::string& s);
 std::string slurp(const std::filesystem::path& path);
 void spit(const std::filesystem::path& path, const std::string& text);
 Outcome run_shell(const std::string& command, const std::filesystem::path& log);
-std::filesystem::path make_temp_dir(const std::string& tag);
 
 // A fresh temporary folder, removed with everything in it when the object goes.
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag) : path_(make_temp_dir(tag)) {}
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
+using TempDir = fopid_test::TempDir;
 
 }  // namespace adversarial

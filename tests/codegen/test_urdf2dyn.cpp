@@ -14,6 +14,8 @@
 #include "rdyn/io.hpp"
 #include "rdyn/urdf_chain.hpp"
 
+#include "../common/temp_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -43,19 +45,15 @@ Result run(const std::string& arguments) {
   return r;
 }
 
+// An output folder that does not exist yet (urdf2dyn creates it; some tests check that it
+// did not), inside a fresh folder removed afterwards.
 class TempDir {
  public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("urdf2dyn_out_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
-    fs::remove_all(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
   const fs::path& path() const { return path_; }
 
  private:
-  static inline int counter_ = 0;
-  fs::path path_;
+  fopid_test::TempDir parent_{"urdf2dyn"};
+  fs::path path_ = parent_.path() / "out";
 };
 
 TEST(Urdf2dyn, RegeneratesTheCheckedInHeaderByteForByte) {

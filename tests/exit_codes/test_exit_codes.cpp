@@ -25,6 +25,8 @@
 #include <thread>
 #include <vector>
 
+#include "../common/temp_dir.hpp"
+
 extern char** environ;
 
 namespace {
@@ -38,16 +40,8 @@ const fs::path kSource = FOPID_SOURCE_DIR;
 // A fresh temporary folder per test, removed afterwards.
 class ExitCodes : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "fopid_exit_XXXXXX").string();
-    ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path dir_;
+  fopid_test::TempDir temp_{"exit"};
+  const fs::path dir_ = temp_.path();
 };
 
 // Starts `args` (args[0] is the executable) with stdout and stderr sent to `log`.

@@ -22,6 +22,8 @@
 #include "rdyn/model.hpp"
 #include "rdyn/urdf_chain.hpp"
 
+#include "../common/temp_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -73,33 +75,9 @@ std::vector<std::string> joint_names(const rdyn::Chain& chain) {
   return names;
 }
 
-// A fresh directory per test (ctest runs tests as separate, possibly parallel, processes).
-class TempDir {
- public:
-  TempDir()
-      : path_(fs::temp_directory_path() /
-              ("rdyn_frontend_" + std::to_string(::getpid()) + "_" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::permissions(path_ / "unreadable.urdf", fs::perms::owner_all, ec);
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path file = path_ / name;
-    std::ofstream(file, std::ios::binary) << text;
-    return file;
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
+// A fresh directory per test, with write(name, text).
+struct TempDir : fopid_test::TempDir {
+  TempDir() : fopid_test::TempDir("frontend") {}
 };
 
 // "l7" and the like. (Built with += : GCC 12 warns falsely on "l" + std::to_string(i).)

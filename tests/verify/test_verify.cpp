@@ -13,6 +13,8 @@
 #include "rdyn/io.hpp"
 #include "rdyn/urdf_chain.hpp"
 
+#include "../common/temp_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -30,20 +32,8 @@ std::string quote(const std::string& s) {
   return "'" + s + "'";
 }
 
-class TempDir {
- public:
-  TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("urdf2dyn_verify_" + std::to_string(::getpid()) + "_" + std::to_string(counter_++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  static inline int counter_ = 0;
-  fs::path path_;
+struct TempDir : fopid_test::TempDir {
+  TempDir() : fopid_test::TempDir("verify") {}
 };
 
 Result run(const std::string& arguments, const std::string& environment = "") {
