@@ -217,6 +217,18 @@ template <int Lanes, int N>
 // bits. Out of line, as code for a wider instruction set cannot be inlined into older code;
 // the angles go in by value (in registers) and the results out one by one, so that no vector
 // goes through memory (a store forwarded to a load of another width stalls).
+// The first Count lanes' sin and cos, stored one by one into s and c.
+template <int Lanes, int Count>
+[[gnu::always_inline]] inline void sin_cos_to(const typename lane_vectors<Lanes>::V& lanes,
+                                              double* s, double* c) {
+  typename lane_vectors<Lanes>::V sv, cv;
+  sin_cos_lanes<typename lane_vectors<Lanes>::V, typename lane_vectors<Lanes>::U>(lanes, sv, cv);
+  for (int i = 0; i < Count; ++i) {
+    s[i] = sv[i];
+    c[i] = cv[i];
+  }
+}
+
 template <int Count>
 #if !defined(__clang__)
 [[gnu::optimize("fp-contract=off")]]
@@ -225,29 +237,13 @@ template <int Count>
                                                             double x3, double x4, double x5,
                                                             double x6, double x7, double* s,
                                                             double* c) {
-  using V = lane_vectors<8>::V;
-  using U = lane_vectors<8>::U;
-  const V lanes = {x0, x1, x2, x3, x4, x5, x6, x7};
-  V sv, cv;
-  sin_cos_lanes<V, U>(lanes, sv, cv);
-  for (int i = 0; i < Count; ++i) {
-    s[i] = sv[i];
-    c[i] = cv[i];
-  }
+  sin_cos_to<8, Count>(lane_vectors<8>::V{x0, x1, x2, x3, x4, x5, x6, x7}, s, c);
 }
 #if !defined(__AVX__)
 template <int Count>
 [[gnu::target("avx2"), gnu::noinline]] void sin_cos_avx2(double x0, double x1, double x2,
                                                        double x3, double* s, double* c) {
-  using V = lane_vectors<4>::V;
-  using U = lane_vectors<4>::U;
-  const V lanes = {x0, x1, x2, x3};
-  V sv, cv;
-  sin_cos_lanes<V, U>(lanes, sv, cv);
-  for (int i = 0; i < Count; ++i) {
-    s[i] = sv[i];
-    c[i] = cv[i];
-  }
+  sin_cos_to<4, Count>(lane_vectors<4>::V{x0, x1, x2, x3}, s, c);
 }
 #endif
 
