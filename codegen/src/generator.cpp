@@ -16,6 +16,7 @@
 #include "rdyn/model.hpp"
 #include "rdyn/symbolic/emit.hpp"
 #include "rdyn/symbolic/expr.hpp"
+#include "rdyn/symbolic/linear_fold.hpp"
 
 namespace rdyn {
 namespace {
@@ -333,6 +334,11 @@ EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& bui
       lvalues.push_back(spec.outputs[o] + "[" + std::to_string(k) + "]");
     }
   }
+  // Sums that cancel across several operations (parallel-axis terms of two inertias, a rotation
+  // undone by the next) are invisible to the construction rules, which see one operation at a
+  // time; the folding pass finds them on the whole graph (linear_fold.hpp).
+  sym::Graph folded;
+  flat = sym::fold_linear(graph, flat, folded);
   sym::EmitStats emit_stats;
   sym::EmitOptions emit_options;
   emit_options.order = sym::EmitOrder::kDepthFirst;
@@ -340,7 +346,7 @@ EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& bui
   emit_options.sin_cos_function = "detail::sin_cos";
   EmittedForm form;
   form.body =
-      sym::emit_function_pieces(graph, flat, lvalues, input_names, &emit_stats, emit_options);
+      sym::emit_function_pieces(folded, flat, lvalues, input_names, &emit_stats, emit_options);
   form.stats.name = spec.name;
   form.stats.additions = emit_stats.additions + emit_stats.subtractions;
   form.stats.multiplications = emit_stats.multiplications;

@@ -43,7 +43,7 @@ INSTANTIATE_TYPED_TEST_SUITE_P(Arm7dofSplit, GeneratedTest, ::testing::Types<arm
 TEST(SplitFunctions, AreCutIntoPiecesInTheDetailNamespace) {
   // Taking the address instantiates the pieces: they exist, and are templates on the scalar.
   EXPECT_NE(&arm_7dof_split::detail::coriolis_matrix_part0<double>, nullptr);
-  EXPECT_NE(&arm_7dof_split::detail::coriolis_matrix_part6<double>, nullptr);
+  EXPECT_NE(&arm_7dof_split::detail::coriolis_matrix_part5<double>, nullptr);
   EXPECT_NE(&arm_7dof_split::detail::mass_matrix_part1<float>, nullptr);
 }
 

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <random>
@@ -19,13 +20,16 @@
 
 #include "rdyn/symbolic/emit.hpp"
 #include "rdyn/symbolic/expr.hpp"
+#include "rdyn/symbolic/linear_fold.hpp"
 
 namespace {
 
 using rdyn::sym::emit_function_body;
 using rdyn::sym::EmitStats;
 using rdyn::sym::Expr;
+using rdyn::sym::fold_linear;
 using rdyn::sym::Graph;
+using rdyn::sym::LinearFoldStats;
 using rdyn::sym::Node;
 using rdyn::sym::Op;
 
@@ -903,6 +907,19 @@ TEST(Emit, DoesNotDependOnTheOrderNodesWereCreatedIn) {
     EXPECT_EQ(emit(g, outputs, names, nullptr, options), reference_text) << "seed " << seed;
     EXPECT_EQ(g.evaluate(outputs, point), reference_values) << "seed " << seed;
   }
+  // The linear folding pass too: it rebuilds in structural order, so its output does not
+  // depend on the creation order either.
+  Graph folded_reference_graph;
+  const std::vector<Expr> folded_reference =
+      fold_linear(reference_graph, reference, folded_reference_graph);
+  const std::string folded_text =
+      emit(folded_reference_graph, folded_reference, names, nullptr, options);
+  for (std::uint32_t seed = 1; seed <= 4; ++seed) {
+    Graph g, folded_graph;
+    const std::vector<Expr> outputs = build(g, true, seed);
+    const std::vector<Expr> folded = fold_linear(g, outputs, folded_graph);
+    EXPECT_EQ(emit(folded_graph, folded, names, nullptr, options), folded_text) << "seed " << seed;
+  }
 }
 
 TEST(Emit, RejectsBadNamesAndMismatchedOutputs) {
@@ -1118,6 +1135,100 @@ TEST(EmitSplit, InputsAreReadFirstAndSmallBodiesAreNotSplit) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Linear folding (linear_fold.hpp)
+
+std::size_t operations(const Graph& g, const std::vector<Expr>& outputs) {
+  rdyn::sym::InputNames names;
+  for (int k = 0; k < 8; ++k) names.push_back("x[" + std::to_string(k) + "]");
+  EmitStats stats;
+  emit(g, outputs, names, &stats);
+  return stats.operations;
+}
+
+TEST(LinearFold, FindsASumThatCancelsAcrossSeveralOperations) {
+  // The shape found in the Fanuc's mass matrix, where the parallel-axis terms of two inertias
+  // meet: t46 = 0.17·x − (0.9805 − 0.17·x), t48 = 0.9805 − 0.34·x, t48 + t46 = 0.
+  Graph g;
+  const Expr x = sin(g.variable(0));
+  const Expr t46 = 0.17 * x - (0.9805 - 0.17 * x);
+  const Expr t48 = 0.9805 - 0.34 * x;
+  const Expr cancelled = t48 + t46;
+  ASSERT_FALSE(cancelled.is_constant());  // the construction rules do not see it
+  const Expr y = g.variable(1);
+  const std::vector<Expr> outputs{cancelled * y + y, t46};
+  Graph to;
+  LinearFoldStats stats;
+  const std::vector<Expr> folded = fold_linear(g, outputs, to, &stats);
+  EXPECT_TRUE(identical(folded[0], to.variable(1)));  // 0·y + y = y
+  EXPECT_GE(stats.constant_folds, 1u);
+  // t46 = 0.34·x − 0.9805 (one atom), in two operations instead of four.
+  EXPECT_EQ(operations(to, {folded[1]}), 3u);  // sin, the product, the difference
+  const std::vector<double> at{0.7, -1.3};
+  EXPECT_NEAR(to.evaluate(folded[1], at), g.evaluate(t46, at), 1e-15);
+}
+
+TEST(LinearFold, MergesNodesOfOneFormAndRewritesSingleAtoms) {
+  Graph g;
+  const Expr x = g.variable(0), y = g.variable(1), z = g.variable(2);
+  const Expr a = x + y;
+  const Expr b = (x + 2.0 * y) - y;                  // = x + y
+  const Expr c = (x * z + y) - y;                    // = x·z
+  const Expr d = (3.0 * x + 1.0) - (2.0 * x + 1.0);  // = x
+  ASSERT_FALSE(identical(a, b));
+  LinearFoldStats stats;
+  Graph to;
+  const std::vector<Expr> folded = fold_linear(g, std::vector<Expr>{a, b, c, d}, to, &stats);
+  EXPECT_TRUE(identical(folded[0], folded[1]));
+  EXPECT_TRUE(identical(folded[2], to.variable(0) * to.variable(2)));
+  EXPECT_TRUE(identical(folded[3], to.variable(0)));
+  EXPECT_GE(stats.merged, 1u);
+  EXPECT_GE(stats.single_atom, 2u);
+}
+
+TEST(LinearFold, KeepsTheValuesAndNeverAddsOperations) {
+  // Random graphs with arbitrary constants: the folded outputs equal the originals up to
+  // rounding (the 8-ulp cancellation rule and reassociated sums), and the emitted code is
+  // shorter overall. A graph can get one operation longer: a difference rebuilt from folded
+  // operands may change its canonical orientation (Sub(smaller, larger) or its negation), and
+  // the negation moves outwards (seed 193).
+  const std::vector<double> values{0.3, -1.7, 2.9};
+  std::size_t before = 0, after = 0, longer = 0;
+  for (unsigned seed = 0; seed < 300; ++seed) {
+    Graph g;
+    RandomExpressions random(g, values, {0.0, 1.0, -1.0, 0.1, -0.37, 3.3, 1e-3}, seed,
+                             /*dyadic=*/false);
+    std::vector<Expr> outputs;
+    std::vector<double> expected;
+    for (int k = 0; k < 4; ++k) {
+      const Pair p = random.build(7);
+      outputs.push_back(p.e);
+      expected.push_back(p.d);
+    }
+    Graph to;
+    const std::vector<Expr> folded = fold_linear(g, outputs, to);
+    for (int k = 0; k < 4; ++k) {
+      const double v = folded[k].is_constant() ? folded[k].value() : to.evaluate(folded[k], values);
+      EXPECT_NEAR(v, expected[k], 1e-12 * (1.0 + std::abs(expected[k]))) << "seed " << seed;
+    }
+    const std::size_t n_before = operations(g, outputs), n_after = operations(to, folded);
+    EXPECT_LE(n_after, n_before + 1) << "seed " << seed;
+    longer += n_after > n_before;
+    before += n_before;
+    after += n_after;
+  }
+  EXPECT_LT(after, before);  // and on some graphs it finds something
+  EXPECT_LE(longer, 3u);
+  std::cout << "operations before and after folding, 300 graphs: " << before << ", " << after
+            << "; longer: " << longer << "\n";
+}
+
+TEST(LinearFold, RefusesOneGraphAsSourceAndTarget) {
+  Graph g;
+  const std::vector<Expr> outputs{g.variable(0) + 1.0};
+  EXPECT_THROW(fold_linear(g, outputs, g), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
 // Deep graphs: nothing may recurse over the graph
 
 TEST(DeepGraph, MillionNodeChainDifferentiatesEvaluatesAndEmits) {
@@ -1146,6 +1257,10 @@ TEST(DeepGraph, MillionNodeChainDifferentiatesEvaluatesAndEmits) {
   EXPECT_EQ(stats.sin_calls, static_cast<std::size_t>(kSteps));
   EXPECT_GE(stats.operations, 4u * kSteps);
   EXPECT_NE(body.find("  out[1] = t"), std::string::npos);
+
+  Graph folded_graph;
+  const std::vector<Expr> folded = fold_linear(g, std::vector<Expr>{x, dx}, folded_graph);
+  EXPECT_EQ(folded_graph.evaluate(folded[0], at), value);
 }
 
 }  // namespace
