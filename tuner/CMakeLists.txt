@@ -20,7 +20,8 @@ add_library(fopid_tuner
   src/refine.cpp
   src/evaluate_command.cpp
   src/tune.cpp
-  src/mpi.cpp)
+  src/mpi.cpp
+  src/mpi_launch.cpp)
 fopid_public_library(fopid_tuner tuner)
 target_link_libraries(fopid_tuner PUBLIC fopid_app Pagmo::pagmo
                       PRIVATE Ceres::ceres NLopt::nlopt MPI::MPI_CXX CLI11::CLI11 nlohmann_json::nlohmann_json)

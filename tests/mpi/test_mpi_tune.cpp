@@ -5,6 +5,8 @@
 // non-zero exit; a rank that dies mid-run (the test-only FOPID_TEST_MPI_ABORT_RANK hook) ends
 // the job with a non-zero exit and mpirun's message, within a bounded time. Every command runs
 // in its own process group under a deadline, killed if it is exceeded (a hang fails the test).
+// `mpirun -np N fopid evaluate` shares the candidates out and writes the CSV of a run without
+// mpirun, once.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -12,6 +14,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -266,6 +269,64 @@ TEST_F(MpiTune, ARankDyingMidRunEndsTheJobWithAnError) {
   EXPECT_NE(r.log.find("rank 1 kills itself at batch 4 (test hook)"), std::string::npos) << r.log;
   EXPECT_NE(r.log.find("signal 9"), std::string::npos) << r.log;  // mpirun names the lost rank
   EXPECT_FALSE(fs::exists(out / "result.json"));
+}
+
+// `fopid evaluate` under mpirun: the candidates are shared out over the ranks (each rank
+// simulates its block of batches, mpi.hpp), and only rank 0 prints and writes: the same CSV as
+// without mpirun.
+std::vector<std::string> evaluate_args(const fs::path& candidates, const fs::path& out) {
+  return {kFopid.string(), "evaluate",  kScenario.string(), candidates.string(), "--threads", "1",
+          "--out",         out.string()};
+}
+
+fs::path write_candidates(const fs::path& path, int count) {
+  std::ofstream csv(path);
+  csv << "kp,ki,kd,lambda,mu\n";
+  for (int i = 0; i < count; ++i) {
+    csv << 5 + i << "," << 0.5 + 0.1 * i << "," << 2 + 0.25 * i << "," << 0.1 + 0.05 * i << ","
+        << 0.9 - 0.05 * i << "\n";
+  }
+  return path;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST_F(MpiTune, EvaluateSharesTheCandidatesOutAndWritesTheSameCsv) {
+  const fs::path candidates = write_candidates(dir_ / "candidates.csv", 13);
+  const Outcome alone = launch(evaluate_args(candidates, dir_ / "alone.csv"), dir_ / "alone.log");
+  ASSERT_EQ(alone.code, 0) << alone.log;
+  std::vector<std::string> args = mpirun(2);
+  const std::vector<std::string> evaluate = evaluate_args(candidates, dir_ / "ranks.csv");
+  args.insert(args.end(), evaluate.begin(), evaluate.end());
+  const Outcome ranks = launch(args, dir_ / "ranks.log");
+  ASSERT_EQ(ranks.code, 0) << ranks.log;
+  EXPECT_EQ(count(ranks.log, "evaluated 13 candidates"), 1u) << ranks.log;
+  EXPECT_EQ(count(ranks.log, "wrote "), 1u) << ranks.log;
+  const std::string csv = read_text(dir_ / "alone.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 14);  // the header and 13 rows
+  EXPECT_EQ(read_text(dir_ / "ranks.csv"), csv);
+}
+
+TEST_F(MpiTune, EvaluateOnRanksGivenDifferentCandidatesIsAWrongLaunch) {
+  const fs::path first = write_candidates(dir_ / "first.csv", 4);
+  const fs::path second = write_candidates(dir_ / "second.csv", 5);
+  std::vector<std::string> args = mpirun(1);
+  const std::vector<std::string> a = evaluate_args(first, dir_ / "out.csv"),
+                                 b = evaluate_args(second, dir_ / "out.csv");
+  args.insert(args.end(), a.begin(), a.end());
+  args.insert(args.end(), {":", "-np", "1"});
+  args.insert(args.end(), b.begin(), b.end());
+  const Outcome r = launch(args, dir_ / "log");
+  EXPECT_EQ(r.code, 2) << r.log;
+  EXPECT_EQ(count(r.log,
+                  "error: wrong MPI launch: the command line, input files or dynamics of "
+                  "rank(s) 1 differ from rank 0's"),
+            2u)
+      << r.log;
+  EXPECT_FALSE(fs::exists(dir_ / "out.csv"));
 }
 
 }  // namespace

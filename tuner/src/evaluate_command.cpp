@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -15,7 +16,9 @@
 #include "fopid/number_table.hpp"
 #include "fopid/scenario_yaml.hpp"
 #include "fopid/tuner/executor.hpp"
+#include "fopid/tuner/mpi.hpp"
 #include "fopid/tuner/tune.hpp"
+#include "mpi_launch.hpp"
 #include "rdyn/io.hpp"
 
 namespace fopid::tuner {
@@ -81,25 +84,66 @@ struct EvaluateCommand {
   JitMode jit = JitMode::automatic;
 };
 
-int run_evaluate_command(EvaluateCommand command, std::ostream& out, std::ostream& err) {
+int run_evaluate_command(EvaluateCommand command, const std::string& command_line,
+                         std::ostream& out_all, std::ostream& err_all) {
+  // Under mpirun (and only then: a singleton MPI_Init costs ~0.9 s, mpi.hpp) the candidates are
+  // shared out over the ranks, as `fopid tune` shares its evaluations; only rank 0 prints
+  // (errors: every rank) and writes the file.
+  std::optional<MpiSession> session;
+  std::shared_ptr<const MpiExecutor> mpi;
+  if (MpiSession::launched_by_mpirun()) {
+    try {
+      session.emplace();
+      mpi = std::make_shared<const MpiExecutor>(command.threads);
+    } catch (...) {
+      return report_exception(err_all);
+    }
+  }
+  const bool root = !mpi || mpi->rank() == 0;
+  std::ostream silent(nullptr);
+  std::ostream& out = root ? out_all : silent;
+  std::optional<detail::RankLines> rank_lines;
+  if (mpi) rank_lines.emplace(err_all, mpi->rank());
+  std::ostream rank_err(rank_lines ? &*rank_lines : err_all.rdbuf());
+  std::ostream& err = mpi ? rank_err : err_all;
+  ProblemOptions& options = command.problem;
+  std::shared_ptr<const Scenario> scenario;
+  std::vector<int> lines;
+  std::vector<pagmo::vector_double> xs;
+  int start_code = kExitOk;
   try {
-    ProblemOptions& options = command.problem;
     options.penalty = *parse_penalty(command.penalty);  // checked by IsMember
     check_penalty_weight(options.penalty_weight);
     LoadOptions load;
     load.dynamics.jit = command.jit;
-    load.dynamics.notes = &err;
-    const auto scenario =
-        std::make_shared<const Scenario>(load_scenario(command.scenario_path, load));
-    std::vector<int> lines;
-    const std::vector<pagmo::vector_double> xs =
-        read_candidates_csv(command.candidates_path, options.iopid, scenario->dof(), &lines);
-    options.executor = std::make_shared<const ThreadExecutor>(command.threads);
-    const TuningProblem problem(scenario, options);
+    load.dynamics.notes = root ? &err : nullptr;
+    scenario = std::make_shared<const Scenario>(load_scenario(command.scenario_path, load));
+    xs = read_candidates_csv(command.candidates_path, options.iopid, scenario->dof(), &lines);
+  } catch (...) {
+    start_code = report_exception(err);
+  }
+  if (mpi) {
+    start_code = detail::start_on_ranks(*mpi, start_code, command_line,
+                                        {command.scenario_path, command.candidates_path},
+                                        scenario.get(), options, err);
+  }
+  if (start_code != kExitOk) return start_code;
+  try {
+    if (mpi) {
+      options.executor = mpi;
+    } else {
+      options.executor = std::make_shared<const ThreadExecutor>(command.threads);
+    }
+    std::vector<Evaluation> evaluations;
     const auto start = std::chrono::steady_clock::now();
-    const std::vector<Evaluation> evaluations = problem.evaluate_batch(xs);
+    {
+      const TuningProblem problem(scenario, options);
+      evaluations = problem.evaluate_batch(xs);
+    }
+    options.executor.reset();  // before MPI_Finalize, the session's end
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!root) return kExitOk;
     rdyn::write_file_atomically(command.out_path,
                                 evaluation_csv(xs, lines, evaluations, options.iopid));
     std::size_t best = 0, diverged = 0;
@@ -113,6 +157,7 @@ int run_evaluate_command(EvaluateCommand command, std::ostream& out, std::ostrea
         << "wrote " << command.out_path.string() << "\n";
     return kExitOk;
   } catch (...) {
+    options.executor.reset();
     return report_exception(err);
   }
 }
@@ -141,8 +186,9 @@ void add_evaluate_command(CLI::App& parent, CommandContext& context) {
       ->check(batch_width_check());
   app->add_option("--out", c->out_path, "output CSV (default: evaluation.csv)");
   add_jit_options(*app, c->jit);
-  app->callback(
-      [c, &context] { context.code = run_evaluate_command(*c, *context.out, *context.err); });
+  app->callback([c, &context] {
+    context.code = run_evaluate_command(*c, context.command_line, *context.out, *context.err);
+  });
 }
 
 int run_evaluate(int argc, char** argv, std::ostream& out, std::ostream& err) {

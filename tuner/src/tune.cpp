@@ -7,7 +7,6 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -28,6 +27,7 @@
 #include "fopid/tuner/executor.hpp"
 #include "fopid/tuner/mpi.hpp"
 #include "fopid/tuner/parallel.hpp"
+#include "mpi_launch.hpp"
 #include "rdyn/io.hpp"
 
 namespace fopid::tuner {
@@ -547,96 +547,6 @@ struct TuneCommand {
   JitMode jit = JitMode::automatic;
 };
 
-// The file's bytes ("" if it cannot be read: the scenario loader reports that).
-std::string file_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Under mpirun, stderr in whole lines, those of ranks other than 0 prefixed "[rank r] ", so
-// that the ranks' messages do not interleave mid-line and say where they come from.
-class RankLines : public std::streambuf {
- public:
-  RankLines(std::ostream& to, int rank)
-      : to_(to), prefix_(rank == 0 ? "" : "[rank " + std::to_string(rank) + "] ") {}
-  ~RankLines() override { flush_line(); }
-
- protected:
-  int_type overflow(int_type c) override {
-    if (c == traits_type::eof()) return traits_type::not_eof(c);
-    line_ += traits_type::to_char_type(c);
-    if (c == '\n') flush_line();
-    return c;
-  }
-  std::streamsize xsputn(const char* s, std::streamsize n) override {
-    for (std::streamsize i = 0; i < n; ++i) overflow(traits_type::to_int_type(s[i]));
-    return n;
-  }
-  int sync() override {
-    flush_line();
-    return 0;
-  }
-
- private:
-  void flush_line() {
-    if (line_.empty()) return;
-    const std::string whole = prefix_ + line_;
-    to_.write(whole.data(), static_cast<std::streamsize>(whole.size()));
-    to_.flush();
-    line_.clear();
-  }
-  std::ostream& to_;
-  std::string prefix_, line_;
-};
-
-// Under mpirun, the collective start of a run, on every rank: every rank loaded its scenario
-// (else those that did say which did not), the launch is the same everywhere (the command line,
-// the scenario file and the dynamics code: a fingerprint) and the batch width is rank 0's
-// (FOPID_SIMD or the processor may differ per node; refused if a rank cannot run it). Returns
-// the exit code (the same on every rank).
-int start_on_ranks(const MpiExecutor& mpi, int code, const std::string& command_line,
-                   const TuneCommand& command, const Scenario* scenario, TuneOptions& options,
-                   std::ostream& err) {
-  const long long worst = mpi.max_over_ranks(code);
-  if (worst != kExitOk) {
-    if (code == kExitOk) {
-      std::string failed;
-      for (int r : mpi.ranks_where(false))
-        failed += (failed.empty() ? "" : ", ") + std::to_string(r);
-      err << "error: the run cannot start: rank(s) " << failed << " failed (see their error)\n";
-    } else {
-      (void)mpi.ranks_where(true);
-    }
-    return static_cast<int>(worst);
-  }
-  try {
-    const DynamicsInfo& info = scenario->model->info();
-    mpi.require_same("command line, scenario file or dynamics",
-                     command_line + '\0' + file_bytes(command.scenario_path) + '\0' +
-                         info.code_source + '\0' + info.header_sha256);
-    const int wanted =
-        options.problem.batch_lanes == 0 ? default_batch_lanes() : options.problem.batch_lanes;
-    const int width = static_cast<int>(mpi.broadcast(wanted));
-    bool runs_here = width == 1;
-    for (SimdArch a : supported_simd_archs()) runs_here = runs_here || simd_lanes(a) == width;
-    const std::vector<int> cannot = mpi.ranks_where(!runs_here);
-    if (!cannot.empty()) {
-      std::string list;
-      for (int r : cannot) list += (list.empty() ? "" : ", ") + std::to_string(r);
-      throw std::invalid_argument("--batch: rank 0 simulates " + std::to_string(width) +
-                                  " candidates per batch, which rank(s) " + list +
-                                  " cannot (processor or FOPID_SIMD); pass a --batch width every "
-                                  "node supports (1 always works)");
-    }
-    options.problem.batch_lanes = width;
-  } catch (...) {
-    return report_exception(err);  // 2, on every rank alike
-  }
-  return kExitOk;
-}
-
 int run_tune_command(TuneCommand command, const std::string& command_line, std::ostream& out_all,
                      std::ostream& err_all) {
   TuneOptions& options = command.options;
@@ -661,7 +571,7 @@ int run_tune_command(TuneCommand command, const std::string& command_line, std::
   const bool root = !mpi || mpi->rank() == 0;
   std::ostream silent(nullptr);  // the other ranks' progress and summary: discarded
   std::ostream& out = root ? out_all : silent;
-  std::optional<RankLines> rank_lines;
+  std::optional<detail::RankLines> rank_lines;
   if (mpi) rank_lines.emplace(err_all, mpi->rank());
   std::ostream rank_err(rank_lines ? &*rank_lines : err_all.rdbuf());
   std::ostream& err = mpi ? rank_err : err_all;
@@ -697,8 +607,8 @@ int run_tune_command(TuneCommand command, const std::string& command_line, std::
     start_code = report_exception(err);
   }
   if (mpi) {
-    start_code =
-        start_on_ranks(*mpi, start_code, command_line, command, scenario.get(), options, err);
+    start_code = detail::start_on_ranks(*mpi, start_code, command_line, {command.scenario_path},
+                                        scenario.get(), options.problem, err);
   }
   if (start_code != kExitOk) return start_code;
   const bool tty = root && ::isatty(STDOUT_FILENO) == 1 && &out_all == &std::cout;
