@@ -5,24 +5,11 @@
 #include <string_view>
 #include <vector>
 
+#include "generator_directives.hpp"
 #include "harnesses.hpp"
 
 namespace fopid::fuzz {
 namespace {
-
-// The generator's own directives: the includes and the fixed conditionals of the sin_cos
-// helper. None is made from the URDF.
-bool generator_directive(std::string_view line) {
-  for (const char* d :
-       {"#pragma once", "#include <cmath>", "#include <cstdint>", "#include <type_traits>",
-        "#if defined(__GNUC__)", "#if defined(__AVX512F__)", "#elif defined(__AVX__)", "#else",
-        "#endif", "#if defined(__clang__)", "#pragma clang fp contract(off)",
-        "#if !defined(__clang__)", "#if !defined(__AVX__)",
-        "#if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__)"}) {
-    if (line == d) return true;
-  }
-  return false;
-}
 
 bool is_comment_line(std::string_view line) {
   const std::size_t first = line.find_first_not_of(' ');

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "adversarial_support.hpp"
+#include "generator_directives.hpp"
 #include "rdyn/urdf_chain.hpp"
 
 namespace {
@@ -233,24 +234,7 @@ void check_header_text(const std::string& header, const std::string& twin, const
   for (const std::string& line : lines_of(header)) {
     EXPECT_TRUE(line.empty() || line.back() != '\\') << "line splice: " << line.substr(0, 200);
     if (!line.empty() && line[0] == '#') {
-      // The generator's own directives (the includes and the sin_cos helper's fixed
-      // conditionals); none is made from the URDF.
-      const std::set<std::string> allowed = {"#pragma once",
-                                             "#include <cmath>",
-                                             "#include <cstdint>",
-                                             "#include <type_traits>",
-                                             "#if defined(__GNUC__)",
-                                             "#if defined(__AVX512F__)",
-                                             "#elif defined(__AVX__)",
-                                             "#if defined(__clang__)",
-                                             "#pragma clang fp contract(off)",
-                                             "#if !defined(__clang__)",
-                                             "#if !defined(__AVX__)",
-                                             "#if (defined(__x86_64__) || defined(__i386__)) && "
-                                             "!defined(__AVX512F__)",
-                                             "#else",
-                                             "#endif"};
-      EXPECT_EQ(allowed.count(line), 1u) << line.substr(0, 200);
+      EXPECT_TRUE(fopid::fuzz::generator_directive(line)) << line.substr(0, 200);
     }
     if (is_names_line(line)) {
       EXPECT_TRUE(names_line_is_escaped(line)) << line.substr(0, 400);
