@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string_view>
@@ -301,6 +302,18 @@ std::string split_function(const FunctionSpec& spec, const sym::EmittedBody& bod
   return out.str();
 }
 
+// The operations that computing `outputs` takes: the nodes they reach other than constants and
+// variables (the emitter prints each once).
+std::size_t operation_count(const sym::Graph& graph, std::span<const Expr> outputs) {
+  const std::vector<bool> reachable = graph.reachable(outputs);
+  std::size_t count = 0;
+  for (sym::NodeId id = 0; id < graph.size(); ++id) {
+    const sym::Op op = graph.node(id).op;
+    count += reachable[id] && op != sym::Op::kConstant && op != sym::Op::kVariable ? 1 : 0;
+  }
+  return count;
+}
+
 // One formulation of a function traced on the symbolic scalar and emitted as straight-line
 // code, cut into pieces above max_piece_operations.
 struct EmittedForm {
@@ -336,9 +349,15 @@ EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& bui
   }
   // Sums that cancel across several operations (parallel-axis terms of two inertias, a rotation
   // undone by the next) are invisible to the construction rules, which see one operation at a
-  // time; the folding pass finds them on the whole graph (linear_fold.hpp).
+  // time; the folding pass finds them on the whole graph (linear_fold.hpp). It can also cost a
+  // few operations (a rebuilt difference whose negation moves outwards): on large chains with
+  // little to cancel that outweighs the gain (24 DoF: M 14 364 -> 14 393), and then the
+  // function is emitted unfolded.
   sym::Graph folded;
-  flat = sym::fold_linear(graph, flat, folded);
+  const std::vector<Expr> folded_flat = sym::fold_linear(graph, flat, folded);
+  const bool use_folded = operation_count(folded, folded_flat) <= operation_count(graph, flat);
+  if (use_folded) flat = folded_flat;
+  const sym::Graph& emitted = use_folded ? folded : graph;
   sym::EmitStats emit_stats;
   sym::EmitOptions emit_options;
   emit_options.order = sym::EmitOrder::kDepthFirst;
@@ -346,7 +365,7 @@ EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& bui
   emit_options.sin_cos_function = "detail::sin_cos";
   EmittedForm form;
   form.body =
-      sym::emit_function_pieces(folded, flat, lvalues, input_names, &emit_stats, emit_options);
+      sym::emit_function_pieces(emitted, flat, lvalues, input_names, &emit_stats, emit_options);
   form.stats.name = spec.name;
   form.stats.additions = emit_stats.additions + emit_stats.subtractions;
   form.stats.multiplications = emit_stats.multiplications;

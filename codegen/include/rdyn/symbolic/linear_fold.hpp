@@ -17,7 +17,10 @@
 // produced it (|c| ≤ 8ε·(|c₁| + |c₂|)) is taken as an exact cancellation and dropped, as is
 // such a constant. So the folded code computes the same function up to rounding: the
 // original's value of a cancelled sum is the rounding noise of its terms, the folded one's is
-// 0. Forms are capped at kMaxLinearTerms atoms; a longer sum is its own atom.
+// 0. Forms are capped at kMaxLinearTerms atoms; a longer sum is its own atom. The result can
+// also need a few more operations than the original: a difference rebuilt from folded operands
+// may change its canonical orientation (Sub(x, y) or −Sub(y, x)), and its negation then moves
+// outwards. The generator keeps whichever graph needs fewer.
 //
 // Deterministic and independent of node creation order: the nodes are rebuilt in the order of
 // Graph::precedes (a topological order by structure), so where two nodes have one form, the
