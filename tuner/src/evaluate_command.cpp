@@ -99,13 +99,10 @@ int run_evaluate_command(EvaluateCommand command, const std::string& command_lin
       return report_exception(err_all);
     }
   }
-  const bool root = !mpi || mpi->rank() == 0;
-  std::ostream silent(nullptr);
-  std::ostream& out = root ? out_all : silent;
-  std::optional<detail::RankLines> rank_lines;
-  if (mpi) rank_lines.emplace(err_all, mpi->rank());
-  std::ostream rank_err(rank_lines ? &*rank_lines : err_all.rdbuf());
-  std::ostream& err = mpi ? rank_err : err_all;
+  detail::RankStreams streams(mpi.get(), out_all, err_all);
+  const bool root = streams.root();
+  std::ostream& out = streams.out();
+  std::ostream& err = streams.err();
   ProblemOptions& options = command.problem;
   std::shared_ptr<const Scenario> scenario;
   std::vector<int> lines;

@@ -54,6 +54,14 @@ void RankLines::flush_line() {
   line_.clear();
 }
 
+RankStreams::RankStreams(const MpiExecutor* mpi, std::ostream& out, std::ostream& err)
+    : root_(mpi == nullptr || mpi->rank() == 0), out_(out), err_(err) {
+  if (mpi != nullptr) {
+    lines_.emplace(err, mpi->rank());
+    rank_err_.rdbuf(&*lines_);
+  }
+}
+
 int start_on_ranks(const MpiExecutor& mpi, int code, const std::string& command_line,
                    const std::vector<std::filesystem::path>& inputs, const Scenario* scenario,
                    ProblemOptions& problem, std::ostream& err) {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <ostream>
 #include <streambuf>
 #include <string>
@@ -31,6 +32,28 @@ class RankLines : public std::streambuf {
   void flush_line();
   std::ostream& to_;
   std::string prefix_, line_;
+};
+
+// The streams of a command on this rank: `out` is the given stdout on rank 0 (and without MPI)
+// and discards elsewhere (the other ranks' progress and summary); `err` is the given stderr,
+// under MPI in whole lines prefixed by rank (RankLines).
+class RankStreams {
+ public:
+  RankStreams(const MpiExecutor* mpi, std::ostream& out, std::ostream& err);
+  RankStreams(const RankStreams&) = delete;
+  RankStreams& operator=(const RankStreams&) = delete;
+
+  bool root() const { return root_; }
+  std::ostream& out() { return root_ ? out_ : silent_; }
+  std::ostream& err() { return lines_ ? rank_err_ : err_; }
+
+ private:
+  bool root_;
+  std::ostream& out_;
+  std::ostream& err_;
+  std::ostream silent_{nullptr};
+  std::optional<RankLines> lines_;
+  std::ostream rank_err_{nullptr};
 };
 
 // Under mpirun, the collective start of a run, on every rank, given this rank's exit code so

@@ -568,13 +568,10 @@ int run_tune_command(TuneCommand command, const std::string& command_line, std::
     TuneOptions& options;
     ~DropExecutor() { options.problem.executor.reset(); }
   } drop_executor{options};
-  const bool root = !mpi || mpi->rank() == 0;
-  std::ostream silent(nullptr);  // the other ranks' progress and summary: discarded
-  std::ostream& out = root ? out_all : silent;
-  std::optional<detail::RankLines> rank_lines;
-  if (mpi) rank_lines.emplace(err_all, mpi->rank());
-  std::ostream rank_err(rank_lines ? &*rank_lines : err_all.rdbuf());
-  std::ostream& err = mpi ? rank_err : err_all;
+  detail::RankStreams streams(mpi.get(), out_all, err_all);
+  const bool root = streams.root();
+  std::ostream& out = streams.out();
+  std::ostream& err = streams.err();
   const std::filesystem::path& out_dir = command.out_dir;
   const std::string& algorithm = command.algorithm;
   options.global.algorithm = *parse_algorithm(algorithm);  // checked by IsMember
