@@ -180,22 +180,11 @@ Expr rebuild(const Node& n, Graph& to, const std::vector<Expr>& image) {
       return arg(n.a) * arg(n.b);
     case Op::kDiv:
       return arg(n.a) / arg(n.b);
-    case Op::kNeg:
-      return -arg(n.a);
-    case Op::kSin:
-      return sin(arg(n.a));
-    case Op::kCos:
-      return cos(arg(n.a));
-    case Op::kSqrt:
-      return sqrt(arg(n.a));
-    case Op::kExp:
-      return exp(arg(n.a));
-    case Op::kLog:
-      return log(arg(n.a));
-    case Op::kTanh:
-      return tanh(arg(n.a));
+    default: {  // the unary operations (−, sin, cos, sqrt, exp, log, tanh), as Expr applies them
+      const Expr x = arg(n.a);
+      return x.is_constant() ? Expr(detail::apply(n.op, x.value())) : detail::apply(n.op, x);
+    }
   }
-  throw std::logic_error("rdyn::sym::fold_linear: unknown operation");
 }
 
 }  // namespace
