@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <span>
 #include <sstream>
 #include <stdexcept>
@@ -376,26 +377,42 @@ EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& bui
   return form;
 }
 
-std::string emit_function(const FunctionSpec& spec, const Model<double>& model,
+// The body frames a function can be traced in (model.hpp): the URDF's and the joint-aligned
+// ones. Either can need fewer operations: aligned frames make arbitrarily rotated joints sparse;
+// the URDF's can be sparser already (axis-aligned joints, inertias diagonal at the joint).
+struct FramedModel {
+  std::string frames;  // "URDF" or "joint-aligned"
+  const Model<double>* model;
+};
+
+// "stepwise-pose formulation, joint-aligned frames", or "URDF frames" for a function of one
+// formulation.
+std::string form_label(const std::string& form, const std::string& frames) {
+  return (form.empty() ? "" : form + " formulation, ") + frames + " frames";
+}
+
+std::string emit_function(const FunctionSpec& spec, std::span<const FramedModel> models,
                           std::size_t max_piece_operations, FunctionStats* stats) {
-  EmittedForm best = emit_form(spec, spec.build, model, max_piece_operations);
-  if (!spec.alternatives.empty()) {
-    best.stats.form = spec.build_name;
-    std::vector<std::pair<std::string, long>> tried = {{spec.build_name, best.stats.total()}};
-    for (const auto& [name, build] : spec.alternatives) {
-      EmittedForm other = emit_form(spec, build, model, max_piece_operations);
-      tried.emplace_back(name, other.stats.total());
-      if (other.stats.total() < best.stats.total()) {
-        best = std::move(other);
-        best.stats.form = name;
-      }
-    }
-    for (const auto& form : tried) {
-      if (form.first != best.stats.form) best.stats.other_forms.push_back(form);
+  std::vector<std::pair<std::string, FunctionSpec::Builder>> forms = {
+      {spec.alternatives.empty() ? "" : spec.build_name, spec.build}};
+  forms.insert(forms.end(), spec.alternatives.begin(), spec.alternatives.end());
+  std::optional<EmittedForm> best;
+  std::vector<std::pair<std::string, long>> tried;
+  for (const FramedModel& framed : models) {
+    for (const auto& [name, build] : forms) {
+      EmittedForm form = emit_form(spec, build, *framed.model, max_piece_operations);
+      form.stats.form = name;
+      form.stats.frames = framed.frames;
+      tried.emplace_back(form_label(name, framed.frames), form.stats.total());
+      if (!best || form.stats.total() < best->stats.total()) best = std::move(form);
     }
   }
-  *stats = best.stats;
-  const sym::EmittedBody& body = best.body;
+  const std::string chosen = form_label(best->stats.form, best->stats.frames);
+  for (const auto& form : tried) {
+    if (form.first != chosen) best->stats.other_forms.push_back(form);
+  }
+  *stats = best->stats;
+  const sym::EmittedBody& body = best->body;
   if (body.pieces.size() > 1) {
     return split_function(spec, body, stats->total(), max_piece_operations);
   }
@@ -406,6 +423,40 @@ std::string emit_function(const FunctionSpec& spec, const Model<double>& model,
   return out.str();
 }
 
+// qdd = M⁻¹(tau − C·qd − G) in closed form (the forward_dynamics function below).
+std::vector<Expr> forward_dynamics(const Model<Expr>& m, const std::vector<SymVector>& in,
+                                   bool by_steps) {
+  const SymVector zero = SymVector::Constant(m.dof(), Expr(0.0));
+  const SymMatrix mass = crba_symmetric(m, in[0], by_steps);
+  const SymVector bias = newton_euler(m, in[0], in[1], zero);
+  const int n = m.dof();
+  // LDLᵀ, column by column: D_j = M_jj − Σ_k L_jk² D_k, L_ij = (M_ij − Σ_k L_ik L_jk
+  // D_k)/D_j.
+  SymMatrix l = SymMatrix::Constant(n, n, Expr(0.0));
+  SymVector d(n), y(n), x(n);
+  for (int j = 0; j < n; ++j) {
+    Expr dj = mass(j, j);
+    for (int k = 0; k < j; ++k) dj = dj - l(j, k) * l(j, k) * d(k);
+    d(j) = dj;
+    for (int i = j + 1; i < n; ++i) {
+      Expr v = mass(i, j);
+      for (int k = 0; k < j; ++k) v = v - l(i, k) * l(j, k) * d(k);
+      l(i, j) = v / dj;
+    }
+  }
+  for (int i = 0; i < n; ++i) {  // L y = tau − b
+    Expr v = in[2](i) - bias(i);
+    for (int k = 0; k < i; ++k) v = v - l(i, k) * y(k);
+    y(i) = v;
+  }
+  for (int i = n - 1; i >= 0; --i) {  // D Lᵀ x = y
+    Expr v = y(i) / d(i);
+    for (int k = i + 1; k < n; ++k) v = v - l(k, i) * x(k);
+    x(i) = v;
+  }
+  return as_vector(x);
+}
+
 std::vector<FunctionSpec> function_specs() {
   return {
       {"mass_matrix",
@@ -414,7 +465,12 @@ std::vector<FunctionSpec> function_specs() {
        {"M"},
        [](const Model<Expr>& m, const std::vector<SymVector>& in) {
          return std::vector<std::vector<Expr>>{row_major(crba_symmetric(m, in[0]))};
-       }},
+       },
+       "composed-pose",
+       {{"stepwise-pose",
+         [](const Model<Expr>& m, const std::vector<SymVector>& in) {
+           return std::vector<std::vector<Expr>>{row_major(crba_symmetric(m, in[0], true))};
+         }}}},
       {"coriolis_matrix",
        "Coriolis matrix C(q, qd), row-major n×n, the Christoffel-symbol one:\n"
        "Mdot − 2C is skew-symmetric. N·m·s/rad.",
@@ -462,36 +518,13 @@ std::vector<FunctionSpec> function_specs() {
        {"q", "qd", "tau"},
        {"qdd"},
        [](const Model<Expr>& m, const std::vector<SymVector>& in) {
-         const SymVector zero = SymVector::Constant(m.dof(), Expr(0.0));
-         const SymMatrix mass = crba_symmetric(m, in[0]);
-         const SymVector bias = newton_euler(m, in[0], in[1], zero);
-         const int n = m.dof();
-         // LDLᵀ, column by column: D_j = M_jj − Σ_k L_jk² D_k, L_ij = (M_ij − Σ_k L_ik L_jk
-         // D_k)/D_j.
-         SymMatrix l = SymMatrix::Constant(n, n, Expr(0.0));
-         SymVector d(n), y(n), x(n);
-         for (int j = 0; j < n; ++j) {
-           Expr dj = mass(j, j);
-           for (int k = 0; k < j; ++k) dj = dj - l(j, k) * l(j, k) * d(k);
-           d(j) = dj;
-           for (int i = j + 1; i < n; ++i) {
-             Expr v = mass(i, j);
-             for (int k = 0; k < j; ++k) v = v - l(i, k) * l(j, k) * d(k);
-             l(i, j) = v / dj;
-           }
-         }
-         for (int i = 0; i < n; ++i) {  // L y = tau − b
-           Expr v = in[2](i) - bias(i);
-           for (int k = 0; k < i; ++k) v = v - l(i, k) * y(k);
-           y(i) = v;
-         }
-         for (int i = n - 1; i >= 0; --i) {  // D Lᵀ x = y
-           Expr v = y(i) / d(i);
-           for (int k = i + 1; k < n; ++k) v = v - l(k, i) * x(k);
-           x(i) = v;
-         }
-         return std::vector<std::vector<Expr>>{as_vector(x)};
-       }},
+         return std::vector<std::vector<Expr>>{forward_dynamics(m, in, false)};
+       },
+       "composed-pose",
+       {{"stepwise-pose",
+         [](const Model<Expr>& m, const std::vector<SymVector>& in) {
+           return std::vector<std::vector<Expr>>{forward_dynamics(m, in, true)};
+         }}}},
       {"mass_matrix_and_bias",
        "M(q) (row-major n×n) and C(q, qd)·qd + G(q) (n) in one pass: what a simulator or a\n"
        "computed-torque controller needs each step; shares the trigonometry and transforms.",
@@ -501,7 +534,14 @@ std::vector<FunctionSpec> function_specs() {
          const SymVector zero = SymVector::Constant(m.dof(), Expr(0.0));
          return std::vector<std::vector<Expr>>{row_major(crba_symmetric(m, in[0])),
                                                as_vector(newton_euler(m, in[0], in[1], zero))};
-       }},
+       },
+       "composed-pose",
+       {{"stepwise-pose",
+         [](const Model<Expr>& m, const std::vector<SymVector>& in) {
+           const SymVector zero = SymVector::Constant(m.dof(), Expr(0.0));
+           return std::vector<std::vector<Expr>>{row_major(crba_symmetric(m, in[0], true)),
+                                                 as_vector(newton_euler(m, in[0], in[1], zero))};
+         }}}},
   };
 }
 
@@ -878,12 +918,16 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
                                 " (use the templated algorithms beyond that)");
   }
   const Model<double> model = make_model(chain, options.gravity);
+  const Model<double> aligned = align_joint_frames(model);
+  const std::array<FramedModel, 2> models = {FramedModel{"URDF", &model},
+                                             FramedModel{"joint-aligned", &aligned}};
 
   GeneratedHeader header;
   std::string functions;
   for (const FunctionSpec& spec : function_specs()) {
     FunctionStats stats;
-    functions.append("\n").append(emit_function(spec, model, options.max_piece_operations, &stats));
+    functions.append("\n").append(
+        emit_function(spec, models, options.max_piece_operations, &stats));
     header.functions.push_back(stats);
   }
   functions.append("\n").append(friction_function(chain));
@@ -915,13 +959,24 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
     out << "//   " << padded << s.additions << ", " << s.multiplications << ", " << s.divisions
         << ", " << s.negations << ", " << s.calls << " = " << s.total() << "\n";
   }
+  out << "// Each function is traced in the URDF's body frames and in joint-aligned ones "
+         "(modified\n"
+      << "// Denavit-Hartenberg), in each of its formulations, and the variant of fewest "
+         "operations\n"
+      << "// is emitted; the others' totals follow it.\n";
   for (const FunctionStats& s : header.functions) {
-    if (s.other_forms.empty()) continue;
-    out << "// " << s.name << ": the " << s.form << " formulation, the one of fewest operations (";
+    std::string line = "// " + s.name + ": " + form_label(s.form, s.frames) + "; not:";
     for (std::size_t k = 0; k < s.other_forms.size(); ++k) {
-      out << (k > 0 ? ", " : "") << s.other_forms[k].first << ": " << s.other_forms[k].second;
+      const std::string item = " " + s.other_forms[k].first + ": " +
+                               std::to_string(s.other_forms[k].second) +
+                               (k + 1 < s.other_forms.size() ? "," : ".");
+      if (line.size() + item.size() > 96) {
+        out << line << "\n";
+        line = "//  ";
+      }
+      line += item;
     }
-    out << ").\n";
+    out << line << "\n";
   }
   if (std::any_of(header.functions.begin(), header.functions.end(),
                   [](const FunctionStats& s) { return s.pieces > 1; })) {

@@ -1,5 +1,8 @@
 #include "rdyn/model.hpp"
 
+#include <cmath>
+#include <utility>
+
 namespace rdyn {
 
 Model<double> make_model(const Chain& chain, const Eigen::Vector3d& gravity) {
@@ -13,6 +16,7 @@ Model<double> make_model(const Chain& chain, const Eigen::Vector3d& gravity) {
     jm.prismatic = joint.type == JointType::kPrismatic;
     jm.axis = joint.axis;
     jm.origin = {joint.origin.rotation, joint.origin.translation};
+    jm.origin_translation_local = joint.origin.rotation.transpose() * joint.origin.translation;
     if (jm.prismatic) {
       jm.k0 = Eigen::Matrix3d::Identity();
       jm.k1.setZero();
@@ -28,6 +32,169 @@ Model<double> make_model(const Chain& chain, const Eigen::Vector3d& gravity) {
     model.joints.push_back(jm);
   }
   return model;
+}
+
+}  // namespace rdyn
+
+namespace rdyn {
+namespace {
+
+constexpr double kSnap = 1e-12;  // the front end's snapping tolerance (rad-free and m)
+
+double snapped(double value) {
+  for (const double exact : {0.0, 1.0, -1.0}) {
+    if (std::abs(value - exact) <= kSnap) return exact;
+  }
+  return value;
+}
+
+Transform<double> inverse(const Transform<double>& pose) {
+  const Eigen::Matrix3d rt = pose.rotation.transpose();
+  return {rt, -(rt * pose.translation)};
+}
+
+// The unit vector orthogonal to `axis` closest to the basis vector least aligned with it (the
+// first of equals), so that an axis that already is z keeps x.
+Eigen::Vector3d some_normal(const Eigen::Vector3d& axis) {
+  int least = 0;
+  for (int k = 1; k < 3; ++k) {
+    if (std::abs(axis(k)) < std::abs(axis(least))) least = k;
+  }
+  const Eigen::Vector3d basis = Eigen::Vector3d::Unit(least);
+  return (basis - basis.dot(axis) * axis).normalized();
+}
+
+// Pose, in body i's URDF frame, of its joint-aligned frame: z on joint i's axis (through the
+// origin), origin at the foot of the common normal to the next joint's axis (given in the same
+// frame as a point and a unit direction), x along that normal.
+Transform<double> aligned_frame(const Eigen::Vector3d& axis, const Eigen::Vector3d* next_point,
+                                const Eigen::Vector3d* next_axis) {
+  Eigen::Vector3d foot = Eigen::Vector3d::Zero();
+  Eigen::Vector3d x = some_normal(axis);
+  if (next_point != nullptr) {
+    const Eigen::Vector3d& p = *next_point;
+    const Eigen::Vector3d normal = axis.cross(*next_axis);
+    const double normal_squared = normal.squaredNorm();
+    Eigen::Vector3d span;  // from the foot on this axis to the closest point of the next
+    if (normal_squared > kSnap * kSnap) {
+      // Closest points of the lines t·axis and p + s·next_axis.
+      const double t = p.cross(*next_axis).dot(normal) / normal_squared;
+      const double s = p.cross(axis).dot(normal) / normal_squared;
+      foot = t * axis;
+      span = p + s * *next_axis - foot;
+      if (span.norm() <= kSnap) span = normal;  // the axes intersect
+    } else {
+      span = p - p.dot(axis) * axis;  // parallel axes: the normal through the origin
+    }
+    if (span.norm() > kSnap) x = span.normalized();
+  }
+  Transform<double> frame;
+  frame.rotation.col(0) = x;
+  frame.rotation.col(1) = axis.cross(x);
+  frame.rotation.col(2) = axis;
+  frame.translation = foot;
+  return frame;
+}
+
+Eigen::Matrix3d rotation_x(double cos_alpha, double sin_alpha) {
+  Eigen::Matrix3d r;
+  r << 1.0, 0.0, 0.0, 0.0, cos_alpha, -sin_alpha, 0.0, sin_alpha, cos_alpha;
+  return r;
+}
+
+Eigen::Matrix3d rotation_z(double cos_theta, double sin_theta) {
+  Eigen::Matrix3d r;
+  r << cos_theta, -sin_theta, 0.0, sin_theta, cos_theta, 0.0, 0.0, 0.0, 1.0;
+  return r;
+}
+
+// (cos, sin) of an angle with either snapped to 0 or ±1 and the other then exact.
+std::pair<double, double> snapped_cos_sin(double angle) {
+  double c = snapped(std::cos(angle)), s = snapped(std::sin(angle));
+  if (c == 0.0) s = s > 0.0 ? 1.0 : -1.0;
+  if (s == 0.0) c = c > 0.0 ? 1.0 : -1.0;
+  if (std::abs(c) == 1.0) s = 0.0;
+  if (std::abs(s) == 1.0) c = 0.0;
+  return {c, s};
+}
+
+}  // namespace
+
+Model<double> align_joint_frames(const Model<double>& model) {
+  const int n = model.dof();
+  // frames[i]: body i's aligned frame in its URDF frame.
+  std::vector<Transform<double>> frames(n);
+  for (int i = 0; i < n; ++i) {
+    const JointModel<double>& joint = model.joints[i];
+    if (i + 1 < n) {
+      const JointModel<double>& next = model.joints[i + 1];
+      const Eigen::Vector3d next_point = next.origin.translation;
+      const Eigen::Vector3d next_axis = next.origin.rotation * next.axis;
+      frames[i] = aligned_frame(joint.axis, &next_point, &next_axis);
+    } else {
+      frames[i] = aligned_frame(joint.axis, nullptr, nullptr);
+    }
+  }
+
+  Model<double> out;
+  out.gravity = model.gravity;
+  out.joints.reserve(model.joints.size());
+  for (int i = 0; i < n; ++i) {
+    const JointModel<double>& joint = model.joints[i];
+    JointModel<double> aligned = joint;
+    aligned.axis = Eigen::Vector3d::UnitZ();
+    if (joint.prismatic) {
+      aligned.k0 = Eigen::Matrix3d::Identity();
+      aligned.k1.setZero();
+      aligned.k2.setZero();
+    } else {
+      aligned.k0 = aligned.axis * aligned.axis.transpose();
+      aligned.k1 = Eigen::Matrix3d::Identity() - aligned.k0;
+      aligned.k2 = skew<double>(aligned.axis);
+    }
+    // The joint moves its body about (along) the axis through the aligned origin, so
+    // origin ∘ R_J(q) ∘ frame = origin ∘ frame ∘ Rz(q): the fixed part is `fixed`.
+    const Transform<double> parent = i > 0 ? frames[i - 1] : Transform<double>{};
+    const Transform<double> fixed = inverse(parent).compose(joint.origin).compose(frames[i]);
+    // Between two aligned frames, fixed = Rx(α) Tx(a) Rz(θ₀) Tz(d) = [Rx(α), Rx(α)(a, 0, d)]
+    // ∘ Rz(θ₀): θ₀ from the first row, α from the last column.
+    const double theta = std::atan2(-fixed.rotation(0, 1), fixed.rotation(0, 0));
+    const double alpha = std::atan2(-fixed.rotation(1, 2), fixed.rotation(2, 2));
+    const auto [cos_theta, sin_theta] = snapped_cos_sin(theta);
+    const auto [cos_alpha, sin_alpha] = snapped_cos_sin(alpha);
+    const Eigen::Matrix3d twist = rotation_x(cos_alpha, sin_alpha);
+    const Eigen::Vector3d local = twist.transpose() * fixed.translation;  // (a, ~0, d)
+    const bool is_dh =
+        i > 0 && (twist * rotation_z(cos_theta, sin_theta) - fixed.rotation).norm() <= kSnap &&
+        std::abs(local.y()) <= kSnap;
+    if (is_dh) {
+      const double a = std::abs(local.x()) <= kSnap ? 0.0 : local.x();
+      const double d = std::abs(local.z()) <= kSnap ? 0.0 : local.z();
+      aligned.origin.translation = twist * Eigen::Vector3d(a, 0.0, d);
+      aligned.origin_translation_local = Eigen::Vector3d(a, 0.0, d);
+      if (joint.prismatic) {  // no angle to absorb θ₀: it stays in the fixed rotation
+        aligned.origin.rotation = twist * rotation_z(cos_theta, sin_theta);
+        aligned.origin_translation_local =
+            rotation_z(cos_theta, sin_theta).transpose() * aligned.origin_translation_local;
+      } else {
+        aligned.origin.rotation = twist;
+        aligned.offset_cos = cos_theta;
+        aligned.offset_sin = sin_theta;
+      }
+    } else {
+      // Joint 0, whose parent is the root frame: its full fixed pose.
+      aligned.origin = fixed;
+      aligned.origin.rotation = fixed.rotation.unaryExpr(&snapped);
+      aligned.origin.translation =
+          fixed.translation.unaryExpr([](double v) { return std::abs(v) <= kSnap ? 0.0 : v; });
+      aligned.origin_translation_local =
+          aligned.origin.rotation.transpose() * aligned.origin.translation;
+    }
+    // The body's inertia, from its URDF frame into the aligned one.
+    aligned.inertia = joint.inertia.to_parent(inverse(frames[i]));
+    out.joints.push_back(aligned);
+  }
+  return out;
 }
 
 }  // namespace rdyn

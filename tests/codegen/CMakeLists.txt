@@ -20,7 +20,10 @@ add_robot_dynamics(test_dyn_gripper_locked URDF ${good_urdf}/gripper.urdf NAME g
                    TIP hand LOCK finger_left_joint=0.01)
 add_robot_dynamics(test_dyn_triangle URDF ${PROJECT_SOURCE_DIR}/tests/data/bad_urdf/triangle_inequality.urdf
                    NAME triangle_allowed ALLOW_NONPHYSICAL_INERTIA)
-list(APPEND generated_models test_dyn_gripper_locked test_dyn_triangle)
+# A general chain (scripts/synthetic_chain.py 7 --seed 1, the one bench_dynamics times): joint
+# frames rotated arbitrarily, so the generator emits most functions in joint-aligned frames.
+add_robot_dynamics(test_dyn_general_7dof URDF ${good_urdf}/general_7dof.urdf NAME general_7dof)
+list(APPEND generated_models test_dyn_gripper_locked test_dyn_triangle test_dyn_general_7dof)
 # One binary from one translation unit per model or group of models (generated_common.hpp):
 # the generated code is most of the compile time, so the units build in parallel, and a change
 # to one model's test rebuilds only that unit.

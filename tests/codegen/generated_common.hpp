@@ -83,10 +83,10 @@ void check_forward_dynamics(void (*fd)(const double*, const double*, const doubl
 
 }  // namespace generated_test
 
-// Adapts one generated namespace, generated from models/URDF.urdf, to a common interface.
-#define GENERATED_MODEL_OF(NS, URDF)                                                               \
+// Adapts one generated namespace, generated from DIR/URDF.urdf, to a common interface.
+#define GENERATED_MODEL_IN(NS, DIR, URDF)                                                          \
   struct NS##_model {                                                                              \
-    static constexpr const char* kName = #URDF;                                                    \
+    static constexpr const char* kUrdf = DIR "/" #URDF ".urdf";                                    \
     static constexpr int kDof = NS::kDof;                                                          \
     using MatrixXd = Eigen::MatrixXd;                                                              \
     using VectorXd = Eigen::VectorXd;                                                              \
@@ -139,6 +139,7 @@ void check_forward_dynamics(void (*fd)(const double*, const double*, const doubl
     }                                                                                              \
   };
 
+#define GENERATED_MODEL_OF(NS, URDF) GENERATED_MODEL_IN(NS, FOPID_MODELS_DIR, URDF)
 #define GENERATED_MODEL(NS) GENERATED_MODEL_OF(NS, NS)
 
 namespace generated_test {
@@ -147,7 +148,7 @@ template <class Generated>
 class GeneratedTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    chain_ = rdyn::load_chain(std::string(FOPID_MODELS_DIR) + "/" + Generated::kName + ".urdf");
+    chain_ = rdyn::load_chain(Generated::kUrdf);
     model_ = rdyn::make_model(chain_);
     ASSERT_EQ(chain_.dof(), Generated::kDof);
   }
@@ -202,7 +203,10 @@ TYPED_TEST_P(GeneratedTest, BiasAndInverseDynamicsAgreeWithMassCoriolisGravity) 
     MatrixXd m2;
     VectorXd b2;
     TypeParam::mass_and_bias(q, qd, &m2, &b2);
-    ASSERT_EQ((m2 - m).norm(), 0.0);
+    // The fused call and mass_matrix are each emitted in their own cheapest variant (body
+    // frames, formulation), so their M agree to rounding, not bit for bit: at most 4.1e-16
+    // relative measured (the Fanuc); where they are the same variant, exactly.
+    ASSERT_LT(rel_error(m2, m), 2e-15);
     ASSERT_LT(rel_error(b2, c * qd + g), kRelTol);
   }
 }

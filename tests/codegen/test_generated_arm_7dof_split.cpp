@@ -44,7 +44,7 @@ TEST(SplitFunctions, AreCutIntoPiecesInTheDetailNamespace) {
   // Taking the address instantiates the pieces: they exist, and are templates on the scalar.
   EXPECT_NE(&arm_7dof_split::detail::coriolis_matrix_part0<double>, nullptr);
   EXPECT_NE(&arm_7dof_split::detail::coriolis_matrix_part5<double>, nullptr);
-  EXPECT_NE(&arm_7dof_split::detail::mass_matrix_part1<float>, nullptr);
+  EXPECT_NE(&arm_7dof_split::detail::mass_matrix_and_bias_part1<float>, nullptr);
 }
 
 TEST(SplitFunctions, MatchUnsplitCode) {

@@ -1,8 +1,10 @@
 // Tests of the generated headers (tests/codegen/CMakeLists.txt: one test binary, test_generated,
 // from several translation units, one or a few models each, so that they compile in parallel).
 // This one: the small models (planar 2R, fixed joints in the chain, prismatic + RPY origins),
-// the add_robot_dynamics options (LOCK, ALLOW_NONPHYSICAL_INERTIA) and the 2R closed form.
+// a general 7-DoF chain (tests/data/good_urdf/general_7dof.urdf), the add_robot_dynamics options
+// (LOCK, ALLOW_NONPHYSICAL_INERTIA) and the 2R closed form.
 #include "fixed_chain/fixed_chain.hpp"
+#include "general_7dof/general_7dof.hpp"
 #include "generated_common.hpp"
 #include "gripper_locked/gripper_locked.hpp"
 #include "planar_2r/planar_2r.hpp"
@@ -15,8 +17,10 @@ namespace {
 GENERATED_MODEL(planar_2r)
 GENERATED_MODEL(fixed_chain)
 GENERATED_MODEL(prismatic_rpy)
+GENERATED_MODEL_IN(general_7dof, FOPID_TEST_DATA_DIR "/good_urdf", general_7dof)
 
-using SmallModels = ::testing::Types<planar_2r_model, fixed_chain_model, prismatic_rpy_model>;
+using SmallModels =
+    ::testing::Types<planar_2r_model, fixed_chain_model, prismatic_rpy_model, general_7dof_model>;
 INSTANTIATE_TYPED_TEST_SUITE_P(Small, GeneratedTest, SmallModels);
 
 // Options of add_robot_dynamics (tests/codegen/CMakeLists.txt): LOCK gives the model of the

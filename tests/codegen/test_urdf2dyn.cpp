@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "rdyn/generator.hpp"
 #include "rdyn/io.hpp"
@@ -84,44 +86,65 @@ TEST(Urdf2dyn, MaxPieceOpsSplitsFunctionsAndIsRecordedInTheHeader) {
   EXPECT_NE(split.find("--name fanuc_m710ic70 --max-piece-ops 1000\n"), std::string::npos);
   EXPECT_NE(split.find("namespace detail {"), std::string::npos);
   EXPECT_NE(split.find("[[gnu::noinline]] void coriolis_matrix_part1("), std::string::npos);
-  EXPECT_EQ(split.find("coriolis_matrix_part2"), std::string::npos);  // 1 351 ops: 2 pieces
+  EXPECT_EQ(split.find("coriolis_matrix_part2"), std::string::npos);  // 1 304 ops: 2 pieces
   EXPECT_EQ(run(quote(kFanuc) + out + " --max-piece-ops 1000 --check").exit_code, 0);
   EXPECT_EQ(run(quote(kFanuc) + out + " --check").exit_code, 1);  // default: not split
   EXPECT_EQ(run(quote(kFanuc) + out + " --max-piece-ops many").exit_code, 2);
 }
 
-// The Coriolis matrix has two formulations (rdyn/algorithm/coriolis_lean.hpp); the generator
-// emits both, keeps the one with fewer operations and names both counts in the header. Which
-// one wins depends on the chain: the Fanuc's axis-aligned frames favour the body frames, the
-// rotated joint frames of prismatic_rpy the common frame. No other function has a choice.
-TEST(Generator, KeepsTheCoriolisFormulationOfFewestOperations) {
-  const std::map<std::string, std::pair<std::string, std::string>> expected = {
-      {"fanuc_m710ic70", {"local-composite", "common-frame"}},
-      {"prismatic_rpy", {"common-frame", "local-composite"}}};
-  for (const auto& [model, forms] : expected) {
-    SCOPED_TRACE(model);
+// Every function is traced in the URDF's body frames and in joint-aligned ones (model.hpp), in
+// each of its formulations (M, the forward dynamics and the fused call: composed or stepwise
+// joint poses; C: local composites or common frame, coriolis_lean.hpp), and the variant of
+// fewest operations is emitted, the first of equals, with the others' counts in the header.
+// Which one wins depends on the chain: the Fanuc's axis-aligned URDF frames already make its M
+// sparse; the general chain's rotated frames favour aligned frames and stepwise poses.
+TEST(Generator, KeepsTheVariantOfFewestOperations) {
+  struct Expected {
+    std::string urdf, function, form, frames;
+  };
+  const std::string models = std::string(FOPID_MODELS_DIR) + "/";
+  const std::string general = std::string(FOPID_TEST_DATA_DIR) + "/good_urdf/general_7dof.urdf";
+  const std::vector<Expected> expected = {
+      {models + "fanuc_m710ic70.urdf", "mass_matrix", "composed-pose", "URDF"},  // a tie: 253
+      {models + "fanuc_m710ic70.urdf", "coriolis_matrix", "local-composite", "joint-aligned"},
+      {models + "prismatic_rpy.urdf", "coriolis_matrix", "common-frame", "joint-aligned"},
+      {general, "mass_matrix", "stepwise-pose", "joint-aligned"},
+      {general, "coriolis_matrix", "common-frame", "joint-aligned"},
+      {general, "gravity", "", "joint-aligned"}};
+  const std::map<std::string, std::size_t> formulations = {{"mass_matrix", 2},
+                                                           {"coriolis_matrix", 2},
+                                                           {"forward_dynamics", 2},
+                                                           {"mass_matrix_and_bias", 2}};
+  std::map<std::string, rdyn::GeneratedHeader> headers;
+  for (const Expected& e : expected) {
+    if (headers.count(e.urdf) > 0) continue;
     rdyn::GeneratorOptions options;
-    options.name = model;
-    const rdyn::GeneratedHeader header = rdyn::generate_header(
-        rdyn::load_chain(std::string(FOPID_MODELS_DIR) + "/" + model + ".urdf"), options);
-    int coriolis_functions = 0;
+    options.name = "robot";
+    headers[e.urdf] = rdyn::generate_header(rdyn::load_chain(e.urdf), options);
+  }
+  for (const auto& [urdf, header] : headers) {
+    SCOPED_TRACE(urdf);
     for (const rdyn::FunctionStats& f : header.functions) {
-      if (f.name != "coriolis_matrix") {
-        EXPECT_TRUE(f.form.empty()) << f.name;
-        EXPECT_TRUE(f.other_forms.empty()) << f.name;
-        continue;
-      }
-      ++coriolis_functions;
-      EXPECT_EQ(f.form, forms.first);
-      ASSERT_EQ(f.other_forms.size(), 1u);
-      EXPECT_EQ(f.other_forms[0].first, forms.second);
-      EXPECT_GT(f.other_forms[0].second, f.total());
-      const std::string line = "// coriolis_matrix: the " + forms.first +
-                               " formulation, the one of fewest operations (" + forms.second +
-                               ": " + std::to_string(f.other_forms[0].second) + ").\n";
+      SCOPED_TRACE(f.name);
+      const std::size_t forms = formulations.count(f.name) > 0 ? formulations.at(f.name) : 1;
+      EXPECT_EQ(f.other_forms.size(), 2 * forms - 1);
+      EXPECT_EQ(f.form.empty(), forms == 1);
+      EXPECT_TRUE(f.frames == "URDF" || f.frames == "joint-aligned") << f.frames;
+      for (const auto& [label, total] : f.other_forms) EXPECT_GE(total, f.total()) << label;
+      const std::string line = "// " + f.name + ": " +
+                               (f.form.empty() ? "" : f.form + " formulation, ") + f.frames +
+                               " frames; not:";
       EXPECT_NE(header.text.find(line), std::string::npos) << line;
     }
-    EXPECT_EQ(coriolis_functions, 1);
+  }
+  for (const Expected& e : expected) {
+    SCOPED_TRACE(e.urdf + " " + e.function);
+    const std::vector<rdyn::FunctionStats>& functions = headers.at(e.urdf).functions;
+    const auto f = std::find_if(functions.begin(), functions.end(),
+                                [&](const rdyn::FunctionStats& s) { return s.name == e.function; });
+    ASSERT_NE(f, functions.end());
+    EXPECT_EQ(f->form, e.form);
+    EXPECT_EQ(f->frames, e.frames);
   }
 }
 

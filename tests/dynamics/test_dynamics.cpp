@@ -186,4 +186,72 @@ INSTANTIATE_TEST_SUITE_P(Models, DynamicsTest,
                          ::testing::Values("fanuc_m710ic70", "planar_2r", "fixed_chain",
                                            "prismatic_rpy", "arm_7dof"));
 
+// align_joint_frames (model.hpp): the same chain in joint-aligned (modified DH) body frames.
+// Every joint-space quantity is frame-independent, so the reference algorithms must give the
+// same M, C, G and inverse dynamics in both; and the aligned constants must have the sparse
+// form the generator relies on. Largest error measured on the models below: 6.3e-15 relative
+// (the general chain).
+class JointFramesTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    chain_ = rdyn::load_chain(GetParam());
+    model_ = rdyn::make_model(chain_);
+    aligned_ = rdyn::align_joint_frames(model_);
+  }
+  rdyn::Chain chain_;
+  rdyn::Model<double> model_, aligned_;
+};
+
+TEST_P(JointFramesTest, GiveTheSameDynamics) {
+  std::mt19937_64 rng(13);
+  double worst = 0.0;
+  for (int s = 0; s < kStates; ++s) {
+    VectorXd q, qd, qdd;
+    fopid_test::random_state(chain_, rng, q, qd, qdd);
+    worst = std::max(worst, rel_error(rdyn::crba(aligned_, q), rdyn::crba(model_, q)));
+    worst = std::max(worst, rel_error(rdyn::coriolis_matrix(aligned_, q, qd),
+                                      rdyn::coriolis_matrix(model_, q, qd)));
+    worst = std::max(worst,
+                     rel_error(rdyn::rnea(aligned_, q, qd, qdd), rdyn::rnea(model_, q, qd, qdd)));
+  }
+  EXPECT_LT(worst, 2e-14);
+}
+
+TEST_P(JointFramesTest, TurnEveryJointAboutZThroughSparseFixedPoses) {
+  std::mt19937_64 rng(14);
+  for (int i = 0; i < aligned_.dof(); ++i) {
+    SCOPED_TRACE(i);
+    const rdyn::JointModel<double>& joint = aligned_.joints[i];
+    EXPECT_EQ(joint.axis, Eigen::Vector3d::UnitZ());
+    const Eigen::Matrix3d& r = joint.origin.rotation;
+    if (i > 0) {
+      EXPECT_EQ(r(0, 2), 0.0);  // z ⊥ the previous frame's x, the common normal
+    }
+    if (i > 0 && !joint.prismatic) {  // Rx(α), and the translation (a, 0, d) before it
+      EXPECT_EQ(r(0, 0), 1.0);
+      EXPECT_EQ(r(0, 1), 0.0);
+      EXPECT_EQ(r(1, 0), 0.0);
+      EXPECT_EQ(r(2, 0), 0.0);
+      EXPECT_EQ(joint.origin_translation_local.y(), 0.0);
+    }  // a prismatic joint keeps θ₀ in its fixed rotation: Rx(α) Rz(θ₀)
+    // The three steps compose to the pose, in both frame choices.
+    for (const rdyn::Model<double>* model : {&model_, &aligned_}) {
+      const double q = std::uniform_real_distribution<double>(-3.0, 3.0)(rng);
+      const auto steps = rdyn::joint_pose_steps(model->joints[i], q);
+      const rdyn::Transform<double> composed = steps[2].compose(steps[1]).compose(steps[0]);
+      const rdyn::Transform<double> pose = rdyn::joint_pose(model->joints[i], q);
+      EXPECT_LT((composed.rotation - pose.rotation).norm(), 1e-15);
+      EXPECT_LT((composed.translation - pose.translation).norm(), 1e-15);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Models, JointFramesTest,
+    ::testing::Values(model_path("fanuc_m710ic70"), model_path("planar_2r"),
+                      model_path("fixed_chain"), model_path("prismatic_rpy"),
+                      model_path("arm_7dof"),
+                      std::string(FOPID_TEST_DATA_DIR) + "/good_urdf/general_7dof.urdf",
+                      std::string(FOPID_TEST_DATA_DIR) + "/good_urdf/prismatic.urdf"));
+
 }  // namespace

@@ -66,9 +66,13 @@ struct FunctionStats {
   long negations = 0;
   long calls = 0;   // sin, cos, ...
   long pieces = 1;  // helper functions it is split into (1: not split)
-  // For a function with several formulations (FunctionSpec::alternatives): the one emitted,
-  // and the others with their total operation counts. Empty otherwise.
+  // The formulation emitted, for a function that has several (empty otherwise), and the body
+  // frames it works in ("URDF" or "joint-aligned", model.hpp). Every (formulation, frames) pair
+  // is traced and the one of fewest operations kept, the first of equals (URDF frames first);
+  // other_forms are the others, labelled as in the header ("common-frame formulation,
+  // joint-aligned frames"), with their total operation counts.
   std::string form;
+  std::string frames;
   std::vector<std::pair<std::string, long>> other_forms;
   long total() const { return additions + multiplications + divisions + negations + calls; }
 };

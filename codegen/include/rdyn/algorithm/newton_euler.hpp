@@ -108,26 +108,35 @@ SpatialInertia<S> symmetric_to_parent(const SpatialInertia<S>& inertia, const Tr
   return {inertia.mass, h_rotated + mp, rotational};
 }
 
-// M(q), as crba(model, q).
+// M(q), as crba(model, q). With `by_steps`, composite inertias and forces are carried to the
+// parent through joint_pose_steps one step at a time instead of through the composed pose.
 template <class S>
 Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> crba_symmetric(
-    const Model<S>& model, const Eigen::Matrix<S, Eigen::Dynamic, 1>& q) {
+    const Model<S>& model, const Eigen::Matrix<S, Eigen::Dynamic, 1>& q, bool by_steps = false) {
   const int n = model.dof();
-  std::vector<Transform<S>> pose(n);
-  std::vector<SpatialInertia<S>> composite(n);  // bodies i..n−1, in body i's frame
+  std::vector<std::vector<Transform<S>>> steps(n);  // child to parent
+  std::vector<SpatialInertia<S>> composite(n);      // bodies i..n−1, in body i's frame
   for (int i = 0; i < n; ++i) {
-    pose[i] = joint_pose(model.joints[i], q(i));
+    if (by_steps) {
+      const auto three = joint_pose_steps(model.joints[i], q(i));
+      steps[i].assign(three.begin(), three.end());
+    } else {
+      steps[i] = {joint_pose(model.joints[i], q(i))};
+    }
     composite[i] = model.joints[i].inertia;
   }
-  for (int i = n - 1; i > 0; --i)
-    composite[i - 1] = composite[i - 1] + symmetric_to_parent(composite[i], pose[i]);
+  for (int i = n - 1; i > 0; --i) {
+    SpatialInertia<S> carried = composite[i];
+    for (const Transform<S>& step : steps[i]) carried = symmetric_to_parent(carried, step);
+    composite[i - 1] = composite[i - 1] + carried;
+  }
 
   Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> mass_matrix(n, n);
   for (int i = 0; i < n; ++i) {
     Force<S> force = composite[i] * joint_axis_motion(model.joints[i]);
     mass_matrix(i, i) = dot(joint_axis_motion(model.joints[i]), force);
     for (int j = i; j > 0; --j) {
-      force = pose[j].force_to_parent(force);
+      for (const Transform<S>& step : steps[j]) force = step.force_to_parent(force);
       mass_matrix(i, j - 1) = dot(joint_axis_motion(model.joints[j - 1]), force);
       mass_matrix(j - 1, i) = mass_matrix(i, j - 1);
     }
