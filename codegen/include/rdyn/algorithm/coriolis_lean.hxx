@@ -135,7 +135,12 @@ Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> coriolis_matrix_common_frame(
   Motion<S> v;          // v_i in body 0's frame
   for (int i = 0; i < n; ++i) {
     const JointModel<S>& joint = model.joints[i];
-    if (i > 0) common = common.compose(joint_pose(joint, q(i)));  // no q_0: coriolis_lean.hpp
+    if (i > 0) {  // no q_0: coriolis_lean.hpp
+      // Composed one step at a time: in joint-aligned frames Rx(α), (a, 0, d) and Rz(q + θ₀)
+      // each touch two columns or add one vector, fewer operations than the composed pose.
+      const std::array<Transform<S>, 3> steps = joint_pose_steps(joint, q(i));
+      common = common.compose(steps[2]).compose(steps[1]).compose(steps[0]);
+    }
     axis[i] = common.motion_to_parent(joint_axis_motion(joint));
     v = v + axis[i] * qd(i);
     axis_rate[i] = cross(v, axis[i]);
