@@ -229,9 +229,9 @@ struct FunctionSpec {
   using Builder = std::function<std::vector<std::vector<Expr>>(const Model<Expr>&,
                                                                const std::vector<SymVector>&)>;
   Builder build;
-  // Other formulations of the same outputs, by name; the generator emits `build` and each of
-  // these and keeps the one with the fewest operations (the first of equals), naming it in the
-  // header when there was a choice.
+  // Other formulations of the same outputs, by name; the generator traces `build` and each of
+  // these in both sets of body frames (emit_function) and keeps the variant of fewest
+  // operations (the first of equals), naming it and the others' counts in the header.
   std::string build_name = {};
   std::vector<std::pair<std::string, Builder>> alternatives = {};
 };

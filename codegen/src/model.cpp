@@ -39,7 +39,7 @@ Model<double> make_model(const Chain& chain, const Eigen::Vector3d& gravity) {
 namespace rdyn {
 namespace {
 
-constexpr double kSnap = 1e-12;  // the front end's snapping tolerance (rad-free and m)
+constexpr double kSnap = 1e-12;  // the front end's snapping tolerance: direction cosines, and m
 
 double snapped(double value) {
   for (const double exact : {0.0, 1.0, -1.0}) {
@@ -182,7 +182,8 @@ Model<double> align_joint_frames(const Model<double>& model) {
         aligned.offset_sin = sin_theta;
       }
     } else {
-      // Joint 0, whose parent is the root frame: its full fixed pose.
+      // Joint 0, whose parent is the root frame (or a pose the form above does not fit within
+      // the tolerance, which the construction of the frames rules out): the full fixed pose.
       aligned.origin = fixed;
       aligned.origin.rotation = fixed.rotation.unaryExpr(&snapped);
       aligned.origin.translation =
