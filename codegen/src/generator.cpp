@@ -985,8 +985,14 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
         << "// that they call in order, so that a compiler can optimise them in bounded memory.\n";
   }
   out << "// sin and cos of all joint angles come from one call of detail::sin_cos (vectorised\n"
-      << "// for double with GCC and Clang, on the CPU's widest vectors, within 1 ulp of libm).\n"
-      << "#pragma once\n\n#include <cmath>\n#include <cstdint>\n#include "
+      << "// for double with GCC and Clang, on the CPU's widest vectors, within 1 ulp of libm).\n";
+  // Only the emitter names a local so (emit.hpp): an offset input, q[k] + θ₀.
+  if (functions.find("_offset = ") != std::string::npos) {
+    out << "// In joint-aligned frames body k turns by q[k] + θ₀, θ₀ the angle between the two\n"
+        << "// common normals at q[k] = 0: that sum is i_qk_offset, its sin and cos s_qk_offset\n"
+        << "// and c_qk_offset.\n";
+  }
+  out << "#pragma once\n\n#include <cmath>\n#include <cstdint>\n#include "
          "<type_traits>\n\nnamespace "
       << options.name << " {\n\n"
       << constants_block(chain, options.gravity) << "\n"

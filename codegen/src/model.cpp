@@ -1,6 +1,7 @@
 #include "rdyn/model.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <utility>
 
 namespace rdyn {
@@ -118,6 +119,14 @@ std::pair<double, double> snapped_cos_sin(double angle) {
   return {c, s};
 }
 
+// The angle of snapped_cos_sin's (cos, sin): exactly 0, ±π/2 or π where it snapped them, else
+// `angle`.
+double snapped_angle(double angle, double cos_angle, double sin_angle) {
+  if (sin_angle == 0.0) return cos_angle > 0.0 ? 0.0 : std::numbers::pi;
+  if (cos_angle == 0.0) return sin_angle > 0.0 ? std::numbers::pi / 2 : -std::numbers::pi / 2;
+  return angle;
+}
+
 }  // namespace
 
 Model<double> align_joint_frames(const Model<double>& model) {
@@ -178,8 +187,7 @@ Model<double> align_joint_frames(const Model<double>& model) {
             rotation_z(cos_theta, sin_theta).transpose() * aligned.origin_translation_local;
       } else {
         aligned.origin.rotation = twist;
-        aligned.offset_cos = cos_theta;
-        aligned.offset_sin = sin_theta;
+        aligned.offset = snapped_angle(theta, cos_theta, sin_theta);
       }
     } else {
       // Joint 0, whose parent is the root frame (or a pose the form above does not fit within

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <cmath>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -16,6 +18,7 @@
 #include "rdyn/algorithm/crba.hpp"
 #include "rdyn/algorithm/kinematics.hpp"
 #include "rdyn/algorithm/rnea.hpp"
+#include "rdyn/symbolic/expr.hpp"
 #include "rdyn/urdf_chain.hpp"
 
 namespace {
@@ -242,6 +245,48 @@ TEST_P(JointFramesTest, TurnEveryJointAboutZThroughSparseFixedPoses) {
       const rdyn::Transform<double> pose = rdyn::joint_pose(model->joints[i], q);
       EXPECT_LT((composed.rotation - pose.rotation).norm(), 1e-15);
       EXPECT_LT((composed.translation - pose.translation).norm(), 1e-15);
+    }
+  }
+}
+
+// θ₀ of a joint-aligned frame is exactly a quarter turn or 0 where it snapped, and then swaps
+// and negates cos q and sin q exactly; any other θ₀ is added to the angle (one addition on a
+// symbolic scalar, the argument of sin and cos), and agrees with turning (cos q, sin q) by θ₀.
+TEST_P(JointFramesTest, OffsetsAreQuarterTurnsExactlyOrGoIntoTheAngle) {
+  std::mt19937_64 rng(15);
+  constexpr double kHalfPi = std::numbers::pi / 2;
+  for (int i = 0; i < aligned_.dof(); ++i) {
+    SCOPED_TRACE(i);
+    const double offset = aligned_.joints[i].offset;
+    EXPECT_EQ(model_.joints[i].offset, 0.0);
+    if (aligned_.joints[i].prismatic || i == 0) {
+      EXPECT_EQ(offset, 0.0);
+    }
+    const bool quarter_turn =
+        offset == 0.0 || offset == kHalfPi || offset == -kHalfPi || offset == std::numbers::pi;
+    for (int s = 0; s < 20; ++s) {
+      const double q = std::uniform_real_distribution<double>(-3.0, 3.0)(rng);
+      const auto [cos_angle, sin_angle] = rdyn::offset_cos_sin(q, offset);
+      const double turned_cos = std::cos(q) * std::cos(offset) - std::sin(q) * std::sin(offset);
+      const double turned_sin = std::sin(q) * std::cos(offset) + std::cos(q) * std::sin(offset);
+      if (quarter_turn) {  // exact: cos θ₀ and sin θ₀ are 0 and ±1 there
+        const double c = std::round(std::cos(offset)), sn = std::round(std::sin(offset));
+        EXPECT_EQ(cos_angle, std::cos(q) * c - std::sin(q) * sn);
+        EXPECT_EQ(sin_angle, std::sin(q) * c + std::cos(q) * sn);
+      } else {  // rounding of q + θ₀ (|q + θ₀| < 7) and of the products: a few 1e-16
+        EXPECT_NEAR(cos_angle, turned_cos, 2e-15);
+        EXPECT_NEAR(sin_angle, turned_sin, 2e-15);
+      }
+    }
+    if (!quarter_turn) {  // on a symbolic scalar: sin and cos of one sum
+      rdyn::sym::Graph g;
+      const rdyn::sym::Expr q = g.variable(0);
+      const auto [cos_angle, sin_angle] = rdyn::offset_cos_sin(q, offset);
+      EXPECT_EQ(g.node(sin_angle.id()).op, rdyn::sym::Op::kSin);
+      EXPECT_EQ(g.node(cos_angle.id()).op, rdyn::sym::Op::kCos);
+      EXPECT_EQ(g.node(sin_angle.id()).a, g.node(cos_angle.id()).a);
+      const rdyn::sym::Op sum = g.node(g.node(sin_angle.id()).a).op;
+      EXPECT_TRUE(sum == rdyn::sym::Op::kAdd || sum == rdyn::sym::Op::kSub);
     }
   }
 }

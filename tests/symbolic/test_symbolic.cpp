@@ -733,6 +733,105 @@ TEST(Emit, DepthFirstTextComputesTheGraphsValues) {
   for (int k = 0; k < 5; ++k) EXPECT_EQ(buffer[k], expected[k]) << k;
 }
 
+// A joint angle and its frame's offset, q + θ₀: the sum is named after its input and goes into
+// the one sin_cos call with the plain inputs; two offsets of one input get two names.
+std::vector<Expr> offset_input_outputs(Expr x, Expr y) {
+  return {sin(x + 0.5) * cos(x + 0.5), sin(x - 0.25) + cos(y), cos(x) * x};
+}
+
+TEST(Emit, OffsetInputsAreNamedAndGoIntoTheOneSinCosCall) {
+  Graph g;
+  const std::vector<Expr> outputs = offset_input_outputs(g.variable(0), g.variable(1));
+  rdyn::sym::EmitOptions options;
+  options.order = rdyn::sym::EmitOrder::kDepthFirst;
+  options.sin_cos_function = "detail::sin_cos";
+  EmitStats batched, unbatched, creation;
+  const rdyn::sym::InputNames names{"q[0]", "q[1]"};
+  EXPECT_EQ(emit(g, outputs, names, &batched, options),
+            "  const T i_q0 = q[0];\n"
+            "  const T i_q1 = q[1];\n"
+            "  const T i_q0_offset = 0.5 + i_q0;\n"
+            "  const T i_q0_offset2 = i_q0 - 0.25;\n"
+            "  const T i_all[4] = {i_q0, i_q0_offset, i_q0_offset2, i_q1};\n"
+            "  T s_all[4], c_all[4];\n"
+            "  detail::sin_cos(i_all, s_all, c_all);\n"
+            "  const T c_q0 = c_all[0];\n"
+            "  const T s_q0_offset = s_all[1];\n"
+            "  const T c_q0_offset = c_all[1];\n"
+            "  const T s_q0_offset2 = s_all[2];\n"
+            "  const T c_q1 = c_all[3];\n"
+            "  const T t0 = c_q0_offset * s_q0_offset;\n"
+            "  out[0] = t0;\n"
+            "  const T t1 = c_q1 + s_q0_offset2;\n"
+            "  out[1] = t1;\n"
+            "  const T t2 = i_q0 * c_q0;\n"
+            "  out[2] = t2;\n");
+  options.sin_cos_function.clear();
+  EXPECT_EQ(emit(g, outputs, names, &unbatched, options),
+            "  const T i_q0 = q[0];\n"
+            "  const T i_q1 = q[1];\n"
+            "  const T c_q0 = cos(i_q0);\n"
+            "  const T i_q0_offset = 0.5 + i_q0;\n"
+            "  const T s_q0_offset = sin(i_q0_offset);\n"
+            "  const T c_q0_offset = cos(i_q0_offset);\n"
+            "  const T i_q0_offset2 = i_q0 - 0.25;\n"
+            "  const T s_q0_offset2 = sin(i_q0_offset2);\n"
+            "  const T c_q1 = cos(i_q1);\n"
+            "  const T t0 = c_q0_offset * s_q0_offset;\n"
+            "  out[0] = t0;\n"
+            "  const T t1 = c_q1 + s_q0_offset2;\n"
+            "  out[1] = t1;\n"
+            "  const T t2 = i_q0 * c_q0;\n"
+            "  out[2] = t2;\n");
+  emit(g, outputs, names, &creation);
+  // The offsets count as operations however they are printed: x + 0.5, x − 0.25 and the sum.
+  EXPECT_EQ(batched.operations, unbatched.operations);
+  EXPECT_EQ(batched.operations, creation.operations);
+  EXPECT_EQ(batched.additions + batched.subtractions, 3u);
+  EXPECT_EQ(batched.sin_calls + batched.cos_calls, 5u);
+}
+
+// The batched text above, compiled (sin_cos here one angle after the other): the same values
+// as the graph.
+namespace offset_input {
+template <class T, int N>
+void sin_cos(const T (&x)[N], T (&s)[N], T (&c)[N]) {
+  for (int k = 0; k < N; ++k) s[k] = std::sin(x[k]), c[k] = std::cos(x[k]);
+}
+template <class T>
+void function(const T* q, T* out) {
+  namespace detail = offset_input;
+  const T i_q0 = q[0];
+  const T i_q1 = q[1];
+  const T i_q0_offset = 0.5 + i_q0;
+  const T i_q0_offset2 = i_q0 - 0.25;
+  const T i_all[4] = {i_q0, i_q0_offset, i_q0_offset2, i_q1};
+  T s_all[4], c_all[4];
+  detail::sin_cos(i_all, s_all, c_all);
+  const T c_q0 = c_all[0];
+  const T s_q0_offset = s_all[1];
+  const T c_q0_offset = c_all[1];
+  const T s_q0_offset2 = s_all[2];
+  const T c_q1 = c_all[3];
+  const T t0 = c_q0_offset * s_q0_offset;
+  out[0] = t0;
+  const T t1 = c_q1 + s_q0_offset2;
+  out[1] = t1;
+  const T t2 = i_q0 * c_q0;
+  out[2] = t2;
+}
+}  // namespace offset_input
+
+TEST(Emit, OffsetInputTextComputesTheGraphsValues) {
+  Graph g;
+  const std::vector<Expr> outputs = offset_input_outputs(g.variable(0), g.variable(1));
+  const std::vector<double> at{0.7, -1.3};
+  double out[3];
+  offset_input::function(at.data(), out);
+  const std::vector<double> expected = g.evaluate(outputs, at);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(out[k], expected[k]) << k;
+}
+
 TEST(Emit, OptionsChangeIndentAndScalar) {
   Graph g;
   const Expr x = g.variable(0);

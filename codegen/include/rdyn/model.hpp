@@ -15,6 +15,8 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
+#include <utility>
 #include <vector>
 
 #include "rdyn/chain.hpp"
@@ -33,10 +35,10 @@ struct JointModel {
   // the translation of joint_pose_steps. (a, 0, d) in joint-aligned frames, exactly.
   Vec3<S> origin_translation_local = Vec3<S>::Zero();
   Mat3<S> k0, k1, k2;  // R_J(q) = k0 + k1 cos q + k2 sin q (identity if prismatic)
-  // A revolute joint turns its body by q + θ₀: cos θ₀ and sin θ₀ (1 and 0 in URDF frames; in
-  // joint-aligned frames the angle between the two common normals at q = 0).
-  S offset_cos = S(1.0);
-  S offset_sin = S(0.0);
+  // A revolute joint turns its body by q + θ₀: θ₀ in rad, 0 in URDF frames; in joint-aligned
+  // frames the angle between the two common normals at q = 0, exactly 0, ±π/2 or π when within
+  // 1e-12 rad of them. A number of the model's shape, not of the scalar.
+  double offset = 0.0;
   SpatialInertia<S> inertia;  // body moved by this joint, in its own frame
   S damping = S(0.0);         // N·m·s/rad
   S coulomb = S(0.0);         // N·m
@@ -63,8 +65,7 @@ struct Model {
       t.k0 = j.k0.template cast<T>();
       t.k1 = j.k1.template cast<T>();
       t.k2 = j.k2.template cast<T>();
-      t.offset_cos = T(j.offset_cos);
-      t.offset_sin = T(j.offset_sin);
+      t.offset = j.offset;
       t.inertia = {T(j.inertia.mass), j.inertia.first_moment.template cast<T>(),
                    j.inertia.rotational.template cast<T>()};
       t.damping = T(j.damping);
@@ -75,16 +76,27 @@ struct Model {
   }
 };
 
+// cos and sin of q + θ₀ (rad). A quarter turn swaps and negates cos q and sin q, exactly; any
+// other θ₀ goes into the angle: one addition before the sin and cos, where turning (cos q,
+// sin q) by θ₀ afterwards would take six operations (and on a symbolic scalar the sum stays
+// the argument of the one vectorised sin_cos call of the generated code).
+template <class S>
+std::pair<S, S> offset_cos_sin(const S& q, double offset) {
+  using std::cos;
+  using std::sin;
+  constexpr double kHalfPi = std::numbers::pi / 2;
+  if (offset == 0.0) return {cos(q), sin(q)};
+  if (offset == kHalfPi) return {-sin(q), cos(q)};
+  if (offset == -kHalfPi) return {sin(q), -cos(q)};
+  if (offset == std::numbers::pi) return {-cos(q), -sin(q)};
+  const S angle = q + S(offset);
+  return {cos(angle), sin(angle)};
+}
+
 // Rotation R_J of a revolute joint at angle q (rad), about its axis.
 template <class S>
 Mat3<S> joint_rotation(const JointModel<S>& joint, const S& q) {
-  using std::cos;
-  using std::sin;
-  const S cos_q = cos(q), sin_q = sin(q);
-  // cos and sin of q + θ₀; with θ₀ = 0 (the constants 1 and 0) a symbolic scalar folds this
-  // to cos q and sin q, and in double it is exact.
-  const S cos_angle = cos_q * joint.offset_cos - sin_q * joint.offset_sin;
-  const S sin_angle = sin_q * joint.offset_cos + cos_q * joint.offset_sin;
+  const auto [cos_angle, sin_angle] = offset_cos_sin(q, joint.offset);
   return joint.k0 + joint.k1 * cos_angle + joint.k2 * sin_angle;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <set>
 #include <stdexcept>
 #include <string_view>
+#include <tuple>
 #include <unordered_set>
 
 namespace rdyn::sym {
@@ -191,17 +193,41 @@ void check_options(const EmitOptions& options) {
   }
 }
 
-// The live calls of an input (sin q0, cos q0, sqrt q1, ...), by input index, then operation:
-// an order of structure, not of node ids, which follow creation order (expr.hpp).
+// The variable whose value node `arg` is, or is offset from: the variable itself, or the
+// variable plus or minus a constant (a joint angle and its frame's offset, q + θ₀); kNoNode
+// for anything else.
+NodeId offset_input(std::span<const Node> nodes, NodeId arg) {
+  const Node& n = nodes[arg];
+  if (n.op == Op::kVariable) return arg;
+  if (n.op != Op::kAdd && n.op != Op::kSub) return kNoNode;
+  const Op a = nodes[n.a].op, b = nodes[n.b].op;
+  if (a == Op::kVariable && b == Op::kConstant) return n.a;
+  if (n.op == Op::kAdd && a == Op::kConstant && b == Op::kVariable) return n.b;
+  return kNoNode;
+}
+
+// The structure of an input call's argument, for ordering: the input's index, then the
+// variable itself before an offset one, offsets by form and value.
+std::tuple<int, Op, std::uint64_t> input_argument_key(std::span<const Node> nodes, NodeId arg) {
+  const Node& n = nodes[arg];
+  const NodeId input = offset_input(nodes, arg);
+  if (input == arg) return {n.variable_index(), Op::kConstant, 0};
+  const NodeId constant = nodes[n.a].op == Op::kConstant ? n.a : n.b;
+  return {nodes[input].variable_index(), n.op, std::bit_cast<std::uint64_t>(nodes[constant].value)};
+}
+
+// The live calls of an input or of an offset input (sin q0, cos q0, sin(q1 + 0.5), sqrt q1,
+// ...), by input index, then argument, then operation: an order of structure, not of node ids,
+// which follow creation order (expr.hpp).
 std::vector<NodeId> input_calls(std::span<const Node> nodes, const std::vector<bool>& live) {
   std::vector<NodeId> calls;
   for (NodeId id = 0; id < nodes.size(); ++id) {
-    if (live[id] && is_call(nodes[id].op) && nodes[nodes[id].a].op == Op::kVariable) {
+    if (live[id] && is_call(nodes[id].op) && offset_input(nodes, nodes[id].a) != kNoNode) {
       calls.push_back(id);
     }
   }
   const auto key = [nodes](NodeId id) {
-    return std::pair{nodes[nodes[id].a].variable_index(), nodes[id].op};
+    return std::pair{input_argument_key(nodes, nodes[id].a), nodes[id].op};
   };
   std::sort(calls.begin(), calls.end(), [&key](NodeId x, NodeId y) { return key(x) < key(y); });
   return calls;
@@ -234,8 +260,10 @@ std::vector<NodeId> emission_order(std::span<const Node> nodes, const std::vecto
   // floating-point register, so it is cheapest while nothing else is live.
   for (const NodeId id : input_calls(nodes, live)) {
     const NodeId angle = nodes[id].a;
-    if (!done[angle]) order.push_back(angle);
-    done[id] = done[angle] = true;
+    const NodeId input = offset_input(nodes, angle);
+    if (!done[input]) order.push_back(input);
+    if (!done[angle] && angle != input) order.push_back(angle);
+    done[id] = done[angle] = done[input] = true;
     order.push_back(id);
   }
   std::vector<std::pair<NodeId, bool>> stack;  // (node, arguments already pushed)
@@ -345,6 +373,7 @@ class Lister {
         scheduled_(options.order == EmitOrder::kDepthFirst) {
     listing_.names.resize(nodes_.size());
     named_.assign(nodes_.size(), false);
+    name_offset_inputs();
   }
 
   Listing run() {
@@ -408,30 +437,70 @@ class Lister {
     }
   }
 
-  // EmitOptions::sin_cos_function: the sin and cos of every input in one call (emit.hpp); true
-  // for the nodes printed here. Their lines are not operation lines, so that a split never
-  // separates them from the arrays they read: they all stay in the first piece.
+  // The offset inputs that sin, cos, ... read (q[1] + 0.5: a joint angle and its frame's
+  // offset) are named after their input: i_q1_offset, then i_q1_offset2, ... in the order of
+  // input_calls; their sin and cos s_q1_offset, c_q1_offset. No input's own names end so (an
+  // input identifier ends in its index).
+  void name_offset_inputs() {
+    offset_names_.assign(nodes_.size(), std::string());
+    std::vector<int> offsets_of(inputs_.size(), 0);
+    for (const NodeId id : input_calls(nodes_, live_)) {
+      const NodeId arg = nodes_[id].a;
+      const NodeId input = offset_input(nodes_, arg);
+      if (arg == input || !offset_names_[arg].empty()) continue;
+      const int k = ++offsets_of.at(static_cast<std::size_t>(nodes_[input].variable_index()));
+      offset_names_[arg] = "i_" + input_identifier(input_name(nodes_[input])) + "_offset" +
+                           (k > 1 ? std::to_string(k) : std::string());
+    }
+  }
+
+  // The name of a call of an input or offset input: s_q1, c_q1_offset, ...
+  std::string input_call_name(const Node& call) const {
+    const std::string prefix = call.op == Op::kSin ? "s_" : "c_";
+    if (nodes_[call.a].op == Op::kVariable) {
+      return prefix + input_identifier(input_name(nodes_[call.a]));
+    }
+    return prefix + offset_names_[call.a].substr(2);
+  }
+
+  // `a + b` for a binary node, with the names its operands have.
+  std::string binary_text(const Node& n) const {
+    std::string text = listing_.names[n.a];
+    return text.append(binary_symbol(n.op)).append(listing_.names[n.b]);
+  }
+
+  // EmitOptions::sin_cos_function: the sin and cos of every input (or offset input, printed
+  // just before) in one call (emit.hpp); true for the nodes printed here. Their lines are not
+  // operation lines, so that a split never separates them from the arrays they read: they all
+  // stay in the first piece.
   std::vector<bool> batch_sin_cos() {
     std::vector<bool> batched(nodes_.size(), false);
     if (!scheduled_ || options_.sin_cos_function.empty()) return batched;
     std::vector<NodeId> calls;
-    std::vector<std::pair<int, NodeId>> angles;  // (variable index, variable node)
+    std::vector<NodeId> angles;  // arguments, in the order of input_calls
     std::vector<std::size_t> slot(nodes_.size(), 0);
     for (const NodeId id : input_calls(nodes_, live_)) {
       const Node& n = nodes_[id];
       if (n.op != Op::kSin && n.op != Op::kCos) continue;
       calls.push_back(id);
-      const std::pair<int, NodeId> angle{nodes_[n.a].variable_index(), n.a};
-      if (std::find(angles.begin(), angles.end(), angle) == angles.end()) angles.push_back(angle);
+      if (std::find(angles.begin(), angles.end(), n.a) == angles.end()) angles.push_back(n.a);
     }
     if (calls.empty()) return batched;
-    std::sort(angles.begin(), angles.end());
     const std::string& t = options_.scalar;
+    for (const NodeId angle : angles) {
+      if (offset_names_[angle].empty()) continue;
+      const Node& n = nodes_[angle];
+      listing_.names[angle] = offset_names_[angle];
+      add_line("const " + t + ' ' + offset_names_[angle] + " = " + binary_text(n) + ';', angle,
+               {n.a, n.b}, false);
+      count(n.op, listing_.counts);
+      batched[angle] = true;
+    }
     const std::string size = "[" + std::to_string(angles.size()) + "]";
     std::string init = "const " + t + " i_all" + size + " = {";
     for (std::size_t k = 0; k < angles.size(); ++k) {
-      init.append(k ? ", " : "").append(listing_.names[angles[k].second]);
-      slot[angles[k].second] = k;
+      init.append(k ? ", " : "").append(listing_.names[angles[k]]);
+      slot[angles[k]] = k;
     }
     add_line(init + "};", kNoNode, {kNoNode, kNoNode}, false);
     add_line(t + " s_all" + size + ", c_all" + size + ";", kNoNode, {kNoNode, kNoNode}, false);
@@ -440,7 +509,7 @@ class Lister {
     for (const NodeId id : calls) {
       const Node& n = nodes_[id];
       const bool is_sin = n.op == Op::kSin;
-      std::string name = (is_sin ? "s_" : "c_") + input_identifier(input_name(nodes_[n.a]));
+      std::string name = input_call_name(n);
       add_line("const " + t + ' ' + name + " = " + (is_sin ? "s_all[" : "c_all[") +
                    std::to_string(slot[n.a]) + "];",
                id, {kNoNode, kNoNode}, false);
@@ -476,9 +545,11 @@ class Lister {
     const Node& n = nodes_[id];
     const std::vector<std::string>& names = listing_.names;
     std::string name;
-    if ((n.op == Op::kSin || n.op == Op::kCos) && nodes_[n.a].op == Op::kVariable) {
-      name = n.op == Op::kSin ? "s_" : "c_";
-      name += input_identifier(input_name(nodes_[n.a]));
+    if ((n.op == Op::kSin || n.op == Op::kCos) &&
+        (nodes_[n.a].op == Op::kVariable || !offset_names_[n.a].empty())) {
+      name = input_call_name(n);
+    } else if (!offset_names_[id].empty()) {
+      name = offset_names_[id];
     } else {
       name = "t";
       name += std::to_string(next_temporary_++);
@@ -524,7 +595,8 @@ class Lister {
   const EmitOptions& options_;
   std::vector<bool> live_;
   bool scheduled_;
-  std::vector<bool> named_;  // has a `const T` line already
+  std::vector<bool> named_;                // has a `const T` line already
+  std::vector<std::string> offset_names_;  // per node: i_q1_offset, ... (name_offset_inputs)
   std::size_t next_temporary_ = 0;
   Listing listing_;
 };

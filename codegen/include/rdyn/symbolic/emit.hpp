@@ -21,9 +21,11 @@
 // EmitOrder::kDepthFirst (what urdf2dyn uses) reads the inputs into locals i_<input> first and
 // prints each output's operations depth first, storing it as soon as it is known. Temporaries
 // are named t0, t1, ... in order of appearance, except sin/cos of an input, which are
-// s_<input>/c_<input> (q[0] -> s_q0). A negated difference -(a - b) is printed as b - a, and
-// a - b is left out if nothing else uses it. Constants are printed as the shortest text that
-// parses back to the same double, always as a floating literal ("2.0", "1e+300"; negative ones
+// s_<input>/c_<input> (q[0] -> s_q0), and an input plus or minus a constant that sin, cos, ...
+// read (a joint angle and its frame's offset): i_<input>_offset, then i_<input>_offset2, ...,
+// its sin and cos s_<input>_offset, c_<input>_offset. A negated difference -(a - b) is printed as b
+// - a, and a - b is left out if nothing else uses it. Constants are printed as the shortest text
+// that parses back to the same double, always as a floating literal ("2.0", "1e+300"; negative ones
 // parenthesised), because T = ceres::Jet accepts `jet * 2.0` but not `jet * 2`. Functions are
 // called unqualified (sin, cos, sqrt, exp, log, tanh); the caller puts the matching
 // `using std::sin;` etc. at the top of the function. The same graph and arguments always give
@@ -98,8 +100,9 @@ struct EmitOptions {
   // sin(i_q1);`. Else the name of a function (identifiers joined by ::, e.g.
   // "detail::sin_cos") that computes the sin and cos of all of them in one call:
   //
-  //     const T i_all[2] = {i_q1, i_q2};  // every input whose sin or cos is used, by index
-  //     T s_all[2], c_all[2];
+  //     const T i_q2_offset = 0.5 + i_q2;  // an offset input, computed first
+  //     const T i_all[2] = {i_q1, i_q2_offset};  // every (offset) input whose sin or cos is
+  //     T s_all[2], c_all[2];                    // used, by index (the input first)
   //     detail::sin_cos(i_all, s_all, c_all);  // s_all[k] = sin(i_all[k]), c_all[k] = cos(...)
   //     const T s_q1 = s_all[0];
   //     const T c_q1 = c_all[0];
