@@ -417,9 +417,22 @@ std::string emit_function(const FunctionSpec& spec, std::span<const FramedModel>
     return split_function(spec, body, stats->total(), max_piece_operations);
   }
 
+  // The body in detail::, and the public function running it (on the CPU's widest vectors for
+  // double: body_on_widest_lanes in the helper above).
+  std::string arguments;
+  for (const std::string& in : spec.inputs) arguments += in + ", ";
+  for (std::size_t o = 0; o < spec.outputs.size(); ++o) {
+    arguments += spec.outputs[o] + (o + 1 < spec.outputs.size() ? ", " : "");
+  }
   std::ostringstream out;
-  out << public_head(spec) << "  using std::cos;\n  using std::sin;\n"
-      << body.pieces.front() << "}\n";
+  out << "namespace detail {\n\n// The body of " << spec.name
+      << " (below), for every T.\ntemplate <class T>\n[[gnu::always_inline]] inline void "
+      << spec.name << "_body(" << parameter_list(spec, false) << ") {\n"
+      << "  using std::cos;\n  using std::sin;\n"
+      << body.pieces.front() << "}\n\n}  // namespace detail\n\n"
+      << public_head(spec) << "  if constexpr (std::is_same_v<T, double>) {\n"
+      << "    detail::body_on_widest_lanes<detail::" << spec.name << "_body<double>>(" << arguments
+      << ");\n  } else {\n    detail::" << spec.name << "_body(" << arguments << ");\n  }\n}\n";
   return out.str();
 }
 
@@ -802,6 +815,48 @@ inline void sin_cos(const double (&x)[N], double (&s)[N], double (&c)[N]) {
 #endif
 }
 #endif
+
+// Whole functions on the CPU's widest vectors. For double, each function below runs its body
+// (NAME_body, the same text for every T) through body_on_widest_lanes: with GCC on an x86 build
+// below AVX-512, the body as compiled for AVX-512 or AVX2 where the CPU has them (chosen once
+// per process, as for sin_cos above), else as compiled. The operations are the same; the wider
+// sets bring three-operand instructions and, with AVX-512, 32 registers instead of 16, so far
+// fewer copies and spills in the large functions. No multiply is fused with an add in either
+// copy (AVX2 has no FMA; for AVX-512 contraction is turned off), so every copy gives the bits of
+// the portable code. Clang and other compilers run the body as compiled.
+#if defined(__GNUC__)
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__)
+#if !defined(__clang__)
+template <auto Body, class... A>
+[[gnu::target("avx512f,avx512vl,avx512dq"), gnu::optimize("fp-contract=off"), gnu::noinline]] void
+body_on_avx512(A... a) {
+  Body(a...);
+}
+#if !defined(__AVX__)
+template <auto Body, class... A>
+[[gnu::target("avx2"), gnu::optimize("fp-contract=off"), gnu::noinline]] void body_on_avx2(A... a) {
+  Body(a...);
+}
+#endif
+#endif
+#endif
+#endif
+
+template <auto Body, class... A>
+inline void body_on_widest_lanes(A... a) {
+#if defined(__GNUC__)
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__)
+#if !defined(__clang__)
+  const int lanes = widest_sin_cos_lanes();
+  if (lanes == 8) return body_on_avx512<Body>(a...);
+#if !defined(__AVX__)
+  if (lanes == 4) return body_on_avx2<Body>(a...);
+#endif
+#endif
+#endif
+#endif
+  Body(a...);
+}
 
 }  // namespace detail
 )";

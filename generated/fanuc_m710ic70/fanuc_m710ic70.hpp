@@ -320,11 +320,55 @@ inline void sin_cos(const double (&x)[N], double (&s)[N], double (&c)[N]) {
 }
 #endif
 
+// Whole functions on the CPU's widest vectors. For double, each function below runs its body
+// (NAME_body, the same text for every T) through body_on_widest_lanes: with GCC on an x86 build
+// below AVX-512, the body as compiled for AVX-512 or AVX2 where the CPU has them (chosen once
+// per process, as for sin_cos above), else as compiled. The operations are the same; the wider
+// sets bring three-operand instructions and, with AVX-512, 32 registers instead of 16, so far
+// fewer copies and spills in the large functions. No multiply is fused with an add in either
+// copy (AVX2 has no FMA; for AVX-512 contraction is turned off), so every copy gives the bits of
+// the portable code. Clang and other compilers run the body as compiled.
+#if defined(__GNUC__)
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__)
+#if !defined(__clang__)
+template <auto Body, class... A>
+[[gnu::target("avx512f,avx512vl,avx512dq"), gnu::optimize("fp-contract=off"), gnu::noinline]] void
+body_on_avx512(A... a) {
+  Body(a...);
+}
+#if !defined(__AVX__)
+template <auto Body, class... A>
+[[gnu::target("avx2"), gnu::optimize("fp-contract=off"), gnu::noinline]] void body_on_avx2(A... a) {
+  Body(a...);
+}
+#endif
+#endif
+#endif
+#endif
+
+template <auto Body, class... A>
+inline void body_on_widest_lanes(A... a) {
+#if defined(__GNUC__)
+#if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__)
+#if !defined(__clang__)
+  const int lanes = widest_sin_cos_lanes();
+  if (lanes == 8) return body_on_avx512<Body>(a...);
+#if !defined(__AVX__)
+  if (lanes == 4) return body_on_avx2<Body>(a...);
+#endif
+#endif
+#endif
+#endif
+  Body(a...);
+}
+
 }  // namespace detail
 
-// Joint-space inertia matrix M(q), row-major n×n (CRBA). kg·m².
+namespace detail {
+
+// The body of mass_matrix (below), for every T.
 template <class T>
-void mass_matrix([[maybe_unused]] const T* q, T* M) {
+[[gnu::always_inline]] inline void mass_matrix_body([[maybe_unused]] const T* q, T* M) {
   using std::cos;
   using std::sin;
   const T i_q1 = q[1];
@@ -626,10 +670,23 @@ void mass_matrix([[maybe_unused]] const T* q, T* M) {
   M[35] = T(0.001368);
 }
 
-// Coriolis matrix C(q, qd), row-major n×n, the Christoffel-symbol one:
-// Mdot − 2C is skew-symmetric. N·m·s/rad.
+}  // namespace detail
+
+// Joint-space inertia matrix M(q), row-major n×n (CRBA). kg·m².
 template <class T>
-void coriolis_matrix([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, T* C) {
+void mass_matrix([[maybe_unused]] const T* q, T* M) {
+  if constexpr (std::is_same_v<T, double>) {
+    detail::body_on_widest_lanes<detail::mass_matrix_body<double>>(q, M);
+  } else {
+    detail::mass_matrix_body(q, M);
+  }
+}
+
+namespace detail {
+
+// The body of coriolis_matrix (below), for every T.
+template <class T>
+[[gnu::always_inline]] inline void coriolis_matrix_body([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, T* C) {
   using std::cos;
   using std::sin;
   const T i_q1 = q[1];
@@ -1988,9 +2045,24 @@ void coriolis_matrix([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, 
   C[35] = t1293;
 }
 
-// Gravity torque G(q), n. N·m.
+}  // namespace detail
+
+// Coriolis matrix C(q, qd), row-major n×n, the Christoffel-symbol one:
+// Mdot − 2C is skew-symmetric. N·m·s/rad.
 template <class T>
-void gravity([[maybe_unused]] const T* q, T* g) {
+void coriolis_matrix([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, T* C) {
+  if constexpr (std::is_same_v<T, double>) {
+    detail::body_on_widest_lanes<detail::coriolis_matrix_body<double>>(q, qd, C);
+  } else {
+    detail::coriolis_matrix_body(q, qd, C);
+  }
+}
+
+namespace detail {
+
+// The body of gravity (below), for every T.
+template <class T>
+[[gnu::always_inline]] inline void gravity_body([[maybe_unused]] const T* q, T* g) {
   using std::cos;
   using std::sin;
   const T i_q1 = q[1];
@@ -2161,9 +2233,23 @@ void gravity([[maybe_unused]] const T* q, T* g) {
   g[5] = T(0.0);
 }
 
-// Bias torque C(q, qd)·qd + G(q), n (RNEA with qdd = 0). N·m.
+}  // namespace detail
+
+// Gravity torque G(q), n. N·m.
 template <class T>
-void bias([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, T* b) {
+void gravity([[maybe_unused]] const T* q, T* g) {
+  if constexpr (std::is_same_v<T, double>) {
+    detail::body_on_widest_lanes<detail::gravity_body<double>>(q, g);
+  } else {
+    detail::gravity_body(q, g);
+  }
+}
+
+namespace detail {
+
+// The body of bias (below), for every T.
+template <class T>
+[[gnu::always_inline]] inline void bias_body([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, T* b) {
   using std::cos;
   using std::sin;
   const T i_q1 = q[1];
@@ -2709,10 +2795,23 @@ void bias([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, T* b) {
   b[5] = t510;
 }
 
-// Inverse dynamics tau = M(q)·qdd + C(q, qd)·qd + G(q), n (RNEA). Friction is not
-// included: add friction(qd, f). N·m.
+}  // namespace detail
+
+// Bias torque C(q, qd)·qd + G(q), n (RNEA with qdd = 0). N·m.
 template <class T>
-void inverse_dynamics([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, [[maybe_unused]] const T* qdd, T* tau) {
+void bias([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, T* b) {
+  if constexpr (std::is_same_v<T, double>) {
+    detail::body_on_widest_lanes<detail::bias_body<double>>(q, qd, b);
+  } else {
+    detail::bias_body(q, qd, b);
+  }
+}
+
+namespace detail {
+
+// The body of inverse_dynamics (below), for every T.
+template <class T>
+[[gnu::always_inline]] inline void inverse_dynamics_body([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, [[maybe_unused]] const T* qdd, T* tau) {
   using std::cos;
   using std::sin;
   const T i_q1 = q[1];
@@ -3302,12 +3401,24 @@ void inverse_dynamics([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd,
   tau[4] = t548;
 }
 
-// Forward dynamics qdd = M(q)^-1 (tau - C(q, qd)·qd - G(q)), n: M and C·qd + G as in
-// mass_matrix_and_bias, then M = L·D·Lᵀ without pivoting (M is symmetric positive
-// definite) and the two triangular solves, all in closed form. Friction is not included:
-// subtract friction(qd, f) from tau. rad/s² or m/s².
+}  // namespace detail
+
+// Inverse dynamics tau = M(q)·qdd + C(q, qd)·qd + G(q), n (RNEA). Friction is not
+// included: add friction(qd, f). N·m.
 template <class T>
-void forward_dynamics([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, [[maybe_unused]] const T* tau, T* qdd) {
+void inverse_dynamics([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, [[maybe_unused]] const T* qdd, T* tau) {
+  if constexpr (std::is_same_v<T, double>) {
+    detail::body_on_widest_lanes<detail::inverse_dynamics_body<double>>(q, qd, qdd, tau);
+  } else {
+    detail::inverse_dynamics_body(q, qd, qdd, tau);
+  }
+}
+
+namespace detail {
+
+// The body of forward_dynamics (below), for every T.
+template <class T>
+[[gnu::always_inline]] inline void forward_dynamics_body([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, [[maybe_unused]] const T* tau, T* qdd) {
   using std::cos;
   using std::sin;
   const T i_q1 = q[1];
@@ -4290,10 +4401,26 @@ void forward_dynamics([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd,
   qdd[3] = t941;
 }
 
-// M(q) (row-major n×n) and C(q, qd)·qd + G(q) (n) in one pass: what a simulator or a
-// computed-torque controller needs each step; shares the trigonometry and transforms.
+}  // namespace detail
+
+// Forward dynamics qdd = M(q)^-1 (tau - C(q, qd)·qd - G(q)), n: M and C·qd + G as in
+// mass_matrix_and_bias, then M = L·D·Lᵀ without pivoting (M is symmetric positive
+// definite) and the two triangular solves, all in closed form. Friction is not included:
+// subtract friction(qd, f) from tau. rad/s² or m/s².
 template <class T>
-void mass_matrix_and_bias([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, T* M, T* b) {
+void forward_dynamics([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, [[maybe_unused]] const T* tau, T* qdd) {
+  if constexpr (std::is_same_v<T, double>) {
+    detail::body_on_widest_lanes<detail::forward_dynamics_body<double>>(q, qd, tau, qdd);
+  } else {
+    detail::forward_dynamics_body(q, qd, tau, qdd);
+  }
+}
+
+namespace detail {
+
+// The body of mass_matrix_and_bias (below), for every T.
+template <class T>
+[[gnu::always_inline]] inline void mass_matrix_and_bias_body([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, T* M, T* b) {
   using std::cos;
   using std::sin;
   const T i_q1 = q[1];
@@ -5119,6 +5246,19 @@ void mass_matrix_and_bias([[maybe_unused]] const T* q, [[maybe_unused]] const T*
   M[29] = T(0.0);
   M[34] = T(0.0);
   M[35] = T(0.001368);
+}
+
+}  // namespace detail
+
+// M(q) (row-major n×n) and C(q, qd)·qd + G(q) (n) in one pass: what a simulator or a
+// computed-torque controller needs each step; shares the trigonometry and transforms.
+template <class T>
+void mass_matrix_and_bias([[maybe_unused]] const T* q, [[maybe_unused]] const T* qd, T* M, T* b) {
+  if constexpr (std::is_same_v<T, double>) {
+    detail::body_on_widest_lanes<detail::mass_matrix_and_bias_body<double>>(q, qd, M, b);
+  } else {
+    detail::mass_matrix_and_bias_body(q, qd, M, b);
+  }
 }
 
 // Joint friction F(qd) = kDamping·qd + kCoulomb·sign(qd), n. N·m.

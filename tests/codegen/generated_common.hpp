@@ -9,9 +9,12 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "../common/kdl_reference.hpp"
@@ -81,7 +84,101 @@ void check_forward_dynamics(void (*fd)(const double*, const double*, const doubl
   }
 }
 
+// Whole functions on the CPU's widest vectors (the header's detail::body_on_widest_lanes):
+// with GCC on an x86 build below AVX-512 a function's body runs, on double, as compiled for
+// AVX-512 or AVX2 where the CPU has them. FOPID_TEST_WHOLE_FUNCTION_LANES: this build has those
+// copies (the header's own condition).
+#if defined(__GNUC__) && !defined(__clang__) && (defined(__x86_64__) || defined(__i386__)) && \
+    !defined(__AVX512F__) && !defined(__AVX__)
+#define FOPID_TEST_WHOLE_FUNCTION_LANES 1
+#endif
+
+// Every copy (avx512, avx2: callables with the body's parameters) that this CPU runs (`widest`:
+// detail::widest_sin_cos_lanes()) gives every output bit of `portable`, the body as this
+// translation unit compiles it, on 3000 states of N joints: ordinary values, large ones
+// (beyond the vectorised sin/cos range, 1e6) and signed zeros. Inputs and outputs are arrays
+// of N·N doubles (the largest output, M). Returns the doubles compared.
+template <int N, int Inputs, int Outputs, class Portable, class Avx512, class Avx2>
+long expect_lanes_give_portable_bits(const char* name, int widest, Portable portable, Avx512 avx512,
+                                     Avx2 avx2) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  long compared = 0;
+  for (int s = 0; s < 3000; ++s) {
+    std::array<std::array<double, N * N>, Inputs> in{};
+    for (auto& a : in) {
+      for (int i = 0; i < N; ++i) a[i] = s % 50 == 0 && i == 1 ? 1e6 * u(rng) : u(rng);
+      if (s % 97 == 0) a[0] = -0.0;
+    }
+    std::array<std::array<double, N * N>, Outputs> want{}, got{};
+    const auto call = [&in](auto f, auto& out) {
+      [&]<std::size_t... I, std::size_t... O>(std::index_sequence<I...>,
+                                              std::index_sequence<O...>) {
+        f(static_cast<const double*>(in[I].data())..., out[O].data()...);
+      }
+      (std::make_index_sequence<Inputs>(), std::make_index_sequence<Outputs>());
+    };
+    call(portable, want);
+    for (int variant = 0; variant < 2; ++variant) {
+      if (widest < (variant == 0 ? 8 : 4)) continue;
+      got = {};
+      if (variant == 0) call(avx512, got);
+      if (variant == 1) call(avx2, got);
+      for (int o = 0; o < Outputs; ++o) {
+        for (int k = 0; k < N * N; ++k) {
+          EXPECT_EQ(std::bit_cast<std::uint64_t>(got[o][k]),
+                    std::bit_cast<std::uint64_t>(want[o][k]))
+              << name << (variant == 0 ? " AVX-512" : " AVX2") << ", state " << s << ", output "
+              << o << "[" << k << "]";
+          ++compared;
+        }
+      }
+    }
+  }
+  return compared;
+}
+
 }  // namespace generated_test
+
+// The seven functions of namespace NS through expect_lanes_give_portable_bits (inside a TEST).
+#define EXPECT_WHOLE_FUNCTION_LANES_GIVE_PORTABLE_BITS(NS)                                     \
+  do {                                                                                         \
+    namespace d = NS::detail;                                                                  \
+    const int widest = d::widest_sin_cos_lanes();                                              \
+    long compared = 0;                                                                         \
+    constexpr int kN = NS::kDof;                                                               \
+    compared += generated_test::expect_lanes_give_portable_bits<kN, 1, 1>(                     \
+        "mass_matrix", widest, [](auto... a) { d::mass_matrix_body<double>(a...); },           \
+        [](auto... a) { d::body_on_avx512<d::mass_matrix_body<double>>(a...); },               \
+        [](auto... a) { d::body_on_avx2<d::mass_matrix_body<double>>(a...); });                \
+    compared += generated_test::expect_lanes_give_portable_bits<kN, 2, 1>(                     \
+        "coriolis_matrix", widest, [](auto... a) { d::coriolis_matrix_body<double>(a...); },   \
+        [](auto... a) { d::body_on_avx512<d::coriolis_matrix_body<double>>(a...); },           \
+        [](auto... a) { d::body_on_avx2<d::coriolis_matrix_body<double>>(a...); });            \
+    compared += generated_test::expect_lanes_give_portable_bits<kN, 1, 1>(                     \
+        "gravity", widest, [](auto... a) { d::gravity_body<double>(a...); },                   \
+        [](auto... a) { d::body_on_avx512<d::gravity_body<double>>(a...); },                   \
+        [](auto... a) { d::body_on_avx2<d::gravity_body<double>>(a...); });                    \
+    compared += generated_test::expect_lanes_give_portable_bits<kN, 2, 1>(                     \
+        "bias", widest, [](auto... a) { d::bias_body<double>(a...); },                         \
+        [](auto... a) { d::body_on_avx512<d::bias_body<double>>(a...); },                      \
+        [](auto... a) { d::body_on_avx2<d::bias_body<double>>(a...); });                       \
+    compared += generated_test::expect_lanes_give_portable_bits<kN, 3, 1>(                     \
+        "inverse_dynamics", widest, [](auto... a) { d::inverse_dynamics_body<double>(a...); }, \
+        [](auto... a) { d::body_on_avx512<d::inverse_dynamics_body<double>>(a...); },          \
+        [](auto... a) { d::body_on_avx2<d::inverse_dynamics_body<double>>(a...); });           \
+    compared += generated_test::expect_lanes_give_portable_bits<kN, 3, 1>(                     \
+        "forward_dynamics", widest, [](auto... a) { d::forward_dynamics_body<double>(a...); }, \
+        [](auto... a) { d::body_on_avx512<d::forward_dynamics_body<double>>(a...); },          \
+        [](auto... a) { d::body_on_avx2<d::forward_dynamics_body<double>>(a...); });           \
+    compared += generated_test::expect_lanes_give_portable_bits<kN, 2, 2>(                     \
+        "mass_matrix_and_bias", widest,                                                        \
+        [](auto... a) { d::mass_matrix_and_bias_body<double>(a...); },                         \
+        [](auto... a) { d::body_on_avx512<d::mass_matrix_and_bias_body<double>>(a...); },      \
+        [](auto... a) { d::body_on_avx2<d::mass_matrix_and_bias_body<double>>(a...); });       \
+    if (widest == 0) GTEST_SKIP() << "this CPU has neither AVX2 nor AVX-512";                  \
+    EXPECT_GT(compared, 0);                                                                    \
+  } while (false)
 
 // Adapts one generated namespace, generated from DIR/URDF.urdf, to a common interface.
 #define GENERATED_MODEL_IN(NS, DIR, URDF)                                                          \

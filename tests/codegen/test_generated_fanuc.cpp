@@ -132,6 +132,14 @@ TEST(SinCos, EveryInstructionSetGivesTheBitsOfThePortableCode) {
 }
 #endif
 
+// Every generated function, on double, on the widest vectors the CPU has (AVX-512, AVX2: the
+// header's detail::body_on_widest_lanes), gives the bits of its portable body.
+#if defined(FOPID_TEST_WHOLE_FUNCTION_LANES)
+TEST(WholeFunctionLanes, EveryInstructionSetGivesTheBitsOfThePortableCode_fanuc_m710ic70) {
+  EXPECT_WHOLE_FUNCTION_LANES_GIVE_PORTABLE_BITS(fanuc_m710ic70);
+}
+#endif
+
 // A SIMD batch of doubles as detail::sin_cos recognises one (xsimd::batch<double, A> is one):
 // value_type double, `size` lanes stored as doubles. No arithmetic is needed: sin_cos works on
 // its lanes as vectors.

@@ -23,6 +23,14 @@ using SmallModels =
     ::testing::Types<planar_2r_model, fixed_chain_model, prismatic_rpy_model, general_7dof_model>;
 INSTANTIATE_TYPED_TEST_SUITE_P(Small, GeneratedTest, SmallModels);
 
+// The general chain's functions, large enough to spill on 16 registers, on the widest vectors
+// the CPU has give the bits of their portable bodies (as the Fanuc's, test_generated_fanuc.cpp).
+#if defined(FOPID_TEST_WHOLE_FUNCTION_LANES)
+TEST(WholeFunctionLanes, EveryInstructionSetGivesTheBitsOfThePortableCode_general_7dof) {
+  EXPECT_WHOLE_FUNCTION_LANES_GIVE_PORTABLE_BITS(general_7dof);
+}
+#endif
+
 // Options of add_robot_dynamics (tests/codegen/CMakeLists.txt): LOCK gives the model of the
 // URDF with that joint fixed at the value, ALLOW_NONPHYSICAL_INERTIA the tensor as given.
 TEST(GeneratedOptions, LockAndAllowNonphysicalInertiaReachTheGenerator) {
