@@ -291,6 +291,10 @@ std::string split_function(const FunctionSpec& spec, const sym::EmittedBody& bod
     out << "\ntemplate <class T>\n[[gnu::noinline]] void " << spec.name << "_part" << p << "("
         << parameter_list(spec, true) << ", [[maybe_unused]] T* w) {\n"
         << "  using std::cos;\n  using std::sin;\n"
+        // The one sin_cos call, in the first piece (emit.hpp), from detail::sin_cos.
+        << (body.pieces[p].find("Trig::sin_cos(") != std::string::npos
+                ? "  using Trig = detail::trig;\n"
+                : "")
         << body.pieces[p] << "}\n";
   }
   out << "\n}  // namespace detail\n\n";
@@ -301,6 +305,19 @@ std::string split_function(const FunctionSpec& spec, const sym::EmittedBody& bod
   }
   out << "}\n";
   return out.str();
+}
+
+// `text` with two more spaces before every line (a body printed inside a struct).
+std::string indented(const std::string& text) {
+  std::string out;
+  out.reserve(text.size() + text.size() / 16);
+  bool line_start = true;
+  for (const char c : text) {
+    if (line_start && c != '\n') out += "  ";
+    out += c;
+    line_start = c == '\n';
+  }
+  return out;
 }
 
 // The operations that computing `outputs` takes: the nodes they reach other than constants and
@@ -363,7 +380,7 @@ EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& bui
   sym::EmitOptions emit_options;
   emit_options.order = sym::EmitOrder::kDepthFirst;
   emit_options.max_piece_operations = max_piece_operations;
-  emit_options.sin_cos_function = "detail::sin_cos";
+  emit_options.sin_cos_function = "Trig::sin_cos";  // detail::trig unless a copy inlines lanes
   EmittedForm form;
   form.body =
       sym::emit_function_pieces(emitted, flat, lvalues, input_names, &emit_stats, emit_options);
@@ -426,13 +443,15 @@ std::string emit_function(const FunctionSpec& spec, std::span<const FramedModel>
   }
   std::ostringstream out;
   out << "namespace detail {\n\n// The body of " << spec.name
-      << " (below), for every T.\ntemplate <class T>\n[[gnu::always_inline]] inline void "
-      << spec.name << "_body(" << parameter_list(spec, false) << ") {\n"
-      << "  using std::cos;\n  using std::sin;\n"
-      << body.pieces.front() << "}\n\n}  // namespace detail\n\n"
+      << " (below), for every T; Trig: where its sin and cos come from.\nstruct " << spec.name
+      << "_body {\n  template <class Trig, class T>\n  [[gnu::always_inline]] static void run("
+      << parameter_list(spec, false) << ") {\n"
+      << "    using std::cos;\n    using std::sin;\n"
+      << indented(body.pieces.front()) << "  }\n};\n\n}  // namespace detail\n\n"
       << public_head(spec) << "  if constexpr (std::is_same_v<T, double>) {\n"
-      << "    detail::body_on_widest_lanes<detail::" << spec.name << "_body<double>>(" << arguments
-      << ");\n  } else {\n    detail::" << spec.name << "_body(" << arguments << ");\n  }\n}\n";
+      << "    detail::body_on_widest_lanes<detail::" << spec.name << "_body>(" << arguments
+      << ");\n  } else {\n    detail::" << spec.name << "_body::run<detail::trig>(" << arguments
+      << ");\n  }\n}\n";
   return out.str();
 }
 
@@ -816,33 +835,57 @@ inline void sin_cos(const double (&x)[N], double (&s)[N], double (&c)[N]) {
 }
 #endif
 
+// Where a generated function's sin and cos come from (the Trig of its body): trig, the
+// sin_cos above; trig_on_lanes<L>, its L-lane vector code inline, for the copies of a body
+// compiled for AVX-512 (8) and AVX2 (4) below, which need not ask sin_cos's run-time choice.
+struct trig {
+  template <class T, int N>
+  [[gnu::always_inline]] static void sin_cos(const T (&x)[N], T (&s)[N], T (&c)[N]) {
+    detail::sin_cos(x, s, c);
+  }
+};
+#if defined(__GNUC__)
+template <int Lanes>
+struct trig_on_lanes {
+  template <int N>
+  [[gnu::always_inline]] static void sin_cos(const double (&x)[N], double (&s)[N],
+                                             double (&c)[N]) {
+    sin_cos_on_lanes<Lanes>(x, s, c);
+  }
+};
+#else
+template <int Lanes>
+struct trig_on_lanes : trig {};
+#endif
+
 // Whole functions on the CPU's widest vectors. For double, each function below runs its body
-// (NAME_body, the same text for every T) through body_on_widest_lanes: with GCC on an x86 build
-// below AVX-512, the body as compiled for AVX-512 or AVX2 where the CPU has them (chosen once
-// per process, as for sin_cos above), else as compiled. The operations are the same; the wider
-// sets bring three-operand instructions and, with AVX-512, 32 registers instead of 16, so far
-// fewer copies and spills in the large functions. No multiply is fused with an add in either
-// copy (AVX2 has no FMA; for AVX-512 contraction is turned off), so every copy gives the bits of
-// the portable code. Clang and other compilers run the body as compiled.
+// (NAME_body::run, the same text for every T) through body_on_widest_lanes: with GCC on an x86
+// build below AVX-512, the body as compiled for AVX-512 or AVX2 where the CPU has them (chosen
+// once per process, as for sin_cos above), its sin and cos on those lanes inline; else as
+// compiled. The operations are the same; the wider sets bring three-operand instructions and,
+// with AVX-512, 32 registers instead of 16, so far fewer copies and spills in the large
+// functions. No multiply is fused with an add in either copy (AVX2 has no FMA; for AVX-512
+// contraction is turned off), so every copy gives the bits of the portable code. Clang and
+// other compilers run the body as compiled.
 #if defined(__GNUC__)
 #if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__)
 #if !defined(__clang__)
-template <auto Body, class... A>
+template <class Body, class... A>
 [[gnu::target("avx512f,avx512vl,avx512dq"), gnu::optimize("fp-contract=off"), gnu::noinline]] void
 body_on_avx512(A... a) {
-  Body(a...);
+  Body::template run<trig_on_lanes<8>>(a...);
 }
 #if !defined(__AVX__)
-template <auto Body, class... A>
+template <class Body, class... A>
 [[gnu::target("avx2"), gnu::optimize("fp-contract=off"), gnu::noinline]] void body_on_avx2(A... a) {
-  Body(a...);
+  Body::template run<trig_on_lanes<4>>(a...);
 }
 #endif
 #endif
 #endif
 #endif
 
-template <auto Body, class... A>
+template <class Body, class... A>
 inline void body_on_widest_lanes(A... a) {
 #if defined(__GNUC__)
 #if (defined(__x86_64__) || defined(__i386__)) && !defined(__AVX512F__)
@@ -855,7 +898,7 @@ inline void body_on_widest_lanes(A... a) {
 #endif
 #endif
 #endif
-  Body(a...);
+  Body::template run<trig>(a...);
 }
 
 }  // namespace detail
