@@ -140,46 +140,37 @@ long expect_lanes_give_portable_bits(const char* name, int widest, Portable port
 
 }  // namespace generated_test
 
+// The portable body of function NAME of the namespace aliased `d` and its AVX-512 and AVX2
+// copies, as the three callables expect_lanes_give_portable_bits takes.
+#define WHOLE_FUNCTION_VARIANTS(NAME)                             \
+  [](auto... a) { d::NAME##_body::run<d::trig>(a...); },          \
+      [](auto... a) { d::body_on_avx512<d::NAME##_body>(a...); }, \
+      [](auto... a) { d::body_on_avx2<d::NAME##_body>(a...); }
+
 // The seven functions of namespace NS through expect_lanes_give_portable_bits (inside a TEST).
-#define EXPECT_WHOLE_FUNCTION_LANES_GIVE_PORTABLE_BITS(NS)                                         \
-  do {                                                                                             \
-    namespace d = NS::detail;                                                                      \
-    const int widest = d::widest_sin_cos_lanes();                                                  \
-    long compared = 0;                                                                             \
-    constexpr int kN = NS::kDof;                                                                   \
-    compared += generated_test::expect_lanes_give_portable_bits<kN, 1, 1>(                         \
-        "mass_matrix", widest, [](auto... a) { d::mass_matrix_body::run<d::trig>(a...); },         \
-        [](auto... a) { d::body_on_avx512<d::mass_matrix_body>(a...); },                           \
-        [](auto... a) { d::body_on_avx2<d::mass_matrix_body>(a...); });                            \
-    compared += generated_test::expect_lanes_give_portable_bits<kN, 2, 1>(                         \
-        "coriolis_matrix", widest, [](auto... a) { d::coriolis_matrix_body::run<d::trig>(a...); }, \
-        [](auto... a) { d::body_on_avx512<d::coriolis_matrix_body>(a...); },                       \
-        [](auto... a) { d::body_on_avx2<d::coriolis_matrix_body>(a...); });                        \
-    compared += generated_test::expect_lanes_give_portable_bits<kN, 1, 1>(                         \
-        "gravity", widest, [](auto... a) { d::gravity_body::run<d::trig>(a...); },                 \
-        [](auto... a) { d::body_on_avx512<d::gravity_body>(a...); },                               \
-        [](auto... a) { d::body_on_avx2<d::gravity_body>(a...); });                                \
-    compared += generated_test::expect_lanes_give_portable_bits<kN, 2, 1>(                         \
-        "bias", widest, [](auto... a) { d::bias_body::run<d::trig>(a...); },                       \
-        [](auto... a) { d::body_on_avx512<d::bias_body>(a...); },                                  \
-        [](auto... a) { d::body_on_avx2<d::bias_body>(a...); });                                   \
-    compared += generated_test::expect_lanes_give_portable_bits<kN, 3, 1>(                         \
-        "inverse_dynamics", widest,                                                                \
-        [](auto... a) { d::inverse_dynamics_body::run<d::trig>(a...); },                           \
-        [](auto... a) { d::body_on_avx512<d::inverse_dynamics_body>(a...); },                      \
-        [](auto... a) { d::body_on_avx2<d::inverse_dynamics_body>(a...); });                       \
-    compared += generated_test::expect_lanes_give_portable_bits<kN, 3, 1>(                         \
-        "forward_dynamics", widest,                                                                \
-        [](auto... a) { d::forward_dynamics_body::run<d::trig>(a...); },                           \
-        [](auto... a) { d::body_on_avx512<d::forward_dynamics_body>(a...); },                      \
-        [](auto... a) { d::body_on_avx2<d::forward_dynamics_body>(a...); });                       \
-    compared += generated_test::expect_lanes_give_portable_bits<kN, 2, 2>(                         \
-        "mass_matrix_and_bias", widest,                                                            \
-        [](auto... a) { d::mass_matrix_and_bias_body::run<d::trig>(a...); },                       \
-        [](auto... a) { d::body_on_avx512<d::mass_matrix_and_bias_body>(a...); },                  \
-        [](auto... a) { d::body_on_avx2<d::mass_matrix_and_bias_body>(a...); });                   \
-    if (widest == 0) GTEST_SKIP() << "this CPU has neither AVX2 nor AVX-512";                      \
-    EXPECT_GT(compared, 0);                                                                        \
+#define EXPECT_WHOLE_FUNCTION_LANES_GIVE_PORTABLE_BITS(NS)                                        \
+  do {                                                                                            \
+    namespace d = NS::detail;                                                                     \
+    using generated_test::expect_lanes_give_portable_bits;                                        \
+    const int widest = d::widest_sin_cos_lanes();                                                 \
+    constexpr int kN = NS::kDof;                                                                  \
+    long compared = 0;                                                                            \
+    compared += expect_lanes_give_portable_bits<kN, 1, 1>("mass_matrix", widest,                  \
+                                                          WHOLE_FUNCTION_VARIANTS(mass_matrix));  \
+    compared += expect_lanes_give_portable_bits<kN, 2, 1>(                                        \
+        "coriolis_matrix", widest, WHOLE_FUNCTION_VARIANTS(coriolis_matrix));                     \
+    compared += expect_lanes_give_portable_bits<kN, 1, 1>("gravity", widest,                      \
+                                                          WHOLE_FUNCTION_VARIANTS(gravity));      \
+    compared +=                                                                                   \
+        expect_lanes_give_portable_bits<kN, 2, 1>("bias", widest, WHOLE_FUNCTION_VARIANTS(bias)); \
+    compared += expect_lanes_give_portable_bits<kN, 3, 1>(                                        \
+        "inverse_dynamics", widest, WHOLE_FUNCTION_VARIANTS(inverse_dynamics));                   \
+    compared += expect_lanes_give_portable_bits<kN, 3, 1>(                                        \
+        "forward_dynamics", widest, WHOLE_FUNCTION_VARIANTS(forward_dynamics));                   \
+    compared += expect_lanes_give_portable_bits<kN, 2, 2>(                                        \
+        "mass_matrix_and_bias", widest, WHOLE_FUNCTION_VARIANTS(mass_matrix_and_bias));           \
+    if (widest == 0) GTEST_SKIP() << "this CPU has neither AVX2 nor AVX-512";                     \
+    EXPECT_GT(compared, 0);                                                                       \
   } while (false)
 
 // Adapts one generated namespace, generated from DIR/URDF.urdf, to a common interface.
