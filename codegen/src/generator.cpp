@@ -268,12 +268,17 @@ std::string public_head(const FunctionSpec& spec) {
   return out.str();
 }
 
-// The arguments the public function passes on to its pieces: its own parameters, then w.
-std::string piece_arguments(const FunctionSpec& spec) {
+// The public function's parameters as call arguments, "q, qd, M"; its pieces also take w.
+std::string call_arguments(const FunctionSpec& spec) {
   std::string out;
   for (const std::string& in : spec.inputs) out += in + ", ";
   for (const std::string& o : spec.outputs) out += o + ", ";
-  return out + "w";
+  out.resize(out.size() - 2);  // every function has an output
+  return out;
+}
+
+std::string piece_arguments(const FunctionSpec& spec) {
+  return call_arguments(spec) + ", w";
 }
 
 // The helpers of a split function, in NAME::detail, and the public function calling them.
@@ -436,11 +441,7 @@ std::string emit_function(const FunctionSpec& spec, std::span<const FramedModel>
 
   // The body in detail::, and the public function running it (on the CPU's widest vectors for
   // double: body_on_widest_lanes in the helper above).
-  std::string arguments;
-  for (const std::string& in : spec.inputs) arguments += in + ", ";
-  for (std::size_t o = 0; o < spec.outputs.size(); ++o) {
-    arguments += spec.outputs[o] + (o + 1 < spec.outputs.size() ? ", " : "");
-  }
+  const std::string arguments = call_arguments(spec);
   std::ostringstream out;
   out << "namespace detail {\n\n// The body of " << spec.name
       << " (below), for every T; Trig: where its sin and cos come from.\nstruct " << spec.name
