@@ -504,8 +504,8 @@ class SimdMetrics {
   B previous_abs_ = B(0.0), previous_sq_ = B(0.0);
 };
 
-// The loop of simulate() (simulator.cpp, run<N>: N = 6, or Eigen::Dynamic for any other number of
-// joints, as there) for W lanes (batch_lanes.hpp, LaneGroup):
+// The loop of simulate() (simulator.cpp, run<N>: N = 6 or 7, or Eigen::Dynamic for any other
+// number of joints, as there) for W lanes (batch_lanes.hpp, LaneGroup):
 // group.jobs[l] = (gains, bank) of lane l, all of them batch_supported, from step 0 or from
 // where an earlier group of the same run stopped (group.at->resumed). Lane l's result goes to
 // group.out[l]. When at most group.compact_at lanes still run, the loop stops at the top of a
@@ -810,10 +810,12 @@ bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptio
 
 namespace fopid::detail {
 
-// The loop for one instruction set: unrolled for 6 joints, sized at run time otherwise.
+// The loop for one instruction set: unrolled for 6 joints (industrial arms, the study's) and 7
+// (most collaborative arms), sized at run time otherwise.
 template <class A>
 bool run_batch(const Scenario& sc, const LaneGroup& group, const SimulationOptions& options) {
   if (sc.dof() == 6) return run_batch<A, 6>(sc, group, options);
+  if (sc.dof() == 7) return run_batch<A, 7>(sc, group, options);
   return run_batch<A, Eigen::Dynamic>(sc, group, options);
 }
 

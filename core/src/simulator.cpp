@@ -130,7 +130,11 @@ SimulationResult simulate(const Scenario& sc, const Gains& gains,
     own_bank.emplace(OperatorBank::build(gains, sc.operators));
     bank = &*own_bank;
   }
+  // Compiled for 6 joints (industrial arms, the study's) and 7 (most collaborative arms):
+  // fixed-size loops, the same operations as the run-time-sized one, about 7 % less CPU on a
+  // 7-joint tuning (docs/simulator.md).
   if (sc.dof() == 6) return run<6>(sc, gains, options, *bank);
+  if (sc.dof() == 7) return run<7>(sc, gains, options, *bank);
   return run<Eigen::Dynamic>(sc, gains, options, *bank);
 }
 

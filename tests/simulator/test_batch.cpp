@@ -374,8 +374,8 @@ divergence: {error_bound: 1.0, penalty: 1.0e6}
   return parse_scenario(yaml, "seven_joints.yaml", FOPID_MODELS_DIR, options);
 }
 
-// Any number of joints runs on lanes (the loop unrolled for 6, sized at run time otherwise, as
-// simulate()'s): the planar 2R arm (compiled in, with SIMD kernels) and the 7-joint arm
+// Any number of joints runs on lanes (the loop unrolled for 6 and 7, sized at run time otherwise,
+// as simulate()'s): the planar 2R arm (compiled in, with SIMD kernels) and the 7-joint arm
 // (JIT-compiled, with the JIT's SIMD kernels), lanes against simulate() with the log, on every
 // instruction set, with compaction.
 TEST(BatchSimulator, OtherNumbersOfJointsRunOnLanes) {

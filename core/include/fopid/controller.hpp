@@ -183,7 +183,8 @@ struct ModelTerms {
 // friction_scale < 0 leaves F̂ out, 0 uses the exact sign, > 0 the tanh smoothing (rad/s).
 // armature, q, qd, v have model.dof() entries (not checked here: this is the per-step path;
 // simulate() validates once per run). Unrolled for 6 joints, the study's arm.
-// N: the number of joints when the caller knows it at compile time (the simulator's run<6>),
+// N: the number of joints when the caller knows it at compile time (the simulator's run<6> and
+// run<7>),
 // else Eigen::Dynamic, where 6 joints still take the unrolled path, chosen at run time; both
 // evaluate exactly the same operations. Inline (defined below) so that the simulator's loop
 // compiles it in place, as when the loop had its own copy of eq. (12).
@@ -202,13 +203,13 @@ namespace detail {
 // runtime-sized; the simulator's results depend on this exact evaluation order, which the
 // batched loop repeats on its lanes: per row, Σ_k M_ik v_k in order of k, then + b_i (Eigen's
 // unrolled 6×6 product sums so; for other sizes the loop is written out, as Eigen's dynamic
-// product sums in blocks).
+// product sums in blocks and its fixed-size 7×7 one in packets).
 template <int N>
 inline void multiply_add(const JointMatrix& M, const JointVector& v, const JointVector& b,
                          JointVector& tau) {
   tau.resize(v.size());
-  if constexpr (N == Eigen::Dynamic) {
-    const int n = static_cast<int>(v.size());
+  if constexpr (N != 6) {
+    const int n = N == Eigen::Dynamic ? static_cast<int>(v.size()) : N;
     for (int i = 0; i < n; ++i) {
       double s = M(i, 0) * v(0);
       for (int k = 1; k < n; ++k) s = M(i, k) * v(k) + s;
