@@ -8,7 +8,7 @@
 // forward dynamics (ABA), for Pinocchio) as the generated code on 64 states, prints the largest
 // relative difference and exits 1 if one exceeds 1e-9 (1e-7 for MuJoCo, see tolerance()). After the
 // benchmarks it prints the ratios peer / generated computed from this run's medians (or means, or
-// single runs).
+// single runs), and the core's scalar double rates from its machine/ benchmarks.
 //
 //   build/bin/bench_dynamics --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -569,6 +569,80 @@ void register_model() {
 #endif
 }
 
+// ---- the machine's scalar double rates, same run ----
+// What a straight-line function of a given operation count can take at best on this core: the
+// generated code is scalar double arithmetic (docs/benchmarks.md, "What bounds the generated
+// M"). Twelve independent chains of one instruction (or six of each), so that the core's
+// pipes, not the instructions' latencies, set the rate; one chain of additions for the
+// latency. Inline assembly in the baseline SSE2 encoding (what the peers run), x86-64 only.
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define FOPID_REPEAT10(x) x x x x x x x x x x
+#define FOPID_CHAINS_OF(op)                                                                    \
+  op " %12, %0\n\t" op " %12, %1\n\t" op " %12, %2\n\t" op " %12, %3\n\t" op " %12, %4\n\t" op \
+     " %12, %5\n\t" op " %12, %6\n\t" op " %12, %7\n\t" op " %12, %8\n\t" op " %12, %9\n\t" op \
+     " %12, %10\n\t" op " %12, %11\n\t"
+#define FOPID_TWELVE_REGISTERS                                                                    \
+  "+x"(r[0]), "+x"(r[1]), "+x"(r[2]), "+x"(r[3]), "+x"(r[4]), "+x"(r[5]), "+x"(r[6]), "+x"(r[7]), \
+      "+x"(r[8]), "+x"(r[9]), "+x"(r[10]), "+x"(r[11])
+
+// 120 multiplications by 1 per iteration, 12 independent chains.
+void Machine_IndependentMultiplies(benchmark::State& state) {
+  double r[12] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+  const double one = 1.0;
+  for (auto _ : state) {
+    __asm__ volatile(FOPID_REPEAT10(FOPID_CHAINS_OF("mulsd")) : FOPID_TWELVE_REGISTERS : "x"(one));
+  }
+  state.SetItemsProcessed(state.iterations() * 120);
+}
+
+// 120 additions of 0 per iteration, 12 independent chains.
+void Machine_IndependentAdds(benchmark::State& state) {
+  double r[12] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+  const double zero = 0.0;
+  for (auto _ : state) {
+    __asm__ volatile(FOPID_REPEAT10(FOPID_CHAINS_OF("addsd")) : FOPID_TWELVE_REGISTERS : "x"(zero));
+  }
+  state.SetItemsProcessed(state.iterations() * 120);
+}
+
+// 60 multiplications and 60 additions per iteration, interleaved, 6 chains of each.
+void Machine_MultipliesAndAdds(benchmark::State& state) {
+  double r[12] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+  const double one = 1.0, zero = 0.0;
+  for (auto _ : state) {
+    __asm__ volatile(
+        FOPID_REPEAT10("mulsd %12, %0\n\taddsd %13, %1\n\tmulsd %12, %2\n\taddsd %13, %3\n\t"
+                       "mulsd %12, %4\n\taddsd %13, %5\n\tmulsd %12, %6\n\taddsd %13, %7\n\t"
+                       "mulsd %12, %8\n\taddsd %13, %9\n\tmulsd %12, %10\n\taddsd %13, %11\n\t")
+        : FOPID_TWELVE_REGISTERS
+        : "x"(one), "x"(zero));
+  }
+  state.SetItemsProcessed(state.iterations() * 120);
+}
+
+// 100 additions per iteration in one chain: items per second = 1 / latency.
+void Machine_DependentAdds(benchmark::State& state) {
+  double x = 1.0;
+  const double zero = 0.0;
+  for (auto _ : state) {
+    __asm__ volatile(FOPID_REPEAT10(FOPID_REPEAT10("addsd %1, %0\n\t")) : "+x"(x) : "x"(zero));
+  }
+  state.SetItemsProcessed(state.iterations() * 100);
+}
+#undef FOPID_TWELVE_REGISTERS
+#undef FOPID_CHAINS_OF
+#undef FOPID_REPEAT10
+
+void register_machine() {
+  benchmark::RegisterBenchmark("machine/IndependentMultiplies", Machine_IndependentMultiplies);
+  benchmark::RegisterBenchmark("machine/IndependentAdds", Machine_IndependentAdds);
+  benchmark::RegisterBenchmark("machine/MultipliesAndAdds", Machine_MultipliesAndAdds);
+  benchmark::RegisterBenchmark("machine/DependentAdds", Machine_DependentAdds);
+}
+#else
+void register_machine() {}
+#endif
+
 // ---- agreement, before timing ----
 // max |a − b| / max(max |b|, 1e-300) over the entries.
 double relative(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
@@ -779,6 +853,19 @@ void print_ratios(const RatioReporter& rep) {
       std::fprintf(out, "%-44s %8.2fx %8.2fx  %s\n", r.what, real, cpu, verdict.c_str());
     }
   }
+  // Operations per ns from the CPU time per iteration of the machine/ benchmarks.
+  const auto per_ns = [&](const char* name, double ops) {
+    const double cpu = rep.get(std::string("machine/") + name).second;
+    return cpu > 0.0 ? ops / cpu : 0.0;
+  };
+  const double mul = per_ns("IndependentMultiplies", 120.0);
+  if (mul > 0.0) {
+    std::fprintf(out,
+                 "\nmachine (scalar double, this run): %.2f multiplies/ns, %.2f adds/ns, %.2f "
+                 "operations/ns multiplies and adds interleaved, an add's latency %.3f ns\n",
+                 mul, per_ns("IndependentAdds", 120.0), per_ns("MultipliesAndAdds", 120.0),
+                 1.0 / per_ns("DependentAdds", 100.0));
+  }
 }
 
 }  // namespace
@@ -794,6 +881,7 @@ int main(int argc, char** argv) {
   }
   register_model<Fanuc>();
   register_model<Synthetic>();
+  register_machine();
   RatioReporter reporter(benchmark::CreateDefaultDisplayReporter());
   benchmark::RunSpecifiedBenchmarks(&reporter);
   benchmark::Shutdown();
