@@ -16,6 +16,7 @@
 #include "rdyn/algorithm/rnea.hpp"
 #include "rdyn/io.hpp"
 #include "rdyn/model.hpp"
+#include "rdyn/symbolic/balance.hpp"
 #include "rdyn/symbolic/emit.hpp"
 #include "rdyn/symbolic/expr.hpp"
 #include "rdyn/symbolic/linear_fold.hpp"
@@ -337,6 +338,32 @@ std::size_t operation_count(const sym::Graph& graph, std::span<const Expr> outpu
   return count;
 }
 
+// operation_count as the emitter prints the graph: a negation of a difference used once is
+// printed as the reversed difference (emit.cpp), one operation where the graph has two.
+std::size_t printed_operation_count(const sym::Graph& graph, std::span<const Expr> outputs) {
+  const std::vector<bool> reachable = graph.reachable(outputs);
+  std::vector<std::uint32_t> uses(graph.size(), 0);
+  for (sym::NodeId id = 0; id < graph.size(); ++id) {
+    if (!reachable[id]) continue;
+    const sym::Node& n = graph.node(id);
+    const int k = sym::arity(n.op);
+    if (k >= 1) ++uses[n.a];
+    if (k == 2) ++uses[n.b];
+  }
+  for (const Expr e : outputs) {
+    if (!e.is_constant()) ++uses[e.id()];
+  }
+  std::size_t reversed = 0;
+  for (sym::NodeId id = 0; id < graph.size(); ++id) {
+    const sym::Node& n = graph.node(id);
+    if (reachable[id] && n.op == sym::Op::kNeg && graph.node(n.a).op == sym::Op::kSub &&
+        uses[n.a] == 1) {
+      ++reversed;
+    }
+  }
+  return operation_count(graph, outputs) - reversed;
+}
+
 // One formulation of a function traced on the symbolic scalar and emitted as straight-line
 // code, cut into pieces above max_piece_operations.
 struct EmittedForm {
@@ -380,7 +407,17 @@ EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& bui
   const std::vector<Expr> folded_flat = sym::fold_linear(graph, flat, folded);
   const bool use_folded = operation_count(folded, folded_flat) <= operation_count(graph, flat);
   if (use_folded) flat = folded_flat;
-  const sym::Graph& emitted = use_folded ? folded : graph;
+  const sym::Graph& chosen = use_folded ? folded : graph;
+  // Sums rebuilt to shorten the longest chain of dependent operations (balance.hpp), which is
+  // what bounds the small functions' time; kept when that chain is shorter and the count is
+  // not larger (hash-consing can merge a rebuilt partial sum with another node, or not).
+  sym::Graph balanced;
+  const std::vector<Expr> balanced_flat = sym::balance_sums(chosen, flat, balanced);
+  const bool use_balanced =
+      printed_operation_count(balanced, balanced_flat) <= printed_operation_count(chosen, flat) &&
+      sym::operation_depth(balanced, balanced_flat) < sym::operation_depth(chosen, flat);
+  if (use_balanced) flat = balanced_flat;
+  const sym::Graph& emitted = use_balanced ? balanced : chosen;
   sym::EmitStats emit_stats;
   sym::EmitOptions emit_options;
   emit_options.order = sym::EmitOrder::kDepthFirst;

@@ -18,12 +18,14 @@
 #include <string>
 #include <vector>
 
+#include "rdyn/symbolic/balance.hpp"
 #include "rdyn/symbolic/emit.hpp"
 #include "rdyn/symbolic/expr.hpp"
 #include "rdyn/symbolic/linear_fold.hpp"
 
 namespace {
 
+using rdyn::sym::balance_sums;
 using rdyn::sym::emit_function_body;
 using rdyn::sym::EmitStats;
 using rdyn::sym::Expr;
@@ -32,6 +34,7 @@ using rdyn::sym::Graph;
 using rdyn::sym::LinearFoldStats;
 using rdyn::sym::Node;
 using rdyn::sym::Op;
+using rdyn::sym::operation_depth;
 
 template <int R, int C>
 using SymMatrix = Eigen::Matrix<Expr, R, C>;
@@ -1325,6 +1328,135 @@ TEST(LinearFold, RefusesOneGraphAsSourceAndTarget) {
   Graph g;
   const std::vector<Expr> outputs{g.variable(0) + 1.0};
   EXPECT_THROW(fold_linear(g, outputs, g), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sum balancing (balance.hpp)
+
+double value_of(Graph& g, Expr e, std::span<const double> at) {
+  return e.is_constant() ? e.value() : g.evaluate(e, at);
+}
+
+TEST(BalanceSums, ShortensAChainOfAdditionsToATree) {
+  // s = ((x0·y + x1·y) + x2·y) + ... : seven additions in a row after the products; balanced,
+  // the eight products go in pairs, three levels.
+  Graph g;
+  const Expr y = sin(g.variable(7));
+  Expr s = g.variable(0) * y;
+  for (int k = 1; k < 7; ++k) s = s + g.variable(k) * y;
+  s = s + 0.25;
+  const std::vector<Expr> outputs{s};
+  EXPECT_EQ(operation_depth(g, outputs), 1u + 1u + 7u);  // sin, product, seven additions
+  Graph to;
+  const std::vector<Expr> balanced = balance_sums(g, outputs, to);
+  EXPECT_EQ(operation_depth(to, balanced), 1u + 1u + 3u);
+  EXPECT_EQ(operations(to, balanced), operations(g, outputs));
+  const std::vector<double> at{0.3, -1.1, 2.5, 0.7, -0.2, 1.9, -3.1, 0.45};
+  EXPECT_NEAR(value_of(to, balanced[0], at), value_of(g, s, at), 1e-15 * 8.0);
+}
+
+TEST(BalanceSums, FoldsTheConstantsAndKeepsTheSigns) {
+  Graph g;
+  const Expr a = g.variable(0), b = g.variable(1), c = g.variable(2), d = g.variable(3);
+  // a − (b − (c − (d + 2))) + 3: the constants 3 and −2 meet (one addition fewer), signs
+  // alternate down the tree.
+  const Expr e = (a - (b - (c - (d + 2.0)))) + 3.0;
+  const Expr all_negative = -(a + b);  // a root whose leaves are both subtracted: kept negated
+  const std::vector<Expr> outputs{e, 2.0 - (a + (b + c)), all_negative};
+  Graph to;
+  const std::vector<Expr> balanced = balance_sums(g, outputs, to);
+  EXPECT_EQ(operations(to, {balanced[0]}), operations(g, {e}) - 1);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int trial = 0; trial < 100; ++trial) {
+    const std::vector<double> at{u(rng), u(rng), u(rng), u(rng)};
+    for (std::size_t k = 0; k < outputs.size(); ++k) {
+      const double expected = value_of(g, outputs[k], at);
+      EXPECT_NEAR(value_of(to, balanced[k], at), expected, 1e-14 * (1.0 + std::abs(expected)));
+    }
+  }
+}
+
+TEST(BalanceSums, DoesNotDuplicateASharedSum) {
+  // s = a + b is used twice: it stays one node, a leaf of both sums, not split into them.
+  Graph g;
+  const Expr a = sin(g.variable(0)), b = cos(g.variable(1)), c = g.variable(2);
+  const Expr s = a + b;
+  const std::vector<Expr> outputs{(s + c) + a * c, s * c};
+  Graph to;
+  const std::vector<Expr> balanced = balance_sums(g, outputs, to);
+  EXPECT_LE(operations(to, balanced), operations(g, outputs));
+  const std::vector<double> at{0.4, -0.8, 1.3};
+  for (std::size_t k = 0; k < outputs.size(); ++k) {
+    EXPECT_NEAR(value_of(to, balanced[k], at), value_of(g, outputs[k], at), 1e-15);
+  }
+}
+
+TEST(BalanceSums, KeepsTheValuesAndShortensTheChains) {
+  // Random graphs: the balanced outputs equal the originals up to rounding (the sums are the
+  // same, reassociated) and are shallower overall, with no more operations overall. A graph
+  // can get one level deeper (2 of these 300, seeds 145 and 239): a rebuilt difference of two
+  // nodes can come out as the negation of the reversed one (Sub(smaller, larger), expr.hpp),
+  // and that negation moves outwards through a product or quotient above it. The generator
+  // keeps the balanced graph of a function only when it is shallower.
+  const std::vector<double> values{0.3, -1.7, 2.9};
+  std::size_t depth_before = 0, depth_after = 0, ops_before = 0, ops_after = 0, deeper = 0;
+  for (unsigned seed = 0; seed < 300; ++seed) {
+    Graph g;
+    RandomExpressions random(g, values, {0.0, 1.0, -1.0, 0.1, -0.37, 3.3, 1e-3}, seed,
+                             /*dyadic=*/false);
+    std::vector<Expr> outputs;
+    std::vector<double> expected;
+    for (int k = 0; k < 4; ++k) {
+      const Pair p = random.build(7);
+      outputs.push_back(p.e);
+      expected.push_back(p.d);
+    }
+    Graph to;
+    const std::vector<Expr> balanced = balance_sums(g, outputs, to);
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_NEAR(value_of(to, balanced[k], values), expected[k],
+                  1e-12 * (1.0 + std::abs(expected[k])))
+          << "seed " << seed;
+    }
+    const std::size_t d0 = operation_depth(g, outputs), d1 = operation_depth(to, balanced);
+    EXPECT_LE(d1, d0 + 1) << "seed " << seed;
+    deeper += d1 > d0;
+    const std::size_t n0 = operations(g, outputs), n1 = operations(to, balanced);
+    EXPECT_LE(n1, n0 + 2) << "seed " << seed;
+    depth_before += d0;
+    depth_after += d1;
+    ops_before += n0;
+    ops_after += n1;
+  }
+  EXPECT_LT(depth_after, depth_before);
+  EXPECT_LE(ops_after, ops_before);
+  EXPECT_LE(deeper, 3u);
+  std::cout << "depth before and after balancing, 300 graphs: " << depth_before << ", "
+            << depth_after << "; operations " << ops_before << ", " << ops_after
+            << "; deeper: " << deeper << "\n";
+}
+
+TEST(BalanceSums, RefusesOneGraphAsSourceAndTarget) {
+  Graph g;
+  const std::vector<Expr> outputs{g.variable(0) + 1.0};
+  EXPECT_THROW(balance_sums(g, outputs, g), std::invalid_argument);
+}
+
+TEST(BalanceSums, LongChainWithoutRecursing) {
+  // 200 000 additions in a row: balanced to about log2 of that, with an explicit stack.
+  Graph g;
+  Expr s = g.variable(0);
+  for (int k = 1; k <= 200'000; ++k) s = s + static_cast<double>(k) * g.variable(k % 8);
+  const std::vector<Expr> outputs{s};
+  Graph to;
+  const std::vector<Expr> balanced = balance_sums(g, outputs, to);
+  EXPECT_EQ(operation_depth(g, outputs), 200'000u);
+  EXPECT_LE(operation_depth(to, balanced), 20u);
+  std::vector<double> at(8);
+  for (int k = 0; k < 8; ++k) at[k] = 0.1 * (k + 1);
+  const double expected = value_of(g, s, at);
+  EXPECT_NEAR(value_of(to, balanced[0], at), expected, 1e-12 * std::abs(expected));
 }
 
 // ---------------------------------------------------------------------------------------------
