@@ -338,6 +338,9 @@ std::size_t operation_count(const sym::Graph& graph, std::span<const Expr> outpu
   return count;
 }
 
+// Functions of more operations are emitted without the sum balancing (emit_form).
+constexpr std::size_t kMaxBalancedOperations = 2000;
+
 // operation_count as the emitter prints the graph: a negation of a difference used once is
 // printed as the reversed difference (emit.cpp), one operation where the graph has two.
 std::size_t printed_operation_count(const sym::Graph& graph, std::span<const Expr> outputs) {
@@ -410,12 +413,19 @@ EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& bui
   const sym::Graph& chosen = use_folded ? folded : graph;
   // Sums rebuilt to shorten the longest chain of dependent operations (balance.hpp), which is
   // what bounds the small functions' time; kept when that chain is shorter and the count is
-  // not larger (hash-consing can merge a rebuilt partial sum with another node, or not).
+  // not larger (hash-consing can merge a rebuilt partial sum with another node, or not). Not
+  // for functions above kMaxBalancedOperations: those are bound by the core's throughput and
+  // their machine code by the instruction cache, where the order of a sum gains nothing and a
+  // rebuilt body only moves the code (docs/codegen.md, "Sum balancing").
   sym::Graph balanced;
-  const std::vector<Expr> balanced_flat = sym::balance_sums(chosen, flat, balanced);
-  const bool use_balanced =
-      printed_operation_count(balanced, balanced_flat) <= printed_operation_count(chosen, flat) &&
-      sym::operation_depth(balanced, balanced_flat) < sym::operation_depth(chosen, flat);
+  bool use_balanced = false;
+  std::vector<Expr> balanced_flat;
+  if (printed_operation_count(chosen, flat) <= kMaxBalancedOperations) {
+    balanced_flat = sym::balance_sums(chosen, flat, balanced);
+    use_balanced =
+        printed_operation_count(balanced, balanced_flat) <= printed_operation_count(chosen, flat) &&
+        sym::operation_depth(balanced, balanced_flat) < sym::operation_depth(chosen, flat);
+  }
   if (use_balanced) flat = balanced_flat;
   const sym::Graph& emitted = use_balanced ? balanced : chosen;
   sym::EmitStats emit_stats;
@@ -433,6 +443,7 @@ EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& bui
   form.stats.negations = emit_stats.negations;
   form.stats.calls = emit_stats.calls;
   form.stats.pieces = static_cast<long>(form.body.pieces.size());
+  form.stats.depth = static_cast<long>(sym::operation_depth(emitted, flat));
   return form;
 }
 
@@ -1094,6 +1105,20 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
     padded.resize(22, ' ');
     out << "//   " << padded << s.additions << ", " << s.multiplications << ", " << s.divisions
         << ", " << s.negations << ", " << s.calls << " = " << s.total() << "\n";
+  }
+  {
+    std::string line = "// Longest chain of dependent operations (a call counts one):";
+    for (std::size_t k = 0; k < header.functions.size(); ++k) {
+      const FunctionStats& s = header.functions[k];
+      const std::string item = " " + s.name + " " + std::to_string(s.depth) +
+                               (k + 1 < header.functions.size() ? "," : ".");
+      if (line.size() + item.size() > 96) {
+        out << line << "\n";
+        line = "//  ";
+      }
+      line += item;
+    }
+    out << line << "\n";
   }
   out << "// Each function is traced in the URDF's body frames and in joint-aligned ones "
          "(modified\n"

@@ -18,6 +18,9 @@
 //   inverse_dynamics      245, 303, 0, 1, 10 = 559
 //   forward_dynamics      394, 518, 21, 0, 10 = 943
 //   mass_matrix_and_bias  324, 418, 0, 8, 10 = 760
+// Longest chain of dependent operations (a call counts one): mass_matrix 21,
+//   coriolis_matrix 41, gravity 29, bias 36, inverse_dynamics 35, forward_dynamics 59,
+//   mass_matrix_and_bias 36.
 // Each function is traced in the URDF's body frames and in joint-aligned ones (modified
 // Denavit-Hartenberg), in each of its formulations, and the variant of fewest operations
 // is emitted; the others' totals follow it.

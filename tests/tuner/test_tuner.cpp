@@ -917,7 +917,8 @@ TEST(Problem, EvaluationCacheAnswersRepeatsWithTheSimulatedBits) {
   for (std::size_t i = 0; i < got.size(); ++i) {
     expect_same_evaluation(got[i], want[i], "candidate " + std::to_string(i));
   }
-  EXPECT_NE(got[4].cost, got[0].cost);  // one ulp of kp away: simulated, not the cached x
+  // One ulp of kp away: simulated, not the cached x (its cost may still round to x's).
+  EXPECT_GT(got[4].cpu_seconds, 0.0);
   EXPECT_GT(got[0].cpu_seconds, 0.0);
   EXPECT_EQ(got[2].cpu_seconds, 0.0);
   EXPECT_EQ(got[3].cpu_seconds, 0.0);

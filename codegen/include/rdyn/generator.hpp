@@ -66,6 +66,9 @@ struct FunctionStats {
   long negations = 0;
   long calls = 0;   // sin, cos, ...
   long pieces = 1;  // helper functions it is split into (1: not split)
+  // The longest chain of dependent operations from an input to an output (a call counts one;
+  // rdyn::sym::operation_depth), what bounds a small function's time more than its count.
+  long depth = 0;
   // The formulation emitted, for a function that has several (empty otherwise), and the body
   // frames it works in ("URDF" or "joint-aligned", model.hpp). Every (formulation, frames) pair
   // is traced and the one of fewest operations kept, the first of equals (URDF frames first);

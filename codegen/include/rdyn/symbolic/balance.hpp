@@ -3,7 +3,7 @@
 // The dynamics algorithms accumulate as they recurse, so their sums come out as chains: on the
 // Fanuc's mass matrix, M[0] = 7.48 + (t126 + (t105 + t117)) with t105 itself the end of a
 // chain through every joint, and a constant added last waits for everything before it. A core
-// that runs the small functions (M of a six-joint arm: 243 operations) in a few dozen ns is
+// that runs the small functions (the Fanuc's M: about 240 operations) in a few dozen ns is
 // bound by that chain, not by the operation count (docs/benchmarks.md, "What bounds the
 // generated M").
 //
@@ -15,10 +15,11 @@
 // one): Huffman's merge, which gives the least depth. Two added operands give their sum, an
 // added and a subtracted one their difference, two subtracted ones their sum, still to be
 // subtracted. A tree whose rebuilt value comes out negated (a difference of two nodes is
-// Sub(smaller, larger) or its negation, and that negation would move outwards through the
-// products above it) is rebuilt as it was. The operation count does not grow by more than
-// such a negation (n leaves, n − 1 operations), and the result is the same sum in another
-// order: it differs from the original by rounding.
+// Sub(smaller, larger) or its negation, and that negation moves outwards through the products
+// above it, to cost a level where it ends) keeps its old form unless the new one is shallower
+// counting that level. The operation count does not grow by more than such a negation (n
+// leaves, n − 1 operations), and the result is the same sum in another order: it differs from
+// the original by rounding.
 //
 // Deterministic and independent of node creation order: nodes are rebuilt in Graph::precedes
 // order, leaves listed in the order of the tree (first operand first), ties broken by that.
