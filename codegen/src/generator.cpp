@@ -455,6 +455,21 @@ struct FramedModel {
   const Model<double>* model;
 };
 
+// `first` and the items after it, separated by commas and ended by a full stop, as comment
+// lines of at most 96 characters (continuations indented).
+void write_comment_list(std::ostream& out, std::string line,
+                        const std::vector<std::string>& items) {
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const std::string item = " " + items[k] + (k + 1 < items.size() ? "," : ".");
+    if (line.size() + item.size() > 96) {
+      out << line << "\n";
+      line = "//  ";
+    }
+    line += item;
+  }
+  out << line << "\n";
+}
+
 // "stepwise-pose formulation, joint-aligned frames", or "URDF frames" for a function of one
 // formulation.
 std::string form_label(const std::string& form, const std::string& frames) {
@@ -1106,38 +1121,23 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
     out << "//   " << padded << s.additions << ", " << s.multiplications << ", " << s.divisions
         << ", " << s.negations << ", " << s.calls << " = " << s.total() << "\n";
   }
-  {
-    std::string line = "// Longest chain of dependent operations (a call counts one):";
-    for (std::size_t k = 0; k < header.functions.size(); ++k) {
-      const FunctionStats& s = header.functions[k];
-      const std::string item = " " + s.name + " " + std::to_string(s.depth) +
-                               (k + 1 < header.functions.size() ? "," : ".");
-      if (line.size() + item.size() > 96) {
-        out << line << "\n";
-        line = "//  ";
-      }
-      line += item;
-    }
-    out << line << "\n";
+  std::vector<std::string> chains;
+  for (const FunctionStats& s : header.functions) {
+    chains.push_back(s.name + " " + std::to_string(s.depth));
   }
+  write_comment_list(out, "// Longest chain of dependent operations (a call counts one):", chains);
   out << "// Each function is traced in the URDF's body frames and in joint-aligned ones "
          "(modified\n"
       << "// Denavit-Hartenberg), in each of its formulations, and the variant of fewest "
          "operations\n"
       << "// is emitted; the others' totals follow it.\n";
   for (const FunctionStats& s : header.functions) {
-    std::string line = "// " + s.name + ": " + form_label(s.form, s.frames) + "; not:";
-    for (std::size_t k = 0; k < s.other_forms.size(); ++k) {
-      const std::string item = " " + s.other_forms[k].first + ": " +
-                               std::to_string(s.other_forms[k].second) +
-                               (k + 1 < s.other_forms.size() ? "," : ".");
-      if (line.size() + item.size() > 96) {
-        out << line << "\n";
-        line = "//  ";
-      }
-      line += item;
+    std::vector<std::string> others;
+    for (const auto& [label, total] : s.other_forms) {
+      others.push_back(label + ": " + std::to_string(total));
     }
-    out << line << "\n";
+    write_comment_list(out,
+                       "// " + s.name + ": " + form_label(s.form, s.frames) + "; not:", others);
   }
   if (std::any_of(header.functions.begin(), header.functions.end(),
                   [](const FunctionStats& s) { return s.pieces > 1; })) {

@@ -1287,6 +1287,23 @@ TEST(LinearFold, MergesNodesOfOneFormAndRewritesSingleAtoms) {
   EXPECT_GE(stats.single_atom, 2u);
 }
 
+// Four random expressions of depth 7 over `values`, with arbitrary constants, and their values
+// computed in double alongside (the graph passes' random tests).
+std::pair<std::vector<Expr>, std::vector<double>> random_outputs(Graph& g,
+                                                                 std::span<const double> values,
+                                                                 unsigned seed) {
+  RandomExpressions random(g, values, {0.0, 1.0, -1.0, 0.1, -0.37, 3.3, 1e-3}, seed,
+                           /*dyadic=*/false);
+  std::vector<Expr> outputs;
+  std::vector<double> expected;
+  for (int k = 0; k < 4; ++k) {
+    const Pair p = random.build(7);
+    outputs.push_back(p.e);
+    expected.push_back(p.d);
+  }
+  return {outputs, expected};
+}
+
 TEST(LinearFold, KeepsTheValuesAndNeverAddsOperations) {
   // Random graphs with arbitrary constants: the folded outputs equal the originals up to
   // rounding (the 8-ulp cancellation rule and reassociated sums), and the emitted code is
@@ -1297,15 +1314,7 @@ TEST(LinearFold, KeepsTheValuesAndNeverAddsOperations) {
   std::size_t before = 0, after = 0, longer = 0;
   for (unsigned seed = 0; seed < 300; ++seed) {
     Graph g;
-    RandomExpressions random(g, values, {0.0, 1.0, -1.0, 0.1, -0.37, 3.3, 1e-3}, seed,
-                             /*dyadic=*/false);
-    std::vector<Expr> outputs;
-    std::vector<double> expected;
-    for (int k = 0; k < 4; ++k) {
-      const Pair p = random.build(7);
-      outputs.push_back(p.e);
-      expected.push_back(p.d);
-    }
+    const auto [outputs, expected] = random_outputs(g, values, seed);
     Graph to;
     const std::vector<Expr> folded = fold_linear(g, outputs, to);
     for (int k = 0; k < 4; ++k) {
@@ -1403,15 +1412,7 @@ TEST(BalanceSums, KeepsTheValuesAndShortensTheChains) {
   std::size_t depth_before = 0, depth_after = 0, ops_before = 0, ops_after = 0, deeper = 0;
   for (unsigned seed = 0; seed < 300; ++seed) {
     Graph g;
-    RandomExpressions random(g, values, {0.0, 1.0, -1.0, 0.1, -0.37, 3.3, 1e-3}, seed,
-                             /*dyadic=*/false);
-    std::vector<Expr> outputs;
-    std::vector<double> expected;
-    for (int k = 0; k < 4; ++k) {
-      const Pair p = random.build(7);
-      outputs.push_back(p.e);
-      expected.push_back(p.d);
-    }
+    const auto [outputs, expected] = random_outputs(g, values, seed);
     Graph to;
     const std::vector<Expr> balanced = balance_sums(g, outputs, to);
     for (int k = 0; k < 4; ++k) {

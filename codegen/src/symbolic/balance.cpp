@@ -7,6 +7,8 @@
 #include <tuple>
 #include <unordered_map>
 
+#include "rebuild.hpp"
+
 namespace rdyn::sym {
 namespace {
 
@@ -62,28 +64,6 @@ struct ReadyLater {
   }
 };
 
-Expr rebuild(const Node& n, Graph& to, const std::vector<Expr>& image) {
-  const auto arg = [&](NodeId x) { return image[x]; };
-  switch (n.op) {
-    case Op::kConstant:
-      return Expr(n.value);
-    case Op::kVariable:
-      return to.variable(n.variable_index());
-    case Op::kAdd:
-      return arg(n.a) + arg(n.b);
-    case Op::kSub:
-      return arg(n.a) - arg(n.b);
-    case Op::kMul:
-      return arg(n.a) * arg(n.b);
-    case Op::kDiv:
-      return arg(n.a) / arg(n.b);
-    default: {  // the unary operations, as Expr applies them
-      const Expr x = arg(n.a);
-      return x.is_constant() ? Expr(detail::apply(n.op, x.value())) : detail::apply(n.op, x);
-    }
-  }
-}
-
 // The sum tree rooted at `root` rebuilt in `to` as it is in `from` (its inner nodes rebuilt
 // in post-order with an explicit stack; the leaves' images given).
 Expr rebuild_as_is(const Graph& from, NodeId root, const std::vector<bool>& inner, Graph& to,
@@ -100,7 +80,7 @@ Expr rebuild_as_is(const Graph& from, NodeId root, const std::vector<bool>& inne
       continue;
     }
     stack.pop_back();
-    image[x] = rebuild(n, to, image);
+    image[x] = detail::rebuild_node(n, to, image);
   }
   return image[root];
 }
@@ -166,7 +146,7 @@ std::vector<Expr> balance_sums(const Graph& from, std::span<const Expr> outputs,
   for (const NodeId id : order) {
     const Node& n = from.node(id);
     if (!is_sum(n.op)) {
-      image[id] = rebuild(n, to, image);
+      image[id] = detail::rebuild_node(n, to, image);
       continue;
     }
     // The signed leaves of the tree rooted here, first operand first.

@@ -8,6 +8,8 @@
 #include <unordered_map>
 #include <utility>
 
+#include "rebuild.hpp"
+
 namespace rdyn::sym {
 namespace {
 
@@ -165,28 +167,6 @@ class Folder {
   std::unordered_map<Form, Expr, FormHash> by_form_;
 };
 
-Expr rebuild(const Node& n, Graph& to, const std::vector<Expr>& image) {
-  const auto arg = [&](NodeId x) { return image[x]; };
-  switch (n.op) {
-    case Op::kConstant:
-      return Expr(n.value);
-    case Op::kVariable:
-      return to.variable(n.variable_index());
-    case Op::kAdd:
-      return arg(n.a) + arg(n.b);
-    case Op::kSub:
-      return arg(n.a) - arg(n.b);
-    case Op::kMul:
-      return arg(n.a) * arg(n.b);
-    case Op::kDiv:
-      return arg(n.a) / arg(n.b);
-    default: {  // the unary operations (−, sin, cos, sqrt, exp, log, tanh), as Expr applies them
-      const Expr x = arg(n.a);
-      return x.is_constant() ? Expr(detail::apply(n.op, x.value())) : detail::apply(n.op, x);
-    }
-  }
-}
-
 }  // namespace
 
 std::vector<Expr> fold_linear(const Graph& from, std::span<const Expr> outputs, Graph& to,
@@ -204,7 +184,7 @@ std::vector<Expr> fold_linear(const Graph& from, std::span<const Expr> outputs, 
   Folder folder(to);
   std::vector<Expr> image(from.size());
   for (const NodeId id : order) {
-    image[id] = folder.canonical(rebuild(from.node(id), to, image), local);
+    image[id] = folder.canonical(detail::rebuild_node(from.node(id), to, image), local);
   }
   std::vector<Expr> result;
   result.reserve(outputs.size());
