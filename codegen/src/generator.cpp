@@ -455,7 +455,7 @@ struct FramedModel {
   const Model<double>* model;
 };
 
-// `first` and the items after it, separated by commas and ended by a full stop, as comment
+// `line` and the items after it, separated by commas and ended by a full stop, as comment
 // lines of at most 96 characters (continuations indented).
 void write_comment_list(std::ostream& out, std::string line,
                         const std::vector<std::string>& items) {
