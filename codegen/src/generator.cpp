@@ -20,6 +20,7 @@
 #include "rdyn/symbolic/emit.hpp"
 #include "rdyn/symbolic/expr.hpp"
 #include "rdyn/symbolic/linear_fold.hpp"
+#include "symbolic/rebuild.hpp"
 
 namespace rdyn {
 namespace {
@@ -345,17 +346,7 @@ constexpr std::size_t kMaxBalancedOperations = 2000;
 // printed as the reversed difference (emit.cpp), one operation where the graph has two.
 std::size_t printed_operation_count(const sym::Graph& graph, std::span<const Expr> outputs) {
   const std::vector<bool> reachable = graph.reachable(outputs);
-  std::vector<std::uint32_t> uses(graph.size(), 0);
-  for (sym::NodeId id = 0; id < graph.size(); ++id) {
-    if (!reachable[id]) continue;
-    const sym::Node& n = graph.node(id);
-    const int k = sym::arity(n.op);
-    if (k >= 1) ++uses[n.a];
-    if (k == 2) ++uses[n.b];
-  }
-  for (const Expr e : outputs) {
-    if (!e.is_constant()) ++uses[e.id()];
-  }
+  const std::vector<std::size_t> uses = sym::detail::use_counts(graph, reachable, outputs);
   std::size_t reversed = 0;
   for (sym::NodeId id = 0; id < graph.size(); ++id) {
     const sym::Node& n = graph.node(id);

@@ -88,17 +88,8 @@ Expr rebuild_as_is(const Graph& from, NodeId root, const std::vector<bool>& inne
 }  // namespace
 
 std::size_t operation_depth(const Graph& graph, std::span<const Expr> outputs) {
-  const std::vector<bool> reachable = graph.reachable(outputs);
-  std::vector<std::size_t> uses(graph.size(), 0);
-  for (NodeId id = 0; id < graph.size(); ++id) {
-    if (!reachable[id]) continue;
-    const Node& n = graph.node(id);
-    const int k = arity(n.op);
-    if (k >= 1) ++uses[n.a];
-    if (k == 2) ++uses[n.b];
-  }
-  for (const Expr e : outputs)
-    if (!e.is_constant()) ++uses[e.id()];
+  const std::vector<std::size_t> uses =
+      detail::use_counts(graph, graph.reachable(outputs), outputs);
   std::vector<bool> single_use(graph.size());
   for (NodeId id = 0; id < graph.size(); ++id) single_use[id] = uses[id] == 1;
   Depths depths(graph, &single_use);
@@ -111,23 +102,16 @@ std::vector<Expr> balance_sums(const Graph& from, std::span<const Expr> outputs,
   if (&from == &to)
     throw std::invalid_argument("rdyn::sym::balance_sums: from and to are one graph");
   const std::vector<bool> reachable = from.reachable(outputs);
-  // uses[id]: arguments and outputs referring to node id; inner[id]: a sum whose one use is as
-  // an operand of a sum, so that it is part of that sum's tree.
-  std::vector<std::size_t> uses(from.size(), 0);
+  // inner[id]: a sum whose one use is as an operand of a sum, so that it is part of that sum's
+  // tree.
+  const std::vector<std::size_t> uses = detail::use_counts(from, reachable, outputs);
   std::vector<bool> used_by_sum(from.size(), false);
   for (NodeId id = 0; id < from.size(); ++id) {
-    if (!reachable[id]) continue;
     const Node& n = from.node(id);
-    const int k = arity(n.op);
-    for (const NodeId arg : {n.a, n.b}) {
-      if (k == 0 || arg == kNoNode) continue;
-      ++uses[arg];
-      if (is_sum(n.op)) used_by_sum[arg] = true;
-      if (k == 1) break;
-    }
+    if (!reachable[id] || !is_sum(n.op)) continue;
+    used_by_sum[n.a] = true;
+    used_by_sum[n.b] = true;
   }
-  for (const Expr e : outputs)
-    if (!e.is_constant()) ++uses[e.id()];
   std::vector<bool> inner(from.size(), false);
   for (NodeId id = 0; id < from.size(); ++id) {
     inner[id] = reachable[id] && is_sum(from.node(id).op) && uses[id] == 1 && used_by_sum[id];

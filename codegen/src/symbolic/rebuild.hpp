@@ -1,7 +1,10 @@
-// Internal to the symbolic passes (linear_fold.cpp, balance.cpp): one node of a source graph
-// built again in a target graph from its arguments' images there.
+// Internal to the symbolic passes (linear_fold.cpp, balance.cpp, and the generator's counts):
+// one node of a source graph built again in a target graph from its arguments' images there,
+// and the uses of a graph's nodes.
 #pragma once
 
+#include <cstddef>
+#include <span>
 #include <vector>
 
 #include "rdyn/symbolic/expr.hpp"
@@ -30,6 +33,24 @@ inline Expr rebuild_node(const Node& n, Graph& to, const std::vector<Expr>& imag
       return x.is_constant() ? Expr(apply(n.op, x.value())) : apply(n.op, x);
     }
   }
+}
+
+// uses[id]: the arguments of reachable nodes and the outputs that refer to node id
+// (`reachable` as Graph::reachable(outputs) gives it).
+inline std::vector<std::size_t> use_counts(const Graph& graph, const std::vector<bool>& reachable,
+                                           std::span<const Expr> outputs) {
+  std::vector<std::size_t> uses(graph.size(), 0);
+  for (NodeId id = 0; id < graph.size(); ++id) {
+    if (!reachable[id]) continue;
+    const Node& n = graph.node(id);
+    const int k = arity(n.op);
+    if (k >= 1) ++uses[n.a];
+    if (k == 2) ++uses[n.b];
+  }
+  for (const Expr e : outputs) {
+    if (!e.is_constant()) ++uses[e.id()];
+  }
+  return uses;
 }
 
 }  // namespace rdyn::sym::detail
