@@ -1,14 +1,16 @@
 // SolveSideBySide (fopid/tuner/side_by_side.hpp): independent optimiser runs whose candidates
 // are simulated together. A run side by side ends exactly where it ends alone (sga, de and cmaes
 // alone on the scalar path: the lanes give its bits), the result does not depend on the thread
-// count, and the CPU time is accounted to the runs.
+// count, the CPU time is accounted to the runs, and a round starts as soon as its lanes are full.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <memory>
 #include <numeric>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include <pagmo/problem.hpp>
@@ -19,6 +21,7 @@
 #include "fopid/tuner/parallel.hpp"
 #include "fopid/tuner/problem.hpp"
 #include "fopid/tuner/side_by_side.hpp"
+#include "side_by_side_problem.hpp"  // internal: the rendezvous
 
 using namespace fopid;
 using namespace fopid::tuner;
@@ -90,9 +93,12 @@ TEST(SideBySide, EveryRunEndsWhereItEndsAlone) {
   }
   EXPECT_EQ(together.candidates, candidates);
   EXPECT_EQ(together.simulated, candidates - repeats);
-  // sga, de and cmaes ask for one candidate at a time: 12 · 3 rounds after the initial
-  // population's (evaluated in one batch by every algorithm).
-  EXPECT_EQ(together.rounds, 1u + 12u * 3u);
+  // de and cmaes ask for one candidate at a time, each in a round of its own: 12 · 3 rounds
+  // after the initial population's at least. How the requests meet in rounds depends on timing
+  // (a round starts once the waiting requests fill the lanes: Rendezvous test below), the
+  // results do not.
+  EXPECT_GE(together.rounds, 12u * 3u);
+  EXPECT_LE(together.rounds, together.candidates);
 }
 
 TEST(SideBySide, ResultDoesNotDependOnTheThreadCount) {
@@ -104,8 +110,47 @@ TEST(SideBySide, ResultDoesNotDependOnTheThreadCount) {
   for (std::size_t k = 0; k < runs.size(); ++k) {
     EXPECT_EQ(one.runs[k].global.best_x, two.runs[k].global.best_x) << k;
     EXPECT_EQ(one.runs[k].global.best_f, two.runs[k].global.best_f) << k;
+    EXPECT_EQ(one.runs[k].global.fevals, two.runs[k].global.fevals) << k;
   }
-  EXPECT_EQ(one.rounds, two.rounds);
+  EXPECT_EQ(one.candidates, two.candidates);
+  EXPECT_EQ(one.simulated, two.simulated);
+}
+
+// The rendezvous (internal) starts a round as soon as the waiting requests hold enough
+// candidates to simulate to fill every thread's lanes, without waiting for the other runs, and
+// answers a request its run's evaluation cache holds whole at once, without a round. Run 1 asks
+// for nothing until run 0 has both answers; if a round waited for every live run, run 0 would
+// wait for run 1 to end (after a minute here) and the test fails instead of hanging.
+TEST(Rendezvous, StartsARoundOnceTheLanesAreFullAndAnswersRepeatsAtOnce) {
+  ProblemOptions options;
+  options.batch_lanes = 2;  // one thread of two lanes: a round of two candidates fills it
+  const TuningProblem problem(short_paper(), options);
+  const ThreadExecutor executor(1);
+  tuner::detail::Rendezvous rendezvous(problem, 2, executor);
+  const pagmo::vector_double a{100, 100, 100, 0.5, 0.5}, b{50, 10, 20, 0.3, 0.7};
+  std::atomic<bool> answered{false};
+  std::vector<Evaluation> first, repeat;
+  bool run_1_saw_the_answers = false;
+  tuner::detail::run_side_by_side(rendezvous, 2, [&](std::size_t run) {
+    if (run == 0) {
+      first = rendezvous.request(0, {a, b});
+      repeat = rendezvous.request(0, {b});
+      answered = true;
+      return;
+    }
+    for (int i = 0; i < 6000 && !answered; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    run_1_saw_the_answers = answered;
+  });
+  EXPECT_TRUE(run_1_saw_the_answers);
+  ASSERT_EQ(first.size(), 2u);
+  ASSERT_EQ(repeat.size(), 1u);
+  EXPECT_EQ(repeat[0].cost, first[1].cost);
+  EXPECT_EQ(repeat[0].cpu_seconds, 0.0);
+  EXPECT_EQ(rendezvous.rounds(), 1u);
+  EXPECT_EQ(rendezvous.candidates(), 3u);
+  EXPECT_EQ(rendezvous.simulated(), 2u);
+  EXPECT_EQ(rendezvous.repeats(0), 1u);
 }
 
 TEST(SideBySide, CpuTimeIsAccountedToTheRuns) {

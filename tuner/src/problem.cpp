@@ -179,6 +179,11 @@ class EvaluationCache {
     return it->second;
   }
 
+  bool holds(const Key& key) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    return entries_.count(key) != 0;
+  }
+
   // Evaluations answered without a simulation of their own (from the cache, or a repeat within
   // one batch).
   void count_repeat() { repeats_.fetch_add(1, std::memory_order_relaxed); }
@@ -226,6 +231,15 @@ TuningProblem::TuningProblem(std::shared_ptr<const Scenario> scenario, ProblemOp
 
 std::uint64_t TuningProblem::repeats() const {
   return evaluations_ ? evaluations_->repeats() : 0;
+}
+
+std::size_t TuningProblem::uncached(const std::vector<pagmo::vector_double>& xs) const {
+  if (!evaluations_) return xs.size();
+  std::size_t count = 0;
+  for (const pagmo::vector_double& x : xs) {
+    if (!evaluations_->holds(EvaluationCache::key_of(full(x)))) ++count;
+  }
+  return count;
 }
 
 bool TuningProblem::robust() const {

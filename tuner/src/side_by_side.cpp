@@ -1,6 +1,7 @@
 // See fopid/tuner/side_by_side.hpp.
 #include "fopid/tuner/side_by_side.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <exception>
@@ -10,6 +11,7 @@
 #include <thread>
 
 #include "cpu_time.hpp"
+#include "fopid/batch_simulator.hpp"
 #include "fopid/tuner/parallel.hpp"
 #include "side_by_side_problem.hpp"
 
@@ -21,17 +23,41 @@ Rendezvous::Rendezvous(const TuningProblem& problem, std::size_t runs, const Exe
     : executor_(executor), slots_(runs), live_(runs) {
   problems_.reserve(runs);
   for (std::size_t k = 0; k < runs; ++k) problems_.push_back(problem.fresh_copy());
+  if (executor.ranks() == 1) {
+    // A group of `lanes` candidates is one batch per plant variant (TuningProblem::
+    // evaluate_batch), so ceil(threads / variants) groups keep every thread busy.
+    const int lanes = problem.options().batch_lanes;
+    const std::size_t width = static_cast<std::size_t>(lanes == 0 ? default_batch_lanes() : lanes);
+    const std::size_t threads = static_cast<std::size_t>(executor.threads());
+    const std::size_t variants = std::max<std::size_t>(1, problem.variants());
+    round_target_ = (threads + variants - 1) / variants * width;
+  }
 }
 
 std::vector<Evaluation> Rendezvous::request(std::size_t run, std::vector<pagmo::vector_double> xs) {
+  // Only this run's thread reads or fills its problem copy's cache outside a round, and no round
+  // holds this run now.
+  const std::size_t uncached = problems_[run].uncached(xs);
+  if (uncached == 0 && round_target_ > 0) {  // all repeats: answered from the cache at once
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      if (failure_) std::rethrow_exception(failure_);
+      candidates_ += xs.size();
+    }
+    const std::vector<const TuningProblem*> owners(xs.size(), &problems_[run]);
+    return problems_.front().evaluate_batch(xs, owners, executor_);
+  }
   std::unique_lock<std::mutex> lock(mutex_);
   if (failure_) std::rethrow_exception(failure_);
   Slot& slot = slots_[run];
   slot.xs = std::move(xs);
   slot.pending = true;
+  slot.uncached = uncached;
+  slot.arrival = arrivals_++;
   ++waiting_;
+  uncached_waiting_ += uncached;
   wake_server_.notify_one();
-  wake_runs_.wait(lock, [&] { return !slot.pending; });
+  slot.answered.wait(lock, [&] { return !slot.pending; });
   if (slot.failed) std::rethrow_exception(failure_);
   return std::move(slot.answers);
 }
@@ -42,22 +68,58 @@ void Rendezvous::finish() {
   wake_server_.notify_one();
 }
 
+std::vector<std::size_t> Rendezvous::next_round() {
+  std::vector<std::size_t> round;
+  for (std::size_t k = 0; k < slots_.size(); ++k) {
+    if (slots_[k].pending && !slots_[k].taken) round.push_back(k);
+  }
+  if (waiting_ < live_) {
+    std::sort(round.begin(), round.end(),
+              [&](std::size_t l, std::size_t r) { return slots_[l].arrival < slots_[r].arrival; });
+    std::vector<std::size_t> taken;
+    std::size_t uncached = 0, k = 0;
+    for (; k < round.size() && uncached < round_target_; ++k) {
+      taken.push_back(round[k]);
+      uncached += slots_[round[k]].uncached;
+    }
+    // Then the later requests that fit in the lanes the round leaves empty (up to a multiple of
+    // the target), so that its last batches are full too.
+    const std::size_t lanes = (uncached + round_target_ - 1) / round_target_ * round_target_;
+    for (; k < round.size(); ++k) {
+      if (uncached + slots_[round[k]].uncached > lanes) continue;
+      taken.push_back(round[k]);
+      uncached += slots_[round[k]].uncached;
+    }
+    round = std::move(taken);
+    std::sort(round.begin(), round.end());
+  }
+  for (std::size_t k : round) {
+    slots_[k].taken = true;
+    --waiting_;
+    uncached_waiting_ -= slots_[k].uncached;
+  }
+  return round;
+}
+
 void Rendezvous::serve() {
   std::unique_lock<std::mutex> lock(mutex_);
   for (;;) {
-    wake_server_.wait(lock, [&] { return waiting_ == live_; });
+    wake_server_.wait(lock, [&] {
+      return waiting_ == live_ || (round_target_ > 0 && uncached_waiting_ >= round_target_);
+    });
     if (live_ == 0) return;
+    const std::vector<std::size_t> round = next_round();
     std::vector<pagmo::vector_double> xs;
     std::vector<const TuningProblem*> owners;
-    for (std::size_t k = 0; k < slots_.size(); ++k) {
-      if (!slots_[k].pending) continue;
+    for (std::size_t k : round) {
       for (pagmo::vector_double& x : slots_[k].xs) {
         xs.push_back(std::move(x));
         owners.push_back(&problems_[k]);
       }
     }
     lock.unlock();
-    // Every run's thread waits: the process's CPU time over the evaluation is the round's.
+    // The process's CPU time over the evaluation is the round's: the runs not in it wait too,
+    // or take the microseconds their algorithm needs for its next request.
     const double cpu_start = process_cpu_seconds();
     std::vector<Evaluation> evaluations;
     std::exception_ptr failure;
@@ -75,8 +137,8 @@ void Rendezvous::serve() {
         xs.empty() ? 0.0 : (cpu - simulated) / static_cast<double>(xs.size());
     lock.lock();
     std::size_t next = 0;
-    for (Slot& slot : slots_) {
-      if (!slot.pending) continue;
+    for (std::size_t k : round) {
+      Slot& slot = slots_[k];
       const std::size_t n = slot.xs.size();
       slot.answers.clear();
       if (failure) {
@@ -89,13 +151,13 @@ void Rendezvous::serve() {
       }
       next += n;
       slot.pending = false;
+      slot.taken = false;
+      slot.answered.notify_one();
     }
     if (failure) failure_ = failure;
-    waiting_ = 0;
     ++rounds_;
     candidates_ += xs.size();
     simulation_cpu_seconds_ += cpu;
-    wake_runs_.notify_all();
   }
 }
 
@@ -106,9 +168,11 @@ void Rendezvous::abort(std::exception_ptr failure) {
     if (!slot.pending) continue;
     slot.failed = true;
     slot.pending = false;
+    slot.taken = false;
+    slot.answered.notify_one();
   }
   waiting_ = 0;
-  wake_runs_.notify_all();
+  uncached_waiting_ = 0;
 }
 
 double Rendezvous::cpu_share(std::size_t run) {

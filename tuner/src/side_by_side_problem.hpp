@@ -1,8 +1,11 @@
 // Internal: where runs advanced side by side meet (SolveSideBySide, fopid/tuner/side_by_side.hpp;
 // RefineSideBySide, fopid/tuner/refine.hpp). Each run calls Rendezvous::request from its own
-// thread and waits; the calling thread evaluates a round, every live run's request together, when
-// every live run is waiting. SideBySideProblem is a global run's pagmo problem on it; ParallelBfe
-// (parallel.cpp) hands it a whole batch at once.
+// thread and waits; the calling thread evaluates a round of waiting requests together: every
+// live run's, when every live run is waiting, or, on threads alone (no MPI ranks), as soon as
+// the waiting requests hold enough candidates to simulate to fill every thread's lanes (the
+// longest-waiting first), and then a request its run's evaluation cache answers whole is
+// answered at once, without a round. SideBySideProblem is a global run's pagmo problem on it;
+// ParallelBfe (parallel.cpp) hands it a whole batch at once.
 #pragma once
 
 #include <condition_variable>
@@ -31,7 +34,7 @@ class Rendezvous {
   // between runs); the rounds run on `executor`.
   Rendezvous(const TuningProblem& problem, std::size_t runs, const Executor& executor);
 
-  // Run `run`'s candidates, evaluated in the next round (on its own problem copy).
+  // Run `run`'s candidates, evaluated in a round (on its own problem copy).
   std::vector<Evaluation> request(std::size_t run, std::vector<pagmo::vector_double> xs);
   // The run's thread has returned (normally or by an exception).
   void finish();
@@ -46,7 +49,7 @@ class Rendezvous {
   unsigned long long candidates() const { return candidates_; }
   // Of the candidates, those simulated (the others were repeats a run's own evaluation cache
   // answered: TuningProblem::repeats).
-  // (Derived: only the rounds evaluate on the runs' copies, so their repeats are the rounds'.)
+  // (Derived: only the rendezvous evaluates on the runs' copies, so their repeats are its.)
   unsigned long long simulated() const {
     unsigned long long repeats = 0;
     for (const TuningProblem& p : problems_) repeats += p.repeats();
@@ -60,19 +63,34 @@ class Rendezvous {
   struct Slot {
     std::vector<pagmo::vector_double> xs;  // the request; emptied when the round takes it
     std::vector<Evaluation> answers;       // its answer
-    bool pending = false;
+    bool pending = false;                  // waiting for its answer
+    bool taken = false;                    // in the round being evaluated
     bool failed = false;
-    double cpu_share = 0.0;  // s of the rounds' CPU time, by this run's candidates
+    std::size_t uncached = 0;          // candidates its run's evaluation cache does not hold
+    unsigned long long arrival = 0;    // order of the requests
+    std::condition_variable answered;  // its run waits on it
+    double cpu_share = 0.0;            // s of the rounds' CPU time, by this run's candidates
   };
+  // The slots of the next round: every pending one in run order when every live run waits,
+  // else the longest-waiting ones until they hold round_target_ candidates to simulate, and
+  // later ones that fit in the lanes left up to a multiple of it.
+  std::vector<std::size_t> next_round();
+
   const Executor& executor_;
   std::vector<TuningProblem> problems_;
+  // Candidates to simulate that fill every thread's lanes once: a round starts when the
+  // waiting requests hold as many. 0 (with MPI ranks): rounds wait for every live run, so
+  // that every rank forms the same rounds.
+  std::size_t round_target_ = 0;
   std::mutex mutex_;
-  std::condition_variable wake_runs_, wake_server_;
+  std::condition_variable wake_server_;
   std::vector<Slot> slots_;
   std::size_t live_;
-  std::size_t waiting_ = 0;
+  std::size_t waiting_ = 0;           // pending slots not taken by a round
+  std::size_t uncached_waiting_ = 0;  // their candidates to simulate
+  unsigned long long arrivals_ = 0;
   std::exception_ptr failure_;
-  unsigned long long rounds_ = 0, candidates_ = 0;  // written by serve() only
+  unsigned long long rounds_ = 0, candidates_ = 0;  // written under mutex_
   double simulation_cpu_seconds_ = 0.0;             // the process's CPU time in the rounds
 };
 

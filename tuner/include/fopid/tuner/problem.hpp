@@ -177,6 +177,9 @@ class TuningProblem {
   // Evaluations answered from the evaluation cache so far, not simulated (by this problem and
   // every copy that shares its cache; 0 without one).
   std::uint64_t repeats() const;
+  // Of xs, how many this problem's evaluation cache does not hold (every one without a
+  // cache): at most what evaluate_batch(xs) would simulate. Counts no repeat.
+  std::size_t uncached(const std::vector<pagmo::vector_double>& xs) const;
   // True if the scenario has a robust objective (Scenario::robust.enabled()).
   bool robust() const;
   // The executor the evaluations run on (options().executor, or the one-thread default).

@@ -9,13 +9,15 @@
 // candidates instead.
 //
 // How: every run executes SolveGlobal on a thread of its own, on a problem whose fitness and
-// batch evaluation hand the decision vectors to a shared rendezvous and wait. When every run
-// that has not ended is waiting, the calling thread evaluates all their requests as one
-// TuningProblem::evaluate_batch on the options' threads, in run order, and wakes them. A round
-// holds each live run's next request, so the batches, and so the results, depend on the runs
-// alone: not on the thread count, on timing or on which run is slower. Each run evaluates on a
-// fresh copy of the problem (TuningProblem::fresh_copy): no operator-bank cache is shared
-// between runs, as if each ran alone.
+// batch evaluation hand the decision vectors to a shared rendezvous and wait. The calling thread
+// evaluates a round of waiting requests as one TuningProblem::evaluate_batch on the options'
+// threads and wakes their runs. A round starts as soon as the waiting requests hold enough
+// candidates to simulate to fill every thread's lanes once (the longest-waiting first), or when
+// every run that has not ended is waiting (all their requests); a request whose candidates its
+// run's evaluation cache all holds is answered at once. Which requests meet in a round depends on
+// timing, the results do not (below). On an MPI executor the rounds wait for every live run, so
+// that every rank forms the same ones. Each run evaluates on a fresh copy of the problem
+// (TuningProblem::fresh_copy): no cache is shared between runs, as if each ran alone.
 //
 // Every candidate is simulated on the batched path, including those that pagmo's serial
 // algorithms would have simulated one at a time (the scalar simulate()). A lane gives the scalar
@@ -27,8 +29,9 @@
 // random numbers) plus its share of every round's CPU time: for each of its candidates, the
 // CPU time of the batched simulation it was in divided by that batch's candidates
 // (Evaluation::cpu_seconds), plus an equal part of what the round spent besides (starting
-// threads, gathering). The rounds' CPU time is the process's over the evaluation, while every
-// run's thread waits, so nothing else is counted in it, and the shares add up to it.
+// threads, gathering). The rounds' CPU time is the process's over the evaluation (the runs not
+// in the round wait too, or spend microseconds forming their next request), and the shares add
+// up to it.
 //
 // Usage
 //   fopid::tuner::TuningProblem problem(scenario, {});
