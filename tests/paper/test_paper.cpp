@@ -394,10 +394,12 @@ TEST_F(PaperQuick, ComparisonSideBySideEqualsOneAtATime) {
   ASSERT_EQ(exit_code(*run_), 0) << run_->output;
   const YAML::Node side = results();
   EXPECT_EQ(side["comparison_timing"]["runs"].as<std::string>(), "side by side");
-  // 5 algorithms × 2 seeds × 6 × (2 + 1) evaluations, in 1 + 2 · 6 batches (the initial
-  // populations, then the serial algorithms' one candidate at a time).
+  // 5 algorithms × 2 seeds × 6 × (2 + 1) evaluations. de and cmaes ask for one candidate at a
+  // time after their initial population, each in a batch of its own: 2 · 6 batches at least
+  // (which requests meet in a batch depends on timing: docs/tuner.md, "Runs side by side").
   EXPECT_EQ(side["comparison_timing"]["candidates"].as<int>(), 180);
-  EXPECT_EQ(side["comparison_timing"]["batches"].as<int>(), 13);
+  EXPECT_GE(side["comparison_timing"]["batches"].as<int>(), 12);
+  EXPECT_LE(side["comparison_timing"]["batches"].as<int>(), 180);
   const std::string side_report = read(*dir_ / "report.md");
   EXPECT_NE(side_report.find("Every run goes side by side"), std::string::npos);
   EXPECT_NE(side_report.find("of it the algorithm [s]"), std::string::npos);
