@@ -13,6 +13,8 @@
 #include <tuple>
 #include <unordered_set>
 
+#include "rebuild.hpp"
+
 namespace rdyn::sym {
 namespace {
 
@@ -338,16 +340,7 @@ void check_arguments(std::span<const Expr> outputs, std::span<const std::string>
 // dependent on a - b); a difference used only by its negation is then not printed at all.
 std::vector<bool> folded_differences(std::span<const Node> nodes, const std::vector<bool>& live,
                                      std::span<const Expr> outputs) {
-  std::vector<std::uint32_t> uses(nodes.size(), 0);
-  for (NodeId id = 0; id < nodes.size(); ++id) {
-    if (!live[id]) continue;
-    const int k = arity(nodes[id].op);
-    if (k >= 1) ++uses[nodes[id].a];
-    if (k == 2) ++uses[nodes[id].b];
-  }
-  for (const Expr e : outputs) {
-    if (!e.is_constant()) ++uses[e.id()];
-  }
+  const std::vector<std::size_t> uses = detail::use_counts(nodes, live, outputs);
   std::vector<bool> folded(nodes.size(), false);
   for (NodeId id = 0; id < nodes.size(); ++id) {
     const Node& n = nodes[id];

@@ -1,6 +1,6 @@
-// Internal to the symbolic passes (linear_fold.cpp, balance.cpp, and the generator's counts):
-// one node of a source graph built again in a target graph from its arguments' images there,
-// and the uses of a graph's nodes.
+// Internal to the symbolic passes (linear_fold.cpp, balance.cpp, the emitter and the generator's
+// counts): one node of a source graph built again in a target graph from its arguments' images
+// there, and the uses of a graph's nodes.
 #pragma once
 
 #include <cstddef>
@@ -37,12 +37,13 @@ inline Expr rebuild_node(const Node& n, Graph& to, const std::vector<Expr>& imag
 
 // uses[id]: the arguments of reachable nodes and the outputs that refer to node id
 // (`reachable` as Graph::reachable(outputs) gives it).
-inline std::vector<std::size_t> use_counts(const Graph& graph, const std::vector<bool>& reachable,
+inline std::vector<std::size_t> use_counts(std::span<const Node> nodes,
+                                           const std::vector<bool>& reachable,
                                            std::span<const Expr> outputs) {
-  std::vector<std::size_t> uses(graph.size(), 0);
-  for (NodeId id = 0; id < graph.size(); ++id) {
+  std::vector<std::size_t> uses(nodes.size(), 0);
+  for (NodeId id = 0; id < nodes.size(); ++id) {
     if (!reachable[id]) continue;
-    const Node& n = graph.node(id);
+    const Node& n = nodes[id];
     const int k = arity(n.op);
     if (k >= 1) ++uses[n.a];
     if (k == 2) ++uses[n.b];
@@ -51,6 +52,11 @@ inline std::vector<std::size_t> use_counts(const Graph& graph, const std::vector
     if (!e.is_constant()) ++uses[e.id()];
   }
   return uses;
+}
+
+inline std::vector<std::size_t> use_counts(const Graph& graph, const std::vector<bool>& reachable,
+                                           std::span<const Expr> outputs) {
+  return use_counts(graph.nodes(), reachable, outputs);
 }
 
 }  // namespace rdyn::sym::detail
