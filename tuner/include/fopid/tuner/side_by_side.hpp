@@ -70,9 +70,10 @@ struct SideBySideRun {
 };
 
 struct SideBySideSummary {
-  std::vector<SideBySideRun> runs;    // in the order of the options given
-  unsigned long long rounds = 0;      // batches evaluated
-  unsigned long long candidates = 0;  // candidates evaluated, over every round
+  std::vector<SideBySideRun> runs;  // in the order of the options given
+  unsigned long long rounds = 0;    // batches evaluated
+  // Candidates evaluated: those of the rounds and those answered at once.
+  unsigned long long candidates = 0;
   // Of them, those simulated; the others were repeats answered from their run's evaluation
   // cache (ProblemOptions::evaluation_cache_size; GlobalSummary::repeats per run).
   unsigned long long simulated = 0;
