@@ -71,7 +71,7 @@ void Rendezvous::finish() {
 std::vector<std::size_t> Rendezvous::next_round() {
   std::vector<std::size_t> round;
   for (std::size_t k = 0; k < slots_.size(); ++k) {
-    if (slots_[k].pending && !slots_[k].taken) round.push_back(k);
+    if (slots_[k].pending) round.push_back(k);
   }
   if (waiting_ < live_) {
     std::sort(round.begin(), round.end(),
@@ -94,7 +94,6 @@ std::vector<std::size_t> Rendezvous::next_round() {
     std::sort(round.begin(), round.end());
   }
   for (std::size_t k : round) {
-    slots_[k].taken = true;
     --waiting_;
     uncached_waiting_ -= slots_[k].uncached;
   }
@@ -151,7 +150,6 @@ void Rendezvous::serve() {
       }
       next += n;
       slot.pending = false;
-      slot.taken = false;
       slot.answered.notify_one();
     }
     if (failure) failure_ = failure;
@@ -168,7 +166,6 @@ void Rendezvous::abort(std::exception_ptr failure) {
     if (!slot.pending) continue;
     slot.failed = true;
     slot.pending = false;
-    slot.taken = false;
     slot.answered.notify_one();
   }
   waiting_ = 0;

@@ -64,14 +64,14 @@ class Rendezvous {
     std::vector<pagmo::vector_double> xs;  // the request; emptied when the round takes it
     std::vector<Evaluation> answers;       // its answer
     bool pending = false;                  // waiting for its answer
-    bool taken = false;                    // in the round being evaluated
     bool failed = false;
     std::size_t uncached = 0;          // candidates its run's evaluation cache does not hold
     unsigned long long arrival = 0;    // order of the requests
     std::condition_variable answered;  // its run waits on it
     double cpu_share = 0.0;            // s of the rounds' CPU time, by this run's candidates
   };
-  // The slots of the next round: every pending one in run order when every live run waits,
+  // The slots of the next round (called between rounds, when no pending slot is in one):
+  // every pending one in run order when every live run waits,
   // else the longest-waiting ones until they hold round_target_ candidates to simulate, and
   // later ones that fit in the lanes left up to a multiple of it.
   std::vector<std::size_t> next_round();
@@ -86,7 +86,7 @@ class Rendezvous {
   std::condition_variable wake_server_;
   std::vector<Slot> slots_;
   std::size_t live_;
-  std::size_t waiting_ = 0;           // pending slots not taken by a round
+  std::size_t waiting_ = 0;           // pending slots not in the round being evaluated
   std::size_t uncached_waiting_ = 0;  // their candidates to simulate
   unsigned long long arrivals_ = 0;
   std::exception_ptr failure_;
