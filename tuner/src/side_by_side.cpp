@@ -44,8 +44,7 @@ std::vector<Evaluation> Rendezvous::request(std::size_t run, std::vector<pagmo::
       if (failure_) std::rethrow_exception(failure_);
       candidates_ += xs.size();
     }
-    const std::vector<const TuningProblem*> owners(xs.size(), &problems_[run]);
-    return problems_.front().evaluate_batch(xs, owners, executor_);
+    return problems_[run].evaluate_batch(xs, executor_);
   }
   std::unique_lock<std::mutex> lock(mutex_);
   if (failure_) std::rethrow_exception(failure_);
