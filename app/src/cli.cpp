@@ -159,12 +159,17 @@ Gains parse_gains(const std::string& text, int dof) {
   std::stringstream s(text);
   std::string item;
   while (std::getline(s, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(v)) {
+    // Decimal numbers as the candidates CSV reads them (std::from_chars: no hex, no +, no spaces).
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
+    if (item.empty() || ec != std::errc() || end != item.data() + item.size() ||
+        !std::isfinite(v)) {
       throw std::invalid_argument("--gains: not a number: '" + item + "'");
     }
     values.push_back(v);
+  }
+  if (!text.empty() && text.back() == ',') {
+    throw std::invalid_argument("--gains: a trailing ',' (expected kp,ki,kd,lambda,mu)");
   }
   if (values.size() != 5) {
     throw std::invalid_argument("--gains: expected kp,ki,kd,lambda,mu (5 numbers)");
@@ -289,6 +294,7 @@ int run_simulate(const SimulateCommand& command, std::ostream& out, std::ostream
   Scenario sc;
   Gains gains;
   try {
+    rdyn::check_output_folder(command.out_dir, "--out");
     sc = load_for_command(command.scenario, command.templated, command.jit, err);
     gains = command.gains ? parse_gains(*command.gains, sc.dof()) : sc.gains;
   } catch (...) {
@@ -357,7 +363,16 @@ void add_simulate_commands(CLI::App& app, CommandContext& context) {
   sim->add_option("--out", o->simulate.out_dir, "output folder (default: out)");
   sim->add_option("--decimate", o->simulate.decimation,
                   "keep every N-th control sample (default: output.decimation, 10)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            // Instead of CLI::PositiveNumber, whose message prints the largest double in full.
+            long long v = 0;
+            const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+            return ec == std::errc() && end == text.data() + text.size() && v >= 1
+                       ? ""
+                       : "must be a whole number >= 1, got " + text;
+          },
+          "N >= 1"));
   sim->add_flag("--every-step", o->every_step, "keep every control sample");
   sim->add_flag("--templated", o->simulate.templated,
                 "use the templated algorithms even if the model is compiled in");

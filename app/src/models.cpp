@@ -2,6 +2,9 @@
 // fopid/models.hpp).
 #include "fopid/models.hpp"
 
+#include <dlfcn.h>
+
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 #include <mutex>
@@ -187,8 +190,13 @@ DynamicsPtr chain_dynamics(const rdyn::Chain& chain, const std::string& sha,
                      ")");
   } else if (options.notes != nullptr && options.allow_generated && !changed) {
     *options.notes << "note: " << urdf.string()
-                   << " is not one of the models compiled in (stem and SHA-256) and the JIT is "
-                      "off; using the templated algorithms. Generating it (add_robot_dynamics) "
+                   << " is not one of the models compiled in (stem and SHA-256) and "
+                   << (options.jit == JitMode::off
+                           ? std::string("the JIT is off")
+                           : "has " + std::to_string(chain.dof()) + " joints, more than the " +
+                                 std::to_string(std::min(kMaxDof, rdyn::kMaxGeneratedDof)) +
+                                 " the JIT compiles")
+                   << "; using the templated algorithms. Generating it (add_robot_dynamics) "
                       "is faster.\n";
   }
   return make_templated_dynamics(chain);
@@ -197,7 +205,7 @@ DynamicsPtr chain_dynamics(const rdyn::Chain& chain, const std::string& sha,
 }  // namespace
 
 DynamicsPtr make_dynamics(const std::filesystem::path& urdf, const DynamicsOptions& options) {
-  const std::string bytes = rdyn::read_file(urdf);
+  const std::string bytes = rdyn::read_urdf_file(urdf);  // ModelError naming the file
   const std::string stem = urdf.stem().string();
   const std::string sha = rdyn::sha256_hex(bytes);
   if (options.allow_generated && options.chain.is_default()) {
@@ -218,7 +226,7 @@ DynamicsPtr make_dynamics(const std::filesystem::path& urdf, const DynamicsOptio
 
 DynamicsPtr make_chain_dynamics(const rdyn::Chain& chain, const std::filesystem::path& urdf,
                                 const DynamicsOptions& options) {
-  return chain_dynamics(chain, rdyn::sha256_hex(rdyn::read_file(urdf)), urdf, options,
+  return chain_dynamics(chain, rdyn::sha256_hex(rdyn::read_urdf_file(urdf)), urdf, options,
                         /*changed=*/true);
 }
 
@@ -227,9 +235,28 @@ std::filesystem::path data_dir() {
     return env;
   }
   std::error_code ec;
+  std::filesystem::path by_executable;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) return {};
-  return (exe.parent_path() / ".." / "share" / "fopid").lexically_normal();
+  if (!ec) {
+    by_executable = (exe.parent_path() / ".." / "share" / "fopid").lexically_normal();
+    std::error_code missing;
+    if (std::filesystem::is_directory(by_executable, missing)) return by_executable;
+  }
+  // Loaded into another program (the Python module into python3): share/fopid above the
+  // object this function is in (<prefix>/lib/python3/dist-packages/fopid/_fopid.so when
+  // installed, <build>/python/fopid/_fopid.so in a build tree).
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<const void*>(&data_dir), &info) != 0 && info.dli_fname != nullptr) {
+    std::filesystem::path dir =
+        std::filesystem::weakly_canonical(std::filesystem::path(info.dli_fname), ec).parent_path();
+    for (int up = 0; !ec && up < 6 && !dir.empty(); ++up, dir = dir.parent_path()) {
+      const std::filesystem::path shipped = dir / "share" / "fopid";
+      std::error_code missing;  // not there: look one folder up
+      if (std::filesystem::is_directory(shipped, missing)) return shipped;
+      if (dir == dir.root_path()) break;
+    }
+  }
+  return by_executable;
 }
 
 }  // namespace fopid

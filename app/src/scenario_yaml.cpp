@@ -170,7 +170,14 @@ std::filesystem::path resolve_model(const Reader& r, const YAML::Node& node,
                                     const LoadOptions& options) {
   const std::filesystem::path name = r.text(node, "model");
   if (name.is_absolute()) {
-    if (!is_file(r, node, name)) r.fail(node, "model", "no such file");
+    if (!is_file(r, node, name)) {
+      std::error_code ec;
+      r.fail(node, "model",
+             "'" + name.string() + "' " +
+                 (std::filesystem::is_directory(name, ec) ? "is a directory, not a URDF file"
+                  : std::filesystem::exists(name, ec)     ? "is not a regular file"
+                                                          : "does not exist"));
+    }
     return name;
   }
   std::vector<std::filesystem::path> candidates = {base_dir / name};
@@ -186,6 +193,13 @@ std::filesystem::path resolve_model(const Reader& r, const YAML::Node& node,
   }
   r.fail(node, "model",
          "'" + name.string() + "' not found next to the scenario nor in the models folder");
+}
+
+// A quintic segment's duration, s: > 0 and at least kMinSegment (trajectory.hpp).
+double segment_duration(const Reader& r, const YAML::Node& node, const std::string& key) {
+  const double duration = r.positive(node, key);
+  if (!(duration >= kMinSegment)) r.fail(node, key, "must be at least 1e-9 s");
+  return duration;
 }
 
 Reference read_trajectory(const Reader& r, const YAML::Node& node, int n) {
@@ -206,7 +220,7 @@ Reference read_trajectory(const Reader& r, const YAML::Node& node, int n) {
       r.check_map(list[i], key, {"q", "duration"});
       if (!list[i]["q"] || !list[i]["duration"]) r.fail(list[i], key, "needs q and duration");
       points.push_back({r.joints_list(list[i]["q"], key + ".q", n),
-                        r.positive(list[i]["duration"], key + ".duration")});
+                        segment_duration(r, list[i]["duration"], key + ".duration")});
     }
     return Reference::path(start, points);
   }
@@ -215,7 +229,7 @@ Reference read_trajectory(const Reader& r, const YAML::Node& node, int n) {
   }
   return Reference::quintic(r.joints_list(node["q_init"], "trajectory.q_init", n),
                             r.joints_list(node["q_fin"], "trajectory.q_fin", n),
-                            r.positive(node["duration"], "trajectory.duration"));
+                            segment_duration(r, node["duration"], "trajectory.duration"));
 }
 
 Gains read_gains(const Reader& r, const YAML::Node& node, int n) {
@@ -362,6 +376,11 @@ std::vector<SensorNoise> read_noise(const Reader& r, const YAML::Node& node, int
     for (std::size_t k = 0; k < j.size(); ++k) {
       const long joint = r.integer(j[k], key + ".joints", 1);
       if (joint > n) r.fail(j[k], key + ".joints", "no joint " + std::to_string(joint));
+      // A joint twice would draw its noise twice (a different sequence, not more noise).
+      if (std::find(s.joints.begin(), s.joints.end(), static_cast<int>(joint - 1)) !=
+          s.joints.end()) {
+        r.fail(j[k], key + ".joints", "joint " + std::to_string(joint) + " given twice");
+      }
       s.joints.push_back(static_cast<int>(joint - 1));
     }
     s.std_dev = r.joints(d["std"], key + ".std", n);
@@ -601,7 +620,13 @@ RobustObjective read_robust(const Reader& r, const YAML::Node& node, int n,
   const std::size_t workers =
       std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), to_build);
   std::vector<std::thread> pool;
-  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work);
+  for (std::size_t w = 1; w < workers; ++w) {
+    try {
+      pool.emplace_back(work);
+    } catch (const std::system_error&) {
+      break;  // out of threads: the ones started (and this one) take every job, as fewer would
+    }
+  }
   work();
   for (std::thread& t : pool) t.join();
   for (std::size_t k = 0; k < plants.size(); ++k) {
@@ -659,6 +684,10 @@ void check_step_sizes(const Reader& r, const YAML::Node& root, const Scenario& s
   if (sc.horizon / sc.control_period > 1e8) {
     r.fail(root["horizon"], "horizon", "more than 1e8 control steps");
   }
+  if (sc.horizon / sc.integration_step > 1e8) {
+    r.fail(root["integration_step"] ? root["integration_step"] : root, "integration_step",
+           "more than 1e8 RK4 steps over the horizon");
+  }
 }
 
 }  // namespace
@@ -675,6 +704,16 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
     std::ostringstream s;
     s << source_name << ":" << e.mark.line + 1 << ":" << e.mark.column + 1 << ": " << e.msg;
     throw ScenarioError(s.str());
+  }
+  // The whole document: a scenario is a map of the keys below.
+  if (root.IsNull()) {
+    throw ScenarioError(source_name + ": is empty; expected a scenario (a YAML map of keys)");
+  }
+  if (!root.IsMap()) {
+    r.fail(root, "scenario",
+           std::string("expected a map of keys, got a ") + (root.IsSequence() ? "list"
+                                                            : root.IsScalar() ? "single value"
+                                                                              : "node"));
   }
   r.check_map(root, "", {"name",           "model",
                          "model_options",  "trajectory",
@@ -796,7 +835,12 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
   if (const YAML::Node o = root["output"]) {
     r.check_map(o, "output", {"decimation"});
     if (o["decimation"]) {
-      sc.output_decimation = static_cast<int>(r.integer(o["decimation"], "output.decimation", 1));
+      const long decimation = r.integer(o["decimation"], "output.decimation", 1);
+      if (decimation > std::numeric_limits<int>::max()) {
+        r.fail(o["decimation"], "output.decimation",
+               "must be at most " + std::to_string(std::numeric_limits<int>::max()));
+      }
+      sc.output_decimation = static_cast<int>(decimation);
     }
   }
 

@@ -1047,8 +1047,8 @@ std::string sanitize_identifier(const std::string& text) {
     if (keep) out += (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c;
     if (!keep && !out.empty() && out.back() != '_') out += '_';
   }
-  while (!out.empty() && out.back() == '_') out.pop_back();
   if (out.size() > 64) out.resize(64);
+  while (!out.empty() && out.back() == '_') out.pop_back();  // after the cut: no "__" below
   // std::string::insert/append rather than operator+: GCC 12 warns falsely (-Wrestrict).
   if (out.empty()) out = "robot";
   if (is_ascii_digit(out[0])) out.insert(0, "robot_");

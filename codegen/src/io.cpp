@@ -75,31 +75,113 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
 void write_files_atomically(const std::vector<FileContent>& files) {
   std::vector<std::string> temporaries;
   temporaries.reserve(files.size());
-  auto remove_from = [&](std::size_t first) {
+  auto remove_temporaries = [&](std::size_t first) {
     for (std::size_t i = first; i < temporaries.size(); ++i) ::unlink(temporaries[i].c_str());
   };
   try {
     for (const FileContent& f : files) temporaries.push_back(write_temporary(f.path, f.content));
   } catch (...) {
-    remove_from(0);
+    remove_temporaries(0);
     throw;
   }
+  // A destination that is a directory (or a FIFO, a device) would fail its rename after the
+  // earlier files were replaced: refused before any.
+  for (const FileContent& f : files) {
+    struct stat st {};
+    if (::lstat(f.path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISLNK(st.st_mode)) {
+      remove_temporaries(0);
+      throw std::runtime_error(
+          f.path.string() + (S_ISDIR(st.st_mode) ? ": is a directory" : ": is not a regular file") +
+          ", not replaced; nothing was written");
+    }
+  }
+  // Each file replaced keeps its old version under a second name (a hard link) until every
+  // rename has succeeded, so that a failure part-way puts the earlier ones back.
+  std::vector<std::string> kept(files.size());  // the old version's name, or empty if none
+  std::vector<bool> existed(files.size(), false);
+  auto restore_before = [&](std::size_t end) {
+    for (std::size_t j = 0; j < end; ++j) {
+      if (!kept[j].empty()) {
+        std::rename(kept[j].c_str(), files[j].path.c_str());
+      } else if (!existed[j]) {
+        ::unlink(files[j].path.c_str());  // it is new: remove it
+      }  // else an old version that could not be kept (no hard links here): left as written
+    }
+  };
   for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::string old_version = temporaries[i] + ".old";
+    struct stat st {};
+    existed[i] = ::lstat(files[i].path.c_str(), &st) == 0;
+    if (existed[i] && ::link(files[i].path.c_str(), old_version.c_str()) == 0) {
+      kept[i] = old_version;
+    }
     try {
       rename_into_place(temporaries[i], files[i].path);
     } catch (...) {
-      remove_from(i + 1);
+      if (!kept[i].empty()) ::unlink(kept[i].c_str());
+      remove_temporaries(i + 1);
+      restore_before(i);
       throw;
     }
+  }
+  for (const std::string& k : kept) {
+    if (!k.empty()) ::unlink(k.c_str());
+  }
+}
+
+void check_output_folder(const std::filesystem::path& folder, const std::string& label) {
+  const std::string named = std::string(label).append(" '").append(folder.string()).append("'");
+  if (folder.empty()) throw std::runtime_error(label + ": an empty path is no folder");
+  std::filesystem::path existing = folder;
+  for (;;) {
+    std::error_code ec;
+    const std::filesystem::file_status status = std::filesystem::status(existing, ec);
+    if (status.type() == std::filesystem::file_type::not_found) {
+      const std::filesystem::path parent = existing.parent_path();
+      existing = parent.empty() || parent == existing ? std::filesystem::path(".") : parent;
+      continue;
+    }
+    if (ec) throw std::runtime_error(named + ": cannot be accessed: " + ec.message());
+    // Built by appending: GCC 12 gives a false -Wrestrict for "'" + std::string.
+    std::string which = "it";
+    if (existing != folder) which = std::string("'").append(existing.string()).append("'");
+    if (!std::filesystem::is_directory(status)) {
+      throw std::runtime_error(named + ": " + which + " is not a folder");
+    }
+    if (::access(existing.c_str(), W_OK | X_OK) != 0) {
+      throw std::runtime_error(named + ": " + which + " is not writable");
+    }
+    return;
   }
 }
 
 std::string read_file(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  // A FIFO or a device (/dev/zero) could block or never end: only regular files are read.
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found) {
+    throw std::runtime_error(name + ": does not exist");
+  }
+  if (ec) throw std::runtime_error(name + ": cannot be accessed: " + ec.message());
+  if (std::filesystem::is_directory(status)) {
+    throw std::runtime_error(name + ": is a directory, not a file");
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    throw std::runtime_error(name + ": is not a regular file");
+  }
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec) throw std::runtime_error(name + ": cannot be read: " + ec.message());
+  if (size > kMaxReadBytes) {
+    throw std::runtime_error(name + ": is " + std::to_string(size) +
+                             " bytes, larger than the limit of " + std::to_string(kMaxReadBytes) +
+                             " bytes");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open for reading");
+  if (!in) throw std::runtime_error(name + ": cannot be opened for reading");
   std::ostringstream buffer;
   buffer << in.rdbuf();
-  if (in.bad()) throw std::runtime_error(path.string() + ": read failed");
+  if (in.bad()) throw std::runtime_error(name + ": read failed");
   return buffer.str();
 }
 

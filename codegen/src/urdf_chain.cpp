@@ -200,7 +200,7 @@ class ConsoleCapture final : public console_bridge::OutputHandler {
 // ---------------------------------------------------------------------------------------------
 // Reading and structural guards
 
-std::string read_urdf_file(const fs::path& path) {
+std::string read_urdf_bytes(const fs::path& path) {
   const std::string source = path.string();
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
@@ -480,6 +480,27 @@ urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, const s
   if (model == nullptr || model->getRoot() == nullptr) {
     refuse(source, element,
            "rejected by urdfdom: " + (errors.empty() ? "no reason given" : join(errors, "; ")));
+  }
+  // urdfdom drops an <inertial> it cannot read (a mass "5kg", an inertia "nan", a missing
+  // <inertia>) and keeps the link as a massless one: the dynamics would be silently wrong, so
+  // that is refused, naming the link, with urdfdom's reasons (the messages logged before it).
+  static const std::string kInertialDropped = "Could not parse inertial element for Link [";
+  std::size_t reasons_from = 0;
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    const std::string& e = errors[i];
+    if (e.rfind("Could not parse", 0) != 0) continue;
+    if (e.rfind(kInertialDropped, 0) == 0 && e.size() > kInertialDropped.size() &&
+        e.back() == ']') {
+      const std::string link =
+          e.substr(kInertialDropped.size(), e.size() - kInertialDropped.size() - 1);
+      std::vector<std::string> reasons(errors.begin() + static_cast<std::ptrdiff_t>(reasons_from),
+                                       errors.begin() + static_cast<std::ptrdiff_t>(i));
+      refuse(source, link_element(link),
+             "<inertial> cannot be read (urdfdom: " +
+                 (reasons.empty() ? std::string("no reason given") : join(reasons, "; ")) +
+                 "); its mass and inertia are needed for the dynamics");
+    }
+    reasons_from = i + 1;
   }
   // urdfdom also logs errors on parts it then skips (a <visual> it cannot read) and accepts the
   // model: for us those are warnings, like its own.
@@ -1222,18 +1243,26 @@ void add_lock(ChainOptions& options, const std::string& name_equals_value) {
   const std::string text = trim(name_equals_value.substr(equals + 1));
   double value = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec == std::errc::result_out_of_range) {
+    throw ModelError(argument + ": the value '" + text + "' is beyond the range of a double");
+  }
   if (text.empty() || ec != std::errc() || end != text.data() + text.size() ||
       !std::isfinite(value)) {
-    throw ModelError(argument + ": the value '" + text + "' is not a finite number");
+    throw ModelError(argument + ": the value '" + text +
+                     "' is not a finite decimal number (such as 0.5 or -1e-3; no '+')");
   }
   if (!options.locks.emplace(name, value).second) {
     throw ModelError(argument + ": joint '" + name + "' is locked twice");
   }
 }
 
+std::string read_urdf_file(const std::filesystem::path& path) {
+  return read_urdf_bytes(path);
+}
+
 Chain load_chain(const std::filesystem::path& path, const ChainOptions& options) {
   const std::string source = path.string();
-  return converted(source, [&] { return parse_unchecked(read_urdf_file(path), source, options); });
+  return converted(source, [&] { return parse_unchecked(read_urdf_bytes(path), source, options); });
 }
 
 Chain parse_chain(const std::string& urdf_xml, const std::string& source_name,

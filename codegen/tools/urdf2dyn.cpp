@@ -137,8 +137,8 @@ int run_verify(const VerifyArguments& args) {
   options.chain.tip = args.tip;
   for (const std::string& lock : args.locks) rdyn::add_lock(options.chain, lock);
   options.chain.allow_nonphysical_inertia = args.allow_nonphysical_inertia;
-  if (args.states < 1) {
-    std::cerr << "urdf2dyn verify: --states must be at least 1\n";
+  if (args.states < 1 || args.states > 1000000) {
+    std::cerr << "urdf2dyn verify: --states must be in [1, 1000000]\n";
     return kExitBadInput;
   }
   options.states = args.states;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <iterator>
 #include <stdexcept>
@@ -22,6 +23,18 @@ Gains Gains::uniform(int dof, double kp, double ki, double kd, double lambda, do
   g.mu = JointVector::Constant(dof, mu);
   return g;
 }
+
+namespace {
+
+// A value as the shortest text that reads back to it (std::to_string's six decimals would
+// print 1.0000001 as "1.000000", which then seems to obey the rule it broke).
+std::string shortest(double value) {
+  char text[32];
+  const auto [end, ec] = std::to_chars(text, text + sizeof text, value);
+  return ec == std::errc() ? std::string(text, end) : std::to_string(value);
+}
+
+}  // namespace
 
 std::string gain_rule_violation(std::string_view name, double value) {
   if (name == "lambda") return value > 0.0 && value <= 1.0 ? "" : "must be in (0, 1]";
@@ -46,8 +59,7 @@ void validate(const Gains& gains, int dof) {
     for (int i = 0; i < dof; ++i) {
       const std::string why = gain_rule_violation(name, (*v)(i));
       if (!why.empty()) {
-        throw std::invalid_argument(std::string(name) + ": " + why + ", got " +
-                                    std::to_string((*v)(i)));
+        throw std::invalid_argument(std::string(name) + ": " + why + ", got " + shortest((*v)(i)));
       }
     }
   }

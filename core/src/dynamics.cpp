@@ -277,6 +277,15 @@ rdyn::Chain apply_mismatch(const rdyn::Chain& chain, const PlantMismatch& mismat
     body.mass = m;
     body.com = com;
   }
+  // Factors and payloads that overflow the changed bodies' inertia: refused here, in the
+  // user's words, rather than by the code generator on a non-finite constant.
+  for (std::size_t i = 0; i < out.bodies.size(); ++i) {
+    const rdyn::Inertia& b = out.bodies[i];
+    if (!std::isfinite(b.mass) || !b.com.allFinite() || !b.inertia_com.allFinite()) {
+      throw std::invalid_argument("the changed inertia of body " + std::to_string(i + 1) +
+                                  " is not finite (a factor or the payload is too large)");
+    }
+  }
   return out;
 }
 

@@ -169,6 +169,8 @@ void validate(const OperatorSpec& spec) {
   require(std::isfinite(spec.step) && spec.step > 0.0, "step", "must be finite and > 0");
   require(std::isfinite(spec.horizon) && spec.horizon >= spec.step, "horizon",
           "must be finite and >= step");
+  // As the scenario's horizon: a kernel's construction grows with the decades it spans.
+  require(spec.horizon / spec.step <= 1e8, "horizon", "must be at most 1e8 steps");
   require(std::isfinite(spec.epsilon) && spec.epsilon >= 1e-15 && spec.epsilon <= 1e-2, "epsilon",
           "must be in [1e-15, 1e-2]");
   if (entry(spec.method).uses_band) {

@@ -254,6 +254,7 @@ SoeKernel SoeKernel::build(double alpha, double h, double horizon, double epsilo
   require(std::isfinite(alpha) && alpha > 0.0 && alpha <= 1.0, "alpha", "must be in (0, 1]");
   require(std::isfinite(h) && h > 0.0, "h", "must be finite and > 0");
   require(std::isfinite(horizon) && horizon >= h, "horizon", "must be finite and >= h");
+  require(horizon / h <= 1e8, "horizon", "must be at most 1e8 steps h");
   require(std::isfinite(epsilon) && epsilon >= 1e-15 && epsilon <= 1e-2, "epsilon",
           "must be in [1e-15, 1e-2]");
   SoeKernel kernel;

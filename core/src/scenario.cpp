@@ -94,10 +94,19 @@ std::vector<PlantMismatch> draw_plant_samples(const RobustSamples& samples, int 
 }
 
 void validate(const Scenario& sc) {
-  const auto fail = [&](const std::string& m) { throw ScenarioError(sc.name + ": " + m); };
-  if (!sc.model || !sc.plant) fail("no model");
+  const std::string name = sc.name.empty() ? "scenario" : sc.name;
+  const auto fail = [&](const std::string& m) { throw ScenarioError(name + ": " + m); };
+  if (!sc.model) fail("model: none given");
+  if (!sc.plant) fail("plant: none given");
   const int n = sc.dof();
-  if (sc.plant->dof() != n || sc.reference.dof() != n) fail("model and plant sizes differ");
+  if (sc.plant->dof() != n) {
+    fail("plant: " + std::to_string(sc.plant->dof()) + " joints, the model has " +
+         std::to_string(n));
+  }
+  if (sc.reference.dof() != n) {
+    fail("trajectory: " + std::to_string(sc.reference.dof()) + " joints, the model has " +
+         std::to_string(n));
+  }
   if (!(sc.control_period > 0.0) || !(sc.integration_step > 0.0) || !(sc.horizon > 0.0) ||
       !std::isfinite(sc.control_period) || !std::isfinite(sc.integration_step) ||
       !std::isfinite(sc.horizon)) {
@@ -112,6 +121,9 @@ void validate(const Scenario& sc) {
   }
   if (sc.horizon < sc.control_period || sc.horizon / sc.control_period > 1e8) {
     fail("horizon must be between one control period and 1e8 control steps");
+  }
+  if (sc.horizon / sc.integration_step > 1e8) {
+    fail("integration_step: at most 1e8 RK4 steps over the horizon (horizon / integration_step)");
   }
   if (sc.operators.control_period != sc.control_period) {
     fail(

@@ -139,6 +139,7 @@ SimulationResult simulate(const Scenario& sc, const Gains& gains,
 }
 
 FeasibilityReport check_feasibility(const Scenario& sc) {
+  validate(sc);  // ScenarioError, as simulate(): a scenario built in code may be incomplete
   const int n = sc.dof();
   FeasibilityReport r;
   r.peak_torque.setZero(n);

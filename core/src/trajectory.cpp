@@ -23,6 +23,10 @@ Reference Reference::path(const JointVector& q_start, const std::vector<Waypoint
     if (w.position.size() != q_start.size()) {
       throw std::invalid_argument("trajectory: waypoint size differs from the start's");
     }
+    // The segment as evaluate() sees it, end − start: at least kMinSegment, or its q̈ is NaN.
+    if (!(w.duration >= kMinSegment) || !((t + w.duration) - t >= kMinSegment)) {
+      throw std::invalid_argument("trajectory: segment duration must be at least 1e-9 s");
+    }
     t += w.duration;
     ref.points_.push_back(w.position);
     ref.segment_end_.push_back(t);

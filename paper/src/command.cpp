@@ -1,8 +1,10 @@
 // RunPaper and the `fopid paper` command (fopid/paper/paper.hpp): options, progress, Ctrl-C,
 // and the plotting script run as a child process once the data are written.
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <memory>
@@ -17,6 +19,7 @@
 #include <CLI/CLI.hpp>
 
 #include "fopid/cli.hpp"
+#include "rdyn/io.hpp"
 #include "study.hpp"
 #include "verdicts.hpp"
 
@@ -44,6 +47,27 @@ int run_plotter(const std::filesystem::path& python, const std::filesystem::path
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
+// True if `program` can be started as posix_spawnp starts it: a path with a '/' that is an
+// executable file, or a name found so on PATH.
+bool executable_found(const std::filesystem::path& program) {
+  const std::string name = program.string();
+  const auto runnable = [](const std::filesystem::path& p) {
+    std::error_code ec;
+    return std::filesystem::is_regular_file(p, ec) && ::access(p.c_str(), X_OK) == 0;
+  };
+  if (name.empty()) return false;
+  if (name.find('/') != std::string::npos) return runnable(program);
+  const char* path = std::getenv("PATH");
+  std::string dirs = path != nullptr ? path : "/usr/bin:/bin";
+  for (std::size_t begin = 0; begin <= dirs.size();) {
+    const std::size_t end = std::min(dirs.find(':', begin), dirs.size());
+    const std::string dir = dirs.substr(begin, end - begin);
+    if (runnable(std::filesystem::path(dir.empty() ? "." : dir) / name)) return true;
+    begin = end + 1;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::filesystem::path default_plot_script() {
@@ -56,6 +80,11 @@ void RunPaper(const PaperOptions& options, PaperSummary* summary) {
   *summary = {};
   Study study;
   study.options = options;
+  if (std::error_code missing; options.scenario == PaperOptions{}.scenario &&
+                               !std::filesystem::exists(options.scenario, missing)) {
+    const std::filesystem::path shipped = data_dir() / "scenarios" / "paper.yaml";
+    if (std::filesystem::exists(shipped, missing)) study.options.scenario = shipped;
+  }
   if (study.options.command_line.empty()) study.options.command_line = "fopid paper";
   const std::filesystem::path script =
       options.plot_script.empty() ? default_plot_script() : options.plot_script;
@@ -63,6 +92,12 @@ void RunPaper(const PaperOptions& options, PaperSummary* summary) {
   if (options.plots && !std::filesystem::exists(script, ec)) {
     throw std::invalid_argument("plotting script not found: " + script.string() +
                                 " (give --plot-script, or --no-plots)");
+  }
+  // Before the minutes of the study, not after them: where it goes, and what plots it.
+  rdyn::check_output_folder(options.out_dir, "--out");
+  if (options.plots && !executable_found(options.python)) {
+    throw std::invalid_argument("--python '" + options.python.string() +
+                                "': no such executable (give --python, or --no-plots)");
   }
   run_stages(study);
   if (options.progress) options.progress("[8/8] writing " + options.out_dir.string());

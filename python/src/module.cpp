@@ -11,8 +11,10 @@
 //   * simulate, check and tune release the GIL while they compute; URDF and scenario loading
 //     is serialised by one lock (urdfdom's console_bridge handler is process-wide, see
 //     rdyn/urdf_chain.hpp), so Python threads may call them concurrently.
-//   * tune polls for signals (Ctrl-C) after every iteration: on a pending KeyboardInterrupt it
-//     sets GlobalOptions::stop, lets the run end at that iteration boundary, then raises.
+//   * tune runs on a thread of its own while the calling thread polls for signals (Ctrl-C)
+//     every 20 ms (run_interruptible): a pending KeyboardInterrupt sets the global stage's and
+//     the refinement's stop flag, the run ends at its next iteration boundary or simulation,
+//     then it is raised.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -20,9 +22,14 @@
 #include <yaml-cpp/yaml.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
+#include <functional>
+#include <iomanip>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -31,6 +38,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
+#include <thread>
 #include <vector>
 
 #include "fopid/cli.hpp"
@@ -238,6 +247,20 @@ class Model {
   fopid::DynamicsPtr dynamics_;
 };
 
+// The Model behind `self`. Model.__new__ without __init__ makes an instance whose C++ object
+// was never constructed: pybind11 would hand the methods uninitialised memory (it allocates the
+// value lazily), and calling into it would crash the interpreter.
+const Model& live(const py::handle& self) {
+  if (!py::isinstance<Model>(self)) throw py::type_error("expected a fopid.Model");
+  auto* instance = reinterpret_cast<py::detail::instance*>(self.ptr());
+  const py::detail::value_and_holder v_h =
+      instance->get_value_and_holder(py::detail::get_type_info(typeid(Model)));
+  if (!v_h || !v_h.holder_constructed()) {
+    throw py::type_error("fopid.Model: not initialised; create it with fopid.Model(urdf)");
+  }
+  return *v_h.value_ptr<Model>();
+}
+
 // ---------------------------------------------------------------------------------------------
 // Scenarios: a YAML path, or a dict written out as YAML text
 
@@ -245,6 +268,16 @@ struct ScenarioInput {
   std::optional<std::filesystem::path> path;  // a file, or
   std::string text;                           // YAML made from a dict
 };
+
+// A file name from str or os.PathLike; a NUL inside is refused (the OS would cut the name
+// there and open another file).
+std::filesystem::path path_from(const py::handle& obj, const std::string& what) {
+  const std::string name = py::module_::import("os").attr("fspath")(obj).cast<std::string>();
+  if (name.find('\0') != std::string::npos) {
+    throw py::value_error(what + ": a file name cannot contain a NUL character");
+  }
+  return name;
+}
 
 // Numbers in full precision (17 significant digits round-trip a double); YAML's spellings of
 // the non-finite values, so that the scenario loader refuses them with its own message.
@@ -274,7 +307,12 @@ void emit(YAML::Emitter& out, const py::handle& obj, const std::string& where, i
              py::isinstance(obj, py::module_::import("numpy").attr("bool_"))) {
     out << (obj.cast<bool>() ? "true" : "false");
   } else if (py::isinstance<py::str>(obj)) {
-    out << YAML::DoubleQuoted << obj.cast<std::string>();
+    const std::string text = obj.cast<std::string>();
+    // YAML cannot hold a NUL: the text would be cut there (a file name, another file).
+    if (text.find('\0') != std::string::npos) {
+      throw py::value_error(label(where) + ": contains a NUL character");
+    }
+    out << YAML::DoubleQuoted << text;
   } else if (py::isinstance<py::dict>(obj)) {
     out << YAML::BeginMap;
     for (const auto& item : obj.cast<py::dict>()) {
@@ -288,7 +326,7 @@ void emit(YAML::Emitter& out, const py::handle& obj, const std::string& where, i
     }
     out << YAML::EndMap;
   } else if (py::hasattr(obj, "__fspath__")) {
-    out << YAML::DoubleQuoted << py::module_::import("os").attr("fspath")(obj).cast<std::string>();
+    out << YAML::DoubleQuoted << path_from(obj, label(where)).string();
   } else if (py::hasattr(obj, "tolist")) {  // numpy arrays and scalars: as Python values
     emit(out, obj.attr("tolist")(), where, depth + 1);
   } else if (py::isinstance<py::int_>(obj)) {
@@ -320,7 +358,7 @@ ScenarioInput scenario_input(const py::handle& scenario) {
   if (py::isinstance<py::dict>(scenario)) {
     in.text = dict_to_yaml(scenario.cast<py::dict>());
   } else if (py::isinstance<py::str>(scenario) || py::hasattr(scenario, "__fspath__")) {
-    in.path = scenario.cast<std::filesystem::path>();
+    in.path = path_from(scenario, "scenario");
   } else {
     throw py::value_error("scenario: expected a YAML file path or a dict, got " +
                           std::string(py::str(scenario.get_type().attr("__name__"))));
@@ -378,7 +416,25 @@ fopid::Gains gains_from(const py::handle& obj, const fopid::Scenario& sc) {
     const JointVector v = to_vector(obj, 5, "gains");
     g = fopid::Gains::uniform(n, v(0), v(1), v(2), v(3), v(4));
   }
-  fopid::validate(g, n);
+  try {
+    fopid::validate(g, n);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(std::string("gains: ") + e.what());
+  }
+  // The rule of a scenario's gains: and of fopid simulate --gains (kp, ki, kd >= 0 too), which
+  // the library's validate leaves to user input.
+  const JointVector* values[5] = {&g.kp, &g.ki, &g.kd, &g.lambda, &g.mu};
+  for (int k = 0; k < 5; ++k) {
+    for (int i = 0; i < n; ++i) {
+      const std::string why = fopid::gain_rule_violation(kGainNames[k], (*values[k])(i));
+      if (why.empty()) continue;
+      std::ostringstream what;
+      what << "gains: " << kGainNames[k];
+      if (!values[k]->isConstant((*values[k])(0), 0.0)) what << "[" << i << "]";
+      what << ": " << why << ", got " << std::setprecision(17) << (*values[k])(i);
+      throw py::value_error(what.str());
+    }
+  }
   return g;
 }
 
@@ -565,6 +621,51 @@ class PendingError {
   PyObject* traceback_ = nullptr;
 };
 
+// Runs `work` (without the GIL) on a thread of its own while this thread checks for signals
+// every 20 ms: PyErr_CheckSignals acts only on the main thread, and `work` may be anywhere
+// (the global stage, the refinement, the side-by-side rounds) when Ctrl-C comes. A signal's
+// error is kept in `pending` and sets `stop`, which `work` must honour. Without a thread to
+// spare (a resource limit), `work` runs here, stopped only where it polls itself.
+void run_interruptible(const std::function<void()>& work, std::atomic<bool>& stop,
+                       PendingError& pending) {
+  std::exception_ptr failure;
+  std::mutex mutex;
+  std::condition_variable ended;
+  bool done = false;
+  {
+    py::gil_scoped_release release;
+    std::thread worker;
+    try {
+      worker = std::thread([&] {
+        try {
+          work();
+        } catch (...) {
+          failure = std::current_exception();
+        }
+        const std::lock_guard<std::mutex> lock(mutex);
+        done = true;
+        ended.notify_one();
+      });
+    } catch (const std::system_error&) {
+      work();
+      return;
+    }
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        if (ended.wait_for(lock, std::chrono::milliseconds(20), [&] { return done; })) break;
+      }
+      const py::gil_scoped_acquire gil;
+      if (!pending.set() && PyErr_CheckSignals() != 0) {
+        pending.fetch();
+        stop.store(true);
+      }
+    }
+    worker.join();
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
 // The `penalty` keyword of tune() and evaluate(): `fopid tune --penalty`'s names.
 fopid::tuner::Penalty penalty_of(const std::string& name) {
   const std::optional<fopid::tuner::Penalty> p = fopid::tuner::parse_penalty(name);
@@ -574,7 +675,8 @@ fopid::tuner::Penalty penalty_of(const std::string& name) {
 
 // The `threads` keyword of tune() and evaluate(): 0 = all cores, as `--threads`.
 void check_threads(long long threads) {
-  if (threads < 0 || threads > 4096) throw py::value_error("threads: must be >= 0 (0 = all cores)");
+  if (threads < 0 || threads > 4096)
+    throw py::value_error("threads: must be in [0, 4096] (0 = all cores)");
 }
 
 // tune(start=): a sequence of 5 numbers (kp, ki, kd, λ, μ), 3 for the IOPID; the messages of
@@ -705,11 +807,9 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
     }
   };
   options.global.stop = &stop;
+  options.refinement.stop = &stop;  // Ctrl-C during the refinement too: no more simulations
   t::TuneSummary s;
-  {
-    py::gil_scoped_release release;
-    t::Tune(options, sc, &s);
-  }
+  run_interruptible([&] { t::Tune(options, sc, &s); }, stop, pending);
   if (pending.set()) pending.raise();
   py::list note_list;
   {
@@ -729,6 +829,7 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
   d["history"] = history_dict(s.global.history);
   d["interrupted"] = s.global.interrupted;
   py::dict global;
+  global["seed"] = s.winner < s.restarts.size() ? s.restarts[s.winner].seed : options.global.seed;
   global["gains"] = gains5(full(s.global.best_x));
   global["x"] = s.global.best_x;
   global["cost"] = s.global.best_f;
@@ -750,7 +851,11 @@ py::dict tune(const py::handle& scenario, const std::string& algorithm, long lon
     refinement["improved"] = r.improved;
     refinement["simulations"] = r.simulations;
     refinement["wall_seconds"] = r.wall_seconds;
-    refinement["ceres"] = r.brief_report;
+    refinement["report"] = r.brief_report;  // the method's stop reason, as result.json
+    refinement["method"] = t::to_string(r.method);
+    refinement["start"] = r.x_start;
+    refinement["start_requested"] = r.x_requested;
+    refinement["start_projected"] = r.start_projected;
     d["refinement"] = refinement;
   } else {
     d["refinement"] = py::none();
@@ -865,8 +970,12 @@ PYBIND11_MODULE(_fopid, m) {
   py::class_<Model>(m, "Model",
                     "Rigid-body dynamics of a serial chain of a URDF: M(q), C(q, q̇), G(q), "
                     "C q̇ + G, inverse dynamics (SI units, friction not included).")
-      .def(py::init<const std::filesystem::path&, const std::optional<std::string>&,
-                    const std::optional<std::string>&, const py::object&, bool, bool>(),
+      .def(py::init([](const py::object& urdf, const std::optional<std::string>& root,
+                       const std::optional<std::string>& tip, const py::object& lock,
+                       bool templated, bool allow_nonphysical_inertia) {
+             return std::make_unique<Model>(path_from(urdf, "urdf"), root, tip, lock, templated,
+                                            allow_nonphysical_inertia);
+           }),
            py::arg("urdf"), py::arg("root") = py::none(), py::arg("tip") = py::none(),
            py::arg("lock") = py::none(), py::kw_only(), py::arg("templated") = false,
            py::arg("allow_nonphysical_inertia") = false,
@@ -878,47 +987,115 @@ PYBIND11_MODULE(_fopid, m) {
            "built in (file stem and SHA-256) and the chain is its default one (no lock), else "
            "the generated code JIT-compiled on first use (cached), else (no compiler) the "
            "templated algorithms; templated=True forces the latter.")
-      .def_property_readonly("dof", &Model::dof, "number of joints")
       .def_property_readonly(
-          "joint_names", [](const Model& self) { return self.info().joint_names; },
+          "dof", [](const py::handle& p) { return live(p).dof(); }, "number of joints")
+      .def_property_readonly(
+          "joint_names",
+          [](const py::handle& p) {
+            const Model& self = live(p);
+            return self.info().joint_names;
+          },
           "joint names, root to tip")
       .def_property_readonly(
-          "implementation", [](const Model& self) { return self.info().implementation; },
+          "implementation",
+          [](const py::handle& p) {
+            const Model& self = live(p);
+            return self.info().implementation;
+          },
           "'generated' (closed form, compiled in or JIT-compiled) or 'templated'")
       .def_property_readonly(
-          "code_source", [](const Model& self) { return self.info().code_source; },
+          "code_source",
+          [](const py::handle& p) {
+            const Model& self = live(p);
+            return self.info().code_source;
+          },
           "'compiled-in', 'jit' (generated and compiled at run time, cached) or 'templated'")
       .def_property_readonly(
-          "source", [](const Model& self) { return self.info().source; }, "the URDF path")
+          "source",
+          [](const py::handle& p) {
+            const Model& self = live(p);
+            return self.info().source;
+          },
+          "the URDF path")
       .def_property_readonly(
-          "position_lower", [](const Model& self) { return to_numpy(self.info().position_lower); },
+          "position_lower",
+          [](const py::handle& p) {
+            const Model& self = live(p);
+            return to_numpy(self.info().position_lower);
+          },
           "rad (m); -inf for continuous joints")
       .def_property_readonly(
-          "position_upper", [](const Model& self) { return to_numpy(self.info().position_upper); },
+          "position_upper",
+          [](const py::handle& p) {
+            const Model& self = live(p);
+            return to_numpy(self.info().position_upper);
+          },
           "rad (m); +inf for continuous joints")
       .def_property_readonly(
-          "velocity_limit", [](const Model& self) { return to_numpy(self.info().velocity_limit); },
+          "velocity_limit",
+          [](const py::handle& p) {
+            const Model& self = live(p);
+            return to_numpy(self.info().velocity_limit);
+          },
           "rad/s (m/s); 0 = not given")
       .def_property_readonly(
-          "effort_limit", [](const Model& self) { return to_numpy(self.info().effort_limit); },
+          "effort_limit",
+          [](const py::handle& p) {
+            const Model& self = live(p);
+            return to_numpy(self.info().effort_limit);
+          },
           "N·m (N); 0 = not given")
       .def_property_readonly(
-          "damping", [](const Model& self) { return to_numpy(self.info().damping); },
+          "damping",
+          [](const py::handle& p) {
+            const Model& self = live(p);
+            return to_numpy(self.info().damping);
+          },
           "viscous friction, N·m·s/rad")
       .def_property_readonly(
-          "coulomb", [](const Model& self) { return to_numpy(self.info().coulomb); },
+          "coulomb",
+          [](const py::handle& p) {
+            const Model& self = live(p);
+            return to_numpy(self.info().coulomb);
+          },
           "Coulomb friction, N·m")
-      .def("mass_matrix", &Model::mass_matrix, py::arg("q"), "M(q), (dof, dof), kg·m²")
-      .def("bias", &Model::bias, py::arg("q"), py::arg("qd"), "C(q, q̇) q̇ + G(q), (dof,), N·m")
-      .def("gravity", &Model::gravity, py::arg("q"), "G(q), (dof,), N·m")
-      .def("coriolis_matrix", &Model::coriolis_matrix, py::arg("q"), py::arg("qd"),
-           "C(q, q̇), (dof, dof), N·m·s/rad (Christoffel symbols: Ṁ − 2C skew-symmetric)")
-      .def("inverse_dynamics", &Model::inverse_dynamics, py::arg("q"), py::arg("qd"),
-           py::arg("qdd"), "τ = M q̈ + C q̇ + G, (dof,), N·m (no friction)")
-      .def("friction", &Model::friction, py::arg("qd"), py::arg("velocity_scale") = 0.0,
-           "F(q̇) = damping q̇ + coulomb sign(q̇), N·m; velocity_scale > 0 (rad/s) smooths "
-           "sign to tanh(q̇ / velocity_scale)")
-      .def("__repr__", [](const Model& self) {
+      .def(
+          "mass_matrix",
+          [](const py::handle& p, const py::handle& q) { return live(p).mass_matrix(q); },
+          py::arg("q"), "M(q), (dof, dof), kg·m²")
+      .def(
+          "bias",
+          [](const py::handle& p, const py::handle& q, const py::handle& qd) {
+            return live(p).bias(q, qd);
+          },
+          py::arg("q"), py::arg("qd"), "C(q, q̇) q̇ + G(q), (dof,), N·m")
+      .def(
+          "gravity", [](const py::handle& p, const py::handle& q) { return live(p).gravity(q); },
+          py::arg("q"), "G(q), (dof,), N·m")
+      .def(
+          "coriolis_matrix",
+          [](const py::handle& p, const py::handle& q, const py::handle& qd) {
+            return live(p).coriolis_matrix(q, qd);
+          },
+          py::arg("q"), py::arg("qd"),
+          "C(q, q̇), (dof, dof), N·m·s/rad (Christoffel symbols: Ṁ − 2C skew-symmetric)")
+      .def(
+          "inverse_dynamics",
+          [](const py::handle& p, const py::handle& q, const py::handle& qd,
+             const py::handle& qdd) { return live(p).inverse_dynamics(q, qd, qdd); },
+          py::arg("q"), py::arg("qd"), py::arg("qdd"),
+          "τ = M q̈ + C q̇ + G, (dof,), N·m (no friction)")
+      .def(
+          "friction",
+          [](const py::handle& p, const py::handle& qd, double velocity_scale) {
+            return live(p).friction(qd, velocity_scale);
+          },
+          py::arg("qd"), py::arg("velocity_scale") = 0.0,
+          "F(q̇) = damping q̇ + coulomb sign(q̇), N·m; velocity_scale > 0 (rad/s) smooths "
+          "sign to tanh(q̇ / velocity_scale)")
+      .def("__repr__", [](const py::handle& p) {
+        const Model& self = live(p);
+
         return "fopid.Model('" + self.info().source + "', dof=" + std::to_string(self.dof()) +
                ", implementation='" + self.info().implementation + "')";
       });
@@ -940,7 +1117,8 @@ PYBIND11_MODULE(_fopid, m) {
         "Global search (GWO or a pagmo baseline) then a refinement (BOBYQA by default) of the "
         "FOPID gains "
         "(fopid tune). progress(iteration, fevals, best_cost) is called after every iteration. "
-        "Ctrl-C stops at the next iteration boundary and raises KeyboardInterrupt. "
+        "Ctrl-C stops at the next iteration boundary (in the refinement: before the next "
+        "simulation) and raises KeyboardInterrupt. "
         "start: (kp, ki, kd, lambda, mu), or (kp, ki, kd) with iopid=True, where the refinement "
         "starts (--start; projected into the box with a UserWarning; iters=0 skips the global "
         "stage). bounds: {gain: (lo, hi)} for any of kp, ki, kd, lambda, mu, over the "

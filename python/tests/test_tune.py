@@ -10,7 +10,9 @@ import numpy as np
 import pytest
 
 import fopid
-from conftest import QUICK
+from conftest import QUICK, SCENARIOS
+
+PAPER = SCENARIOS / "paper.yaml"
 
 SHORT = dict(algorithm="gwo", pop=6, iters=2, seed=3, threads=1)
 
@@ -155,3 +157,30 @@ def test_bad_start_and_bounds():
     ]:
         with pytest.raises(ValueError, match=match):
             fopid.tune(str(QUICK), pop=6, iters=1, threads=1, **kwargs)
+
+
+def test_ctrl_c_stops_the_refinement_too():
+    # iters=0: the refinement alone, from the scenario's gains (paper.yaml: ~3 s uninterrupted). It
+    # used to ignore Ctrl-C to its end; now the signal stops its simulations and raises. The
+    # bound is relative: interrupted 0.3 s in, it must end well before the uninterrupted run.
+    script = textwrap.dedent(f"""
+        import os, signal, threading, time
+        import fopid
+        start = time.time()
+        fopid.tune({str(PAPER)!r}, pop=4, iters=0, threads=1)
+        alone = time.time() - start
+        threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+        start = time.time()
+        try:
+            fopid.tune({str(PAPER)!r}, pop=4, iters=0, threads=1)
+        except KeyboardInterrupt:
+            print("interrupted", round((time.time() - start) / alone, 2), flush=True)
+        else:
+            print("not interrupted", flush=True)
+        """)
+    p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                       env=os.environ, timeout=120)
+    assert p.returncode == 0, p.stderr
+    words = p.stdout.split()
+    assert words[0] == "interrupted", p.stdout
+    assert float(words[1]) < 0.6, p.stdout

@@ -214,7 +214,10 @@ TEST(Urdf2dyn, BadLocksAreRefusedNamingTheJoint) {
   const std::string gripper = quote((kGood / "gripper.urdf").string()) + " --tip hand";
   const std::map<std::string, std::string> cases = {
       {" --lock finger_left_joint", "--lock 'finger_left_joint': expected NAME=VALUE"},
-      {" --lock j2=fast", "--lock 'j2=fast': the value 'fast' is not a finite number"},
+      {" --lock j2=fast", "--lock 'j2=fast': the value 'fast' is not a finite decimal number"},
+      {" --lock j2=1e-400",
+       "--lock 'j2=1e-400': the value '1e-400' is beyond the range of a "
+       "double"},
       {" --lock j2=1 --lock j2=2", "--lock 'j2=2': joint 'j2' is locked twice"},
       {" --lock no_such_joint=0", "joint 'no_such_joint': --lock names no joint of this URDF"},
       {" --lock j2=3", "joint 'j2': --lock value 3 is outside the joint's limits -2 .. 2"},

@@ -441,6 +441,18 @@ TEST_F(ExitCodes, GainsOptionRefusesWhatTheYamlRefusesWithTheSameReason) {
   }
 }
 
+TEST_F(ExitCodes, GainsOptionTakesDecimalNumbersOnly) {
+  for (const char* bad :
+       {"131.1,155,200,0.106,0.99,", "0x10,155,200,0.106,0.99", "+1,155,200,0.106,0.99"}) {
+    EXPECT_EQ(run({kFopid, "simulate", kQuick, "--gains", bad, "--out", (dir_ / "o").string()},
+                  dir_ / "log"),
+              2)
+        << bad;
+    EXPECT_NE(read_text(dir_ / "log").find("--gains: "), std::string::npos) << bad;
+    EXPECT_FALSE(fs::exists(dir_ / "o"));
+  }
+}
+
 // ---- fopid tune ----
 
 // A short complete run: a few seconds at most.
@@ -461,6 +473,47 @@ TEST_F(ExitCodes, FopidTuneSuccessIsZeroAndUnwritableOutputIsOne) {
   fs::create_directories(blocked / "result.json" / "inside");
   EXPECT_EQ(run(quick_tune(blocked, "2"), dir_ / "log"), 1);
   EXPECT_EQ(entries(blocked), std::set<std::string>{"result.json"});  // no temporaries
+}
+
+// The output folder is checked before the tuning: 10^6 iterations would run for hours.
+TEST_F(ExitCodes, FopidTuneAndPaperRefuseAnOutputFolderBeforeTheWork) {
+  std::ofstream(dir_ / "file") << "x";
+  const auto start = Clock::now();
+  EXPECT_EQ(run(quick_tune(dir_ / "file" / "out", "1000000"), dir_ / "log"), 1);
+  EXPECT_NE(read_text(dir_ / "log").find("is not a folder"), std::string::npos)
+      << read_text(dir_ / "log");
+  EXPECT_EQ(run({kFopid, "paper", "--scenario", (kSource / "scenarios" / "paper.yaml").string(),
+                 "--out", (dir_ / "file").string()},
+                dir_ / "log"),
+            1);
+  EXPECT_NE(
+      read_text(dir_ / "log").find("--out '" + (dir_ / "file").string() + "': it is not a folder"),
+      std::string::npos)
+      << read_text(dir_ / "log");
+  EXPECT_EQ(run({kFopid, "paper", "--scenario", (kSource / "scenarios" / "paper.yaml").string(),
+                 "--out", (dir_ / "p").string(), "--python", (dir_ / "no_python").string()},
+                dir_ / "log"),
+            2);
+  EXPECT_NE(read_text(dir_ / "log").find("no such executable"), std::string::npos)
+      << read_text(dir_ / "log");
+  EXPECT_LT(Clock::now() - start, std::chrono::seconds(30));  // none of them ran the work
+  EXPECT_EQ(entries(dir_), (std::set<std::string>{"file", "log"}));
+}
+
+// BOBYQA's first model needs 2n + 2 points: --refine-evals below 2n + 3 refined nothing, silently.
+TEST_F(ExitCodes, FopidTuneRefusesARefinementBudgetBelowBobyqasFirstModel) {
+  EXPECT_EQ(run({kFopid, "tune", kQuick, "--pop", "4", "--iters", "1", "--refine-evals", "12",
+                 "--out", (dir_ / "o").string()},
+                dir_ / "log"),
+            2);
+  EXPECT_NE(read_text(dir_ / "log").find("--refine-evals: BOBYQA needs at least 13 simulations"),
+            std::string::npos)
+      << read_text(dir_ / "log");
+  EXPECT_EQ(run({kFopid, "tune", kQuick, "--pop", "4", "--iters", "1", "--refine-evals", "12",
+                 "--refine-method", "compass", "--out", (dir_ / "o").string()},
+                dir_ / "log"),
+            0)
+      << read_text(dir_ / "log");
 }
 
 TEST_F(ExitCodes, FopidTuneFullDiskIsOneNamesTheFileAndKeepsThePreviousResult) {

@@ -167,6 +167,14 @@ const std::vector<BadCase> kBadCases = {
     {"lower_above_upper.urdf", "joint 'j1'", "lower limit 1 is above upper limit -1"},
     {"negative_damping.urdf", "joint 'j1'", "damping is negative (-0.5)"},
     {"negative_effort.urdf", "joint 'j1'", "effort limit is negative (-10)"},
+    // urdfdom drops an <inertial> it cannot read and keeps the link massless: refused, with
+    // its reasons, instead of dynamics without that link's mass.
+    {"unreadable_mass.urdf", "link 'l1'",
+     "<inertial> cannot be read (urdfdom: Inertial: mass [5kg] is not a float); its mass and "
+     "inertia are needed for the dynamics"},
+    {"unreadable_inertia.urdf", "link 'l2'", "<inertial> cannot be read (urdfdom: "},
+    {"inertial_without_inertia.urdf", "link 'l1'",
+     "<inertial> cannot be read (urdfdom: Inertial element must have inertia element)"},
 };
 
 // Readable test names in failure output instead of a byte dump.

@@ -17,4 +17,5 @@ fopid_project_warnings(fopid_fuzz_replay)
 
 find_package(yaml-cpp REQUIRED)
 fopid_add_gtest(test_fuzz_regression SOURCES test_fuzz_regression.cpp test_fuzz_findings.cpp
+                test_review_findings.cpp
                 LIBS fopid_fuzz_replay rdyn fopid_app)

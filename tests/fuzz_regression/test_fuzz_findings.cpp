@@ -60,7 +60,7 @@ TEST(FuzzFindings, ModelNameLongerThanTheFileNameLimitIsRefused) {
 }
 
 // The same name given to the other entry points: each refuses with its own error type
-// (ScenarioError, rdyn::ModelError, std::runtime_error), never filesystem_error.
+// (ScenarioError, rdyn::ModelError), never filesystem_error.
 TEST(FuzzFindings, OverlongPathsGiveTheProjectsErrorTypes) {
   const std::filesystem::path too_long = std::filesystem::path(std::string(300, 'a') + ".urdf");
   const auto kind = [](const auto& call) -> std::string {
@@ -80,10 +80,10 @@ TEST(FuzzFindings, OverlongPathsGiveTheProjectsErrorTypes) {
   EXPECT_EQ(kind([&] { (void)rdyn::load_chain(too_long); }),
             "ModelError: " + too_long.string() + ": file: cannot be accessed: File name too long");
   EXPECT_EQ(kind([&] { (void)fopid::make_dynamics(too_long); }),
-            "runtime_error: " + too_long.string() + ": cannot open for reading");
+            "ModelError: " + too_long.string() + ": file: cannot be accessed: File name too long");
   const std::filesystem::path yaml = std::string(300, 'b') + ".yaml";
   EXPECT_EQ(kind([&] { (void)fopid::load_scenario(yaml); }),
-            "ScenarioError: " + yaml.string() + ": cannot open for reading");
+            "ScenarioError: " + yaml.string() + ": cannot be accessed: File name too long");
 }
 
 }  // namespace

@@ -71,10 +71,10 @@ TEST(Boundary, NonFiniteGainsAreRefused) {
 TEST(Boundary, OrdersOutOfRangeAreRefused) {
   Gains g = short_run().gains;
   g.lambda(1) = 1.5;
-  EXPECT_EQ(gains_refusal(g), "lambda: must be in (0, 1], got 1.500000");
+  EXPECT_EQ(gains_refusal(g), "lambda: must be in (0, 1], got 1.5");
   g = short_run().gains;
   g.mu(3) = 2.0;
-  EXPECT_EQ(gains_refusal(g), "mu: must be in (0, 2), got 2.000000");
+  EXPECT_EQ(gains_refusal(g), "mu: must be in (0, 2), got 2");
 }
 
 TEST(Boundary, NonFiniteInitialStateIsRefused) {

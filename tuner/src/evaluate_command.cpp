@@ -111,6 +111,15 @@ int run_evaluate_command(EvaluateCommand command, const std::string& command_lin
   try {
     options.penalty = *parse_penalty(command.penalty);  // checked by IsMember
     check_penalty_weight(options.penalty_weight);
+    // Where the CSV goes, before the simulations: a file in a writable folder.
+    if (command.out_path.empty()) throw std::runtime_error("--out: an empty path is no file");
+    if (std::error_code ec; std::filesystem::is_directory(command.out_path, ec)) {
+      throw std::runtime_error("--out '" + command.out_path.string() +
+                               "': is a folder, not a file");
+    }
+    rdyn::check_output_folder(command.out_path.has_parent_path() ? command.out_path.parent_path()
+                                                                 : std::filesystem::path("."),
+                              "--out");
     LoadOptions load;
     load.dynamics.jit = command.jit;
     load.dynamics.notes = root ? &err : nullptr;
@@ -173,8 +182,7 @@ void add_evaluate_command(CLI::App& parent, CommandContext& context) {
   app->add_option("--penalty", c->penalty, "torque penalty: excess (default), time, death, none")
       ->check(CLI::IsMember({"excess", "time", "death", "none"}));
   app->add_option("--penalty-weight", c->problem.penalty_weight,
-                  "weight w of the torque penalty (default 10)")
-      ->check(CLI::PositiveNumber);
+                  "weight w of the torque penalty (default 10)");  // check_penalty_weight
   app->add_option("--threads", c->threads, "threads, 0 = all cores (default)")
       ->check(thread_count_check());
   app->add_option("--batch", c->problem.batch_lanes,

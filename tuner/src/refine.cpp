@@ -40,6 +40,13 @@ pagmo::vector_double RefineObjective::clamp(pagmo::vector_double x) const {
 }
 
 Evaluation RefineObjective::evaluate(const pagmo::vector_double& x, SimulationResult* result) {
+  if (stop_ != nullptr && stop_->load() && result == nullptr) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!best_x_.empty()) {
+      stopped_ = true;
+      return best_;
+    }
+  }
   const pagmo::vector_double xc = clamp(x);
   Evaluation e =
       evaluator_ && result == nullptr ? evaluator_(xc) : problem_.evaluate(xc, nullptr, result);
@@ -52,6 +59,11 @@ Evaluation RefineObjective::evaluate(const pagmo::vector_double& x, SimulationRe
     best_ = e;
   }
   return e;
+}
+
+bool RefineObjective::stopped() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return stopped_;
 }
 
 int RefineObjective::simulations() const {
@@ -146,7 +158,13 @@ std::string run_bobyqa(const RefineOptions& options, const pagmo::vector_double&
   int escalation = 0;
   for (int round = 1;; ++round) {
     const int budget = options.max_evaluations - objective.simulations();
-    if (budget < 2 * n + 2) break;
+    if (budget < 2 * n + 2) {
+      if (round == 1) {
+        s << " not run: its first model needs 2n + 2 = " << 2 * n + 2 << " simulations, " << budget
+          << " left of max_evaluations " << options.max_evaluations;
+      }
+      break;
+    }
     RefineOptions o = options;
     o.initial_step = options.initial_step * static_cast<double>(1 << escalation);
     int evaluations = 0;
@@ -433,6 +451,7 @@ void refine_on(const RefineOptions& options, const pagmo::vector_double& x0,
   summary->x_requested = x0;
   summary->x_start = objective.clamp(x0);
   summary->start_projected = summary->x_start != x0;
+  objective.set_stop(options.stop);
   const Evaluation e0 = objective.evaluate(summary->x_start);
   summary->cost_start = e0.cost;
   summary->itae_start = e0.itae;
@@ -443,6 +462,7 @@ void refine_on(const RefineOptions& options, const pagmo::vector_double& x0,
   summary->itae = best.itae;
   summary->improved = best.cost < e0.cost;
   summary->simulations = objective.simulations();
+  summary->interrupted = objective.stopped();
   summary->wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 
 #include "cpu_time.hpp"
@@ -181,17 +182,28 @@ void run_side_by_side(Rendezvous& rendezvous, std::size_t runs,
   std::vector<std::exception_ptr> failures(runs);
   std::vector<std::thread> pool;
   pool.reserve(runs);
-  for (std::size_t k = 0; k < runs; ++k) {
-    pool.emplace_back([&, k] {
-      try {
-        work(k);
-      } catch (...) {
-        failures[k] = std::current_exception();
-      }
-      rendezvous.finish();
-    });
-  }
   std::exception_ptr failure;
+  for (std::size_t k = 0; k < runs; ++k) {
+    try {
+      pool.emplace_back([&, k] {
+        try {
+          work(k);
+        } catch (...) {
+          failures[k] = std::current_exception();
+        }
+        rendezvous.finish();
+      });
+    } catch (const std::system_error& e) {
+      // Out of threads (a limit of the process or the system): every run needs its own, so
+      // the runs already started are stopped at their next request and the error is thrown.
+      failure = std::make_exception_ptr(std::runtime_error(
+          "runs side by side: cannot start a thread for run " + std::to_string(k + 1) + " of " +
+          std::to_string(runs) + ": " + e.what()));
+      rendezvous.abort(failure);
+      for (std::size_t j = k; j < runs; ++j) rendezvous.finish();  // never started
+      break;
+    }
+  }
   try {
     rendezvous.serve();
   } catch (...) {

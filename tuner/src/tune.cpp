@@ -78,7 +78,7 @@ void Tune(const TuneOptions& options, std::shared_ptr<const Scenario> scenario,
           TuneSummary* summary) {
   if (summary == nullptr) throw std::invalid_argument("Tune: null summary");
   if (!scenario) throw std::invalid_argument("Tune: no scenario");
-  if (options.restarts == 0) throw std::invalid_argument("--restarts: must be >= 1");
+  if (options.restarts == 0) throw std::invalid_argument("Tune: restarts must be >= 1");
   *summary = {};
   const auto start = std::chrono::steady_clock::now();
   // The box: the problem's, then the scenario's tuning.bounds, then the command line's.
@@ -100,7 +100,7 @@ void Tune(const TuneOptions& options, std::shared_ptr<const Scenario> scenario,
   std::tie(summary->lower, summary->upper) = udp.get_bounds();
   const std::size_t n = udp.dimension();
   if (options.start && options.start->size() != n) {
-    throw std::invalid_argument("--start: expected " + std::to_string(n) + " values, got " +
+    throw std::invalid_argument("Tune: start: expected " + std::to_string(n) + " values, got " +
                                 std::to_string(options.start->size()));
   }
 
@@ -585,7 +585,32 @@ int run_tune_command(TuneCommand command, const std::string& command_line, std::
   int start_code = kExitOk;
   try {
     check_penalty_weight(options.problem.penalty_weight);
+    rdyn::check_output_folder(out_dir, "--out");
+    if (options.refine && options.refinement.method == RefineMethod::kBobyqa) {
+      // BOBYQA's first model needs 2n + 2 points besides the start: a smaller budget would
+      // end the refinement without a step.
+      const int n = options.problem.iopid ? 3 : 5;
+      if (options.refinement.max_evaluations < 2 * n + 3) {
+        throw std::invalid_argument("--refine-evals: BOBYQA needs at least " +
+                                    std::to_string(2 * n + 3) + " simulations for " +
+                                    std::to_string(n) + " gains (the start and 2n + 2), got " +
+                                    std::to_string(options.refinement.max_evaluations));
+      }
+    }
     if (command.bounds) options.bounds = parse_bounds(*command.bounds);
+    if (options.problem.iopid) {  // λ = μ = 1: a box for them would be silently ignored
+      for (std::size_t k : {std::size_t{3}, std::size_t{4}}) {
+        if (options.bounds.range[k]) {
+          throw std::invalid_argument("--bounds: " + std::string(TuningBounds::kNames[k]) +
+                                      " is fixed at 1 with --iopid");
+        }
+      }
+    }
+    if (command.start && !options.refine && options.global.generations > 0) {
+      // With --iters 0 the start itself is evaluated; else nothing would use it.
+      throw std::invalid_argument(
+          "--start: is where the refinement starts; with --no-refine it needs --iters 0");
+    }
     if (command.start) {
       options.start = parse_start(*command.start, options.problem.iopid ? 3 : 5);
       if (options.restarts > 1) {
@@ -751,8 +776,7 @@ void add_tune_command(CLI::App& parent, CommandContext& context) {
   app->add_option("--bounds", c->bounds,
                   "search box per gain, e.g. kp=0:500,mu=0.01:1.5 (overrides tuning.bounds)");
   app->add_option("--penalty-weight", c->options.problem.penalty_weight,
-                  "weight w of the torque penalty (default 10)")
-      ->check(CLI::PositiveNumber);
+                  "weight w of the torque penalty (default 10)");  // check_penalty_weight
   app->add_option("--restarts", c->options.restarts,
                   "global runs from seeds seed, seed+1, ... (default 1); the best is kept")
       ->check(CLI::Range(1u, 10000u));

@@ -83,8 +83,10 @@ DynamicsPtr make_chain_dynamics(const rdyn::Chain& chain, const std::filesystem:
 
 // The folder of the shipped data (models/, scenarios/, the plotting script): the environment
 // variable FOPID_DATA_DIR when set, else share/fopid next to the running executable's bin/
-// (<prefix>/share/fopid when installed, <build>/share/fopid in a build tree); empty when neither
-// can be told. Never throws.
+// (<prefix>/share/fopid when installed, <build>/share/fopid in a build tree) when it exists,
+// else the first share/fopid in the folders above the library this function is in (the Python
+// module run by python3: <prefix>/lib/python3/dist-packages/fopid/ or <build>/python/fopid/);
+// else the executable's, or empty when no executable can be told. Never throws.
 std::filesystem::path data_dir();
 
 }  // namespace fopid

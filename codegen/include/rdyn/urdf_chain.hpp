@@ -121,6 +121,10 @@ inline constexpr double kInertiaPositiveTolerance = 1e-12;
 inline constexpr double kInertiaSemidefiniteTolerance = 1e-6;
 inline constexpr double kInertiaTriangleTolerance = 1e-6;
 
+// The bytes of the URDF file `path`, refused (ModelError naming the file) when it does not
+// exist, is a directory, FIFO or device, is larger than kMaxUrdfBytes, or cannot be read.
+std::string read_urdf_file(const std::filesystem::path& path);
+
 // Loads and validates `path`. Throws ModelError.
 Chain load_chain(const std::filesystem::path& path, const ChainOptions& options = {});
 

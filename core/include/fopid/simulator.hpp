@@ -73,6 +73,9 @@ struct FeasibilityReport {
   std::vector<std::string> warnings;  // also position / velocity limit violations
 };
 
+// The torque the reference needs (inverse dynamics of the plant along it, armature and the
+// plant's friction included) against the limits, every control period. Throws ScenarioError
+// as simulate() does when the scenario is not valid (validate in scenario.hpp).
 FeasibilityReport check_feasibility(const Scenario& scenario);
 
 }  // namespace fopid

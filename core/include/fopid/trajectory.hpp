@@ -29,8 +29,12 @@ struct ReferenceSample {
 
 struct Waypoint {
   JointVector position;   // rad
-  double duration = 1.0;  // s, time of the quintic segment that reaches it (> 0)
+  double duration = 1.0;  // s, time of the quintic segment that reaches it (>= kMinSegment)
 };
+
+// Shortest segment accepted, s. Below it the quintic's q̈ ∝ 1/T² is not finite at all (T² under
+// the smallest double), or the segment's end is not a distinct time after its start.
+inline constexpr double kMinSegment = 1e-9;
 
 class Reference {
  public:

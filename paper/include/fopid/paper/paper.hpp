@@ -78,6 +78,8 @@ struct Budget {
 Budget quick_budget();
 
 struct PaperOptions {
+  // This default, when it is not found from the working directory, is the shipped copy
+  // (data_dir() / "scenarios/paper.yaml", fopid/models.hpp).
   std::filesystem::path scenario = "scenarios/paper.yaml";
   std::filesystem::path out_dir = "out/paper";
   Budget budget;

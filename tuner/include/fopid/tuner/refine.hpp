@@ -45,6 +45,7 @@
 //   s.x, s.cost_start, s.cost, s.simulations, s.brief_report
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <mutex>
 #include <optional>
@@ -81,6 +82,11 @@ struct RefineOptions {
   double function_tolerance = 1e-8;
   int threads = 0;       // simulations of one Ceres Jacobian in parallel; 0 = all cores
   bool verbose = false;  // Ceres' per-iteration log to stdout
+  // Checked before every simulation: once set, none is run any more (the method is given the
+  // best J so far at every point and ends within microseconds), and RefineSummary::interrupted
+  // says so. Null: never stopped (the CLI refines the best point of an interrupted global
+  // stage to the end; the Python module stops on Ctrl-C).
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct RefineSummary {
@@ -94,6 +100,7 @@ struct RefineSummary {
   int simulations = 0;    // closed-loop runs made by the refinement (the start's included)
   double wall_seconds = 0.0;
   std::string brief_report;  // the method's stop reason (Ceres: BriefReport, NLopt: result code)
+  bool interrupted = false;  // RefineOptions::stop was set before the method ended
 };
 
 // The exact J as the methods see it: x clamped into the box, simulations counted, the best
@@ -111,6 +118,10 @@ class RefineObjective {
   Evaluation evaluate(const pagmo::vector_double& x, SimulationResult* result = nullptr);
   double operator()(const pagmo::vector_double& x) { return evaluate(x).cost; }
 
+  // Once *stop is set, evaluate() simulates no more and gives the best point's Evaluation.
+  void set_stop(const std::atomic<bool>* stop) { stop_ = stop; }
+  bool stopped() const;  // evaluate() has answered without simulating
+
   const TuningProblem& problem() const { return problem_; }
   const pagmo::vector_double& lower() const { return lower_; }
   const pagmo::vector_double& upper() const { return upper_; }
@@ -122,6 +133,8 @@ class RefineObjective {
  private:
   const TuningProblem& problem_;
   Evaluator evaluator_;  // empty: problem_.evaluate
+  const std::atomic<bool>* stop_ = nullptr;
+  bool stopped_ = false;
   pagmo::vector_double lower_, upper_;
   mutable std::mutex mutex_;
   int simulations_ = 0;
