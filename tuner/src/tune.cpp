@@ -380,6 +380,7 @@ std::string result_json(const TuneOptions& options, const TuneSummary& s) {
       refined_costs.push_back(r.refined_cost);
     } else {
       run["refined_cost"] = nullptr;
+      run["refined_gains"] = nullptr;  // as documented: both null for a run not refined
     }
     global_costs.push_back(r.cost);
     restarts.push_back(std::move(run));
