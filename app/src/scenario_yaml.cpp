@@ -101,7 +101,9 @@ struct Reader {
   long integer(const YAML::Node& node, const std::string& key, long min) const {
     const double v = number(node, key);
     if (v != std::floor(v) || v < static_cast<double>(min) || v > 9.0e15) {
-      fail(node, key, "expected an integer >= " + std::to_string(min) + ", got " + node.Scalar());
+      // 9e15: every integer up to it is exact in the double the value is read as.
+      fail(node, key,
+           "expected an integer in [" + std::to_string(min) + ", 9e15], got " + node.Scalar());
     }
     return static_cast<long>(v);
   }

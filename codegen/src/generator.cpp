@@ -182,14 +182,16 @@ std::string string_literal(std::string_view text) {
   return out + "\"";
 }
 
-// Text from outside inside a // comment: [A-Za-z0-9_.-] pass, other bytes become <xx> (hex), so
+// Text from outside inside a // comment: [A-Za-z0-9_.,=-] pass, other bytes become <xx> (hex), so
 // no comment terminator, line splice, trigraph or newline can appear.
 std::string comment_text(std::string_view text) {
   static constexpr char kHex[] = "0123456789abcdef";
   std::string out;
   for (const char ch : text) {
     const auto c = static_cast<unsigned char>(ch);
-    if (is_plain(ch) || ch == '.' || ch == '-') {
+    // ',' and '=' end no comment and start no line: kept, so that a regenerate command with
+    // --lock j=0.5 or --gravity 0,0,-3 in the header can be run as printed.
+    if (is_plain(ch) || ch == '.' || ch == '-' || ch == ',' || ch == '=') {
       out += ch;
     } else {
       out += '<';

@@ -391,7 +391,13 @@ Report run(const std::filesystem::path& urdf, const Options& options) {
     const std::string file = options.header_file.string();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(options.header_file, ec)) {
-      throw ModelError(file + ": --header: no such file");
+      std::error_code other;
+      throw ModelError(file + ": --header: " +
+                       (std::filesystem::is_directory(options.header_file, other)
+                            ? "is a directory, not a header"
+                        : std::filesystem::exists(options.header_file, other)
+                            ? "is not a regular file"
+                            : "no such file"));
     }
     try {
       header = read_file(options.header_file);

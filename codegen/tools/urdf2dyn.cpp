@@ -105,7 +105,7 @@ int run(const Arguments& args) {
     if (!std::filesystem::exists(target, ec) || rdyn::read_file(target) != header.text) {
       std::cerr << "urdf2dyn: " << target.string() << " is stale or missing; regenerate with: "
                 << "urdf2dyn " << args.urdf << " --out " << args.out << " --name " << options.name
-                << "\n";
+                << (options.extra_arguments.empty() ? "" : " ") << options.extra_arguments << "\n";
       return kExitRuntimeFailure;
     }
     return 0;
@@ -202,7 +202,13 @@ int main(int argc, char** argv) {
   verify_app->add_flag("--allow-nonphysical-inertia", verify.allow_nonphysical_inertia,
                        "accept inertia tensors that violate the triangle inequality");
   verify_app->add_option("--states", verify.states, "random states checked (default 100)");
-  verify_app->add_option("--seed", verify.seed, "seed of the random states (default 1)");
+  verify_app->add_option("--seed", verify.seed, "seed of the random states (default 1)")
+      ->check(CLI::Validator(
+          [](const std::string& text) -> std::string {
+            // CLI11 would wrap "-1" to 2^64 - 1 in the unsigned seed.
+            return !text.empty() && text.front() == '-' ? "must be >= 0, got " + text : "";
+          },
+          "S >= 0"));
   verify_app->add_option("--header", verify.header,
                          "check this header (written by urdf2dyn) instead of generating one");
   verify_app

@@ -239,6 +239,18 @@ rdyn::Chain apply_mismatch(const rdyn::Chain& chain, const PlantMismatch& mismat
   if (!(mismatch.payload_mass >= 0.0) || !std::isfinite(mismatch.payload_mass)) {
     throw std::invalid_argument("payload mass must be finite and >= 0");
   }
+  // Far beyond any robot, and short of where M(q) and the torques overflow to inf (a payload
+  // of 1e308 kg was accepted and every run "diverged").
+  if (mismatch.payload_mass > kMaxMismatchFactor) {
+    throw std::invalid_argument("payload mass must be at most 1e6 kg");
+  }
+  if (!(mismatch.payload_com.array().abs() <= kMaxPayloadOffset).all()) {
+    throw std::invalid_argument("payload_com must be within 1e3 m of the flange on each axis");
+  }
+  for (double s : mismatch.link_mass_scale) {
+    if (s > kMaxMismatchFactor)
+      throw std::invalid_argument("link_mass_scale factors must be at most 1e6");
+  }
   if (!mismatch.link_mass_scale.empty() &&
       static_cast<int>(mismatch.link_mass_scale.size()) != chain.dof()) {
     throw std::invalid_argument("link_mass_scale needs one factor per body (" +

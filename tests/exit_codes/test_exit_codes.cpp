@@ -500,6 +500,21 @@ TEST_F(ExitCodes, FopidTuneAndPaperRefuseAnOutputFolderBeforeTheWork) {
   EXPECT_EQ(entries(dir_), (std::set<std::string>{"file", "log"}));
 }
 
+// The robust objective is known once the scenario is loaded: ceres was refused after the whole
+// global stage (10^6 iterations asked here).
+TEST_F(ExitCodes, FopidTuneRefusesCeresOnARobustObjectiveBeforeTheGlobalStage) {
+  const auto start = Clock::now();
+  EXPECT_EQ(run({kFopid, "tune", (kSource / "scenarios" / "robust_quick.yaml").string(), "--iters",
+                 "1000000", "--refine-method", "ceres", "--out", (dir_ / "o").string()},
+                dir_ / "log"),
+            2);
+  EXPECT_NE(read_text(dir_ / "log").find("--refine-method ceres: not available with a robust"),
+            std::string::npos)
+      << read_text(dir_ / "log");
+  EXPECT_LT(Clock::now() - start, std::chrono::seconds(30));
+  EXPECT_FALSE(fs::exists(dir_ / "o"));
+}
+
 // BOBYQA's first model needs 2n + 2 points: --refine-evals below 2n + 3 refined nothing, silently.
 TEST_F(ExitCodes, FopidTuneRefusesARefinementBudgetBelowBobyqasFirstModel) {
   EXPECT_EQ(run({kFopid, "tune", kQuick, "--pop", "4", "--iters", "1", "--refine-evals", "12",

@@ -142,6 +142,18 @@ TEST(ReviewFindings, NoiseOnAJointTwiceIsRefused) {
             "f.yaml:6:22: noise[0].joints: joint 1 given twice");
 }
 
+// mismatch: {payload_mass: 1e308} was accepted: its inertia is finite, the dynamics are not,
+// and every run "diverged" (link_mass_scale 1e308 was refused, but in the generator's words).
+TEST(ReviewFindings, MismatchBeyondAnyRobotIsRefused) {
+  EXPECT_EQ(refusal(quick("1.5", "mismatch: {payload_mass: 1.0e308}\n")),
+            "f.yaml:6:11: mismatch: payload mass must be at most 1e6 kg");
+  EXPECT_EQ(refusal(quick("1.5", "mismatch: {link_mass_scale: 1.0e308}\n")),
+            "f.yaml:6:11: mismatch: link_mass_scale factors must be at most 1e6");
+  EXPECT_EQ(refusal(quick("1.5", "mismatch: {payload_mass: 1, payload_com: [1.0e200, 0, 0]}\n")),
+            "f.yaml:6:11: mismatch: payload_com must be within 1e3 m of the flange on each axis");
+  EXPECT_EQ(refusal(quick("1.5", "mismatch: {payload_mass: 35, payload_com: [0.1, 0, 0]}\n")), "");
+}
+
 // check_feasibility did not validate: a default Scenario crashed (null plant), a NaN horizon
 // was "feasible", a limit vector of the wrong size was read past its end.
 TEST(ReviewFindings, FeasibilityCheckValidatesTheScenarioAsSimulateDoes) {

@@ -213,6 +213,8 @@ TEST(Verify, BadInputExitsTwo) {
       {"verify " + fanuc + " --states 1000000000", "--states must be in [1, 1000000]"},
       {"verify " + fanuc + " --states many", "--states"},
       {"verify " + fanuc + " --header /nonexistent/x.hpp", "--header: no such file"},
+      {"verify " + fanuc + " --header " + quote(kGood), "--header: is a directory, not a header"},
+      {"verify " + fanuc + " --seed -1", "must be >= 0, got -1"},
       {"verify " + fanuc + " --header " + quote(not_header.string()), "no line 'namespace NAME {'"},
   };
   for (const Case& c : cases) {

@@ -270,9 +270,15 @@ void MpiExecutor::require_same(const std::string& what, const std::string& finge
     }
   }
   if (!differ.empty()) {
-    throw std::invalid_argument("wrong MPI launch: the " + what + " of rank(s) " + differ +
-                                " differ from rank 0's (every rank must run the same command "
-                                "on the same files)");
+    // The dynamics differ most often because one node could not JIT-compile (no compiler, a
+    // cache it cannot write) and fell back to the templated algorithms: its warning went to
+    // its own stderr, which only rank 0's reaches the user, so the message says where to look.
+    throw std::invalid_argument(
+        "wrong MPI launch: the " + what + " of rank(s) " + differ +
+        " differ from rank 0's (every rank must run the same command on the same files; "
+        "dynamics differ when a rank's JIT cannot compile and it falls back to the templated "
+        "algorithms: every node needs the C++ compiler and a writable FOPID_CACHE_DIR, or run "
+        "all with --no-jit)");
   }
 }
 

@@ -626,6 +626,14 @@ int run_tune_command(TuneCommand command, const std::string& command_line, std::
     load.dynamics.jit = command.jit;
     load.dynamics.notes = root ? &err : nullptr;
     scenario = std::make_shared<const Scenario>(load_scenario(command.scenario_path, load));
+    // Known from the scenario: refused before the global stage, not after it (Refine's own
+    // check says the same, later).
+    if (options.refine && options.refinement.method == RefineMethod::kCeres &&
+        scenario->robust.enabled()) {
+      throw std::invalid_argument("--refine-method ceres: not available with a robust objective (" +
+                                  std::to_string(scenario->robust.variants.size()) +
+                                  " plants); use bobyqa or compass");
+    }
   } catch (...) {
     start_code = report_exception(err);
   }
@@ -655,9 +663,12 @@ int run_tune_command(TuneCommand command, const std::string& command_line, std::
     const double rate = h.wall_seconds > 0 ? static_cast<double>(h.fevals) / h.wall_seconds : 0;
     const double left =
         h.iteration > 0 ? h.wall_seconds / h.iteration * (generations - h.iteration) : 0.0;
-    out << "\riteration " << h.iteration << "/" << generations << "  best " << std::setprecision(6)
-        << h.best_cost << "  " << std::setprecision(3) << rate << " eval/s  ~"
-        << std::setprecision(3) << left << " s left   " << std::flush;
+    // A line of its own precision: the summary after it prints with the stream's default.
+    std::ostringstream line;
+    line << "\riteration " << h.iteration << "/" << generations << "  best " << std::setprecision(6)
+         << h.best_cost << "  " << std::setprecision(3) << rate << " eval/s  ~"
+         << std::setprecision(3) << left << " s left   ";
+    out << line.str() << std::flush;
   };
   g_interrupted.store(false);
   options.global.stop = mpi ? &stop_all : &g_interrupted;

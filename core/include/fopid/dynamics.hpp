@@ -280,9 +280,15 @@ struct PlantMismatch {
   bool any() const;
 };
 
+// Largest payload mass (kg) and link mass factor, and largest payload_com entry (m), a
+// mismatch may have: far beyond any robot, far short of where the dynamics overflow.
+inline constexpr double kMaxMismatchFactor = 1e6;
+inline constexpr double kMaxPayloadOffset = 1e3;
+
 // `chain` with the payload lumped into its last body, the link masses and the joint friction
 // scaled. Throws std::invalid_argument on a negative mass, a non-positive link mass scale, a
-// negative friction scale or a size mismatch.
+// negative friction scale, a size mismatch, a value beyond the limits above, or a changed
+// body whose inertia is not finite.
 rdyn::Chain apply_mismatch(const rdyn::Chain& chain, const PlantMismatch& mismatch);
 
 }  // namespace fopid
