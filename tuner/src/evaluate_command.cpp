@@ -111,15 +111,18 @@ int run_evaluate_command(EvaluateCommand command, const std::string& command_lin
   try {
     options.penalty = *parse_penalty(command.penalty);  // checked by IsMember
     check_penalty_weight(options.penalty_weight);
-    // Where the CSV goes, before the simulations: a file in a writable folder.
-    if (command.out_path.empty()) throw std::runtime_error("--out: an empty path is no file");
-    if (std::error_code ec; std::filesystem::is_directory(command.out_path, ec)) {
-      throw std::runtime_error("--out '" + command.out_path.string() +
-                               "': is a folder, not a file");
+    // Where the CSV goes, before the simulations: a file in a writable folder. Only the rank
+    // that writes it looks (under MPI the others may not see that file system).
+    if (root) {
+      if (command.out_path.empty()) throw std::runtime_error("--out: an empty path is no file");
+      if (std::error_code ec; std::filesystem::is_directory(command.out_path, ec)) {
+        throw std::runtime_error("--out '" + command.out_path.string() +
+                                 "': is a folder, not a file");
+      }
+      rdyn::check_output_folder(command.out_path.has_parent_path() ? command.out_path.parent_path()
+                                                                   : std::filesystem::path("."),
+                                "--out");
     }
-    rdyn::check_output_folder(command.out_path.has_parent_path() ? command.out_path.parent_path()
-                                                                 : std::filesystem::path("."),
-                              "--out");
     LoadOptions load;
     load.dynamics.jit = command.jit;
     load.dynamics.notes = root ? &err : nullptr;

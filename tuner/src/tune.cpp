@@ -586,7 +586,8 @@ int run_tune_command(TuneCommand command, const std::string& command_line, std::
   int start_code = kExitOk;
   try {
     check_penalty_weight(options.problem.penalty_weight);
-    rdyn::check_output_folder(out_dir, "--out");
+    // Only the rank that writes looks (under MPI the others may not see that file system).
+    if (root) rdyn::check_output_folder(out_dir, "--out");
     if (options.refine && options.refinement.method == RefineMethod::kBobyqa) {
       // BOBYQA's first model needs 2n + 2 points besides the start: a smaller budget would
       // end the refinement without a step.
