@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <future>
@@ -44,6 +45,21 @@ Temporary make_temporary(const std::filesystem::path& dir, const std::string& su
                 dir.string() + ": cannot create a file in the JIT cache: " + std::strerror(errno));
   }
   return {std::string(name.data()), fd};
+}
+
+// Removes the temporaries of compiles that ended without their clean-up (the process killed or
+// interrupted mid-compile) and were last written over an hour ago: a live compile writes its
+// files within seconds, so another process's own are never touched. Best effort, no throw.
+void remove_stale_temporaries(const std::filesystem::path& dir) {
+  std::error_code ec;
+  const auto now = std::filesystem::file_time_type::clock::now();
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(".fopid-jit.tmp.", 0) != 0) continue;
+    std::error_code entry;
+    const auto written = std::filesystem::last_write_time(it->path(), entry);
+    if (!entry && now - written > std::chrono::hours(1)) std::filesystem::remove(it->path(), entry);
+  }
 }
 
 void write_all(int fd, const std::string& content, const std::string& path) {
@@ -275,6 +291,7 @@ Library load_translation_unit(const std::string& tu, const std::string& header_s
 
   // Miss: compile every source to an object in the cache folder (all at once, one compiler each),
   // link, load, rename into place.
+  remove_stale_temporaries(dir);
   std::vector<std::pair<const std::string*, const std::vector<std::string>*>> sources;
   const std::vector<std::string> no_flags;
   sources.emplace_back(&tu, &no_flags);

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -166,6 +167,22 @@ TEST(Jit, CorruptOrIncompleteEntryIsRebuilt) {
   EXPECT_EQ(d->info().code_source, "jit");
   EXPECT_NE(again.str().find("compiling"), std::string::npos) << again.str();
   EXPECT_TRUE(fs::exists(marker));
+}
+
+// A compile killed mid-way (SIGTERM, SIGINT) leaves its .fopid-jit.tmp.* files: the next
+// compile into that cache removes those last written over an hour ago, and only those (a
+// fresh one may be another process's compile in progress).
+TEST(Jit, StaleTemporariesOfAnInterruptedCompileAreRemoved) {
+  const fs::path cache = scratch("stale");
+  fs::create_directories(cache);
+  const fs::path stale = cache / ".fopid-jit.tmp.AbC123.o",
+                 fresh = cache / ".fopid-jit.tmp.XyZ789.o";
+  rdyn::write_file_atomically(stale, "old");
+  rdyn::write_file_atomically(fresh, "new");
+  fs::last_write_time(stale, fs::file_time_type::clock::now() - std::chrono::hours(2));
+  { make_dynamics(kArm7, {.cache_dir = cache}); }
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(fresh));
 }
 
 TEST(Jit, UnwritableCacheFallsBackToTemplatedWithAWarning) {
