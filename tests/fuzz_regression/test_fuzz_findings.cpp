@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../common/refusal.hpp"
 #include "fopid/dynamics.hpp"
 #include "fopid/models.hpp"
 #include "fopid/scenario_yaml.hpp"
@@ -18,12 +19,7 @@ const std::filesystem::path kCorpus = std::filesystem::path(FOPID_SOURCE_DIR) / 
                                       "fuzz_regression" / "scenario_yaml";
 
 std::string refusal(const std::string& yaml) {
-  try {
-    (void)fopid::parse_scenario(yaml, "f.yaml", kScenarios);
-  } catch (const fopid::ScenarioError& e) {
-    return e.what();
-  }
-  return "";
+  return fopid_test::scenario_refusal(yaml, kScenarios);
 }
 
 // scenario_yaml: a key that is a list or a map escaped as YAML::TypedBadConversion (the process

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../common/refusal.hpp"
 #include "../common/temp_dir.hpp"
 #include "fopid/controller.hpp"
 #include "fopid/fractional_soe.hpp"
@@ -33,12 +34,7 @@ const std::string kPlanar = (kSource / "models" / "planar_2r.urdf").string();
 
 // What the scenario loader says of `yaml` (empty if it accepts it).
 std::string refusal(const std::string& yaml) {
-  try {
-    (void)fopid::parse_scenario(yaml, "f.yaml", kScenarios);
-  } catch (const fopid::ScenarioError& e) {
-    return e.what();
-  }
-  return "";
+  return fopid_test::scenario_refusal(yaml, kScenarios);
 }
 
 // tune_quick.yaml's keys on the planar arm, with `extra` lines appended (a later key of the
@@ -62,13 +58,8 @@ TEST(ReviewFindings, ScenarioThatIsNoRegularFileIsRefusedWithoutReading) {
   fopid_test::TempDir temp{"review"};
   const fs::path fifo = temp.path() / "fifo.yaml";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  const auto message = [](const fs::path& path) -> std::string {
-    try {
-      (void)fopid::load_scenario(path);
-    } catch (const fopid::ScenarioError& e) {
-      return e.what();
-    }
-    return "accepted";
+  const auto message = [](const fs::path& path) {
+    return fopid_test::refusal_of<fopid::ScenarioError>([&] { (void)fopid::load_scenario(path); });
   };
   EXPECT_EQ(message(fifo), fifo.string() + ": is not a regular file");
   EXPECT_EQ(message("/dev/zero"), "/dev/zero: is not a regular file");
@@ -83,13 +74,8 @@ TEST(ReviewFindings, DynamicsFromAFileThatIsNoUrdfIsAModelErrorNamingTheFile) {
   fopid_test::TempDir temp{"review"};
   const fs::path fifo = temp.path() / "fifo.urdf";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  const auto message = [](const fs::path& path) -> std::string {
-    try {
-      (void)fopid::make_dynamics(path);
-    } catch (const rdyn::ModelError& e) {
-      return e.what();
-    }
-    return "not a ModelError";
+  const auto message = [](const fs::path& path) {
+    return fopid_test::refusal_of<rdyn::ModelError>([&] { (void)fopid::make_dynamics(path); });
   };
   EXPECT_EQ(message(fifo), fifo.string() + ": file: is not a regular file");
   const fs::path models = kSource / "models";
