@@ -334,19 +334,20 @@ std::string dynamics_record_line(const RobotDynamics& dynamics) {
 }
 
 void add_jit_options(CLI::App& command, JitMode& mode) {
-  const auto text = std::make_shared<std::string>();
+  CLI::Option* jit = command.add_option_function<std::string>(
+      "--jit",
+      [&mode](const std::string& value) {
+        if (const std::optional<JitMode> m = parse_jit_mode(value)) mode = *m;
+      },
+      "auto (default): a model not compiled in is compiled at run time into the cache "
+      "(FOPID_CACHE_DIR), falling back to the templated algorithms with a warning; off; "
+      "force: fail (exit 1) if it cannot be compiled");
+  jit->check(CLI::IsMember({"auto", "off", "force"}));
+  // Both given (--jit force --no-jit) said two things; the last one won, silently.
   command
-      .add_option_function<std::string>(
-          "--jit",
-          [&mode](const std::string& value) {
-            if (const std::optional<JitMode> m = parse_jit_mode(value)) mode = *m;
-          },
-          "auto (default): a model not compiled in is compiled at run time into the cache "
-          "(FOPID_CACHE_DIR), falling back to the templated algorithms with a warning; off; "
-          "force: fail (exit 1) if it cannot be compiled")
-      ->check(CLI::IsMember({"auto", "off", "force"}));
-  command.add_flag_callback(
-      "--no-jit", [&mode] { mode = JitMode::off; }, "same as --jit off");
+      .add_flag_callback(
+          "--no-jit", [&mode] { mode = JitMode::off; }, "same as --jit off")
+      ->excludes(jit);
 }
 
 void add_simulate_commands(CLI::App& app, CommandContext& context) {

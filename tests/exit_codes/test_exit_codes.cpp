@@ -441,6 +441,13 @@ TEST_F(ExitCodes, GainsOptionRefusesWhatTheYamlRefusesWithTheSameReason) {
   }
 }
 
+// --jit force --no-jit said two things and the last one won, silently.
+TEST_F(ExitCodes, JitAndNoJitTogetherAreRefused) {
+  EXPECT_EQ(run({kFopid, "check", kQuick, "--jit", "force", "--no-jit"}, dir_ / "log"), 2);
+  EXPECT_NE(read_text(dir_ / "log").find("--jit excludes --no-jit"), std::string::npos)
+      << read_text(dir_ / "log");
+}
+
 TEST_F(ExitCodes, GainsOptionTakesDecimalNumbersOnly) {
   for (const char* bad :
        {"131.1,155,200,0.106,0.99,", "0x10,155,200,0.106,0.99", "+1,155,200,0.106,0.99"}) {
