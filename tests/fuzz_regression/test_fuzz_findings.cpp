@@ -19,7 +19,8 @@ const std::filesystem::path kCorpus = std::filesystem::path(FOPID_SOURCE_DIR) / 
                                       "fuzz_regression" / "scenario_yaml";
 
 std::string refusal(const std::string& yaml) {
-  return fopid_test::scenario_refusal(yaml, kScenarios);
+  return fopid_test::refusal_of<fopid::ScenarioError>(
+      [&] { (void)fopid::parse_scenario(yaml, "f.yaml", kScenarios); });
 }
 
 // scenario_yaml: a key that is a list or a map escaped as YAML::TypedBadConversion (the process

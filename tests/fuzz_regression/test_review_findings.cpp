@@ -32,9 +32,10 @@ const fs::path kSource = FOPID_SOURCE_DIR;
 const fs::path kScenarios = kSource / "scenarios";
 const std::string kPlanar = (kSource / "models" / "planar_2r.urdf").string();
 
-// What the scenario loader says of `yaml` (empty if it accepts it).
+// What the scenario loader says of `yaml` ("<accepted>" if it accepts it).
 std::string refusal(const std::string& yaml) {
-  return fopid_test::scenario_refusal(yaml, kScenarios);
+  return fopid_test::refusal_of<fopid::ScenarioError>(
+      [&] { (void)fopid::parse_scenario(yaml, "f.yaml", kScenarios); });
 }
 
 // tune_quick.yaml's keys on the planar arm, with `extra` lines appended (a later key of the
@@ -96,7 +97,7 @@ TEST(ReviewFindings, EmptyOrNonMapDocumentSaysWhatAScenarioIs) {
 // skipped (feasible: yes) and `simulate` reported as a divergence at t = 0.
 TEST(ReviewFindings, TooShortTrajectorySegmentIsRefused) {
   EXPECT_EQ(refusal(quick("1e-300")), "f.yaml:2:57: trajectory.duration: must be at least 1e-9 s");
-  EXPECT_EQ(refusal(quick("1e-9")), "");
+  EXPECT_EQ(refusal(quick("1e-9")), "<accepted>");
   const fopid::JointVector a = fopid::JointVector::Zero(2), b = fopid::JointVector::Ones(2);
   EXPECT_THROW((void)fopid::Reference::quintic(a, b, 1e-12), std::invalid_argument);
   // A segment after a long one: its end must still be a later time than its start.
@@ -119,7 +120,7 @@ TEST(ReviewFindings, StepCountsThatWouldRunForDaysAreRefused) {
 TEST(ReviewFindings, DecimationBeyondAnIntIsRefusedForWhatItIs) {
   EXPECT_EQ(refusal(quick("1.5", "output: {decimation: 4294967297}\n")),
             "f.yaml:6:22: output.decimation: must be at most 2147483647");
-  EXPECT_EQ(refusal(quick("1.5", "output: {decimation: 2147483647}\n")), "");
+  EXPECT_EQ(refusal(quick("1.5", "output: {decimation: 2147483647}\n")), "<accepted>");
 }
 
 // noise: [{joints: [1, 1], ...}] was accepted, and drew joint 1's noise twice.
@@ -137,7 +138,8 @@ TEST(ReviewFindings, MismatchBeyondAnyRobotIsRefused) {
             "f.yaml:6:11: mismatch: link_mass_scale factors must be at most 1e6");
   EXPECT_EQ(refusal(quick("1.5", "mismatch: {payload_mass: 1, payload_com: [1.0e200, 0, 0]}\n")),
             "f.yaml:6:11: mismatch: payload_com must be within 1e3 m of the flange on each axis");
-  EXPECT_EQ(refusal(quick("1.5", "mismatch: {payload_mass: 35, payload_com: [0.1, 0, 0]}\n")), "");
+  EXPECT_EQ(refusal(quick("1.5", "mismatch: {payload_mass: 35, payload_com: [0.1, 0, 0]}\n")),
+            "<accepted>");
 }
 
 // check_feasibility did not validate: a default Scenario crashed (null plant), a NaN horizon

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../common/refusal.hpp"
 #include "fopid/controller.hpp"
 #include "fopid/simulator.hpp"
 #include "sim_test_util.hpp"
@@ -23,22 +24,14 @@ const Scenario& short_run() {
   return sc;
 }
 
-template <class Error, class F>
-std::string refusal(const F& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "<accepted>";
-}
+using fopid_test::refusal_of;
 
 std::string gains_refusal(const Gains& g) {
-  return refusal<std::invalid_argument>([&] { (void)simulate(short_run(), g); });
+  return refusal_of<std::invalid_argument>([&] { (void)simulate(short_run(), g); });
 }
 
 std::string scenario_refusal(const Scenario& sc) {
-  return refusal<ScenarioError>([&] { (void)simulate(sc, sc.gains); });
+  return refusal_of<ScenarioError>([&] { (void)simulate(sc, sc.gains); });
 }
 
 }  // namespace
@@ -111,7 +104,7 @@ TEST(Boundary, InconsistentStepsAreRefused) {
             "test: operator step differs from control_period (the fractional operators of eq. "
             "(11) would run at the wrong rate)");
   sc = short_run();
-  EXPECT_EQ(refusal<std::invalid_argument>(
+  EXPECT_EQ(refusal_of<std::invalid_argument>(
                 [&] { (void)simulate(sc, sc.gains, {.record = true, .decimation = -1}); }),
             "decimation: must be >= 0");
 }
@@ -121,7 +114,7 @@ TEST(Boundary, LawRefusesABankOfTheWrongSize) {
   const Gains g6 = short_run().gains;
   const OperatorBank bank5 =
       OperatorBank::build(Gains::uniform(5, 131.1, 155, 200, 0.106, 0.99), short_run().operators);
-  EXPECT_EQ(refusal<std::invalid_argument>([&] { FopidLaw law(g6, bank5); }),
+  EXPECT_EQ(refusal_of<std::invalid_argument>([&] { FopidLaw law(g6, bank5); }),
             "operator bank: built for 5 joints, the gains have 6");
 }
 
@@ -130,16 +123,16 @@ TEST(Boundary, LawRefusesABankOfOtherOrders) {
   Gains other = g;
   other.lambda(2) = 0.5;
   const OperatorBank lambda_bank = OperatorBank::build(other, short_run().operators);
-  EXPECT_EQ(refusal<std::invalid_argument>([&] { FopidLaw law(g, lambda_bank); }),
+  EXPECT_EQ(refusal_of<std::invalid_argument>([&] { FopidLaw law(g, lambda_bank); }),
             "operator bank: joint 3 integral order 0.500000 differs from lambda 0.106000");
   other = g;
   other.mu(5) = 0.5;
   const OperatorBank mu_bank = OperatorBank::build(other, short_run().operators);
-  EXPECT_EQ(refusal<std::invalid_argument>([&] { FopidLaw law(g, mu_bank); }),
+  EXPECT_EQ(refusal_of<std::invalid_argument>([&] { FopidLaw law(g, mu_bank); }),
             "operator bank: joint 6 derivative order 0.500000 differs from mu 0.990000");
   Gains bad = g;
   bad.kp(0) = kNan;
-  EXPECT_EQ(refusal<std::invalid_argument>(
+  EXPECT_EQ(refusal_of<std::invalid_argument>(
                 [&] { FopidLaw law(bad, OperatorBank::build(g, short_run().operators)); }),
             "kp: not finite");
   // simulate() does not use such a bank: it rebuilds, and the run equals the one without.
