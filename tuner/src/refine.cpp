@@ -158,10 +158,10 @@ std::string run_bobyqa(const RefineOptions& options, const pagmo::vector_double&
   int escalation = 0;
   for (int round = 1;; ++round) {
     const int budget = options.max_evaluations - objective.simulations();
-    if (budget < 2 * n + 2) {
+    if (budget < bobyqa_round_simulations(n)) {
       if (round == 1) {
-        s << " not run: its first model needs 2n + 2 = " << 2 * n + 2 << " simulations, " << budget
-          << " left of max_evaluations " << options.max_evaluations;
+        s << " not run: its first model needs 2n + 2 = " << bobyqa_round_simulations(n)
+          << " simulations, " << budget << " left of max_evaluations " << options.max_evaluations;
       }
       break;
     }

@@ -592,9 +592,10 @@ int run_tune_command(TuneCommand command, const std::string& command_line, std::
       // BOBYQA's first model needs 2n + 2 points besides the start: a smaller budget would
       // end the refinement without a step.
       const int n = options.problem.iopid ? 3 : 5;
-      if (options.refinement.max_evaluations < 2 * n + 3) {
+      const int least = bobyqa_round_simulations(n) + 1;  // and the start
+      if (options.refinement.max_evaluations < least) {
         throw std::invalid_argument("--refine-evals: BOBYQA needs at least " +
-                                    std::to_string(2 * n + 3) + " simulations for " +
+                                    std::to_string(least) + " simulations for " +
                                     std::to_string(n) + " gains (the start and 2n + 2), got " +
                                     std::to_string(options.refinement.max_evaluations));
       }

@@ -67,6 +67,13 @@ std::string to_string(RefineMethod method);
 // "bobyqa", "compass", "ceres"; nullopt otherwise.
 std::optional<RefineMethod> parse_refine_method(const std::string& name);
 
+// Simulations a BOBYQA round of `dimension` gains needs left in the budget (its interpolation
+// set, 2n + 2): the refinement's check before every round, and, plus the start, the least
+// --refine-evals `fopid tune` accepts with bobyqa.
+constexpr int bobyqa_round_simulations(int dimension) {
+  return 2 * dimension + 2;
+}
+
 struct RefineOptions {
   RefineMethod method = RefineMethod::kBobyqa;
   // Derivative-free methods (bobyqa, compass).
