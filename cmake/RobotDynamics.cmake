@@ -1,6 +1,7 @@
 # add_robot_dynamics(<target> URDF <file> [NAME <name>] [ROOT <link>] [TIP <link>]
 #                    [LOCK <joint>=<value>...] [ALLOW_NONPHYSICAL_INERTIA]
-#                    [GRAVITY <x,y,z>] [MAX_PIECE_OPS <n>] [URDF2DYN <executable>])
+#                    [GRAVITY <x,y,z>] [MAX_PIECE_OPS <n>] [MASS_MATRIX_LANES <auto|always|never>]
+#                    [URDF2DYN <executable>])
 #
 # Generates <name>.hpp (closed-form M, C, G, friction; see codegen/README.md) from <file> at
 # build time, regenerating it whenever the URDF or the generator changes, and creates an
@@ -13,11 +14,12 @@
 # ALLOW_NONPHYSICAL_INERTIA are urdf2dyn's --lock (one per value; the joint is fixed at that
 # value, rad or m) and --allow-nonphysical-inertia (codegen/README.md). MAX_PIECE_OPS is urdf2dyn's
 # --max-piece-ops (functions above it are cut into pieces; tests use a low value to exercise
-# that on small models). URDF2DYN defaults to this project's urdf2dyn target in its own build,
+# that on small models). MASS_MATRIX_LANES is urdf2dyn's --mass-matrix-lanes (auto by default).
+# URDF2DYN defaults to this project's urdf2dyn target in its own build,
 # and to the installed one (fopid::urdf2dyn) after find_package(fopid).
 function(add_robot_dynamics target)
   cmake_parse_arguments(ARG "ALLOW_NONPHYSICAL_INERTIA"
-                        "URDF;NAME;ROOT;TIP;GRAVITY;MAX_PIECE_OPS;URDF2DYN" "LOCK" ${ARGN})
+                        "URDF;NAME;ROOT;TIP;GRAVITY;MAX_PIECE_OPS;MASS_MATRIX_LANES;URDF2DYN" "LOCK" ${ARGN})
   if(ARG_UNPARSED_ARGUMENTS)
     message(FATAL_ERROR "add_robot_dynamics(${target}): unknown arguments ${ARG_UNPARSED_ARGUMENTS}")
   endif()
@@ -57,6 +59,9 @@ function(add_robot_dynamics target)
   endif()
   if(DEFINED ARG_MAX_PIECE_OPS)
     list(APPEND options --max-piece-ops ${ARG_MAX_PIECE_OPS})
+  endif()
+  if(ARG_MASS_MATRIX_LANES)
+    list(APPEND options --mass-matrix-lanes ${ARG_MASS_MATRIX_LANES})
   endif()
 
   set(include_dir ${CMAKE_CURRENT_BINARY_DIR}/robot_dynamics/${target})

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
+#include <map>
 #include <optional>
+#include <set>
 #include <span>
 #include <sstream>
 #include <stdexcept>
@@ -238,6 +241,9 @@ struct FunctionSpec {
   // operations (the first of equals), naming it and the others' counts in the header.
   std::string build_name = {};
   std::vector<std::pair<std::string, Builder>> alternatives = {};
+  // mass_matrix only: for double, its force carries may go on vector lanes instead
+  // (mass_matrix_on_lanes), where that takes fewer operations.
+  bool force_lanes = false;
 };
 
 std::vector<Expr> row_major(const SymMatrix& m) {
@@ -367,32 +373,11 @@ struct EmittedForm {
   FunctionStats stats;
 };
 
-EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& build,
-                      const Model<double>& model, std::size_t max_piece_operations) {
-  const int n = model.dof();
-  sym::Graph graph;
-  std::vector<SymVector> inputs;
-  sym::InputNames input_names;
-  for (std::size_t a = 0; a < spec.inputs.size(); ++a) {
-    SymVector v(n);
-    for (int i = 0; i < n; ++i) {
-      const int index = static_cast<int>(a) * n + i;
-      v(i) = graph.variable(index);
-      input_names.push_back(spec.inputs[a] + "[" + std::to_string(i) + "]");
-    }
-    inputs.push_back(v);
-  }
-  const Model<Expr> symbolic = model.cast<Expr>();
-  const std::vector<std::vector<Expr>> outputs = build(symbolic, inputs);
-
-  std::vector<Expr> flat;
-  std::vector<std::string> lvalues;
-  for (std::size_t o = 0; o < outputs.size(); ++o) {
-    for (std::size_t k = 0; k < outputs[o].size(); ++k) {
-      flat.push_back(outputs[o][k]);
-      lvalues.push_back(spec.outputs[o] + "[" + std::to_string(k) + "]");
-    }
-  }
+// `flat` (written to `lvalues`) folded, balanced and emitted as straight-line code in pieces of
+// at most max_piece_operations; stats.name is left empty.
+EmittedForm emit_graph(const sym::Graph& graph, std::vector<Expr> flat,
+                       const std::vector<std::string>& lvalues, const sym::InputNames& input_names,
+                       std::size_t max_piece_operations) {
   // Sums that cancel across several operations (parallel-axis terms of two inertias, a rotation
   // undone by the next) are invisible to the construction rules, which see one operation at a
   // time; the folding pass finds them on the whole graph (linear_fold.hpp). It can also cost a
@@ -429,7 +414,6 @@ EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& bui
   EmittedForm form;
   form.body =
       sym::emit_function_pieces(emitted, flat, lvalues, input_names, &emit_stats, emit_options);
-  form.stats.name = spec.name;
   form.stats.additions = emit_stats.additions + emit_stats.subtractions;
   form.stats.multiplications = emit_stats.multiplications;
   form.stats.divisions = emit_stats.divisions;
@@ -438,6 +422,378 @@ EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& bui
   form.stats.pieces = static_cast<long>(form.body.pieces.size());
   form.stats.depth = static_cast<long>(sym::operation_depth(emitted, flat));
   return form;
+}
+
+EmittedForm emit_form(const FunctionSpec& spec, const FunctionSpec::Builder& build,
+                      const Model<double>& model, std::size_t max_piece_operations) {
+  const int n = model.dof();
+  sym::Graph graph;
+  std::vector<SymVector> inputs;
+  sym::InputNames input_names;
+  for (std::size_t a = 0; a < spec.inputs.size(); ++a) {
+    SymVector v(n);
+    for (int i = 0; i < n; ++i) {
+      const int index = static_cast<int>(a) * n + i;
+      v(i) = graph.variable(index);
+      input_names.push_back(spec.inputs[a] + "[" + std::to_string(i) + "]");
+    }
+    inputs.push_back(v);
+  }
+  const Model<Expr> symbolic = model.cast<Expr>();
+  const std::vector<std::vector<Expr>> outputs = build(symbolic, inputs);
+
+  std::vector<Expr> flat;
+  std::vector<std::string> lvalues;
+  for (std::size_t o = 0; o < outputs.size(); ++o) {
+    for (std::size_t k = 0; k < outputs[o].size(); ++k) {
+      flat.push_back(outputs[o][k]);
+      lvalues.push_back(spec.outputs[o] + "[" + std::to_string(k) + "]");
+    }
+  }
+  EmittedForm form = emit_graph(graph, std::move(flat), lvalues, input_names, max_piece_operations);
+  form.stats.name = spec.name;
+  return form;
+}
+
+// ---------------------------------------------------------------------------------------------
+// M(q) for double with its force carries on vector lanes (docs/codegen.md, "Force carries on
+// vector lanes"). The CRBA carries the force F_i = I_i^c s_i of every body i root-wards through
+// each joint below it, and M_ij (j < i) is joint j's component of F_i in body j's frame:
+// n(n − 1)/2 carries, most of M's operations on a general chain. Every force crossing joint j
+// takes the same steps with the same coefficients (the joint's cos and sin, its fixed
+// translation and rotation), so the forces go side by side, body i's in lane i − 1 of a vector
+// of doubles, and each step is one vector operation for all of them. The composite inertias,
+// M's diagonal, the forces in their own bodies' frames and the joints' cos and sin stay
+// straight-line code from the symbolic graph.
+
+// A coefficient of a lane step: a constant of the model, or a scalar of the body (`symbol`,
+// such as the joint's cos) times `sign`.
+struct LaneCoefficient {
+  double constant = 0.0;  // when symbol is empty
+  std::string symbol;
+  double sign = 1.0;
+  bool is_zero() const { return symbol.empty() && constant == 0.0; }
+  bool is_negative() const { return symbol.empty() ? constant < 0.0 : sign < 0.0; }
+  bool is_unit() const { return symbol.empty() && std::abs(constant) == 1.0; }
+  // |coefficient| as text, for a term `text * source`.
+  std::string magnitude() const {
+    return symbol.empty() ? double_literal(std::abs(constant)) : symbol;
+  }
+};
+
+LaneCoefficient constant_coefficient(double value) {
+  return {value, "", 1.0};
+}
+LaneCoefficient symbol_coefficient(const std::string& symbol, double sign) {
+  return {0.0, symbol, sign};
+}
+
+// One lane vector of a step: target = Σ coefficient · source.
+struct LaneAssignment {
+  std::string target;
+  std::vector<std::pair<LaneCoefficient, std::string>> terms;
+};
+
+struct LaneOperations {
+  long additions = 0, multiplications = 0, negations = 0;
+  long total() const { return additions + multiplications + negations; }
+};
+
+// The six lane vectors of the forces, angular (n) then linear (f), by their current names.
+using ForceLanes = std::array<std::string, 6>;
+
+// The assignments of one step: `rotation` (coefficients [row][column]) on both halves.
+void rotation_step(const std::array<std::array<LaneCoefficient, 3>, 3>& rotation,
+                   const std::string& prefix, ForceLanes& lanes,
+                   std::vector<LaneAssignment>& program) {
+  static constexpr const char* kNames[6] = {"nx", "ny", "nz", "fx", "fy", "fz"};
+  ForceLanes next;
+  for (int half = 0; half < 2; ++half) {
+    for (int row = 0; row < 3; ++row) {
+      LaneAssignment a{prefix + kNames[3 * half + row], {}};
+      for (int col = 0; col < 3; ++col) {
+        if (!rotation[row][col].is_zero())
+          a.terms.emplace_back(rotation[row][col], lanes[3 * half + col]);
+      }
+      next[3 * half + row] = a.target;
+      program.push_back(a);
+    }
+  }
+  lanes = next;
+}
+
+// n += p × f for the translation p (constants, or the slide of a prismatic joint along z).
+void translation_step(const std::array<LaneCoefficient, 3>& p, const std::string& prefix,
+                      ForceLanes& lanes, std::vector<LaneAssignment>& program) {
+  static constexpr const char* kNames[3] = {"nx", "ny", "nz"};
+  ForceLanes next = lanes;
+  for (int k = 0; k < 3; ++k) {
+    const int i = (k + 1) % 3, j = (k + 2) % 3;  // (p × f)_k = p_i f_j − p_j f_i
+    LaneAssignment a{prefix + kNames[k], {{constant_coefficient(1.0), lanes[k]}}};
+    if (!p[i].is_zero()) a.terms.emplace_back(p[i], lanes[3 + j]);
+    LaneCoefficient minus = p[j];
+    minus.constant = -minus.constant;
+    minus.sign = -minus.sign;
+    if (!p[j].is_zero()) a.terms.emplace_back(minus, lanes[3 + i]);
+    if (a.terms.size() > 1) {
+      next[k] = a.target;
+      program.push_back(a);
+    }
+  }
+  lanes = next;
+}
+
+// `program` as C++ lines (`const V target = ...;`), only what reaches `needed`; a single term
+// of coefficient 1 is not an assignment but another name for its source. Counts the
+// operations in `ops`.
+std::string lane_program_text(std::vector<LaneAssignment> program, std::vector<std::string>* needed,
+                              LaneOperations* ops) {
+  std::map<std::string, std::string> alias;
+  const auto resolved = [&alias](std::string name) {
+    for (auto it = alias.find(name); it != alias.end(); it = alias.find(name)) name = it->second;
+    return name;
+  };
+  for (LaneAssignment& a : program) {
+    for (auto& term : a.terms) term.second = resolved(term.second);
+    if (a.terms.size() == 1 && a.terms[0].first.symbol.empty() && a.terms[0].first.constant == 1.0)
+      alias[a.target] = a.terms[0].second;
+  }
+  std::set<std::string> live;
+  for (std::string& name : *needed) {
+    name = resolved(name);
+    live.insert(name);
+  }
+  std::vector<bool> emitted(program.size(), false);
+  for (std::size_t k = program.size(); k-- > 0;) {
+    const LaneAssignment& a = program[k];
+    if (alias.count(a.target) || !live.count(a.target)) continue;
+    emitted[k] = true;
+    for (const auto& term : a.terms) live.insert(term.second);
+  }
+  std::ostringstream out;
+  for (std::size_t k = 0; k < program.size(); ++k) {
+    if (!emitted[k]) continue;
+    const LaneAssignment& a = program[k];
+    std::vector<std::pair<LaneCoefficient, std::string>> terms = a.terms;
+    std::stable_partition(terms.begin(), terms.end(),
+                          [](const auto& t) { return !t.first.is_negative(); });
+    // A first term of a negative constant factor is printed with it, `-0.5 * x` ((−0.5)·x);
+    // otherwise all terms negative take one negation of their sum.
+    const bool leading_constant =
+        terms.front().first.symbol.empty() && !terms.front().first.is_unit();
+    const bool all_negative = terms.front().first.is_negative() && !leading_constant;
+    std::string sum;
+    for (std::size_t t = 0; t < terms.size(); ++t) {
+      const auto& [coefficient, source] = terms[t];
+      const bool signed_literal = t == 0 && coefficient.is_negative() && leading_constant;
+      const std::string product =
+          coefficient.is_unit()
+              ? source
+              : (signed_literal ? "-" : "") + coefficient.magnitude() + " * " + source;
+      ops->multiplications += coefficient.is_unit() ? 0 : 1;
+      if (t == 0) {
+        sum = product;
+      } else {
+        sum += (coefficient.is_negative() && !all_negative ? " - " : " + ") + product;
+        ++ops->additions;
+      }
+    }
+    if (all_negative) {
+      sum = terms.size() == 1 && terms[0].first.is_unit() ? "-" + sum : "-(" + sum + ")";
+      ++ops->negations;
+    }
+    out << "const V " << a.target << " = " << sum << ";\n";
+  }
+  return out.str();
+}
+
+struct LanesBody {
+  std::string text;           // the double body, inside run()
+  std::string frames;         // "URDF" or "joint-aligned"
+  long lanes = 0;             // vector width
+  long graph_operations = 0;  // the straight-line part, sin and cos calls included
+  LaneOperations carries;     // vector operations
+  long insertions = 0;        // forces joining their lanes, one double into a vector each
+  long estimate() const { return graph_operations + carries.total() + insertions; }
+};
+
+// The mass_matrix body for double with the force carries on lanes, for `model` in `frames`;
+// nothing if the model does not suit them: every joint but the first must turn or slide along
+// its frame's z axis, the chain must have 2 to 9 joints (a force per lane of at most 8), and
+// the straight-line part must not need splitting.
+std::optional<LanesBody> mass_matrix_on_lanes(const Model<double>& model, const std::string& frames,
+                                              std::size_t max_piece_operations) {
+  const int n = model.dof();
+  if (n < 2 || n - 1 > 8) return std::nullopt;
+  for (int j = 1; j < n; ++j) {
+    if (model.joints[j].axis != Eigen::Vector3d::UnitZ()) return std::nullopt;
+  }
+  const int width = n - 1 <= 2 ? 2 : n - 1 <= 4 ? 4 : 8;
+
+  // The straight-line part: composite inertias by steps, M's diagonal, F_i in body i's frame
+  // into lane i − 1, each revolute joint's cos and sin of q + θ₀.
+  sym::Graph graph;
+  SymVector q(n);
+  sym::InputNames input_names;
+  for (int i = 0; i < n; ++i) {
+    q(i) = graph.variable(i);
+    input_names.push_back("q[" + std::to_string(i) + "]");
+  }
+  const Model<Expr> symbolic = model.cast<Expr>();
+  std::vector<std::vector<Transform<Expr>>> steps;
+  const std::vector<SpatialInertia<Expr>> composite = composite_inertias(symbolic, q, true, &steps);
+  // The outputs in groups, one per level of the carries: group g (g = 0 .. n − 2) is what the
+  // carry across joint n − 1 − g needs, F_{n−1−g} and that joint's cos and sin, with
+  // M_{n−1−g, n−1−g}; the last group is M_00. The body is printed group by group, each group's
+  // straight-line code followed by its carry, so that the carries of the outer joints come
+  // early in the code, beside the composite inertias of the inner ones still being computed
+  // (a compiler for x86 mostly keeps the order of the source, and the core's reordering
+  // reaches only a few hundred instructions ahead).
+  std::vector<Expr> flat;
+  std::vector<std::string> lvalues;
+  std::vector<std::size_t> group_ends;          // in flat
+  std::vector<std::string> constant_stores(n);  // by group: outputs that are constants
+  static constexpr const char* kNames[6] = {"nx", "ny", "nz", "fx", "fy", "fz"};
+  std::vector<std::vector<int>> force_components(n);  // of F_i, those not exactly zero
+  const auto add_output = [&](const Expr& value, const std::string& lvalue, int group) {
+    if (value.is_constant()) {
+      constant_stores[group] += lvalue + " = " + double_literal(value.value()) + ";\n";
+    } else {
+      flat.push_back(value);
+      lvalues.push_back(lvalue);
+    }
+  };
+  for (int i = n - 1; i >= 0; --i) {
+    const int group = n - 1 - i;
+    const Motion<Expr> axis = joint_axis_motion(symbolic.joints[i]);
+    const Force<Expr> force = composite[i] * axis;
+    add_output(dot(axis, force), "M[" + std::to_string(i * n + i) + "]", group);
+    if (i > 0) {
+      for (int k = 0; k < 6; ++k) {
+        const Expr value = k < 3 ? force.angular(k) : force.linear(k - 3);
+        if (value.is_constant() && value.value() == 0.0) continue;  // the lanes start at zero
+        add_output(value, "body_force[" + std::to_string(k) + "][" + std::to_string(i - 1) + "]",
+                   group);
+        force_components[i].push_back(k);
+      }
+      if (!symbolic.joints[i].prismatic) {
+        const auto [c, s] = offset_cos_sin(q(i), symbolic.joints[i].offset);
+        add_output(c, "joint_cos[" + std::to_string(i) + "]", group);
+        add_output(s, "joint_sin[" + std::to_string(i) + "]", group);
+      }
+    }
+    group_ends.push_back(flat.size());
+  }
+  EmittedForm graph_part = emit_graph(graph, flat, lvalues, input_names, max_piece_operations);
+  if (graph_part.body.pieces.size() != 1) return std::nullopt;
+  // Where each group's text ends: after the line storing its last output (outputs are printed
+  // in order, each as soon as it is known, emit.hpp), or where the previous group's ended.
+  const std::string& graph_text = graph_part.body.pieces.front();
+  std::vector<std::size_t> cuts;
+  for (std::size_t g = 0, k = 0; g < group_ends.size(); ++g) {
+    std::size_t cut = cuts.empty() ? 0 : cuts.back();
+    for (; k < group_ends[g]; ++k) {
+      const std::size_t at = graph_text.find("  " + lvalues[k] + " = ");
+      if (at == std::string::npos) return std::nullopt;
+      cut = std::max(cut, graph_text.find('\n', at) + 1);
+    }
+    cuts.push_back(cut);
+  }
+  if (!std::is_sorted(cuts.begin(), cuts.end())) return std::nullopt;
+  cuts.back() = graph_text.size();
+
+  LanesBody body;
+  body.frames = frames;
+  body.lanes = width;
+  body.graph_operations = graph_part.stats.total();
+  std::ostringstream out;
+  const std::string lane_type = "typename detail::lane_vectors<" + std::to_string(width) + ">::V";
+  out << "// Body i's force F_i = I_i s_i (I_i the composite inertia of bodies i.." << n - 1
+      << ", s_i the\n// joint's axis): moment n and force f, body_force[0..5][i - 1] in its own"
+         " frame. It\n// joins lane i - 1 of the vectors nx .. fz at joint i and is carried"
+         " root-wards joint by\n// joint: M_ij = s_j . F_i in body j's frame. The lanes of"
+         " bodies not joined yet are zero\n// and stay zero.\n"
+      << "using V = " << lane_type << ";\n"
+      << "[[maybe_unused]] V nx = {}, ny = {}, nz = {}, fx = {}, fy = {}, fz = {};\n"
+      << "[[maybe_unused]] double body_force[6][" << n - 1 << "] = {};\n"
+      << "[[maybe_unused]] double joint_cos[" << n << "] = {}, joint_sin[" << n << "] = {};\n";
+  for (int j = 1; j < n; ++j) {
+    if (model.joints[j].prismatic) out << "const double slide" << j << " = q[" << j << "];\n";
+  }
+  std::string text = indented(out.str());
+  for (int j = n - 2; j >= 0; --j) {
+    const int group = n - 2 - j;  // F_{j+1}'s
+    out.str("");
+    text += graph_text.substr(group == 0 ? 0 : cuts[group - 1],
+                              cuts[group] - (group == 0 ? 0 : cuts[group - 1]));
+    out << constant_stores[group];
+    const JointModel<double>& joint = model.joints[j + 1];
+    const std::string index = std::to_string(j + 1);
+    std::vector<LaneAssignment> program;
+    ForceLanes lanes = {"nx", "ny", "nz", "fx", "fy", "fz"};
+    if (joint.prismatic) {
+      translation_step({constant_coefficient(0.0), constant_coefficient(0.0),
+                        symbol_coefficient("slide" + index, 1.0)},
+                       "slid_", lanes, program);
+    } else {
+      const LaneCoefficient c = symbol_coefficient("c", 1.0), s = symbol_coefficient("s", 1.0),
+                            minus_s = symbol_coefficient("s", -1.0),
+                            zero = constant_coefficient(0.0), one = constant_coefficient(1.0);
+      rotation_step({{{c, minus_s, zero}, {s, c, zero}, {zero, zero, one}}}, "turned_", lanes,
+                    program);
+    }
+    const Eigen::Vector3d& p = joint.origin_translation_local;
+    translation_step(
+        {constant_coefficient(p.x()), constant_coefficient(p.y()), constant_coefficient(p.z())},
+        "shifted_", lanes, program);
+    std::array<std::array<LaneCoefficient, 3>, 3> fixed;
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) fixed[r][k] = constant_coefficient(joint.origin.rotation(r, k));
+    rotation_step(fixed, "parent_", lanes, program);
+    // M_ij is s_j . F_i: the z moment for a revolute joint j, the z force for a prismatic one.
+    const int component = model.joints[j].prismatic ? 5 : 2;
+    std::vector<std::string> needed;
+    if (j == 0) {
+      needed = {lanes[component]};
+    } else {
+      needed.assign(lanes.begin(), lanes.end());
+    }
+    LaneOperations ops;
+    const std::string program_text = lane_program_text(program, &needed, &ops);
+    body.carries.additions += ops.additions;
+    body.carries.multiplications += ops.multiplications;
+    body.carries.negations += ops.negations;
+    out << "{  // The forces of bodies " << j + 1 << ".." << n - 1 << " (lanes " << j << ".."
+        << n - 2 << ") from body " << j + 1 << "'s frame into body " << j << "'s: joint " << j + 1
+        << "'s\n   // " << (joint.prismatic ? "slide along z" : "rotation about z by q + θ₀")
+        << ", then its fixed translation and rotation.\n";
+    for (const int k : force_components[j + 1]) {
+      out << "  " << kNames[k] << "[" << j << "] = body_force[" << k << "][" << j << "];\n";
+      ++body.insertions;
+    }
+    if (!joint.prismatic) {
+      out << "  const double c = joint_cos[" << index << "], s = joint_sin[" << index << "];\n";
+    }
+    out << indented(program_text);
+    std::string result;
+    if (j == 0) {
+      result = needed.front();
+    } else {
+      for (int k = 0; k < 6; ++k) {
+        if (needed[k] != kNames[k]) out << "  " << kNames[k] << " = " << needed[k] << ";\n";
+      }
+      result = kNames[component];
+    }
+    for (int i = j + 1; i < n; ++i) {
+      out << "  M[" << j * n + i << "] = M[" << i * n + j << "] = " << result << "[" << i - 1
+          << "];\n";
+    }
+    out << "}\n";
+    text += indented(out.str());
+  }
+  text += graph_text.substr(cuts[n - 2]) + indented(constant_stores[n - 1]);
+  body.text = text;
+  return body;
 }
 
 // The body frames a function can be traced in (model.hpp): the URDF's and the joint-aligned
@@ -463,6 +819,21 @@ void write_comment_list(std::ostream& out, std::string line,
   out << line << "\n";
 }
 
+// `text` as comment lines of at most 96 characters, broken between words (continuations
+// indented).
+void write_comment_words(std::ostream& out, const std::string& text) {
+  std::string line = "//";
+  std::istringstream words(text);
+  for (std::string word; words >> word;) {
+    if (line.size() + 1 + word.size() > 96) {
+      out << line << "\n";
+      line = "//  ";
+    }
+    line += " " + word;
+  }
+  out << line << "\n";
+}
+
 // "stepwise-pose formulation, joint-aligned frames", or "URDF frames" for a function of one
 // formulation.
 std::string form_label(const std::string& form, const std::string& frames) {
@@ -470,7 +841,8 @@ std::string form_label(const std::string& form, const std::string& frames) {
 }
 
 std::string emit_function(const FunctionSpec& spec, std::span<const FramedModel> models,
-                          std::size_t max_piece_operations, FunctionStats* stats) {
+                          std::size_t max_piece_operations,
+                          GeneratorOptions::MassMatrixLanes lanes_rule, FunctionStats* stats) {
   std::vector<std::pair<std::string, FunctionSpec::Builder>> forms = {
       {spec.alternatives.empty() ? "" : spec.build_name, spec.build}};
   forms.insert(forms.end(), spec.alternatives.begin(), spec.alternatives.end());
@@ -494,6 +866,25 @@ std::string emit_function(const FunctionSpec& spec, std::span<const FramedModel>
   if (body.pieces.size() > 1) {
     return split_function(spec, body, stats->total(), max_piece_operations);
   }
+  std::optional<LanesBody> lanes;
+  if (spec.force_lanes && lanes_rule != GeneratorOptions::MassMatrixLanes::kNever) {
+    for (const FramedModel& framed : models) {
+      std::optional<LanesBody> candidate =
+          mass_matrix_on_lanes(*framed.model, framed.frames, max_piece_operations);
+      if (candidate && (!lanes || candidate->estimate() < lanes->estimate())) lanes = candidate;
+    }
+    if (lanes && lanes->estimate() >= stats->total() &&
+        lanes_rule == GeneratorOptions::MassMatrixLanes::kWhenFewer) {
+      lanes.reset();
+    }
+  }
+  if (lanes) {
+    stats->lanes = lanes->lanes;
+    stats->lanes_frames = lanes->frames;
+    stats->lanes_graph_operations = lanes->graph_operations;
+    stats->lanes_vector_operations = lanes->carries.total();
+    stats->lanes_insertions = lanes->insertions;
+  }
 
   // The body in detail::, and the public function running it (on the CPU's widest vectors for
   // double: body_on_widest_lanes in the helper above).
@@ -503,8 +894,15 @@ std::string emit_function(const FunctionSpec& spec, std::span<const FramedModel>
       << " (below), for every T; Trig: where its sin and cos come from.\nstruct " << spec.name
       << "_body {\n  template <class Trig, class T>\n  [[gnu::always_inline]] static void run("
       << parameter_list(spec, false) << ") {\n"
-      << "    using std::cos;\n    using std::sin;\n"
-      << indented(body.pieces.front()) << "  }\n};\n\n}  // namespace detail\n\n"
+      << "    using std::cos;\n    using std::sin;\n";
+  if (lanes) {
+    out << "#if defined(__GNUC__)\n    if constexpr (std::is_same_v<T, double>) {\n"
+        << indented(indented(lanes->text)) << "    } else\n#endif\n    {\n"
+        << indented(indented(body.pieces.front())) << "    }\n";
+  } else {
+    out << indented(body.pieces.front());
+  }
+  out << "  }\n};\n\n}  // namespace detail\n\n"
       << public_head(spec) << "  if constexpr (std::is_same_v<T, double>) {\n"
       << "    detail::body_on_widest_lanes<detail::" << spec.name << "_body>(" << arguments
       << ");\n  } else {\n    detail::" << spec.name << "_body::run<detail::trig>(" << arguments
@@ -559,7 +957,8 @@ std::vector<FunctionSpec> function_specs() {
        {{"stepwise-pose",
          [](const Model<Expr>& m, const std::vector<SymVector>& in) {
            return std::vector<std::vector<Expr>>{row_major(crba_symmetric(m, in[0], true))};
-         }}}},
+         }}},
+       true},
       {"coriolis_matrix",
        "Coriolis matrix C(q, qd), row-major n×n, the Christoffel-symbol one:\n"
        "Mdot − 2C is skew-symmetric. N·m·s/rad.",
@@ -1081,8 +1480,8 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
   std::string functions;
   for (const FunctionSpec& spec : function_specs()) {
     FunctionStats stats;
-    functions.append("\n").append(
-        emit_function(spec, models, options.max_piece_operations, &stats));
+    functions.append("\n").append(emit_function(spec, models, options.max_piece_operations,
+                                                options.mass_matrix_lanes, &stats));
     header.functions.push_back(stats);
   }
   functions.append("\n").append(friction_function(chain));
@@ -1131,6 +1530,18 @@ GeneratedHeader generate_header(const Chain& chain, const GeneratorOptions& opti
     }
     write_comment_list(out,
                        "// " + s.name + ": " + form_label(s.form, s.frames) + "; not:", others);
+  }
+  for (const FunctionStats& s : header.functions) {
+    if (s.lanes == 0) continue;
+    write_comment_words(
+        out,
+        s.name +
+            " for double with GCC or Clang: each body's force carried root-wards on a lane of " +
+            std::to_string(s.lanes) + "-double vectors (" + s.lanes_frames + " frames), " +
+            std::to_string(s.lanes_graph_operations) + " operations in straight-line code and " +
+            std::to_string(s.lanes_vector_operations) + " on vectors, with " +
+            std::to_string(s.lanes_insertions) + " doubles inserted into lanes, against " +
+            std::to_string(s.total()) + ".");
   }
   if (std::any_of(header.functions.begin(), header.functions.end(),
                   [](const FunctionStats& s) { return s.pieces > 1; })) {

@@ -6,6 +6,22 @@
 
 namespace rdyn {
 
+void set_shape_facts(JointModel<double>& joint) {
+  joint.axis_coordinate = -1;
+  joint.origin_rotation_coordinate = -1;
+  for (int k = 0; k < 3; ++k) {
+    if (joint.axis == Eigen::Vector3d::Unit(k)) joint.axis_coordinate = k;
+    // A rotation about e_k: row and column k are e_k, and the other 2×2 block is
+    // [[c, −s], [s, c]] (rows and columns in cyclic order after k), neither c nor s zero.
+    const Eigen::Matrix3d& r = joint.origin.rotation;
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    const bool about_k =
+        r.row(k) == Eigen::RowVector3d::Unit(k) && r.col(k) == Eigen::Vector3d::Unit(k);
+    if (about_k && r(i, i) == r(j, j) && r(i, j) == -r(j, i) && r(i, i) != 0.0 && r(j, i) != 0.0)
+      joint.origin_rotation_coordinate = k;
+  }
+}
+
 Model<double> make_model(const Chain& chain, const Eigen::Vector3d& gravity) {
   Model<double> model;
   model.gravity = gravity;
@@ -30,6 +46,7 @@ Model<double> make_model(const Chain& chain, const Eigen::Vector3d& gravity) {
     jm.inertia = SpatialInertia<double>::from_com(body.mass, body.com, body.inertia_com);
     jm.damping = joint.damping;
     jm.coulomb = joint.friction;
+    set_shape_facts(jm);
     model.joints.push_back(jm);
   }
   return model;
@@ -201,6 +218,7 @@ Model<double> align_joint_frames(const Model<double>& model) {
     }
     // The body's inertia, from its URDF frame into the aligned one.
     aligned.inertia = joint.inertia.to_parent(inverse(frames[i]));
+    set_shape_facts(aligned);
     out.joints.push_back(aligned);
   }
   return out;

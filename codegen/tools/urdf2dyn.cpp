@@ -2,6 +2,7 @@
 //
 //   urdf2dyn MODEL.urdf --out DIR [--name NAME] [--root LINK --tip LINK] [--gravity X,Y,Z]
 //            [--lock JOINT=VALUE]... [--allow-nonphysical-inertia] [--check] [--max-piece-ops N]
+//            [--mass-matrix-lanes auto|always|never]
 //
 //   urdf2dyn verify MODEL.urdf [--root LINK --tip LINK] [--lock JOINT=VALUE]...
 //            [--allow-nonphysical-inertia] [--states N] [--seed S] [--header FILE]
@@ -49,6 +50,7 @@ struct Arguments {
   std::vector<double> gravity = {0.0, 0.0, -9.81};
   bool check = false;
   std::size_t max_piece_operations = rdyn::kMaxPieceOperations;
+  std::string mass_matrix_lanes = "auto";
 };
 
 int run(const Arguments& args) {
@@ -87,9 +89,15 @@ int run(const Arguments& args) {
           << " ";
   }
   if (args.max_piece_operations != rdyn::kMaxPieceOperations) {
-    extra << "--max-piece-ops " << args.max_piece_operations;
+    extra << "--max-piece-ops " << args.max_piece_operations << " ";
   }
   options.max_piece_operations = args.max_piece_operations;
+  if (args.mass_matrix_lanes != "auto") {
+    extra << "--mass-matrix-lanes " << args.mass_matrix_lanes << " ";
+    options.mass_matrix_lanes = args.mass_matrix_lanes == "always"
+                                    ? rdyn::GeneratorOptions::MassMatrixLanes::kAlways
+                                    : rdyn::GeneratorOptions::MassMatrixLanes::kNever;
+  }
   options.extra_arguments = extra.str();
   while (!options.extra_arguments.empty() && options.extra_arguments.back() == ' ') {
     options.extra_arguments.pop_back();
@@ -188,6 +196,11 @@ int main(int argc, char** argv) {
                  "need bounded memory (default " +
                      std::to_string(rdyn::kMaxPieceOperations) +
                      "; 0: never; lower values are for tests)");
+  app.add_option("--mass-matrix-lanes", args.mass_matrix_lanes,
+                 "mass_matrix for double with GCC or Clang: carry the bodies' forces on vector "
+                 "lanes where that takes fewer operations (auto), whenever the chain suits them "
+                 "(always), or never")
+      ->check(CLI::IsMember({"auto", "always", "never"}));
   VerifyArguments verify;
   CLI::App* verify_app = app.add_subcommand(
       "verify",

@@ -24,11 +24,20 @@ add_robot_dynamics(test_dyn_triangle URDF ${PROJECT_SOURCE_DIR}/tests/data/bad_u
 # frames rotated arbitrarily, so the generator emits most functions in joint-aligned frames.
 add_robot_dynamics(test_dyn_general_7dof URDF ${good_urdf}/general_7dof.urdf NAME general_7dof)
 list(APPEND generated_models test_dyn_gripper_locked test_dyn_triangle test_dyn_general_7dof)
+# mass_matrix with its forces on vector lanes for double (docs/codegen.md, "Force carries on
+# vector lanes"), which urdf2dyn emits for the general chain only: forced on models of 1, 3, 5 and
+# 6 forces (lane widths 2, 4 and 8), revolute and prismatic joints, URDF and joint-aligned frames.
+foreach(model planar_2r fixed_chain prismatic_rpy fanuc_m710ic70 arm_7dof)
+  add_robot_dynamics(test_dyn_${model}_lanes URDF ${PROJECT_SOURCE_DIR}/models/${model}.urdf
+                     NAME ${model}_lanes MASS_MATRIX_LANES always)
+  list(APPEND generated_models test_dyn_${model}_lanes)
+endforeach()
 # One binary from one translation unit per model or group of models (generated_common.hpp):
 # the generated code is most of the compile time, so the units build in parallel, and a change
 # to one model's test rebuilds only that unit.
 set(generated_test_sources test_generated_fanuc.cpp test_generated_fanuc_split.cpp
-    test_generated_arm_7dof.cpp test_generated_arm_7dof_split.cpp test_generated_small.cpp)
+    test_generated_arm_7dof.cpp test_generated_arm_7dof_split.cpp test_generated_small.cpp
+    test_generated_lanes.cpp)
 # Under the sanitizers these units build at -O0: the optimiser's work on the long straight-line
 # functions is most of their compile time (measured on test_generated_fanuc.cpp under ASan:
 # 36 s at -O0, 79 s at -O1, 135 s at -O2 CPU), and the checks are the same at any level.

@@ -105,7 +105,7 @@ TEST(Generator, KeepsTheVariantOfFewestOperations) {
   const std::string models = std::string(FOPID_MODELS_DIR) + "/";
   const std::string general = std::string(FOPID_TEST_DATA_DIR) + "/good_urdf/general_7dof.urdf";
   const std::vector<Expected> expected = {
-      {models + "fanuc_m710ic70.urdf", "mass_matrix", "composed-pose", "URDF"},  // a tie: 253
+      {models + "fanuc_m710ic70.urdf", "mass_matrix", "stepwise-pose", "joint-aligned"},
       {models + "fanuc_m710ic70.urdf", "coriolis_matrix", "local-composite", "joint-aligned"},
       {models + "prismatic_rpy.urdf", "coriolis_matrix", "common-frame", "joint-aligned"},
       {general, "mass_matrix", "stepwise-pose", "joint-aligned"},
@@ -146,6 +146,65 @@ TEST(Generator, KeepsTheVariantOfFewestOperations) {
     EXPECT_EQ(f->form, e.form);
     EXPECT_EQ(f->frames, e.frames);
   }
+}
+
+// mass_matrix for double carries the bodies' forces on vector lanes where the lane estimate
+// (straight-line operations + vector operations + lane insertions) is below the scalar
+// variant's count: the general chain (rotated frames, every carry a dense step), not the Fanuc
+// (quarter turns, whose scalar carries mostly fold away). kAlways and kNever override it, and
+// the CLI's --mass-matrix-lanes reaches the option and the regenerate command.
+TEST(Generator, CarriesForcesOnVectorLanesWhereThatTakesFewerOperations) {
+  const std::string general = std::string(FOPID_TEST_DATA_DIR) + "/good_urdf/general_7dof.urdf";
+  using Lanes = rdyn::GeneratorOptions::MassMatrixLanes;
+  const auto mass_matrix_of = [](const std::string& urdf, Lanes rule) {
+    rdyn::GeneratorOptions options;
+    options.mass_matrix_lanes = rule;
+    rdyn::GeneratedHeader header = rdyn::generate_header(rdyn::load_chain(urdf), options);
+    const rdyn::FunctionStats stats = header.functions.front();
+    EXPECT_EQ(stats.name, "mass_matrix");
+    return std::pair{stats, header.text};
+  };
+  const auto [general_stats, general_text] = mass_matrix_of(general, Lanes::kWhenFewer);
+  EXPECT_EQ(general_stats.lanes, 8);
+  EXPECT_EQ(general_stats.lanes_frames, "joint-aligned");
+  const long estimate = general_stats.lanes_graph_operations +
+                        general_stats.lanes_vector_operations + general_stats.lanes_insertions;
+  EXPECT_LT(estimate, general_stats.total());
+  EXPECT_GT(general_stats.lanes_vector_operations, 0);
+  EXPECT_EQ(general_stats.lanes_insertions, 30);  // 5 of each of the 6 forces (f_z = 0)
+  EXPECT_NE(general_text.find("// mass_matrix for double with GCC or Clang: each body's force"),
+            std::string::npos);
+  EXPECT_NE(general_text.find("    if constexpr (std::is_same_v<T, double>) {\n"
+                              "      // Body i's force F_i"),
+            std::string::npos);
+  EXPECT_EQ(general_text.find("body_force", general_text.find("struct coriolis_matrix_body")),
+            std::string::npos);  // only mass_matrix
+
+  const auto [never_stats, never_text] = mass_matrix_of(general, Lanes::kNever);
+  EXPECT_EQ(never_stats.lanes, 0);
+  EXPECT_EQ(never_stats.total(), general_stats.total());  // the scalar body is the same
+  EXPECT_EQ(never_text.find("body_force"), std::string::npos);
+
+  const std::string fanuc = std::string(FOPID_MODELS_DIR) + "/fanuc_m710ic70.urdf";
+  const auto [fanuc_stats, fanuc_text] = mass_matrix_of(fanuc, Lanes::kWhenFewer);
+  EXPECT_EQ(fanuc_stats.lanes, 0);
+  EXPECT_EQ(fanuc_text.find("body_force"), std::string::npos);
+  const auto [forced_stats, forced_text] = mass_matrix_of(fanuc, Lanes::kAlways);
+  EXPECT_EQ(forced_stats.lanes, 8);  // 5 forces
+  EXPECT_GE(forced_stats.lanes_graph_operations + forced_stats.lanes_vector_operations +
+                forced_stats.lanes_insertions,
+            forced_stats.total());
+  EXPECT_NE(forced_text.find("body_force"), std::string::npos);
+
+  TempDir dir;
+  const std::string out = " --out " + quote(dir.path().string());
+  EXPECT_EQ(run(quote(kFanuc) + out + " --mass-matrix-lanes sometimes").exit_code, 2);
+  ASSERT_EQ(run(quote(kFanuc) + out + " --mass-matrix-lanes always").exit_code, 0);
+  const std::string written = rdyn::read_file(dir.path() / "fanuc_m710ic70.hpp");
+  EXPECT_NE(written.find("--name fanuc_m710ic70 --mass-matrix-lanes always\n"), std::string::npos);
+  EXPECT_NE(written.find("body_force"), std::string::npos);
+  EXPECT_EQ(run(quote(kFanuc) + out + " --mass-matrix-lanes always --check").exit_code, 0);
+  EXPECT_EQ(run(quote(kFanuc) + out + " --check").exit_code, 1);
 }
 
 TEST(Urdf2dyn, CheckDetectsStaleAndMissingHeaders) {

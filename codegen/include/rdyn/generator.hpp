@@ -56,6 +56,11 @@ struct GeneratorOptions {
   std::string extra_arguments;
   // Functions above this many operations are split (kMaxPieceOperations); 0 never splits.
   std::size_t max_piece_operations = kMaxPieceOperations;
+  // mass_matrix for double with GCC or Clang: carry the bodies' forces on vector lanes
+  // (docs/codegen.md, "Force carries on vector lanes") where that takes fewer operations
+  // (kWhenFewer), whenever the chain suits them (kAlways: for tests and comparisons), or never.
+  enum class MassMatrixLanes { kWhenFewer, kAlways, kNever };
+  MassMatrixLanes mass_matrix_lanes = MassMatrixLanes::kWhenFewer;
 };
 
 struct FunctionStats {
@@ -77,6 +82,15 @@ struct FunctionStats {
   std::string form;
   std::string frames;
   std::vector<std::pair<std::string, long>> other_forms;
+  // mass_matrix for double with GCC or Clang, when its force carries go on vector lanes (0:
+  // they do not): the lane width, the frames, the straight-line part's operations (sin and cos
+  // calls included), the carries' operations on whole vectors, and the doubles inserted into
+  // lanes (a body's force joining them).
+  long lanes = 0;
+  std::string lanes_frames;
+  long lanes_graph_operations = 0;
+  long lanes_vector_operations = 0;
+  long lanes_insertions = 0;
   long total() const { return additions + multiplications + divisions + negations + calls; }
 };
 

@@ -39,6 +39,13 @@ struct JointModel {
   // frames the angle between the two common normals at q = 0, exactly 0, ±π/2 or π when within
   // 1e-12 rad of them. A number of the model's shape, not of the scalar.
   double offset = 0.0;
+  // Shape facts (numbers of the model's shape, not of the scalar), for the formulations that
+  // carry an inertia through a rotation about a coordinate axis by its double angle
+  // (newton_euler.hpp): k if `axis` is exactly +e_k (a revolute joint then turns about it),
+  // else −1; k if origin.rotation is exactly a rotation about e_k by an angle that is not a
+  // multiple of π/2, else −1 (a quarter turn only permutes and negates, which folds away).
+  int axis_coordinate = -1;
+  int origin_rotation_coordinate = -1;
   SpatialInertia<S> inertia;  // body moved by this joint, in its own frame
   S damping = S(0.0);         // N·m·s/rad
   S coulomb = S(0.0);         // N·m
@@ -66,6 +73,8 @@ struct Model {
       t.k1 = j.k1.template cast<T>();
       t.k2 = j.k2.template cast<T>();
       t.offset = j.offset;
+      t.axis_coordinate = j.axis_coordinate;
+      t.origin_rotation_coordinate = j.origin_rotation_coordinate;
       t.inertia = {T(j.inertia.mass), j.inertia.first_moment.template cast<T>(),
                    j.inertia.rotational.template cast<T>()};
       t.damping = T(j.damping);
@@ -136,6 +145,10 @@ Motion<S> joint_axis_motion(const JointModel<S>& joint) {
   (joint.prismatic ? s.linear : s.angular) = joint.axis;
   return s;
 }
+
+// Sets joint.axis_coordinate and joint.origin_rotation_coordinate from its axis and fixed
+// rotation (make_model and align_joint_frames call it).
+void set_shape_facts(JointModel<double>& joint);
 
 // Builds the double model of `chain`; `gravity` is the gravitational acceleration in the root
 // frame (m/s²).

@@ -108,29 +108,122 @@ SpatialInertia<S> symmetric_to_parent(const SpatialInertia<S>& inertia, const Tr
   return {inertia.mass, h_rotated + mp, rotational};
 }
 
+// A composite inertia turned by the rotation about coordinate axis e_k by the angle whose cosine
+// and sine are (c, s); equals symmetric_to_parent(inertia, {rotation, 0}) to rounding. With
+// (i, j, k) cyclic, I_kk stays, (I_ik, I_jk) and (h_i, h_j) turn as vectors, and the (i, j)
+// block by the double angle: Y = s²(I_ii − I_jj) + 2cs·I_ij, I_ii − Y, I_jj + Y and
+// (c² − s²)·I_ij + cs·(I_ii − I_jj): 15 operations and the angle's s², cs, 2cs, c² − s²,
+// where R I Rᵀ entry by entry takes 27 (a joint's rotation) to 33 (a fixed one).
+template <class S>
+SpatialInertia<S> turned_about_coordinate_axis(const SpatialInertia<S>& inertia, int k, const S& c,
+                                               const S& s) {
+  const int i = (k + 1) % 3, j = (k + 2) % 3;
+  const Vec3<S>& h = inertia.first_moment;
+  const Mat3<S>& in = inertia.rotational;
+  SpatialInertia<S> out = inertia;
+  out.first_moment(i) = c * h(i) - s * h(j);
+  out.first_moment(j) = s * h(i) + c * h(j);
+  Mat3<S>& r = out.rotational;
+  r(i, k) = r(k, i) = c * in(i, k) - s * in(j, k);
+  r(j, k) = r(k, j) = s * in(i, k) + c * in(j, k);
+  const S ss = s * s, cs = c * s;
+  const S difference = in(i, i) - in(j, j);
+  const S shift = ss * difference + (cs + cs) * in(i, j);
+  r(i, i) = in(i, i) - shift;
+  r(j, j) = in(j, j) + shift;
+  r(i, j) = r(j, i) = (c * c - ss) * in(i, j) + cs * difference;
+  return out;
+}
+
+// A composite inertia moved by the pure translation p (its origin goes to −p in the new frame,
+// the axes stay); equals symmetric_to_parent(inertia, {E, p}) to rounding, entry by entry
+// without the terms that cancel: I_kk + m Σ_{l≠k} p_l² + Σ_{l≠k} 2p_l h_l on the diagonal,
+// I_kl − m p_k p_l − (h_k p_l + p_k h_l) off it, h + m p. A translation (a, 0, d) by constants
+// then takes 20 operations instead of 25.
+template <class S>
+SpatialInertia<S> symmetric_translated(const SpatialInertia<S>& inertia, const Vec3<S>& p) {
+  const S& m = inertia.mass;
+  const Vec3<S>& h = inertia.first_moment;
+  const Mat3<S>& in = inertia.rotational;
+  SpatialInertia<S> out = inertia;
+  out.first_moment = h + p * m;
+  const Vec3<S> twice_p_h(S(2.0) * p(0) * h(0), S(2.0) * p(1) * h(1), S(2.0) * p(2) * h(2));
+  for (int k = 0; k < 3; ++k) {
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    out.rotational(k, k) =
+        in(k, k) + m * (p(i) * p(i) + p(j) * p(j)) + (twice_p_h(i) + twice_p_h(j));
+    out.rotational(i, j) = out.rotational(j, i) =
+        in(i, j) - m * (p(i) * p(j)) - (h(i) * p(j) + p(i) * h(j));
+  }
+  return out;
+}
+
+// A composite inertia in body frame `joint`'s frame carried to the parent through `steps`,
+// joint_pose_steps(joint, q) (the joint's motion, the fixed translation, the fixed rotation) or
+// the one composed pose: each translation by symmetric_translated, each rotation about a
+// coordinate axis by its double angle (turned_about_coordinate_axis), any other rotation by
+// symmetric_to_parent.
+template <class S>
+SpatialInertia<S> symmetric_to_parent_by_steps(SpatialInertia<S> inertia,
+                                               const JointModel<S>& joint, const S& q,
+                                               const std::vector<Transform<S>>& steps) {
+  if (steps.size() != 3) {
+    for (const Transform<S>& step : steps) inertia = symmetric_to_parent(inertia, step);
+    return inertia;
+  }
+  if (joint.prismatic) {
+    inertia = symmetric_translated(inertia, steps[0].translation);
+  } else if (joint.axis_coordinate >= 0) {
+    const auto [c, s] = offset_cos_sin(q, joint.offset);
+    inertia = turned_about_coordinate_axis(inertia, joint.axis_coordinate, c, s);
+  } else {
+    inertia = symmetric_to_parent(inertia, steps[0]);
+  }
+  inertia = symmetric_translated(inertia, steps[1].translation);
+  if (joint.origin_rotation_coordinate >= 0) {
+    const int k = joint.origin_rotation_coordinate, i = (k + 1) % 3, j = (k + 2) % 3;
+    return turned_about_coordinate_axis(inertia, k, joint.origin.rotation(i, i),
+                                        joint.origin.rotation(j, i));
+  }
+  return symmetric_to_parent(inertia, steps[2]);
+}
+
+// The composite inertia of bodies i..n−1 in body i's frame, for every i, and in `steps[i]` the
+// pose of body i in body i−1 (joint_pose_steps with `by_steps`, else the composed pose alone)
+// that crba_symmetric carries the forces through.
+template <class S>
+std::vector<SpatialInertia<S>> composite_inertias(const Model<S>& model,
+                                                  const Eigen::Matrix<S, Eigen::Dynamic, 1>& q,
+                                                  bool by_steps,
+                                                  std::vector<std::vector<Transform<S>>>* steps) {
+  const int n = model.dof();
+  steps->assign(n, {});  // child to parent
+  std::vector<SpatialInertia<S>> composite(n);
+  for (int i = 0; i < n; ++i) {
+    if (by_steps) {
+      const auto three = joint_pose_steps(model.joints[i], q(i));
+      (*steps)[i].assign(three.begin(), three.end());
+    } else {
+      (*steps)[i] = {joint_pose(model.joints[i], q(i))};
+    }
+    composite[i] = model.joints[i].inertia;
+  }
+  for (int i = n - 1; i > 0; --i) {
+    const SpatialInertia<S> carried =
+        symmetric_to_parent_by_steps(composite[i], model.joints[i], q(i), (*steps)[i]);
+    composite[i - 1] = composite[i - 1] + carried;
+  }
+  return composite;
+}
+
 // M(q), as crba(model, q). With `by_steps`, composite inertias and forces are carried to the
 // parent through joint_pose_steps one step at a time instead of through the composed pose.
 template <class S>
 Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> crba_symmetric(
     const Model<S>& model, const Eigen::Matrix<S, Eigen::Dynamic, 1>& q, bool by_steps = false) {
   const int n = model.dof();
-  std::vector<std::vector<Transform<S>>> steps(n);  // child to parent
-  std::vector<SpatialInertia<S>> composite(n);      // bodies i..n−1, in body i's frame
-  for (int i = 0; i < n; ++i) {
-    if (by_steps) {
-      const auto three = joint_pose_steps(model.joints[i], q(i));
-      steps[i].assign(three.begin(), three.end());
-    } else {
-      steps[i] = {joint_pose(model.joints[i], q(i))};
-    }
-    composite[i] = model.joints[i].inertia;
-  }
-  for (int i = n - 1; i > 0; --i) {
-    SpatialInertia<S> carried = composite[i];
-    for (const Transform<S>& step : steps[i]) carried = symmetric_to_parent(carried, step);
-    composite[i - 1] = composite[i - 1] + carried;
-  }
-
+  std::vector<std::vector<Transform<S>>> steps;
+  const std::vector<SpatialInertia<S>> composite = composite_inertias(model, q, by_steps, &steps);
   Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic> mass_matrix(n, n);
   for (int i = 0; i < n; ++i) {
     Force<S> force = composite[i] * joint_axis_motion(model.joints[i]);
