@@ -765,7 +765,8 @@ std::optional<LanesBody> mass_matrix_on_lanes(const Model<double>& model, const 
     body.carries.negations += ops.negations;
     out << "{  // The forces of bodies " << j + 1 << ".." << n - 1 << " (lanes " << j << ".."
         << n - 2 << ") from body " << j + 1 << "'s frame into body " << j << "'s: joint " << j + 1
-        << "'s\n   // " << (joint.prismatic ? "slide along z" : "rotation about z by q + θ₀")
+        << "'s\n   // "
+        << (joint.prismatic ? "slide along z" : "rotation about z by q plus its offset")
         << ", then its fixed translation and rotation.\n";
     for (const int k : force_components[j + 1]) {
       out << "  " << kNames[k] << "[" << j << "] = body_force[" << k << "][" << j << "];\n";
