@@ -96,8 +96,10 @@ TEST(Urdf2dyn, MaxPieceOpsSplitsFunctionsAndIsRecordedInTheHeader) {
 // each of its formulations (M, the forward dynamics and the fused call: composed or stepwise
 // joint poses; C: local composites or common frame, coriolis_lean.hpp), and the variant of
 // fewest operations is emitted, the first of equals, with the others' counts in the header.
-// Which one wins depends on the chain: the Fanuc's axis-aligned URDF frames already make its M
-// sparse; the general chain's rotated frames favour aligned frames and stepwise poses.
+// Which one wins depends on the chain: the Fanuc's URDF frames are already axis-aligned, and its
+// M wins in aligned ones only since the composite inertias turn by the double angle (218
+// operations against 244); the general chain's rotated frames favour aligned frames and
+// stepwise poses throughout.
 TEST(Generator, KeepsTheVariantOfFewestOperations) {
   struct Expected {
     std::string urdf, function, form, frames;
