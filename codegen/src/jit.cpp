@@ -3,6 +3,7 @@
 
 #include <dlfcn.h>
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -112,31 +113,85 @@ std::shared_ptr<void> open_library(const std::string& path, const std::vector<st
   return handle;
 }
 
-// Runs argv[0] with argv, stdout and stderr to `log_fd`; returns the wait status, or -1 with
-// errno set if it could not be started.
-int run_compiler(const std::vector<std::string>& args, int log_fd) {
+// How one compiler process ended: the wait status (-1 with errno set if it could not be
+// started) and the CPU time it and the children it waited for used, s.
+struct CompilerRun {
+  int status = -1;
+  int start_errno = 0;
+  double cpu_seconds = 0.0;
+};
+
+// Runs argv[0] with argv, stdout and stderr to `log_fd`, at most `cpu_seconds` of CPU time per
+// process (RLIMIT_CPU: SIGXCPU at the limit, SIGKILL a second later; never above a hard limit
+// the caller already has).
+CompilerRun run_compiler(const std::vector<std::string>& args, int log_fd, long cpu_seconds) {
   std::vector<char*> argv;
   argv.reserve(args.size() + 1);
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  CompilerRun run;
   const pid_t pid = ::fork();
-  if (pid < 0) return -1;
+  if (pid < 0) {
+    run.start_errno = errno;
+    return run;
+  }
   if (pid == 0) {
     // Child: only async-signal-safe calls.
     ::dup2(log_fd, STDOUT_FILENO);
     ::dup2(log_fd, STDERR_FILENO);
     const int devnull = ::open("/dev/null", O_RDONLY);
     if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+    struct rlimit limit {};
+    if (::getrlimit(RLIMIT_CPU, &limit) == 0) {
+      const auto wanted = static_cast<rlim_t>(cpu_seconds);
+      if (limit.rlim_max == RLIM_INFINITY || wanted + 1 <= limit.rlim_max) {
+        limit.rlim_cur = wanted;
+        limit.rlim_max = wanted + 1;
+        ::setrlimit(RLIMIT_CPU, &limit);
+      }
+    }
     ::execv(argv[0], argv.data());
     static const char kMessage[] = "fopid jit: execv of the compiler failed\n";
     [[maybe_unused]] const ssize_t ignored = ::write(log_fd, kMessage, sizeof kMessage - 1);
     ::_exit(127);
   }
+  struct rusage usage {};
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
+  while (::wait4(pid, &status, 0, &usage) < 0) {
+    if (errno != EINTR) {
+      run.start_errno = errno;
+      return run;
+    }
   }
-  return status;
+  run.status = status;
+  run.cpu_seconds = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                    1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  return run;
+}
+
+// The CPU limit of options (0: $FOPID_JIT_CPU_SECONDS, else the default), checked.
+long compiler_cpu_limit(const Options& options) {
+  long seconds = options.compiler_cpu_seconds;
+  std::string source = "the JIT's CPU limit";
+  if (seconds == 0) {
+    const std::string text = env("FOPID_JIT_CPU_SECONDS");
+    if (text.empty()) return kDefaultCompilerCpuSeconds;
+    source = "FOPID_JIT_CPU_SECONDS";
+    char* end = nullptr;
+    errno = 0;
+    const long long value = std::strtoll(text.c_str(), &end, 10);
+    if (errno != 0 || end == text.c_str() || *end != '\0') {
+      throw Error(Error::Kind::no_compiler,
+                  source + " is '" + text + "', not a whole number of seconds");
+    }
+    seconds = value < 0 || value > kMaxCompilerCpuSeconds ? -1 : static_cast<long>(value);
+  }
+  if (seconds < 1 || seconds > kMaxCompilerCpuSeconds) {
+    throw Error(
+        Error::Kind::no_compiler,
+        source + " must be in [1, " + std::to_string(kMaxCompilerCpuSeconds) + "] s of CPU time");
+  }
+  return seconds;
 }
 
 // Compiler identity for the key: canonical path, size and modification time.
@@ -235,6 +290,7 @@ Library load_translation_unit(const std::string& tu, const std::string& header_s
   if (compiler.empty()) compiler = env("FOPID_JIT_COMPILER");
   if (compiler.empty()) compiler = recorded_compiler();
   const std::vector<std::string> flags = compiler_flags();
+  const long cpu_limit = compiler_cpu_limit(options);
   std::ostringstream key_text;
   key_text << "fopid-jit abi " << kAbiVersion << "\ngenerator " << kGeneratorVersion
            << "\ncompiler " << compiler_identity(compiler) << "\nflags";
@@ -348,23 +404,28 @@ Library load_translation_unit(const std::string& tu, const std::string& header_s
     auto not_run = [](int status) {
       return status < 0 || (WIFEXITED(status) && WEXITSTATUS(status) == 127);
     };
-    std::vector<std::future<std::pair<int, int>>> runs;
+    std::vector<std::future<CompilerRun>> runs;
     for (std::size_t i = 0; i < parts; ++i) {
       std::vector<std::string> args{compiler};
       args.insert(args.end(), flags.begin(), flags.end());
       args.insert(args.end(), sources[i].second->begin(), sources[i].second->end());
       args.insert(args.end(), {"-c", "-o", objs[i].path, srcs[i].path});
-      runs.push_back(std::async(std::launch::async, [args = std::move(args), fd = logs[i].fd] {
-        const int status = run_compiler(args, fd);
-        return std::pair<int, int>(status, status < 0 ? errno : 0);
-      }));
+      runs.push_back(
+          std::async(std::launch::async, [args = std::move(args), fd = logs[i].fd, cpu_limit] {
+            return run_compiler(args, fd, cpu_limit);
+          }));
     }
     std::vector<int> statuses(parts);
     int start_errno = 0;
+    bool out_of_cpu = false;  // some compiler process reached the CPU limit
     for (std::size_t i = 0; i < parts; ++i) {
-      const auto [status, error] = runs[i].get();
-      statuses[i] = status;
-      if (status < 0 && start_errno == 0) start_errno = error;
+      const CompilerRun run = runs[i].get();
+      statuses[i] = run.status;
+      if (run.status < 0 && start_errno == 0) start_errno = run.start_errno;
+      if (run.status >= 0 && failed_run(run.status) &&
+          run.cpu_seconds >= static_cast<double>(cpu_limit) - 0.5) {
+        out_of_cpu = true;
+      }
     }
     std::vector<std::size_t> failed;
     for (std::size_t i = 0; i < parts; ++i) {
@@ -375,8 +436,13 @@ Library load_translation_unit(const std::string& tu, const std::string& header_s
       log_tmp = make_temporary(dir, ".log");
       std::vector<std::string> args{compiler, "-shared", "-o", out.path};
       for (const Temporary& o : objs) args.push_back(o.path);
-      status = run_compiler(args, log_tmp.fd);
-      if (status < 0) start_errno = errno;
+      const CompilerRun run = run_compiler(args, log_tmp.fd, cpu_limit);
+      status = run.status;
+      if (status < 0) start_errno = run.start_errno;
+      if (status >= 0 && failed_run(status) &&
+          run.cpu_seconds >= static_cast<double>(cpu_limit) - 0.5) {
+        out_of_cpu = true;
+      }
     }
     if (status < 0 || (!failed.empty() && statuses[failed.front()] < 0)) {
       throw Error(Error::Kind::no_compiler,
@@ -389,6 +455,15 @@ Library load_translation_unit(const std::string& tu, const std::string& header_s
       if (exec_failed) {
         throw Error(Error::Kind::no_compiler,
                     "the C++ compiler '" + compiler + "' could not be run; see " + log.string(),
+                    log);
+      }
+      if (out_of_cpu) {
+        throw Error(Error::Kind::compile_failed,
+                    "the C++ compiler '" + compiler + "' was stopped at its CPU time limit of " +
+                        std::to_string(cpu_limit) +
+                        " s on the generated dynamics (FOPID_JIT_CPU_SECONDS sets it); its "
+                        "output is in " +
+                        log.string(),
                     log);
       }
       throw Error(Error::Kind::compile_failed,

@@ -242,6 +242,48 @@ TEST(Jit, CompilerFailureNamesItsLogAndFallsBack) {
   }
 }
 
+// A compiler that runs away (here a shell spinning forever) is stopped at the CPU limit
+// (FOPID_JIT_CPU_SECONDS, RLIMIT_CPU in the compiler's process) instead of holding the caller:
+// the forced JIT fails naming the limit, the default mode falls back to the templated
+// algorithms, and no temporaries stay. A limit that is not a whole number is refused by name.
+TEST(Jit, RunawayCompilerIsStoppedAtItsCpuLimit) {
+  const fs::path cache = scratch("runaway");
+  const fs::path spinner = cache.parent_path() / "jit_runaway_compiler.sh";
+  {
+    std::ofstream f(spinner);
+    f << "#!/bin/sh\nwhile :; do :; done\n";
+  }
+  fs::permissions(spinner, fs::perms::owner_all);
+  ASSERT_EQ(::setenv("FOPID_JIT_CPU_SECONDS", "1", 1), 0);
+  std::ostringstream notes;
+  DynamicsOptions options{.notes = &notes, .cache_dir = cache, .compiler = spinner.string()};
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(make_dynamics(kArm7, options)->info().code_source, "templated");
+  EXPECT_NE(notes.str().find("CPU time limit of 1 s"), std::string::npos) << notes.str();
+  options.jit = JitMode::force;
+  try {
+    make_dynamics(kArm7, options);
+    ADD_FAILURE() << "no JitFailure";
+  } catch (const JitFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("FOPID_JIT_CPU_SECONDS"), std::string::npos) << e.what();
+  }
+  // Two loads of three compiler processes each (the model and its SIMD kernels), each stopped
+  // after 1 s of CPU: 7.7 s in all measured, with a build running beside.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+  for (const auto& e : fs::directory_iterator(cache)) {
+    EXPECT_EQ(e.path().extension(), ".log") << e.path();
+  }
+  ASSERT_EQ(::setenv("FOPID_JIT_CPU_SECONDS", "a minute", 1), 0);
+  try {
+    make_dynamics(kArm7, options);
+    ADD_FAILURE() << "no JitFailure";
+  } catch (const JitFailure& e) {
+    EXPECT_NE(std::string(e.what()).find("FOPID_JIT_CPU_SECONDS is 'a minute'"), std::string::npos)
+        << e.what();
+  }
+  ::unsetenv("FOPID_JIT_CPU_SECONDS");
+}
+
 TEST(Jit, HostileFileNameStaysOutOfTheCachePaths) {
   const fs::path root = scratch("hostile");
   const fs::path cache = root / "cache";

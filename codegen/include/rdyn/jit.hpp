@@ -26,6 +26,12 @@
 //
 // Compiler: options.compiler, else $FOPID_JIT_COMPILER, else the recorded one.
 //
+// CPU time: each compiler process may use options.compiler_cpu_seconds of CPU (else
+// $FOPID_JIT_CPU_SECONDS, else kDefaultCompilerCpuSeconds), a limit the kernel enforces
+// (RLIMIT_CPU, which the driver's own children, cc1plus and the assembler, inherit): a compile
+// that runs away ends with Error compile_failed, naming the limit, instead of holding its
+// caller for good. A compiler that waits without using the CPU is not bounded by it.
+//
 // Thread safety: load() may run in several threads and processes at once (temporaries are per
 // process and thread). Failures throw rdyn::jit::Error with its kind.
 #pragma once
@@ -79,10 +85,16 @@ struct ExtraSource {
   std::vector<std::string> flags;
 };
 
+// The default CPU limit of one compiler process, s: far above what any header takes (the
+// 48-DoF one about a minute, the 100-DoF limit of urdf2dyn a few).
+inline constexpr long kDefaultCompilerCpuSeconds = 3600;
+inline constexpr long kMaxCompilerCpuSeconds = 1000000;
+
 struct Options {
-  std::filesystem::path cache_dir{};         // empty: default_cache_dir()
-  std::string compiler{};                    // empty: $FOPID_JIT_COMPILER, else recorded_compiler()
-  std::ostream* notes = nullptr;             // the one line while compiling; null = silent
+  std::filesystem::path cache_dir{};  // empty: default_cache_dir()
+  std::string compiler{};             // empty: $FOPID_JIT_COMPILER, else recorded_compiler()
+  long compiler_cpu_seconds = 0;      // 0: $FOPID_JIT_CPU_SECONDS, else kDefaultCompilerCpuSeconds
+  std::ostream* notes = nullptr;      // the one line while compiling; null = silent
   std::vector<ExtraSource> extra_sources{};  // compiled beside the translation unit
   std::vector<std::string> extra_symbols{};  // they export: checked at load as the ABI's are
 };
