@@ -6,6 +6,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -136,12 +137,17 @@ FOPID_JIT_EXPORT void fopid_verify_mass_matrix_derivative(const double* q, const
     Mdot[i] = out[i].d;
   }
 }
+// The gravity the header was generated for (m/s², root frame), to say so when it is not the
+// one checked against.
+FOPID_JIT_EXPORT const double* fopid_verify_gravity() { return m::kGravity; }
 )";
 // Denominators of the relative errors are at least this fraction of the robot's scale for the
 // kind of quantity (see rdyn/verify.hpp).
 constexpr double kScaleFloor = 1e-3;
 
 constexpr const char* kMassDerivativeSymbol = "fopid_verify_mass_matrix_derivative";
+constexpr const char* kGravityVectorSymbol = "fopid_verify_gravity";
+using VectorFn = const double* (*)();
 using MassDerivativeFn = void (*)(const double* q, const double* qd, double* M, double* Mdot);
 
 // The namespace of a header urdf2dyn wrote: its first line `namespace NAME {`.
@@ -430,6 +436,29 @@ Report run(const std::filesystem::path& urdf, const Options& options) {
       return report;
     }
   }
+  const auto header_gravity = reinterpret_cast<VectorFn>(lib.symbol(kGravityVectorSymbol));
+  if (header_gravity == nullptr) {
+    throw jit::Error(jit::Error::Kind::load_failed,
+                     std::string("symbol ") + kGravityVectorSymbol + " missing");
+  }
+  const Eigen::Vector3d generated_for(header_gravity()[0], header_gravity()[1],
+                                      header_gravity()[2]);
+  if (generated_for != options.gravity) {
+    // Shortest text that reads back to the same doubles, so the --gravity given works.
+    const auto text = [](const Eigen::Vector3d& g) {
+      std::string out;
+      for (int k = 0; k < 3; ++k) {
+        char buffer[32];
+        const auto end = std::to_chars(buffer, buffer + sizeof buffer, g(k)).ptr;
+        out.append(k > 0 ? "," : "").append(buffer, end);
+      }
+      return out;
+    };
+    report.mismatch = "the header was generated for gravity " + text(generated_for) +
+                      " m/s^2, the check is for " + text(options.gravity) +
+                      " (give verify --gravity " + text(generated_for) + ")";
+    return report;
+  }
   const auto mass_and_bias = reinterpret_cast<jit::MassAndBiasFn>(lib.symbol(jit::kMassAndBias));
   const auto inverse_dynamics =
       reinterpret_cast<jit::InverseDynamicsFn>(lib.symbol(jit::kInverseDynamics));
@@ -541,7 +570,7 @@ std::string format_table(const Report& report) {
       << " random states (seed " << report.seed << "), header " << report.header_source
       << " (SHA-256 " << report.header_sha256 << ")\n";
   if (!report.mismatch.empty()) {
-    out << "FAIL: the header does not belong to this chain: " << report.mismatch << "\n";
+    out << "FAIL: the header does not fit this check: " << report.mismatch << "\n";
     return out.str();
   }
   out << std::left << std::setw(24) << "quantity" << std::setw(15) << "reference" << std::setw(18)

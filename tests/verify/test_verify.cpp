@@ -99,7 +99,7 @@ TEST(Verify, MeasuredErrorsOnTheFanuc) {
 }
 
 // --gravity reaches both the generated header and the references; a header generated with
-// another gravity fails against them.
+// another gravity is refused, naming both and the --gravity to give.
 TEST(Verify, Gravity) {
   const TempDir dir;
   EXPECT_EQ(run("verify " + quote(kFanuc) + " --gravity 0,-9.81,0 --states 10").exit_code, 0);
@@ -112,9 +112,14 @@ TEST(Verify, Gravity) {
                 "--states 10")
                 .exit_code,
             0);
+  // Checked against the default gravity, it is refused before any comparison, saying why.
   const Result wrong = run("verify " + quote(kFanuc) + " --header " + header + " --states 10");
   EXPECT_EQ(wrong.exit_code, 1);
-  EXPECT_TRUE(contains(row(wrong.output, "G(q)", "KDL tree RNEA"), "FAIL")) << wrong.output;
+  EXPECT_TRUE(contains(wrong.output,
+                       "FAIL: the header does not fit this check: the header was "
+                       "generated for gravity 0,-9.81,0 m/s^2, the check is for "
+                       "0,0,-9.81 (give verify --gravity 0,-9.81,0)"))
+      << wrong.output;
   EXPECT_EQ(run("verify " + quote(kFanuc) + " --gravity 0,0,nan").exit_code, 2);
 }
 

@@ -97,7 +97,9 @@ struct Report {
   double tolerance = 0.0;
   std::string header_source;  // "generated in-process" or the --header file
   std::string header_sha256;
-  std::string mismatch;  // non-empty: the header does not belong to the chain (DoF, names)
+  // Non-empty: the header does not fit the check (its DoF or joint names are not the chain's,
+  // or it was generated for another gravity than options.gravity), and nothing was compared.
+  std::string mismatch;
   std::vector<std::string> notes, warnings;  // the chain's (Chain::notes, Chain::warnings)
   std::vector<Check> checks;
   bool passed() const;
