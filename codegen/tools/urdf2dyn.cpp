@@ -232,7 +232,16 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   try {
     app.parse(argc, argv);
-    if (!verify_app->parsed()) {
+    if (verify_app->parsed()) {
+      // `urdf2dyn A.urdf --out D verify A.urdf` would ignore A.urdf and --out D.
+      for (const CLI::Option* option : app.get_options()) {
+        if (option->count() > 0) {
+          throw CLI::ValidationError(option->get_name(),
+                                     "given before 'verify': it belongs to writing a header, "
+                                     "and verify takes its own options after its name");
+        }
+      }
+    } else {
       if (args.urdf.empty()) throw CLI::RequiredError("urdf");
       if (args.out.empty()) throw CLI::RequiredError("--out");
     }

@@ -221,6 +221,10 @@ TEST(Verify, BadInputExitsTwo) {
       {"verify " + fanuc + " --header " + quote(kGood), "--header: is a directory, not a header"},
       {"verify " + fanuc + " --seed -1", "must be >= 0, got -1"},
       {"verify " + fanuc + " --header " + quote(not_header.string()), "no line 'namespace NAME {'"},
+      // Generator options before the subcommand were ignored; now refused by name.
+      {fanuc + " --out " + quote(dir.path().string()) + " verify " + fanuc,
+       "given before 'verify'"},
+      {"--gravity 0,0,-3 verify " + fanuc, "--gravity: given before 'verify'"},
   };
   for (const Case& c : cases) {
     const Result r = run(c.arguments);
