@@ -290,7 +290,6 @@ Library load_translation_unit(const std::string& tu, const std::string& header_s
   if (compiler.empty()) compiler = env("FOPID_JIT_COMPILER");
   if (compiler.empty()) compiler = recorded_compiler();
   const std::vector<std::string> flags = compiler_flags();
-  const long cpu_limit = compiler_cpu_limit(options);
   std::ostringstream key_text;
   key_text << "fopid-jit abi " << kAbiVersion << "\ngenerator " << kGeneratorVersion
            << "\ncompiler " << compiler_identity(compiler) << "\nflags";
@@ -346,7 +345,8 @@ Library load_translation_unit(const std::string& tu, const std::string& header_s
   }
 
   // Miss: compile every source to an object in the cache folder (all at once, one compiler each),
-  // link, load, rename into place.
+  // link, load, rename into place. (The CPU limit is read here: a cache hit does not need it.)
+  const long cpu_limit = compiler_cpu_limit(options);
   remove_stale_temporaries(dir);
   std::vector<std::pair<const std::string*, const std::vector<std::string>*>> sources;
   const std::vector<std::string> no_flags;
