@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/refusal.hpp"
 #include "../common/scratch_dir.hpp"
 #include "fopid/batch_simulator.hpp"
 #include "fopid/dynamics.hpp"
@@ -261,12 +262,12 @@ TEST(Jit, RunawayCompilerIsStoppedAtItsCpuLimit) {
   EXPECT_EQ(make_dynamics(kArm7, options)->info().code_source, "templated");
   EXPECT_NE(notes.str().find("CPU time limit of 1 s"), std::string::npos) << notes.str();
   options.jit = JitMode::force;
-  try {
-    make_dynamics(kArm7, options);
-    ADD_FAILURE() << "no JitFailure";
-  } catch (const JitFailure& e) {
-    EXPECT_NE(std::string(e.what()).find("FOPID_JIT_CPU_SECONDS"), std::string::npos) << e.what();
-  }
+  const auto refusal = [&options] {
+    return fopid_test::refusal_of<JitFailure>([&options] { make_dynamics(kArm7, options); });
+  };
+  const std::string stopped = refusal();
+  EXPECT_NE(stopped.find("stopped at its CPU time limit of 1 s"), std::string::npos) << stopped;
+  EXPECT_NE(stopped.find("FOPID_JIT_CPU_SECONDS"), std::string::npos) << stopped;
   // Two loads of three compiler processes each (the model and its SIMD kernels), each stopped
   // after 1 s of CPU: 7.7 s in all measured, with a build running beside.
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
@@ -274,13 +275,10 @@ TEST(Jit, RunawayCompilerIsStoppedAtItsCpuLimit) {
     EXPECT_EQ(e.path().extension(), ".log") << e.path();
   }
   ASSERT_EQ(::setenv("FOPID_JIT_CPU_SECONDS", "a minute", 1), 0);
-  try {
-    make_dynamics(kArm7, options);
-    ADD_FAILURE() << "no JitFailure";
-  } catch (const JitFailure& e) {
-    EXPECT_NE(std::string(e.what()).find("FOPID_JIT_CPU_SECONDS is 'a minute'"), std::string::npos)
-        << e.what();
-  }
+  const std::string refused = refusal();
+  EXPECT_NE(refused.find("FOPID_JIT_CPU_SECONDS is 'a minute', not a whole number of seconds"),
+            std::string::npos)
+      << refused;
   ::unsetenv("FOPID_JIT_CPU_SECONDS");
 }
 
