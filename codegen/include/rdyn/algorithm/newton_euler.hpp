@@ -165,27 +165,28 @@ SpatialInertia<S> symmetric_translated(const SpatialInertia<S>& inertia, const V
 // symmetric_to_parent.
 template <class S>
 SpatialInertia<S> symmetric_to_parent_by_steps(SpatialInertia<S> inertia,
-                                               const JointModel<S>& joint, const S& q,
+                                               const JointModel<S>& joint,
                                                const std::vector<Transform<S>>& steps) {
   if (steps.size() != 3) {
     for (const Transform<S>& step : steps) inertia = symmetric_to_parent(inertia, step);
     return inertia;
   }
+  // A rotation about e_k holds its angle's cos and sin at (i, i) and (j, i), exactly (the
+  // joint's R_J = K0 + K1 cos + K2 sin has 0, 1 and 0 there and 0, 0 and 1 below).
+  const auto rotated = [&inertia](const Transform<S>& step, int k) {
+    const int i = (k + 1) % 3, j = (k + 2) % 3;
+    return turned_about_coordinate_axis(inertia, k, step.rotation(i, i), step.rotation(j, i));
+  };
   if (joint.prismatic) {
     inertia = symmetric_translated(inertia, steps[0].translation);
   } else if (joint.axis_coordinate >= 0) {
-    const auto [c, s] = offset_cos_sin(q, joint.offset);
-    inertia = turned_about_coordinate_axis(inertia, joint.axis_coordinate, c, s);
+    inertia = rotated(steps[0], joint.axis_coordinate);
   } else {
     inertia = symmetric_to_parent(inertia, steps[0]);
   }
   inertia = symmetric_translated(inertia, steps[1].translation);
-  if (joint.origin_rotation_coordinate >= 0) {
-    const int k = joint.origin_rotation_coordinate, i = (k + 1) % 3, j = (k + 2) % 3;
-    return turned_about_coordinate_axis(inertia, k, joint.origin.rotation(i, i),
-                                        joint.origin.rotation(j, i));
-  }
-  return symmetric_to_parent(inertia, steps[2]);
+  return joint.origin_rotation_coordinate >= 0 ? rotated(steps[2], joint.origin_rotation_coordinate)
+                                               : symmetric_to_parent(inertia, steps[2]);
 }
 
 // The composite inertia of bodies i..n−1 in body i's frame, for every i, and in `steps[i]` the
@@ -210,7 +211,7 @@ std::vector<SpatialInertia<S>> composite_inertias(const Model<S>& model,
   }
   for (int i = n - 1; i > 0; --i) {
     const SpatialInertia<S> carried =
-        symmetric_to_parent_by_steps(composite[i], model.joints[i], q(i), (*steps)[i]);
+        symmetric_to_parent_by_steps(composite[i], model.joints[i], (*steps)[i]);
     composite[i - 1] = composite[i - 1] + carried;
   }
   return composite;
