@@ -499,18 +499,19 @@ struct LaneOperations {
   long total() const { return additions + multiplications + negations; }
 };
 
-// The six lane vectors of the forces, angular (n) then linear (f), by their current names.
+// The six lane vectors of the forces, angular (n) then linear (f), by their current names;
+// kForceLaneNames are the variables that hold them between the steps of the carries.
 using ForceLanes = std::array<std::string, 6>;
+constexpr const char* kForceLaneNames[6] = {"nx", "ny", "nz", "fx", "fy", "fz"};
 
 // The assignments of one step: `rotation` (coefficients [row][column]) on both halves.
 void rotation_step(const std::array<std::array<LaneCoefficient, 3>, 3>& rotation,
                    const std::string& prefix, ForceLanes& lanes,
                    std::vector<LaneAssignment>& program) {
-  static constexpr const char* kNames[6] = {"nx", "ny", "nz", "fx", "fy", "fz"};
   ForceLanes next;
   for (int half = 0; half < 2; ++half) {
     for (int row = 0; row < 3; ++row) {
-      LaneAssignment a{prefix + kNames[3 * half + row], {}};
+      LaneAssignment a{prefix + kForceLaneNames[3 * half + row], {}};
       for (int col = 0; col < 3; ++col) {
         if (!rotation[row][col].is_zero())
           a.terms.emplace_back(rotation[row][col], lanes[3 * half + col]);
@@ -525,11 +526,10 @@ void rotation_step(const std::array<std::array<LaneCoefficient, 3>, 3>& rotation
 // n += p × f for the translation p (constants, or the slide of a prismatic joint along z).
 void translation_step(const std::array<LaneCoefficient, 3>& p, const std::string& prefix,
                       ForceLanes& lanes, std::vector<LaneAssignment>& program) {
-  static constexpr const char* kNames[3] = {"nx", "ny", "nz"};
   ForceLanes next = lanes;
   for (int k = 0; k < 3; ++k) {
     const int i = (k + 1) % 3, j = (k + 2) % 3;  // (p × f)_k = p_i f_j − p_j f_i
-    LaneAssignment a{prefix + kNames[k], {{constant_coefficient(1.0), lanes[k]}}};
+    LaneAssignment a{prefix + kForceLaneNames[k], {{constant_coefficient(1.0), lanes[k]}}};
     if (!p[i].is_zero()) a.terms.emplace_back(p[i], lanes[3 + j]);
     LaneCoefficient minus = p[j];
     minus.constant = -minus.constant;
@@ -651,9 +651,8 @@ std::optional<LanesBody> mass_matrix_on_lanes(const Model<double>& model, const 
   // reaches only a few hundred instructions ahead).
   std::vector<Expr> flat;
   std::vector<std::string> lvalues;
-  std::vector<std::size_t> group_ends;          // in flat
-  std::vector<std::string> constant_stores(n);  // by group: outputs that are constants
-  static constexpr const char* kNames[6] = {"nx", "ny", "nz", "fx", "fy", "fz"};
+  std::vector<std::size_t> group_ends;                // in flat
+  std::vector<std::string> constant_stores(n);        // by group: outputs that are constants
   std::vector<std::vector<int>> force_components(n);  // of F_i, those not exactly zero
   const auto add_output = [&](const Expr& value, const std::string& lvalue, int group) {
     if (value.is_constant()) {
@@ -730,7 +729,8 @@ std::optional<LanesBody> mass_matrix_on_lanes(const Model<double>& model, const 
     const JointModel<double>& joint = model.joints[j + 1];
     const std::string index = std::to_string(j + 1);
     std::vector<LaneAssignment> program;
-    ForceLanes lanes = {"nx", "ny", "nz", "fx", "fy", "fz"};
+    ForceLanes lanes;
+    std::copy(std::begin(kForceLaneNames), std::end(kForceLaneNames), lanes.begin());
     if (joint.prismatic) {
       translation_step({constant_coefficient(0.0), constant_coefficient(0.0),
                         symbol_coefficient("slide" + index, 1.0)},
@@ -769,7 +769,8 @@ std::optional<LanesBody> mass_matrix_on_lanes(const Model<double>& model, const 
         << (joint.prismatic ? "slide along z" : "rotation about z by q plus its offset")
         << ", then its fixed translation and rotation.\n";
     for (const int k : force_components[j + 1]) {
-      out << "  " << kNames[k] << "[" << j << "] = body_force[" << k << "][" << j << "];\n";
+      out << "  " << kForceLaneNames[k] << "[" << j << "] = body_force[" << k << "][" << j
+          << "];\n";
       ++body.insertions;
     }
     if (!joint.prismatic) {
@@ -781,9 +782,11 @@ std::optional<LanesBody> mass_matrix_on_lanes(const Model<double>& model, const 
       result = needed.front();
     } else {
       for (int k = 0; k < 6; ++k) {
-        if (needed[k] != kNames[k]) out << "  " << kNames[k] << " = " << needed[k] << ";\n";
+        if (needed[k] != kForceLaneNames[k]) {
+          out << "  " << kForceLaneNames[k] << " = " << needed[k] << ";\n";
+        }
       }
-      result = kNames[component];
+      result = kForceLaneNames[component];
     }
     for (int i = j + 1; i < n; ++i) {
       out << "  M[" << j * n + i << "] = M[" << i * n + j << "] = " << result << "[" << i - 1
