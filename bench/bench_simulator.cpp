@@ -15,6 +15,8 @@
 // to a narrower instruction set; `bank_ms_per_candidate`: building the candidate's operators
 // (two soe kernels; microseconds for the Oustaloup filters). batched_over_scalar/oustaloup/W and
 // /refined_oustaloup/W: the same with the Oustaloup methods' IIR cascades on the lanes.
+// FusedDynamicsOnLanes/W: one evaluation of M and C q̇ + G of the compiled-in model on W lanes
+// (1 = doubles), `per_candidate` (s): the part of a run's cost that is its ~40 000 evaluations.
 //   build/bin/bench_simulator --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //   build/bin/bench_simulator --benchmark_filter=BatchedOverScalar
 #include <benchmark/benchmark.h>
@@ -208,6 +210,56 @@ void BatchedOverScalar(benchmark::State& state) {
   batched_over_scalar(state, fopid::Method::kSoe);
 }
 
+// The plant's and the controller's one evaluation of M(q) and C(q, q̇) q̇ + G(q), the compiled-in
+// model's mass_and_bias_batch on W lanes (1: mass_and_bias on doubles), over 64 different states
+// in turn: what one of a run's ~40 000 evaluations (RK4's four stages per control step) costs
+// per candidate. Counter `per_candidate`: CPU time per call / W.
+void FusedDynamicsOnLanes(benchmark::State& state) {
+  const int lanes = static_cast<int>(state.range(0));
+  const fopid::Scenario sc = load(true);
+  const fopid::RobotDynamics& d = *sc.model;
+  const int n = sc.dof();
+  fopid::SimdArch arch = fopid::SimdArch::kSse2;
+  bool supported = lanes == 1;
+  for (fopid::SimdArch a : fopid::supported_simd_archs()) {
+    if (fopid::simd_lanes(a) == lanes) {
+      supported = true;
+      arch = a;
+    }
+  }
+  if (!supported) {
+    state.SkipWithError("instruction set not supported here");
+    return;
+  }
+  constexpr int kStates = 64;
+  const std::size_t w = static_cast<std::size_t>(lanes), dof = static_cast<std::size_t>(n);
+  std::vector<double> q(kStates * dof * w), qd(q.size()), M(kStates * dof * dof * w), b(q.size());
+  for (std::size_t i = 0; i < q.size(); ++i) {
+    q[i] = std::sin(0.37 * static_cast<double>(i));
+    qd[i] = std::cos(0.11 * static_cast<double>(i));
+  }
+  fopid::JointVector qv(n), qdv(n), bv(n);
+  fopid::JointMatrix Mv(n, n);
+  for (auto _ : state) {
+    for (std::size_t k = 0; k < kStates; ++k) {
+      if (lanes == 1) {
+        qv = Eigen::Map<const Eigen::VectorXd>(&q[k * dof], n);
+        qdv = Eigen::Map<const Eigen::VectorXd>(&qd[k * dof], n);
+        d.mass_and_bias(qv, qdv, Mv, bv);
+        benchmark::DoNotOptimize(bv.data());
+      } else {
+        d.mass_and_bias_batch(arch, &q[k * dof * w], &qd[k * dof * w], &M[k * dof * dof * w],
+                              &b[k * dof * w]);
+      }
+    }
+    benchmark::ClobberMemory();
+  }
+  state.counters["per_candidate"] = benchmark::Counter(
+      static_cast<double>(kStates * lanes),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel(lanes == 1 ? "double" : std::string(fopid::to_string(arch)));
+}
+
 }  // namespace
 
 // Args: lanes, how many of the 8 candidates diverge (a diverged lane occupies its lane until at
@@ -233,6 +285,7 @@ BENCHMARK_CAPTURE(batched_over_scalar, refined_oustaloup, fopid::Method::kRefine
     ->Args({8, 0})
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);
+BENCHMARK(FusedDynamicsOnLanes)->Arg(1)->Arg(2)->Arg(4)->Arg(8);
 BENCHMARK(Simulate_Generated)->Unit(benchmark::kMillisecond);
 BENCHMARK(Simulate_Templated)->Unit(benchmark::kMillisecond);
 BENCHMARK(Simulate_Kdl)->Unit(benchmark::kMillisecond);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -244,6 +245,104 @@ Modes reduce(const Modes& full, const Eigen::MatrixXd& check, double epsilon) {
   return full;
 }
 
+// u with u − e^(−u) = x (the map is increasing): Newton from u = x (x >= −1) or from
+// u = −ln(−x) (x < −1, where −e^(−u) dominates); a few steps reach the last bit.
+double exp_exp_inverse(double x) {
+  double u = x >= -1.0 ? x : -std::log(-x);
+  for (int i = 0; i < 60; ++i) {
+    const double e = std::exp(-u);
+    const double step = (u - e - x) / (1.0 + e);
+    u -= step;
+    if (!(std::abs(step) > 1e-15 * std::max(1.0, std::abs(u)))) break;
+  }
+  return u;
+}
+
+// (S2) with s = exp(u − e^(−u)) (McLean 2018, "Exponential sum approximations for t^(−β)"):
+//   k_α(τ) = sin(πβ)/π ∫_(−∞)^∞ (1 + e^(−u)) e^(β(u − e^(−u))) e^(−τ e^(u − e^(−u))) du,
+// whose integrand decays doubly exponentially at both ends for τ > 0, so the trapezoidal rule
+// u_j = u_min + j hu (j = 0 ... ⌈(u_max − u_min)/hu⌉) converges geometrically in 1/hu with no
+// special treatment of the singularity at s = 0. Nodes and weights are closed forms: no
+// quadrature rule, factorisation or refit to build, and every weight is > 0 (no cancellation).
+Modes trapezoid_modes(double beta, double hu, double u_min, double u_max) {
+  const double c = std::sin(std::numbers::pi * beta) / std::numbers::pi;
+  const int steps = std::max(1, static_cast<int>(std::ceil((u_max - u_min) / hu)));
+  Modes m;
+  for (int j = 0; j <= steps; ++j) {
+    const double u = u_min + hu * j;
+    const double e = std::exp(-u);
+    const double x = u - e;  // ln s; s underflows to an exact constant mode far to the left
+    m.s.push_back(std::exp(x));
+    m.w.push_back(c * hu * (1.0 + e) * std::exp(beta * x));
+  }
+  return m;
+}
+
+// max_i |Σ_l E(i, l) − 1| on a grid, the sum taken mode by mode (the same bits on every
+// instruction set, as relative_matrix), without storing E.
+double trapezoid_error(const Modes& m, const Eigen::ArrayXd& tau, const Eigen::ArrayXd& inv_k) {
+  Eigen::ArrayXd sum = Eigen::ArrayXd::Zero(tau.size()), column(tau.size());
+  for (std::size_t l = 0; l < m.s.size(); ++l) {
+    detail::soe_columns(m.s[l], m.w[l], tau.data(), inv_k.data(),
+                        static_cast<std::size_t>(tau.size()), column.data());
+    sum += column;
+  }
+  return (sum - 1.0).abs().maxCoeff<Eigen::PropagateNaN>();
+}
+
+// The trapezoidal kernel of the largest step hu that meets ε on the check grid, or nothing
+// (then the Gauss–Jacobi/Legendre quadrature and its reduction are used). The two truncations
+// are bounded a priori, each by ε/8:
+//   right, s > s_max = z/h with Γ(β, z)/Γ(β) <= ε/8 (as the quadrature's cutoff): the tail at
+//     τ >= h;
+//   left, ln s < x_min: ∫_(−∞)^(x_min) e^(βx) dx = e^(β x_min)/β against Γ(β) T^(−β), the
+//     kernel's smallest value, so x_min = (ln(ε/8 · β Γ(β)) − β ln T)/β.
+// The discretisation error measured on this grid behaves as about 10^4 e^(−9.3/hu) for
+// h = 1 ms, T = 10 s, all orders; the first hu is that estimate for ε/2, and each failed check
+// shrinks it by 5 % (a check on every 16th grid point first: failing there fails the grid).
+std::optional<Modes> trapezoid_kernel(double alpha, double h, double horizon, double epsilon,
+                                      const Eigen::ArrayXd& check_tau, const Eigen::ArrayXd& inv_k,
+                                      const Eigen::ArrayXd& coarse_tau,
+                                      const Eigen::ArrayXd& coarse_inv_k) {
+  const double beta = 1.0 - alpha;
+  const double tail = epsilon / 8.0;
+  const double s_max = std::max(tail_cutoff(beta, tail) / h, 2.0 / horizon);
+  const double x_min =
+      (std::log(tail * beta * std::tgamma(beta)) - beta * std::log(horizon)) / beta;
+  const double u_max = exp_exp_inverse(std::log(s_max));
+  const double u_min = std::min(exp_exp_inverse(x_min), u_max - 1.0);
+  if (!std::isfinite(u_min) || !std::isfinite(u_max)) return std::nullopt;
+  // The step: the largest of the ladder hu_0 · 1.05^k whose kernel meets ε on every 16th check
+  // point (a few microseconds each), then on the whole grid, stepping down where it does not.
+  constexpr int kAttempts = 24;  // 1.05^24 ≈ 3.2 either way from the estimate
+  const auto coarse_ok = [&](const Modes& m) {
+    return trapezoid_error(m, coarse_tau, coarse_inv_k) <= epsilon;
+  };
+  double hu = 9.3 / (std::log(2.0 / epsilon) + 9.0);
+  Modes m = trapezoid_modes(beta, hu, u_min, u_max);
+  if (coarse_ok(m)) {
+    // The estimate is conservative for some orders (α near 1): larger steps while they pass.
+    for (int attempt = 0; attempt < kAttempts; ++attempt) {
+      Modes wider = trapezoid_modes(beta, hu * 1.05, u_min, u_max);
+      if (wider.s.size() < m.s.size() && !coarse_ok(wider)) break;
+      hu *= 1.05;
+      m = std::move(wider);
+    }
+  } else {
+    for (int attempt = 0; attempt < kAttempts && !coarse_ok(m); ++attempt) {
+      hu /= 1.05;
+      m = trapezoid_modes(beta, hu, u_min, u_max);
+    }
+  }
+  for (int attempt = 0; attempt < kAttempts; ++attempt) {
+    if (m.s.size() > 400) return std::nullopt;  // the quadrature's own range then
+    if (coarse_ok(m) && trapezoid_error(m, check_tau, inv_k) <= epsilon) return m;
+    hu /= 1.05;
+    m = trapezoid_modes(beta, hu, u_min, u_max);
+  }
+  return std::nullopt;
+}
+
 void require(bool ok, const char* name, const std::string& what) {
   if (!ok) throw std::invalid_argument(std::string(name) + ": " + what);
 }
@@ -277,20 +376,27 @@ SoeKernel SoeKernel::build(double alpha, double h, double horizon, double epsilo
       Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<16>>(check_tau.data(), coarse_rows);
   const Eigen::ArrayXd coarse_inv_k =
       Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<16>>(inv_k.data(), coarse_rows);
-  constexpr int kMaxNodes = 64;
-  Modes full;
-  Eigen::MatrixXd check;
-  for (int n = 4; n <= kMaxNodes; n += 2) {
-    full = quadrature_modes(alpha, h, horizon, epsilon, n);
-    if (n < kMaxNodes &&
-        !(quadrature_error(relative_matrix(full, coarse_tau, coarse_inv_k)) <= 0.25 * epsilon)) {
-      continue;
+  Modes reduced;
+  if (std::optional<Modes> trapezoid = trapezoid_kernel(alpha, h, horizon, epsilon, check_tau,
+                                                        inv_k, coarse_tau, coarse_inv_k)) {
+    reduced = std::move(*trapezoid);
+    kernel.unreduced_size_ = reduced.s.size();  // nothing to reduce
+  } else {
+    constexpr int kMaxNodes = 64;
+    Modes full;
+    Eigen::MatrixXd check;
+    for (int n = 4; n <= kMaxNodes; n += 2) {
+      full = quadrature_modes(alpha, h, horizon, epsilon, n);
+      if (n < kMaxNodes &&
+          !(quadrature_error(relative_matrix(full, coarse_tau, coarse_inv_k)) <= 0.25 * epsilon)) {
+        continue;
+      }
+      check = relative_matrix(full, check_tau, inv_k);
+      if (quadrature_error(check) <= 0.25 * epsilon) break;
     }
-    check = relative_matrix(full, check_tau, inv_k);
-    if (quadrature_error(check) <= 0.25 * epsilon) break;
+    kernel.unreduced_size_ = full.s.size();
+    reduced = reduce(full, check, epsilon);
   }
-  kernel.unreduced_size_ = full.s.size();
-  const Modes reduced = reduce(full, check, epsilon);
   // Store modes by increasing rate (deterministic order, slow modes first).
   std::vector<std::size_t> order(reduced.s.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;

@@ -178,15 +178,19 @@ TEST(AntiWindup, NoneIsTheUnchangedLoop) {
   EXPECT_EQ(bits(base.metrics.itae), bits(none.metrics.itae));
   // The doubles `fopid simulate` wrote before anti-windup existed (summary.json). They were
   // bit-equal then; the generated dynamics' one-call sin/cos (within 1 ulp of libm) has since
-  // moved them by at most 1.6e-15 relative (measured), hence the bound of a few times that.
-  const auto near = [](double value, double before) {
-    return std::abs(value - before) <= 5e-15 * std::abs(before);
+  // moved them by at most 1.6e-15 relative (measured), hence the bound of a few times that. The
+  // FOPID's moved again with the soe kernel built by the trapezoidal rule instead of the reduced
+  // Gauss quadrature (both within ε = 1e-10 of k_α; docs/fractional.md): by 1.9e-14 (measured).
+  const auto near = [](double value, double before, double relative) {
+    return std::abs(value - before) <= relative * std::abs(before);
   };
-  EXPECT_TRUE(near(base.metrics.itae, 32.72139017085625)) << base.metrics.itae;
-  EXPECT_TRUE(near(base.metrics.peak_torque_commanded(1), 142936.8849045185));
+  EXPECT_TRUE(near(base.metrics.itae, 32.72139017085625, 5e-14)) << base.metrics.itae;
+  EXPECT_TRUE(near(base.metrics.peak_torque_commanded(1), 142936.8849045185, 5e-14))
+      << base.metrics.peak_torque_commanded(1);
   const Metrics iopid = simulate(paper(), Gains::uniform(6, 131.1, 155.0, 200.0, 1.0, 1.0)).metrics;
-  EXPECT_TRUE(near(iopid.itae, 33.44875949025567)) << iopid.itae;
-  EXPECT_TRUE(near(iopid.peak_torque_commanded(1), 122686.80266783669));
+  EXPECT_TRUE(near(iopid.itae, 33.44875949025567, 5e-15)) << iopid.itae;
+  EXPECT_TRUE(near(iopid.peak_torque_commanded(1), 122686.80266783669, 5e-15))
+      << iopid.peak_torque_commanded(1);
 }
 
 // The paper task: joint 2 cannot hold q_fin under its 800 N·m limit (eq. (23)) for the last
