@@ -264,8 +264,12 @@ double exp_exp_inverse(double x) {
 // u_j = u_min + j hu (j = 0 ... ⌈(u_max − u_min)/hu⌉) converges geometrically in 1/hu with no
 // special treatment of the singularity at s = 0. Nodes and weights are closed forms: no
 // quadrature rule, factorisation or refit to build, and every weight is > 0 (no cancellation).
-Modes trapezoid_modes(double beta, double hu, double u_min, double u_max) {
-  const double c = std::sin(std::numbers::pi * beta) / std::numbers::pi;
+// sin(πβ) = sin(πα) is taken from the smaller of α and β: near 0 the product with π is exact
+// to the last bits, where sin(π(1 − α)) of a rounded 1 − α loses every digit (α = 2^-53 gave a
+// third of the true factor, a kernel off by 3×).
+Modes trapezoid_modes(double alpha, double hu, double u_min, double u_max) {
+  const double beta = 1.0 - alpha;
+  const double c = std::sin(std::numbers::pi * std::min(alpha, beta)) / std::numbers::pi;
   const int steps = std::max(1, static_cast<int>(std::ceil((u_max - u_min) / hu)));
   Modes m;
   for (int j = 0; j <= steps; ++j) {
@@ -279,8 +283,8 @@ Modes trapezoid_modes(double beta, double hu, double u_min, double u_max) {
 }
 
 // max_i |Σ_l E(i, l) − 1| on a grid, the sum taken mode by mode (the same bits on every
-// instruction set, as relative_matrix), without storing E.
-double trapezoid_error(const Modes& m, const Eigen::ArrayXd& tau, const Eigen::ArrayXd& inv_k) {
+// instruction set, as relative_matrix), without storing E; NaN if any term is.
+double kernel_error(const Modes& m, const Eigen::ArrayXd& tau, const Eigen::ArrayXd& inv_k) {
   Eigen::ArrayXd sum = Eigen::ArrayXd::Zero(tau.size()), column(tau.size());
   for (std::size_t l = 0; l < m.s.size(); ++l) {
     detail::soe_columns(m.s[l], m.w[l], tau.data(), inv_k.data(),
@@ -316,14 +320,14 @@ std::optional<Modes> trapezoid_kernel(double alpha, double h, double horizon, do
   // point (a few microseconds each), then on the whole grid, stepping down where it does not.
   constexpr int kAttempts = 24;  // 1.05^24 ≈ 3.2 either way from the estimate
   const auto coarse_ok = [&](const Modes& m) {
-    return trapezoid_error(m, coarse_tau, coarse_inv_k) <= epsilon;
+    return kernel_error(m, coarse_tau, coarse_inv_k) <= epsilon;
   };
   double hu = 9.3 / (std::log(2.0 / epsilon) + 9.0);
-  Modes m = trapezoid_modes(beta, hu, u_min, u_max);
+  Modes m = trapezoid_modes(alpha, hu, u_min, u_max);
   if (coarse_ok(m)) {
     // The estimate is conservative for some orders (α near 1): larger steps while they pass.
     for (int attempt = 0; attempt < kAttempts; ++attempt) {
-      Modes wider = trapezoid_modes(beta, hu * 1.05, u_min, u_max);
+      Modes wider = trapezoid_modes(alpha, hu * 1.05, u_min, u_max);
       if (wider.s.size() < m.s.size() && !coarse_ok(wider)) break;
       hu *= 1.05;
       m = std::move(wider);
@@ -331,14 +335,14 @@ std::optional<Modes> trapezoid_kernel(double alpha, double h, double horizon, do
   } else {
     for (int attempt = 0; attempt < kAttempts && !coarse_ok(m); ++attempt) {
       hu /= 1.05;
-      m = trapezoid_modes(beta, hu, u_min, u_max);
+      m = trapezoid_modes(alpha, hu, u_min, u_max);
     }
   }
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
     if (m.s.size() > 400) return std::nullopt;  // the quadrature's own range then
-    if (coarse_ok(m) && trapezoid_error(m, check_tau, inv_k) <= epsilon) return m;
+    if (coarse_ok(m) && kernel_error(m, check_tau, inv_k) <= epsilon) return m;
     hu /= 1.05;
-    m = trapezoid_modes(beta, hu, u_min, u_max);
+    m = trapezoid_modes(alpha, hu, u_min, u_max);
   }
   return std::nullopt;
 }
@@ -376,9 +380,15 @@ SoeKernel SoeKernel::build(double alpha, double h, double horizon, double epsilo
       Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<16>>(check_tau.data(), coarse_rows);
   const Eigen::ArrayXd coarse_inv_k =
       Eigen::Map<const Eigen::ArrayXd, 0, Eigen::InnerStride<16>>(inv_k.data(), coarse_rows);
+  // The trapezoidal kernel; where it cannot be certified, or where it needs many modes (α
+  // within about 1e-5 of 1, where k_α is nearly constant and a reduction keeps a few; or a
+  // tolerance near 1e-14), the Gauss quadrature and its reduction too, and the certified kernel
+  // of fewer modes is kept.
+  constexpr std::size_t kFewModes = 64;
+  std::optional<Modes> trapezoid =
+      trapezoid_kernel(alpha, h, horizon, epsilon, check_tau, inv_k, coarse_tau, coarse_inv_k);
   Modes reduced;
-  if (std::optional<Modes> trapezoid = trapezoid_kernel(alpha, h, horizon, epsilon, check_tau,
-                                                        inv_k, coarse_tau, coarse_inv_k)) {
+  if (trapezoid && trapezoid->s.size() <= kFewModes) {
     reduced = std::move(*trapezoid);
     kernel.unreduced_size_ = reduced.s.size();  // nothing to reduce
   } else {
@@ -396,6 +406,13 @@ SoeKernel SoeKernel::build(double alpha, double h, double horizon, double epsilo
     }
     kernel.unreduced_size_ = full.s.size();
     reduced = reduce(full, check, epsilon);
+    // The reduced kernel replaces a certified trapezoidal one only if it is certified too (the
+    // error check of every kernel, a NaN failing it) and smaller.
+    if (trapezoid && !(kernel_error(reduced, check_tau, inv_k) <= epsilon &&
+                       reduced.s.size() < trapezoid->s.size())) {
+      reduced = std::move(*trapezoid);
+      kernel.unreduced_size_ = reduced.s.size();
+    }
   }
   // Store modes by increasing rate (deterministic order, slow modes first).
   std::vector<std::size_t> order(reduced.s.size());

@@ -427,6 +427,67 @@ TEST(FractionalSoe, KernelMeetsToleranceAcrossParameters) {
   }
 }
 
+// Every order of a fine grid gets a certified trapezoidal kernel of few modes (measured 49–58;
+// the batched loop pads a group's lanes to its largest kernel).
+TEST(FractionalSoe, ModesStaySmallAcrossOrders) {
+  std::size_t fewest = 1000, most = 0;
+  for (int i = 1; i < 200; ++i) {
+    const double alpha = i / 200.0;
+    const SoeKernel k = SoeKernel::build(alpha, 1e-3, 10.0, 1e-10);
+    EXPECT_EQ(k.size(), k.unreduced_size()) << "alpha " << alpha;  // not the fallback
+    EXPECT_LE(k.max_relative_error(), 1e-10) << "alpha " << alpha;
+    fewest = std::min(fewest, k.size());
+    most = std::max(most, k.size());
+  }
+  std::printf("[kernel] alpha = i/200: %zu to %zu modes\n", fewest, most);
+  EXPECT_LE(most, 60u);
+  EXPECT_GE(fewest, 45u);
+}
+
+// The ends of the range of orders: α one ulp above 0 or below 1 (a box bound reached by
+// arithmetic), and α within 1e-9 of 1, where k_α is nearly constant and the reduced Gauss
+// quadrature needs far fewer modes than the trapezoidal rule, so it is kept. Before, α = 1 − 2^-53
+// gave NaN modes (the Gauss–Jacobi weight s^(β−1) at β = 2^-53), and α = 2^-53 fell back to the
+// slow construction (sin(π(1 − α)) had lost its digits).
+TEST(FractionalSoe, OrdersAtTheEndsOfTheRange) {
+  const double ulp = std::ldexp(1.0, -53);
+  for (double alpha : {ulp, 1e-12, 1.0 - ulp, 1.0 - 1e-9}) {
+    const SoeKernel k = SoeKernel::build(alpha, 1e-3, 10.0, 1e-10);
+    for (std::size_t l = 0; l < k.size(); ++l) {
+      ASSERT_TRUE(std::isfinite(k.nodes()[l]) && std::isfinite(k.weights()[l]))
+          << "alpha " << alpha << " mode " << l;
+    }
+    EXPECT_LE(k.max_relative_error(), 1e-10) << "alpha " << alpha;
+    const auto [err, amp] = kernel_error_and_amplitude(k, 500);
+    EXPECT_LE(err, 1e-10) << "alpha " << alpha;
+    EXPECT_LE(amp, 8.0) << "alpha " << alpha;
+    if (alpha < 0.5) {
+      EXPECT_LE(k.size(), 60u) << "alpha " << alpha;  // trapezoidal: 51 measured
+    }
+  }
+  EXPECT_LE(SoeKernel::build(1.0 - 1e-9, 1e-3, 10.0, 1e-10).size(), 12u);  // reduced: 9
+}
+
+// Where the trapezoidal kernel needs more than 64 modes (here α near 1 at tight tolerances), the
+// reduced Gauss quadrature is built too and kept when it is certified and smaller: at ε = 1e-14,
+// α = 0.9999, 49 modes against the trapezoidal rule's 86 (measured). At ε = 1e-15 the reduced
+// kernel misses ε (1.3e-15 measured, the rounding of its sums) and the trapezoidal one is kept.
+TEST(FractionalSoe, TightTolerancesKeepTheCertifiedKernelOfFewerModes) {
+  const SoeKernel reduced = SoeKernel::build(0.9999, 1e-3, 10.0, 1e-14);
+  EXPECT_LT(reduced.size(), reduced.unreduced_size());  // the reduction's
+  EXPECT_LE(reduced.size(), 64u);
+  EXPECT_LE(reduced.max_relative_error(), 1e-14);
+  for (double alpha : {0.01, 0.3, 0.95}) {
+    const SoeKernel k = SoeKernel::build(alpha, 1e-3, 10.0, 1e-15);
+    for (std::size_t l = 0; l < k.size(); ++l) {
+      EXPECT_TRUE(std::isfinite(k.nodes()[l]) && std::isfinite(k.weights()[l])) << l;
+      EXPECT_GE(k.nodes()[l], 0.0);
+    }
+    EXPECT_EQ(k.size(), k.unreduced_size()) << "alpha " << alpha;  // trapezoidal
+    EXPECT_LE(k.max_relative_error(), 1e-15) << "alpha " << alpha;
+  }
+}
+
 // λ = μ = 1 give exactly the integer PID operators, for every method.
 TEST(FractionalIntegerLimit, ExactTrapezoidAndDerivative) {
   const double h = 1e-3;

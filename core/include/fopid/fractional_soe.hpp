@@ -12,14 +12,18 @@
 //
 // Construction (from α, h, T, ε; β = 1 - α ∈ [0,1)):
 //   k_α(τ) = sin(πβ)/π ∫_0^∞ s^(β-1) e^(-sτ) ds                                     (S2)
-//   [0, s_0]       Gauss–Jacobi, weight s^(β-1), s_0 = 1/T (exact treatment of the singularity);
-//   [s_0, s_max]   Gauss–Legendre panels in x = ln s (the dyadic intervals of Jiang et al.,
-//                  merged into panels of width ~2 in ln s), s_max = z/h with Γ(β, z)/Γ(β) <= ε/8;
-//   the node count per panel is increased until (S1) holds with margin; then the modes are
-//   reduced: column-pivoted QR on the relative-error matrix selects a subset of nodes and the
-//   weights are refitted by least squares (kept only if (S1) still holds and Σ|w_l|e^(-s_l τ)
-//   <= 8 k_α(τ), i.e. no cancellation-induced round-off). α = 1 gives one exact mode (s = 0).
-//   Typical size (h = 1 ms, T = 10 s, ε = 1e-10): see docs/fractional.md.
+//   with s = exp(u − e^(−u)) (McLean 2018, "Exponential sum approximations for t^(−β)") the
+//   integrand decays doubly exponentially at both ends, and the trapezoidal rule in u gives the
+//   modes in closed form: s_j = exp(u_j − e^(−u_j)), w_j = sin(πβ)/π hu (1 + e^(−u_j)) s_j^β,
+//   u_j = u_min + j hu, all w_j > 0. The two truncations are bounded a priori (ε/8 each: s_max =
+//   z/h with Γ(β, z)/Γ(β) <= ε/8, and the left tail against k_α(T)); the step hu is the largest
+//   of a 5 % ladder whose kernel meets (S1) on the check grid.
+//   Fallback, where that kernel cannot be certified (ε near 1e-15): Gauss–Jacobi on [0, 1/T]
+//   (weight s^(β-1)) and Gauss–Legendre panels in ln s on [1/T, s_max], the node count raised
+//   until (S1) holds with margin, then reduced: column-pivoted QR on the relative-error matrix
+//   selects a subset of nodes and the weights are refitted by least squares (kept only if (S1)
+//   still holds and Σ|w_l|e^(-s_l τ) <= 8 k_α(τ)). α = 1 gives one exact mode (s = 0).
+//   Typical size (h = 1 ms, T = 10 s, ε = 1e-10): 49–52 modes; see docs/fractional.md.
 //
 // Beyond the horizon (t > T) the SOE kernel decays faster than k_α; the operator keeps running
 // but (S1) no longer bounds the error. Choose T >= the simulated time.
@@ -49,6 +53,7 @@ class SoeKernel {
   double h() const { return h_; }
   double horizon() const { return horizon_; }
   double epsilon() const { return epsilon_; }
+  // Modes before the fallback's reduction (= size() for the trapezoidal kernel).
   std::size_t unreduced_size() const { return unreduced_size_; }
 
  private:
