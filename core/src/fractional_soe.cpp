@@ -302,8 +302,8 @@ double kernel_error(const Modes& m, const Eigen::ArrayXd& tau, const Eigen::Arra
 //   left, ln s < x_min: ∫_(−∞)^(x_min) e^(βx) dx = e^(β x_min)/β against Γ(β) T^(−β), the
 //     kernel's smallest value, so x_min = (ln(ε/8 · β Γ(β)) − β ln T)/β.
 // The discretisation error measured on this grid behaves as about 10^4 e^(−9.3/hu) for
-// h = 1 ms, T = 10 s, all orders; the first hu is that estimate for ε/2, and each failed check
-// shrinks it by 5 % (a check on every 16th grid point first: failing there fails the grid).
+// h = 1 ms, T = 10 s, all orders; the first hu is that estimate for ε/2, moved along a ladder
+// of 5 % steps (below).
 std::optional<Modes> trapezoid_kernel(double alpha, double h, double horizon, double epsilon,
                                       const Eigen::ArrayXd& check_tau, const Eigen::ArrayXd& inv_k,
                                       const Eigen::ArrayXd& coarse_tau,

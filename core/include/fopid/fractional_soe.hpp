@@ -18,11 +18,13 @@
 //   u_j = u_min + j hu, all w_j > 0. The two truncations are bounded a priori (ε/8 each: s_max =
 //   z/h with Γ(β, z)/Γ(β) <= ε/8, and the left tail against k_α(T)); the step hu is the largest
 //   of a 5 % ladder whose kernel meets (S1) on the check grid.
-//   Fallback, where that kernel cannot be certified (ε near 1e-15): Gauss–Jacobi on [0, 1/T]
-//   (weight s^(β-1)) and Gauss–Legendre panels in ln s on [1/T, s_max], the node count raised
-//   until (S1) holds with margin, then reduced: column-pivoted QR on the relative-error matrix
-//   selects a subset of nodes and the weights are refitted by least squares (kept only if (S1)
-//   still holds and Σ|w_l|e^(-s_l τ) <= 8 k_α(τ)). α = 1 gives one exact mode (s = 0).
+//   Where that kernel cannot be certified or needs more than 64 modes (α within ~1e-5 of 1,
+//   ε near 1e-14, horizons of 1e5 steps and more), a reduced Gauss quadrature is built too and
+//   kept if it is certified and smaller: Gauss–Jacobi on [0, 1/T] (weight s^(β-1)) and
+//   Gauss–Legendre panels in ln s on [1/T, s_max], the node count raised until (S1) holds with
+//   margin, then reduced: column-pivoted QR on the relative-error matrix selects a subset of
+//   nodes and the weights are refitted by least squares (kept only if (S1) still holds and
+//   Σ|w_l|e^(-s_l τ) <= 8 k_α(τ)). α = 1 gives one exact mode (s = 0).
 //   Typical size (h = 1 ms, T = 10 s, ε = 1e-10): 49–52 modes; see docs/fractional.md.
 //
 // Beyond the horizon (t > T) the SOE kernel decays faster than k_α; the operator keeps running
@@ -53,7 +55,7 @@ class SoeKernel {
   double h() const { return h_; }
   double horizon() const { return horizon_; }
   double epsilon() const { return epsilon_; }
-  // Modes before the fallback's reduction (= size() for the trapezoidal kernel).
+  // Modes before the reduction (= size() for the trapezoidal kernel).
   std::size_t unreduced_size() const { return unreduced_size_; }
 
  private:
