@@ -397,8 +397,7 @@ SoeKernel SoeKernel::build(double alpha, double h, double horizon, double epsilo
     Eigen::MatrixXd check;
     for (int n = 4; n <= kMaxNodes; n += 2) {
       full = quadrature_modes(alpha, h, horizon, epsilon, n);
-      if (n < kMaxNodes &&
-          !(quadrature_error(relative_matrix(full, coarse_tau, coarse_inv_k)) <= 0.25 * epsilon)) {
+      if (n < kMaxNodes && !(kernel_error(full, coarse_tau, coarse_inv_k) <= 0.25 * epsilon)) {
         continue;
       }
       check = relative_matrix(full, check_tau, inv_k);
