@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <exception>
 #include <functional>
+#include <iomanip>
 #include <limits>
 #include <new>
 #include <optional>
@@ -812,6 +813,30 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
     }
   } catch (const std::invalid_argument& e) {
     r.fail(root["operator"] ? root["operator"] : root, "operator", e.what());
+  }
+  // The full-memory methods sum the whole history at every step: a run of N control steps costs
+  // N²/2 multiply-adds per operator, two per joint, where soe costs its ~50 modes per step. A
+  // long horizon then makes every simulation slow without any error; say so where it runs
+  // into seconds (about 1e10 multiply-adds; docs/fractional.md, "Measured speed").
+  const Method method = sc.operators.method;
+  if ((method == Method::kDirect || method == Method::kGrunwaldLetnikov) &&
+      options.dynamics.notes != nullptr) {
+    const double steps = std::floor(sc.horizon / sc.control_period + 0.5);
+    const double work = static_cast<double>(n) * steps * steps;
+    if (work > 1e10) {
+      const YAML::Node at = root["operator"]["method"];
+      const YAML::Mark mark = at.Mark();
+      std::ostringstream w;
+      w.precision(1);
+      w << "warning: " << source_name;
+      if (!mark.is_null()) w << ":" << mark.line + 1 << ":" << mark.column + 1;
+      w << ": operator.method: " << at.Scalar() << " sums the whole history at every step: about "
+        << std::scientific << work
+        << " multiply-adds per simulation (N² per joint, N = " << std::fixed << std::setprecision(0)
+        << steps
+        << " control steps); soe, the default, keeps about 50 modes per operator instead\n";
+      *options.dynamics.notes << w.str();
+    }
   }
 
   if (const YAML::Node f = root["friction"]) {

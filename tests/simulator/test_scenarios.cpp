@@ -42,6 +42,36 @@ std::vector<std::string> corpus() {
 
 }  // namespace
 
+// The full-memory operator methods cost N² multiply-adds per joint over a run of N steps: a
+// scenario where that reaches seconds per simulation loads, with a warning naming the key.
+TEST(Scenarios, FullMemoryMethodOnALongHorizonIsWarnedOf) {
+  const std::string paper =
+      rdyn::read_file(fs::path(FOPID_SOURCE_DIR) / "scenarios" / "paper.yaml");
+  const auto with = [&](const std::string& method, const std::string& horizon) {
+    std::string yaml = std::regex_replace(paper, std::regex("method: soe"), "method: " + method);
+    return std::regex_replace(yaml, std::regex("\nhorizon: 10.0"), "\nhorizon: " + horizon);
+  };
+  const auto notes_of = [&](const std::string& yaml) {
+    std::ostringstream notes;
+    LoadOptions o = corpus_options();
+    o.dynamics.notes = &notes;
+    const Scenario sc = parse_scenario(yaml, "long.yaml", FOPID_SOURCE_DIR, o);
+    EXPECT_GT(sc.horizon, 9.0);
+    return notes.str();
+  };
+  const std::string gl = notes_of(with("gl", "100.0"));
+  EXPECT_NE(gl.find("warning: long.yaml:"), std::string::npos) << gl;
+  EXPECT_NE(gl.find(": operator.method: gl sums the whole history at every step: about 6.0e+10 "
+                    "multiply-adds per simulation (N² per joint, N = 100000 control steps)"),
+            std::string::npos)
+      << gl;
+  EXPECT_NE(notes_of(with("direct", "100.0")).find("operator.method: direct sums"),
+            std::string::npos);
+  // The paper's 10 s (6e8) and soe at any horizon: no warning.
+  EXPECT_EQ(notes_of(with("gl", "10.0")).find("warning"), std::string::npos);
+  EXPECT_EQ(notes_of(with("soe", "100.0")).find("warning"), std::string::npos);
+}
+
 TEST(Scenarios, ShippedScenariosLoad) {
   for (const auto& e : fs::directory_iterator(fs::path(FOPID_SOURCE_DIR) / "scenarios")) {
     if (e.path().extension() != ".yaml") continue;
