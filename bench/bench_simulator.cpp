@@ -27,6 +27,7 @@
 #include <kdl/chaindynparam.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -138,6 +139,14 @@ void OperatorBank_Build(benchmark::State& state) {
   }
 }
 
+// The instruction set of `lanes` doubles, if this processor runs it.
+std::optional<fopid::SimdArch> supported_arch(int lanes) {
+  for (fopid::SimdArch a : fopid::supported_simd_archs()) {
+    if (fopid::simd_lanes(a) == lanes) return a;
+  }
+  return std::nullopt;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t m = v.size() / 2;
@@ -146,10 +155,8 @@ double median(std::vector<double> v) {
 
 void batched_over_scalar(benchmark::State& state, fopid::Method method) {
   const int lanes = static_cast<int>(state.range(0));
-  bool supported = false;
-  for (fopid::SimdArch a : fopid::supported_simd_archs())
-    supported |= fopid::simd_lanes(a) == lanes;
-  if (!supported) {
+  const std::optional<fopid::SimdArch> arch = supported_arch(lanes);
+  if (!arch) {
     state.SkipWithError("instruction set not supported here");
     return;
   }
@@ -201,9 +208,7 @@ void batched_over_scalar(benchmark::State& state, fopid::Method method) {
   state.counters["bank_ms_per_candidate"] = median(bank_ms);
   state.counters["diverged"] = diverged;
   state.counters["compactions"] = stats.compactions;
-  state.SetLabel(std::string(fopid::to_string(lanes == 8   ? fopid::SimdArch::kAvx512
-                                              : lanes == 4 ? fopid::SimdArch::kAvx2
-                                                           : fopid::SimdArch::kSse2)));
+  state.SetLabel(std::string(fopid::to_string(*arch)));
 }
 
 void BatchedOverScalar(benchmark::State& state) {
@@ -219,15 +224,8 @@ void FusedDynamicsOnLanes(benchmark::State& state) {
   const fopid::Scenario sc = load(true);
   const fopid::RobotDynamics& d = *sc.model;
   const int n = sc.dof();
-  fopid::SimdArch arch = fopid::SimdArch::kSse2;
-  bool supported = lanes == 1;
-  for (fopid::SimdArch a : fopid::supported_simd_archs()) {
-    if (fopid::simd_lanes(a) == lanes) {
-      supported = true;
-      arch = a;
-    }
-  }
-  if (!supported) {
+  const std::optional<fopid::SimdArch> arch = supported_arch(lanes);
+  if (lanes != 1 && !arch) {
     state.SkipWithError("instruction set not supported here");
     return;
   }
@@ -248,7 +246,7 @@ void FusedDynamicsOnLanes(benchmark::State& state) {
         d.mass_and_bias(qv, qdv, Mv, bv);
         benchmark::DoNotOptimize(bv.data());
       } else {
-        d.mass_and_bias_batch(arch, &q[k * dof * w], &qd[k * dof * w], &M[k * dof * dof * w],
+        d.mass_and_bias_batch(*arch, &q[k * dof * w], &qd[k * dof * w], &M[k * dof * dof * w],
                               &b[k * dof * w]);
       }
     }
@@ -257,7 +255,7 @@ void FusedDynamicsOnLanes(benchmark::State& state) {
   state.counters["per_candidate"] = benchmark::Counter(
       static_cast<double>(kStates * lanes),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.SetLabel(lanes == 1 ? "double" : std::string(fopid::to_string(arch)));
+  state.SetLabel(lanes == 1 ? "double" : std::string(fopid::to_string(*arch)));
 }
 
 }  // namespace
