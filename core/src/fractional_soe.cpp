@@ -265,8 +265,8 @@ double exp_exp_inverse(double x) {
 // special treatment of the singularity at s = 0. Nodes and weights are closed forms: no
 // quadrature rule, factorisation or refit to build, and every weight is > 0 (no cancellation).
 // sin(πβ) = sin(πα) is taken from the smaller of α and β: near 0 the product with π is exact
-// to the last bits, where sin(π(1 − α)) of a rounded 1 − α loses every digit (α = 2^-53 gave a
-// third of the true factor, a kernel off by 3×).
+// to the last bits, where sin(π(1 − α)) of a rounded 1 − α loses every digit (at α = 2^-53 it
+// is 1.6 times the true factor, and so is the kernel).
 Modes trapezoid_modes(double alpha, double hu, double u_min, double u_max) {
   const double beta = 1.0 - alpha;
   const double c = std::sin(std::numbers::pi * std::min(alpha, beta)) / std::numbers::pi;
