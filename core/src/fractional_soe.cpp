@@ -139,10 +139,17 @@ double max_error(const Modes& m, const Eigen::ArrayXd& tau, const Eigen::ArrayXd
   return err;
 }
 
+// sin(πβ)/π of (S2), β = 1 − α, as sin(πα)/π from the smaller of α and β: near 0 the product
+// with π is exact to the last bits, where sin(π(1 − α)) of a rounded 1 − α loses every digit
+// (at α = 2^-53 it is 1.6 times the true factor, and so is the kernel).
+double kernel_factor(double alpha) {
+  return std::sin(std::numbers::pi * std::min(alpha, 1.0 - alpha)) / std::numbers::pi;
+}
+
 // Quadrature of (S2) with n nodes per Gauss–Jacobi block and per ln-s panel.
 Modes quadrature_modes(double alpha, double h, double horizon, double epsilon, int n) {
   const double beta = 1.0 - alpha;
-  const double c = std::sin(std::numbers::pi * beta) / std::numbers::pi;
+  const double c = kernel_factor(alpha);
   const double s0 = 1.0 / horizon;
   const double s_max = std::max(tail_cutoff(beta, epsilon / 8.0) / h, 2.0 * s0);
   Modes m;
@@ -264,12 +271,9 @@ double exp_exp_inverse(double x) {
 // u_j = u_min + j hu (j = 0 ... ⌈(u_max − u_min)/hu⌉) converges geometrically in 1/hu with no
 // special treatment of the singularity at s = 0. Nodes and weights are closed forms: no
 // quadrature rule, factorisation or refit to build, and every weight is > 0 (no cancellation).
-// sin(πβ) = sin(πα) is taken from the smaller of α and β: near 0 the product with π is exact
-// to the last bits, where sin(π(1 − α)) of a rounded 1 − α loses every digit (at α = 2^-53 it
-// is 1.6 times the true factor, and so is the kernel).
 Modes trapezoid_modes(double alpha, double hu, double u_min, double u_max) {
   const double beta = 1.0 - alpha;
-  const double c = std::sin(std::numbers::pi * std::min(alpha, beta)) / std::numbers::pi;
+  const double c = kernel_factor(alpha);
   const int steps = std::max(1, static_cast<int>(std::ceil((u_max - u_min) / hu)));
   Modes m;
   for (int j = 0; j <= steps; ++j) {
