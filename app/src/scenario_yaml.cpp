@@ -817,7 +817,8 @@ Scenario parse_unchecked(const std::string& yaml, const std::string& source_name
   // The full-memory methods sum the whole history at every step: a run of N control steps costs
   // N²/2 multiply-adds per operator, two per joint, where soe costs its ~50 modes per step. A
   // long horizon then makes every simulation slow without any error; say so where it runs
-  // into seconds (about 1e10 multiply-adds; docs/fractional.md, "Measured speed").
+  // into seconds (about 1e10 multiply-adds: docs/robustness.md gives 1000 s at 1 ms, 6e12 of
+  // them, as about 10 min).
   const Method method = sc.operators.method;
   if ((method == Method::kDirect || method == Method::kGrunwaldLetnikov) &&
       options.dynamics.notes != nullptr) {
