@@ -351,6 +351,27 @@ std::optional<Modes> trapezoid_kernel(double alpha, double h, double horizon, do
   return std::nullopt;
 }
 
+// The Gauss quadrature of the smallest node count (4, 6, ... per block) that meets ε/4 on the
+// check grid (every 16th point first), and its reduction; *quadrature_size: its node count.
+Modes reduced_quadrature_kernel(double alpha, double h, double horizon, double epsilon,
+                                const Eigen::ArrayXd& check_tau, const Eigen::ArrayXd& inv_k,
+                                const Eigen::ArrayXd& coarse_tau,
+                                const Eigen::ArrayXd& coarse_inv_k, std::size_t* quadrature_size) {
+  constexpr int kMaxNodes = 64;
+  Modes full;
+  Eigen::MatrixXd check;
+  for (int n = 4; n <= kMaxNodes; n += 2) {
+    full = quadrature_modes(alpha, h, horizon, epsilon, n);
+    if (n < kMaxNodes && !(kernel_error(full, coarse_tau, coarse_inv_k) <= 0.25 * epsilon)) {
+      continue;
+    }
+    check = relative_matrix(full, check_tau, inv_k);
+    if (quadrature_error(check) <= 0.25 * epsilon) break;
+  }
+  *quadrature_size = full.s.size();
+  return reduce(full, check, epsilon);
+}
+
 void require(bool ok, const char* name, const std::string& what) {
   if (!ok) throw std::invalid_argument(std::string(name) + ": " + what);
 }
@@ -375,8 +396,8 @@ SoeKernel SoeKernel::build(double alpha, double h, double horizon, double epsilo
     kernel.unreduced_size_ = 1;
     return kernel;
   }
-  // Node count: the smallest n (4, 6, 8, ...) whose quadrature meets ε/4 on the check grid. A
-  // candidate is first tried on every 16th check point (failing there fails the grid).
+  // The check grid of (S1), and every 16th point of it: a candidate kernel is tried there
+  // first (failing there fails the grid).
   const Eigen::ArrayXd check_tau = check_grid(h, horizon);
   const Eigen::ArrayXd inv_k = inverse_kernel(alpha, check_tau);
   const Eigen::Index coarse_rows = (check_tau.size() + 15) / 16;
@@ -387,35 +408,24 @@ SoeKernel SoeKernel::build(double alpha, double h, double horizon, double epsilo
   // The trapezoidal kernel; where it cannot be certified, or where it needs many modes (α
   // within about 1e-5 of 1, where k_α is nearly constant and a reduction keeps a few; or a
   // tolerance near 1e-14), the Gauss quadrature and its reduction too, and the certified kernel
-  // of fewer modes is kept.
+  // of fewer modes is kept (a NaN fails the check).
   constexpr std::size_t kFewModes = 64;
   std::optional<Modes> trapezoid =
       trapezoid_kernel(alpha, h, horizon, epsilon, check_tau, inv_k, coarse_tau, coarse_inv_k);
   Modes reduced;
-  if (trapezoid && trapezoid->s.size() <= kFewModes) {
+  if (!trapezoid || trapezoid->s.size() > kFewModes) {
+    std::size_t quadrature_size = 0;
+    reduced = reduced_quadrature_kernel(alpha, h, horizon, epsilon, check_tau, inv_k, coarse_tau,
+                                        coarse_inv_k, &quadrature_size);
+    kernel.unreduced_size_ = quadrature_size;
+    if (trapezoid && kernel_error(reduced, check_tau, inv_k) <= epsilon &&
+        reduced.s.size() < trapezoid->s.size()) {
+      trapezoid.reset();
+    }
+  }
+  if (trapezoid) {
     reduced = std::move(*trapezoid);
     kernel.unreduced_size_ = reduced.s.size();  // nothing to reduce
-  } else {
-    constexpr int kMaxNodes = 64;
-    Modes full;
-    Eigen::MatrixXd check;
-    for (int n = 4; n <= kMaxNodes; n += 2) {
-      full = quadrature_modes(alpha, h, horizon, epsilon, n);
-      if (n < kMaxNodes && !(kernel_error(full, coarse_tau, coarse_inv_k) <= 0.25 * epsilon)) {
-        continue;
-      }
-      check = relative_matrix(full, check_tau, inv_k);
-      if (quadrature_error(check) <= 0.25 * epsilon) break;
-    }
-    kernel.unreduced_size_ = full.s.size();
-    reduced = reduce(full, check, epsilon);
-    // The reduced kernel replaces a certified trapezoidal one only if it is certified too (the
-    // error check of every kernel, a NaN failing it) and smaller.
-    if (trapezoid && !(kernel_error(reduced, check_tau, inv_k) <= epsilon &&
-                       reduced.s.size() < trapezoid->s.size())) {
-      reduced = std::move(*trapezoid);
-      kernel.unreduced_size_ = reduced.s.size();
-    }
   }
   // Store modes by increasing rate (deterministic order, slow modes first).
   std::vector<std::size_t> order(reduced.s.size());
